@@ -1,0 +1,42 @@
+"""Argument checks shared by the public constructors (clear errors, never numpy tracebacks)."""
+
+from __future__ import annotations
+
+import numbers
+
+import numpy as np
+
+
+def float_array(name: str, value, ndim: int, last: int | None = None) -> np.ndarray:
+    """``value`` as a finite float64 array with ``ndim`` dimensions (and last axis ``last``)."""
+    if isinstance(value, (str, bytes)) or value is None:
+        raise TypeError(f"{name} must be an array of numbers, got {type(value).__name__}")
+    try:
+        arr = np.array(value, dtype=np.float64)
+    except (TypeError, ValueError) as exc:
+        raise TypeError(f"{name} must be an array of numbers ({exc})") from None
+    if arr.ndim != ndim or (last is not None and arr.shape[-1] != last):
+        want = f"({'n, ' if ndim == 2 else ''}{last})" if last is not None else f"{ndim}-D"
+        raise ValueError(f"{name} must have shape {want}, got shape {arr.shape}")
+    if not np.all(np.isfinite(arr)):
+        raise ValueError(f"{name} must be finite (no NaN or inf), got {value!r}")
+    return arr
+
+
+def positive_float(name: str, value, allow_zero: bool = False) -> float:
+    """``value`` as a finite float that is > 0 (or >= 0 when ``allow_zero``)."""
+    if isinstance(value, bool) or not isinstance(value, numbers.Real):
+        raise TypeError(f"{name} must be a real number, got {type(value).__name__}")
+    out = float(value)
+    if not np.isfinite(out):
+        raise ValueError(f"{name} must be finite, got {value!r}")
+    if out < 0.0 or (out == 0.0 and not allow_zero):
+        raise ValueError(f"{name} must be {'>= 0' if allow_zero else '> 0'}, got {value!r}")
+    return out
+
+
+def readonly(arr: np.ndarray) -> np.ndarray:
+    """A read-only copy of ``arr`` (values stored in frozen dataclasses stay frozen)."""
+    out = np.array(arr, dtype=np.float64, copy=True)
+    out.flags.writeable = False
+    return out

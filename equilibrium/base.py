@@ -1,0 +1,113 @@
+"""The protocol every equilibrium backend implements, and the shared plumbing."""
+
+from __future__ import annotations
+
+from typing import Protocol, runtime_checkable
+
+import numpy as np
+
+from ._validate import float_array
+from .problem import FEASIBILITY_TOLERANCE, EquilibriumProblem
+
+#: Region methods decide CoMs within this half width (m) of the contacts' centroid;
+#: farther CoMs (and unbounded regions beyond it) are decided by the exact ``lp`` test.
+REGION_HALF_WIDTH = 100.0
+#: Geometric tolerance (m) of the 2-D region tests: a CoM within this of the region
+#: boundary may get either verdict.
+REGION_TOLERANCE = 1e-9
+
+#: Methods that implement ``robustness``; named in the NotImplementedError of the others.
+ROBUSTNESS_METHODS = ("lp", "pp", "socp")
+#: Methods that build a support polygon.
+POLYGON_METHODS = ("pp", "ip", "ipr", "qf")
+
+
+@runtime_checkable
+class EquilibriumTest(Protocol):
+    """A (robust) static-equilibrium test for one contact configuration.
+
+    CoMs are in metres, world frame, z up; forces in newtons; the verdict does not
+    depend on the CoM height (section II-B).
+    """
+
+    problem: EquilibriumProblem
+
+    def is_stable(self, com) -> bool: ...
+    def are_stable(self, coms) -> np.ndarray: ...
+    def robustness(self, com) -> float: ...
+    def forces(self, com) -> np.ndarray | None: ...
+    def support_polygon(self) -> np.ndarray: ...
+
+
+class BaseTest:
+    """Input validation and the defaults shared by the built-in backends.
+
+    Subclasses implement ``_decide(rel_xy) -> (n,) bool`` on CoM xy relative to
+    ``problem.origin``; they may override the other ``_`` hooks.
+    """
+
+    name = "base"
+
+    def __init__(self, problem: EquilibriumProblem) -> None:
+        if not isinstance(problem, EquilibriumProblem):
+            raise TypeError(f"problem must be an EquilibriumProblem, got {type(problem).__name__}")
+        self.problem = problem
+
+    # -- public protocol ---------------------------------------------------------------
+    def is_stable(self, com) -> bool:
+        """True when the CoM ``com`` (3,) allows (robust) static equilibrium."""
+        c = float_array("com", com, 1, 3)
+        return bool(self._decide(self.problem.relative_xy(c[None]))[0])
+
+    def are_stable(self, coms) -> np.ndarray:
+        """(n,) bool verdicts for the (n, 3) CoMs ``coms``."""
+        c = float_array("coms", coms, 2, 3)
+        if len(c) == 0:
+            return np.zeros(0, dtype=bool)
+        return np.asarray(self._decide(self.problem.relative_xy(c)), dtype=bool)
+
+    def robustness(self, com) -> float:
+        """Largest ``e_max`` (N) for which ``com`` is robustly stable (< 0: unstable)."""
+        raise NotImplementedError(
+            f"method {self.name!r} does not compute robustness; methods that do: {', '.join(ROBUSTNESS_METHODS)}"
+        )
+
+    def forces(self, com) -> np.ndarray | None:
+        """(k, 3) contact forces (N) realising the equilibrium at ``com``, or None.
+
+        They satisfy eq. (3) with the static wrench and lie in the (shifted) linearised
+        cones. The default solves the span-form LP (8) by non-negative least squares.
+        """
+        c = float_array("com", com, 1, 3)
+        if not self.is_stable(c):
+            return None
+        return self._span_forces(self.problem.relative_xy(c[None])[0])
+
+    def support_polygon(self) -> np.ndarray:
+        """(v, 2) counter-clockwise vertices of the (robust) support section."""
+        raise NotImplementedError(
+            f"method {self.name!r} does not build a support polygon; methods that do: {', '.join(POLYGON_METHODS)}"
+        )
+
+    def __repr__(self) -> str:
+        p = self.problem
+        return f"<{type(self).__name__} {self.name!r}: {len(p.contacts)} points, m={p.generators}, e_max={p.e_max} N>"
+
+    # -- shared helpers ------------------------------------------------------------------
+    def _span_forces(self, rel_xy: np.ndarray) -> np.ndarray:
+        beta, _ = self.problem.solve_span(self.problem.wrench(rel_xy[None])[0])
+        return self.problem.forces(beta)
+
+    def _lp_decide(self, rel_xy: np.ndarray) -> np.ndarray:
+        """Exact span-form feasibility (LP (8)) of each relative CoM, one NNLS each."""
+        p = self.problem
+        W = p.wrench(rel_xy)
+        return np.array([p.solve_span(w)[1] <= FEASIBILITY_TOLERANCE for w in W], dtype=bool)
+
+    def _decide(self, rel_xy: np.ndarray) -> np.ndarray:  # pragma: no cover - abstract
+        raise NotImplementedError
+
+
+def outside_region_box(rel_xy: np.ndarray) -> np.ndarray:
+    """Relative CoMs beyond ``REGION_HALF_WIDTH`` (decided by the exact LP)."""
+    return np.any(np.abs(rel_xy) > REGION_HALF_WIDTH, axis=1)

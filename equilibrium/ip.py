@@ -1,0 +1,126 @@
+"""``ip``: incremental projection of Bretl and Lall (section II-F, LP (10)).
+
+The support section (restricted to the square of half width ``REGION_HALF_WIDTH``
+around the contacts, so that every LP is bounded) is approximated from inside by the
+hull of the LP optima ``c*`` (points of the section) and from outside by the
+half-planes ``a . c <= a . c*``. A query CoM refines both, one LP (10) per iteration,
+with ``a`` the outward normal of the inner edge it violates most (or the direction from
+the inner set when that set is still degenerate), until it is inside the inner or
+outside the outer approximation. Both approximations persist across queries.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ._lp import INFEASIBLE, OPTIMAL, solve_lp
+from .base import REGION_HALF_WIDTH, REGION_TOLERANCE, BaseTest, outside_region_box
+from .errors import SolverError
+from .polygon import box, contains, convex_hull, edge_halfplanes, from_halfplanes, nearest_point
+from .problem import EquilibriumProblem
+
+#: Iterations per query before the exact LP decides it (counted in ``fallbacks``).
+MAX_ITERATIONS = 100
+#: ``support_polygon`` stops when every outer vertex is this close (m) to the inner set.
+POLYGON_TOLERANCE = 1e-7
+_INITIAL_ANGLES = np.deg2rad([90.0, 210.0, 330.0])
+
+
+class IPTest(BaseTest):
+    """Bretl and Lall's adaptive test; ``lp_count`` counts the LPs (10) solved."""
+
+    name = "ip"
+
+    def __init__(self, problem: EquilibriumProblem) -> None:
+        super().__init__(problem)
+        self.lp_count = 0
+        self.fallbacks = 0
+        self.empty = False
+        self._points: list[np.ndarray] = []
+        self._A: list[np.ndarray] = []
+        self._b: list[float] = []
+        self._inner = np.zeros((0, 2))
+        self._d = problem.wrench(np.zeros((1, 2)))[0]  # d - A l (scaled): w0 at c = origin
+        for t in _INITIAL_ANGLES:
+            if not self._cut(np.array([np.cos(t), np.sin(t)])):
+                break
+
+    def _cut(self, a: np.ndarray) -> bool:
+        """One LP (10) in direction ``a``; False when the section is empty."""
+        p = self.problem
+        n = p.V_w.shape[1]
+        D = np.zeros((6, 2))
+        D[4, 0], D[3, 1] = -1.0, 1.0
+        cost = np.concatenate([np.zeros(n), -a])
+        bounds = [(0, None)] * n + [(-REGION_HALF_WIDTH, REGION_HALF_WIDTH)] * 2
+        status, x, _ = solve_lp(cost, A_eq=np.hstack([p.V_w, -D]), b_eq=self._d, bounds=bounds)
+        self.lp_count += 1
+        if status == INFEASIBLE:
+            self.empty = True
+            return False
+        if status != OPTIMAL:
+            raise SolverError("ip: the bounded LP (10) reported unboundedness")
+        c = x[n:]
+        self._points.append(c)
+        self._A.append(a)
+        self._b.append(float(a @ c))
+        self._inner = convex_hull(np.array(self._points))
+        return True
+
+    def _outer_violation(self, c: np.ndarray) -> np.ndarray:
+        if not self._A:
+            return np.zeros(len(c))
+        return (c @ np.array(self._A).T - np.array(self._b)).max(axis=1)
+
+    def _resolve(self, c: np.ndarray) -> bool:
+        for _ in range(MAX_ITERATIONS):
+            if self.empty:
+                return False
+            if contains(self._inner, c[None], REGION_TOLERANCE)[0]:
+                return True
+            if self._outer_violation(c[None])[0] > REGION_TOLERANCE:
+                return False
+            if len(self._inner) >= 3:
+                A, b = edge_halfplanes(self._inner)
+                a = A[np.argmax(A @ c - b)]
+            else:
+                a = c - nearest_point(self._inner, c)
+                a = a / np.linalg.norm(a)
+            self._cut(a)
+        self.fallbacks += 1
+        return bool(self._lp_decide(c[None])[0])
+
+    def _decide(self, rel_xy: np.ndarray) -> np.ndarray:
+        out = np.zeros(len(rel_xy), dtype=bool)
+        far = outside_region_box(rel_xy)
+        if np.any(far):
+            out[far] = self._lp_decide(rel_xy[far])
+        if self.empty:
+            return out
+        near = np.flatnonzero(~far)
+        inside = contains(self._inner, rel_xy[near], REGION_TOLERANCE)
+        outside = self._outer_violation(rel_xy[near]) > REGION_TOLERANCE
+        out[near[inside]] = True
+        for i in near[~inside & ~outside]:
+            out[i] = self._resolve(rel_xy[i])
+        return out
+
+    def _outer_polygon(self) -> np.ndarray:
+        start = box(np.zeros(2), REGION_HALF_WIDTH)
+        return from_halfplanes(np.array(self._A), np.array(self._b), start) if self._A else start
+
+    def support_polygon(self) -> np.ndarray:
+        """Counter-clockwise vertices (world xy, m) of the section, refined to convergence.
+
+        Empty region: (0, 2). Unbounded: clipped to the square of half width
+        ``REGION_HALF_WIDTH`` (m) around the contacts' centroid.
+        """
+        for _ in range(50 * MAX_ITERATIONS):
+            if self.empty:
+                return np.zeros((0, 2))
+            outer = self._outer_polygon()
+            far = outer[~contains(self._inner, outer, POLYGON_TOLERANCE)]
+            if len(far) == 0:
+                return self._inner + self.problem.origin[:2]
+            self._resolve(far[0])
+        raise SolverError("ip: support polygon did not converge")

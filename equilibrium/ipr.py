@@ -1,0 +1,230 @@
+"""``ipr``: incremental projection revisited (section III), the paper's 4-D LP.
+
+Outer approximation: for a direction ``a`` the LP (12)
+``max d'.h  s.t.  V_w^T h <= 0, D^T h = a`` (``d' = d - A l``) has only four free
+variables once the two equalities fix ``h_4 = a_y``, ``h_5 = -a_x`` (scaled units);
+it bounds the section by ``a . c <= -d'.h*``. Infeasible means the section is unbounded
+in direction ``a``; unbounded means the section is empty.
+
+Inner approximation (section III-B): with every edge of the outer polygon touching
+the section, the polygon cut by the chords ``v_{i-1} v_{i+1}`` lies inside it. A chord
+normal whose LP value reaches ``v_i`` proves ``v_i`` is in the section ("confirmed"),
+and confirmed vertices need no chord; this also makes regions with fewer than five
+vertices decidable.
+
+Unbounded sections: the method switches to the section restricted to the square of
+half width ``REGION_HALF_WIDTH``, whose support function is the dual
+``min -d'.h + R ||a - D^T h||_1  s.t.  V_w^T h <= 0`` (still no force variables), and
+rebuilds its approximations.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ._lp import INFEASIBLE, OPTIMAL, UNBOUNDED, solve_lp
+from .base import REGION_HALF_WIDTH, REGION_TOLERANCE, BaseTest, outside_region_box
+from .errors import SolverError
+from .polygon import box, contains
+from .problem import EquilibriumProblem
+
+MAX_ITERATIONS = 100
+_INITIAL_ANGLES = np.deg2rad([90.0, 210.0, 330.0])
+_START_HALF_WIDTH = 1e3 * REGION_HALF_WIDTH
+_FREE = [0, 1, 2, 5]
+#: Outer vertices closer than this (m) are merged.
+_MERGE = 1e-9
+
+
+class _Unbounded(Exception):
+    pass
+
+
+class IPRTest(BaseTest):
+    """The paper's IPR; ``lp_count`` counts the 4-D LPs (12) solved."""
+
+    name = "ipr"
+
+    def __init__(self, problem: EquilibriumProblem) -> None:
+        super().__init__(problem)
+        self.lp_count = 0
+        self.fallbacks = 0
+        self.boxed = False
+        self._d = problem.wrench(np.zeros((1, 2)))[0]
+        try:
+            self._reset()
+        except _Unbounded:
+            self.boxed = True
+            self._reset()
+
+    # -- the support function ------------------------------------------------------------
+    def _support(self, a: np.ndarray) -> float | None:
+        """Max of ``a . c`` over the section (None: empty); raises _Unbounded."""
+        V, d = self.problem.V_w, self._d
+        self.lp_count += 1
+        if not self.boxed:
+            rhs = -(V[3] * a[1] - V[4] * a[0])
+            status, _, val = solve_lp(-d[_FREE], A_ub=V[_FREE].T, b_ub=rhs, bounds=[(None, None)] * 4)
+            if status == UNBOUNDED:
+                return None
+            if status == INFEASIBLE:
+                raise _Unbounded
+            const = d[3] * a[1] - d[4] * a[0]
+            return -(-val + const)
+        R = REGION_HALF_WIDTH
+        n = V.shape[1]
+        A_ub = np.zeros((n + 4, 8))
+        A_ub[:n, :6] = V.T
+        # |a_x + h5| <= s_x, |a_y - h4| <= s_y
+        A_ub[n, [4, 6]], A_ub[n + 1, [4, 6]] = [1, -1], [-1, -1]
+        A_ub[n + 2, [3, 7]], A_ub[n + 3, [3, 7]] = [-1, -1], [1, -1]
+        b_ub = np.concatenate([np.zeros(n), [-a[0], a[0], -a[1], a[1]]])
+        cost = np.concatenate([-d, [R, R]])
+        status, _, val = solve_lp(cost, A_ub=A_ub, b_ub=b_ub, bounds=[(None, None)] * 6 + [(0, None)] * 2)
+        if status == UNBOUNDED:
+            return None
+        if status != OPTIMAL:
+            raise SolverError("ipr: the boxed support LP failed")
+        return val
+
+    # -- outer polygon with edge and vertex labels ----------------------------------------
+    def _reset(self) -> None:
+        self.empty = False
+        half = REGION_HALF_WIDTH if self.boxed else _START_HALF_WIDTH
+        self._v = box(np.zeros(2), half)
+        self._tangent = np.zeros(4, dtype=bool)  # edge i: v[i] -> v[i+1]
+        self._confirmed = np.zeros(4, dtype=bool)
+        for t in _INITIAL_ANGLES:
+            if not self._cut(np.array([np.cos(t), np.sin(t)])):
+                return
+
+    def _cut(self, a: np.ndarray, vertex: int | None = None) -> bool:
+        """Add the support half-plane in direction ``a``; False when the section is empty."""
+        sigma = self._support(a)
+        if sigma is None:
+            self.empty = True
+            return False
+        v = self._v
+        s = v @ a - sigma
+        tol = REGION_TOLERANCE
+        if vertex is not None and s[vertex] <= tol:
+            self._confirmed[vertex] = True
+        if np.all(s <= tol):
+            on = np.abs(s) <= tol
+            self._tangent |= on & np.roll(on, -1)
+            return True
+        if np.all(s > tol):
+            self.empty = True
+            return False
+        nv, nt, nc = [], [], []
+        n = len(v)
+        for i in range(n):
+            j = (i + 1) % n
+            ini, inj = s[i] <= tol, s[j] <= tol
+            if ini:
+                nv.append(v[i]), nt.append(self._tangent[i]), nc.append(self._confirmed[i])
+            if ini != inj:
+                x = v[i] + (s[i] / (s[i] - s[j])) * (v[j] - v[i])
+                nv.append(x), nt.append(True if ini else self._tangent[i]), nc.append(False)
+        # merge coincident consecutive vertices: first position and flag, last edge label
+        keep_v, keep_t, keep_c = [nv[0]], [nt[0]], [nc[0]]
+        for x, t, c in zip(nv[1:], nt[1:], nc[1:], strict=True):
+            if np.linalg.norm(x - keep_v[-1]) <= _MERGE:
+                keep_t[-1], keep_c[-1] = t, keep_c[-1] or c
+            else:
+                keep_v.append(x), keep_t.append(t), keep_c.append(c)
+        if len(keep_v) > 1 and np.linalg.norm(keep_v[-1] - keep_v[0]) <= _MERGE:
+            keep_c[0] = keep_c[0] or keep_c[-1]
+            keep_v.pop(), keep_t.pop(), keep_c.pop()
+        self._v, self._tangent, self._confirmed = np.array(keep_v), np.array(keep_t), np.array(keep_c)
+        return True
+
+    # -- inner approximation ------------------------------------------------------------------
+    def _chords(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Half-planes of the chords at unconfirmed vertices: (A, b, vertex index)."""
+        v = self._v
+        idx = np.flatnonzero(~self._confirmed)
+        d = np.roll(v, -1, axis=0)[idx] - np.roll(v, 1, axis=0)[idx]
+        A = np.stack([d[:, 1], -d[:, 0]], axis=1)
+        norm = np.linalg.norm(A, axis=1)
+        A = A / np.where(norm > 0, norm, 1.0)[:, None]
+        b = np.sum(A * np.roll(v, 1, axis=0)[idx], axis=1)
+        return A, b, idx
+
+    def _in_inner(self, c: np.ndarray) -> np.ndarray:
+        if self.empty or len(self._v) < 3 or not np.all(self._tangent):
+            return np.zeros(len(c), dtype=bool)
+        A, b, _ = self._chords()
+        inner = contains(self._v, c, REGION_TOLERANCE)
+        if len(A):
+            inner &= (c @ A.T - b).max(axis=1) <= REGION_TOLERANCE
+        return inner
+
+    def _in_outer(self, c: np.ndarray) -> np.ndarray:
+        if self.empty:
+            return np.zeros(len(c), dtype=bool)
+        return contains(self._v, c, REGION_TOLERANCE)
+
+    def _step(self, c: np.ndarray) -> None:
+        """One refinement aimed at deciding ``c`` (inside the outer polygon)."""
+        open_edges = np.flatnonzero(~self._tangent)
+        if len(open_edges):
+            i = open_edges[0]
+            e = self._v[(i + 1) % len(self._v)] - self._v[i]
+            a = np.array([e[1], -e[0]]) / np.linalg.norm(e)
+            self._cut(a)
+            return
+        A, b, idx = self._chords()
+        j = int(np.argmax(c @ A.T - b))
+        self._cut(A[j], vertex=int(idx[j]))
+
+    def _resolve(self, c: np.ndarray) -> bool:
+        for _ in range(MAX_ITERATIONS):
+            if not self._in_outer(c[None])[0]:
+                return False
+            if self._in_inner(c[None])[0]:
+                return True
+            if len(self._v) < 3:
+                break
+            try:
+                self._step(c)
+            except _Unbounded:
+                self.boxed = True
+                self._reset()
+        self.fallbacks += 1
+        return bool(self._lp_decide(c[None])[0])
+
+    def _decide(self, rel_xy: np.ndarray) -> np.ndarray:
+        out = np.zeros(len(rel_xy), dtype=bool)
+        far = outside_region_box(rel_xy)
+        if np.any(far):
+            out[far] = self._lp_decide(rel_xy[far])
+        near = np.flatnonzero(~far)
+        inside = self._in_inner(rel_xy[near])
+        outside = ~self._in_outer(rel_xy[near])
+        out[near[inside]] = True
+        for i in near[~inside & ~outside]:
+            out[i] = self._resolve(rel_xy[i])
+        return out
+
+    def support_polygon(self) -> np.ndarray:
+        """Counter-clockwise vertices (world xy, m), refined until every vertex is confirmed.
+
+        Empty region: (0, 2). Unbounded: clipped to the square of half width
+        ``REGION_HALF_WIDTH`` (m) around the contacts' centroid.
+        """
+        for _ in range(50 * MAX_ITERATIONS):
+            if self.empty:
+                return np.zeros((0, 2))
+            if len(self._v) < 3:
+                break
+            if np.all(self._tangent) and np.all(self._confirmed):
+                return self._v + self.problem.origin[:2]
+            todo = np.flatnonzero(~self._confirmed)
+            target = self._v[todo[0]] if len(todo) else self._v.mean(axis=0)
+            try:
+                self._step(target)
+            except _Unbounded:
+                self.boxed = True
+                self._reset()
+        raise SolverError("ipr: support polygon did not converge")

@@ -1,0 +1,54 @@
+"""``lp``: the feasibility LP (8), one solve per CoM.
+
+The LP ``find f: B f <= B l, A f = D c + d`` is solved in span form, ``f = V_f beta + l``,
+``beta >= 0``: the CoM is stable iff ``V_w beta = w0(c) - A l`` has a non-negative
+solution, which non-negative least squares (Lawson-Hanson active set) decides exactly
+in finitely many pivots (residual <= ``FEASIBILITY_TOLERANCE``).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy.optimize import linprog
+
+from ._validate import float_array
+from .base import BaseTest
+from .errors import SolverError
+
+
+class LPTest(BaseTest):
+    """Static equilibrium by the LP (8); robustness by the LP ``max e`` below."""
+
+    name = "lp"
+
+    def _decide(self, rel_xy: np.ndarray) -> np.ndarray:
+        return self._lp_decide(rel_xy)
+
+    def robustness(self, com) -> float:
+        """Largest ``e`` (N) with ``V_w beta = w0(c) - e A l_1``, ``beta >= 0`` feasible.
+
+        ``l_1`` is the apex shift of section V-B for ``e_max = 1 N``; the shifted cones
+        are nested (larger e, smaller set), so the CoM is robustly stable at every
+        ``e_max <= robustness``. Negative values mean the cones would have to be moved
+        outwards to make the CoM stable; ``+inf`` when the shift never breaks it
+        (e.g. squeezing between opposing walls), ``-inf`` when no shift helps.
+        """
+        return lp_robustness(self.problem, float_array("com", com, 1, 3))
+
+
+def lp_robustness(problem, com: np.ndarray) -> float:
+    """The robustness LP of :meth:`LPTest.robustness` (HiGHS, one solve)."""
+    w = problem.wrench(problem.relative_xy(com[None]), e_max=0.0)[0]
+    n = problem.V_w.shape[1]
+    A_eq = np.hstack([problem.V_w, problem.unit_shift_wrench[:, None] / problem.weight])
+    cost = np.zeros(n + 1)
+    cost[-1] = -1.0
+    bounds = [(0, None)] * n + [(None, None)]
+    res = linprog(cost, A_eq=A_eq, b_eq=w, bounds=bounds, method="highs")
+    if res.status == 0:
+        return float(res.x[-1])
+    if res.status == 3:
+        return float("inf")
+    if res.status == 2:
+        return float("-inf")
+    raise SolverError(f"robustness LP failed: {res.message}")

@@ -1,0 +1,152 @@
+"""Small exact-enough 2-D convex geometry used by the region methods (metres)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+#: Vertices closer than this (m) are merged.
+MERGE_TOLERANCE = 1e-10
+
+
+def dedupe(vertices: np.ndarray, tol: float = MERGE_TOLERANCE) -> np.ndarray:
+    """Drop consecutive (cyclic) vertices closer than ``tol``."""
+    if len(vertices) <= 1:
+        return vertices
+    keep = [0]
+    for i in range(1, len(vertices)):
+        if np.linalg.norm(vertices[i] - vertices[keep[-1]]) > tol:
+            keep.append(i)
+    if len(keep) > 1 and np.linalg.norm(vertices[keep[-1]] - vertices[keep[0]]) <= tol:
+        keep.pop()
+    return vertices[keep]
+
+
+def convex_hull(points: np.ndarray, tol: float = MERGE_TOLERANCE) -> np.ndarray:
+    """Counter-clockwise hull vertices (monotone chain), collinear points dropped.
+
+    Degenerate inputs give 1 vertex (all points coincide) or 2 (all collinear).
+    """
+    pts = np.unique(np.round(np.asarray(points, float).reshape(-1, 2), 12), axis=0)
+    if len(pts) <= 2:
+        return dedupe(pts, tol)
+    def half(seq):
+        out: list[np.ndarray] = []
+        for p in seq:
+            while len(out) >= 2:
+                u, v = out[-1] - out[-2], p - out[-2]
+                if u[0] * v[1] - u[1] * v[0] > tol * max(np.linalg.norm(u), 1.0):
+                    break
+                out.pop()
+            out.append(p)
+        return out
+    lower, upper = half(pts), half(pts[::-1])
+    hull = np.array(lower[:-1] + upper[:-1])
+    return dedupe(hull, tol)
+
+
+def clip(vertices: np.ndarray, a: np.ndarray, b: float, tol: float = 1e-12) -> np.ndarray:
+    """Convex polygon (ccw) intersected with the half-plane ``a . x <= b``."""
+    if len(vertices) == 0:
+        return vertices
+    s = vertices @ a - b
+    if np.all(s <= tol):
+        return vertices
+    if np.all(s > tol):
+        return vertices[:0]
+    out = []
+    n = len(vertices)
+    for i in range(n):
+        j = (i + 1) % n
+        si, sj = s[i], s[j]
+        if si <= tol:
+            out.append(vertices[i])
+        if (si <= tol) != (sj <= tol):
+            t = si / (si - sj)
+            out.append(vertices[i] + t * (vertices[j] - vertices[i]))
+    return dedupe(np.array(out))
+
+
+def box(center: np.ndarray, half_width: float) -> np.ndarray:
+    """Counter-clockwise square of the given half width around ``center``."""
+    corners = np.array([[-1.0, -1.0], [1.0, -1.0], [1.0, 1.0], [-1.0, 1.0]])
+    return center[None, :] + half_width * corners
+
+
+def from_halfplanes(A: np.ndarray, b: np.ndarray, start: np.ndarray) -> np.ndarray:
+    """Polygon ``{x : A x <= b}`` intersected with the convex polygon ``start``."""
+    poly = start
+    order = np.argsort(b - A @ start.mean(axis=0))  # tightest first: shrinks fast
+    for i in order:
+        poly = clip(poly, A[i], b[i])
+        if len(poly) == 0:
+            break
+    return poly
+
+
+def edge_halfplanes(vertices: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Unit outward normals ``A`` and offsets ``b`` of a ccw polygon's edges (``A x <= b``)."""
+    e = np.roll(vertices, -1, axis=0) - vertices
+    normals = np.stack([e[:, 1], -e[:, 0]], axis=1)
+    normals /= np.linalg.norm(normals, axis=1, keepdims=True)
+    return normals, np.sum(normals * vertices, axis=1)
+
+
+def _segment_distance(points: np.ndarray, p: np.ndarray, q: np.ndarray) -> np.ndarray:
+    d = q - p
+    dd = float(d @ d)
+    t = np.clip(((points - p) @ d) / dd, 0.0, 1.0) if dd > 0 else np.zeros(len(points))
+    return np.linalg.norm(points - (p + t[:, None] * d), axis=1)
+
+
+def signed_distance(vertices: np.ndarray, points: np.ndarray) -> np.ndarray:
+    """Distance of each point to the convex set (> 0 outside); ``-inf``-free.
+
+    Inside a full polygon the value is minus the distance to the nearest edge line
+    (a lower bound of the depth). Degenerate sets (segment, point) give the plain
+    distance, >= 0. An empty set gives +inf.
+    """
+    points = np.atleast_2d(points)
+    n = len(vertices)
+    if n == 0:
+        return np.full(len(points), np.inf)
+    if n == 1:
+        return np.linalg.norm(points - vertices[0], axis=1)
+    if n == 2:
+        return _segment_distance(points, vertices[0], vertices[1])
+    A, b = edge_halfplanes(vertices)
+    s = points @ A.T - b
+    worst = s.max(axis=1)
+    outside = worst > 0
+    if np.any(outside):
+        d = np.min(
+            np.stack([_segment_distance(points[outside], vertices[i], vertices[(i + 1) % n]) for i in range(n)]),
+            axis=0,
+        )
+        worst = worst.copy()
+        worst[outside] = d
+    return worst
+
+
+def contains(vertices: np.ndarray, points: np.ndarray, tol: float) -> np.ndarray:
+    """Vectorised point-in-convex-set test with tolerance ``tol`` (m)."""
+    return signed_distance(vertices, points) <= tol
+
+
+def nearest_point(vertices: np.ndarray, p: np.ndarray) -> np.ndarray:
+    """The point of the convex set closest to ``p`` (``p`` itself when inside)."""
+    n = len(vertices)
+    if n == 1:
+        return vertices[0].copy()
+    if n >= 3 and signed_distance(vertices, p[None])[0] <= 0:
+        return p.copy()
+    best, best_d = None, np.inf
+    for i in range(n if n >= 3 else 1):
+        a, b = vertices[i], vertices[(i + 1) % n]
+        d = b - a
+        dd = float(d @ d)
+        t = np.clip(((p - a) @ d) / dd, 0.0, 1.0) if dd > 0 else 0.0
+        q = a + t * d
+        dist = np.linalg.norm(p - q)
+        if dist < best_d:
+            best, best_d = q, dist
+    return best

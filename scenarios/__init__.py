@@ -1,0 +1,1 @@
+"""Placeholder: see the open issues; this package lands after the equilibrium library."""

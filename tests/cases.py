@@ -1,0 +1,59 @@
+"""Seeded random contact configurations built by construction (feet of 4 corner points)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+import equilibrium as eq
+
+FOOT = np.array([[0.12, 0.07, 0.0], [-0.12, 0.07, 0.0], [-0.12, -0.07, 0.0], [0.12, -0.07, 0.0]])
+MASS = 58.0
+
+
+def rotation(axis, angle):
+    axis = axis / np.linalg.norm(axis)
+    K = np.array([[0, -axis[2], axis[1]], [axis[2], 0, -axis[0]], [-axis[1], axis[0], 0]])
+    return np.eye(3) + np.sin(angle) * K + (1 - np.cos(angle)) * K @ K
+
+
+@dataclass(frozen=True)
+class Case:
+    points: np.ndarray
+    normals: np.ndarray
+    t1: np.ndarray
+    mu: float
+    coms: np.ndarray
+    mass: float = MASS
+
+    def contacts(self) -> eq.ContactSet:
+        return eq.ContactSet(self.points, self.normals, self.mu, tangents=self.t1)
+
+    def arrays(self):
+        t2 = np.cross(self.normals, self.t1)
+        return self.points, self.normals, self.t1, t2, self.mu
+
+
+def random_case(rng: np.random.Generator, n_feet: int, max_tilt_deg: float = 50.0, n_coms: int = 12) -> Case:
+    """``n_feet`` rectangular contacts in a 1 x 1 x 0.5 m box, random yaw and tilt."""
+    pts, nrm, tan = [], [], []
+    for _ in range(n_feet):
+        yaw = rotation(np.array([0.0, 0.0, 1.0]), rng.uniform(-np.pi, np.pi))
+        tilt_axis = np.array([*rng.normal(size=2), 0.0])
+        tilt = rotation(tilt_axis, np.deg2rad(rng.uniform(0.0, max_tilt_deg)))
+        R = tilt @ yaw
+        centre = rng.uniform([-0.5, -0.5, 0.0], [0.5, 0.5, 0.5])
+        pts.append(centre + FOOT @ R.T)
+        nrm.append(np.tile(R[:, 2], (4, 1)))
+        tan.append(np.tile(R[:, 0], (4, 1)))
+    points = np.vstack(pts)
+    lo, hi = points[:, :2].min(0) - 0.15, points[:, :2].max(0) + 0.15
+    coms = np.column_stack([rng.uniform(lo, hi, size=(n_coms, 2)), np.full(n_coms, 0.9)])
+    mu = float(rng.uniform(0.3, 1.0))
+    return Case(points, np.vstack(nrm), np.vstack(tan), mu, coms)
+
+
+def battery(seed: int, per_group: int) -> list[tuple[int, Case]]:
+    rng = np.random.default_rng(seed)
+    return [(n, random_case(rng, n)) for n in (2, 4) for _ in range(per_group)]
