@@ -29,6 +29,7 @@ def convex_hull(points: np.ndarray, tol: float = MERGE_TOLERANCE) -> np.ndarray:
     pts = np.unique(np.round(np.asarray(points, float).reshape(-1, 2), 12), axis=0)
     if len(pts) <= 2:
         return dedupe(pts, tol)
+
     def half(seq):
         out: list[np.ndarray] = []
         for p in seq:
@@ -39,6 +40,7 @@ def convex_hull(points: np.ndarray, tol: float = MERGE_TOLERANCE) -> np.ndarray:
                 out.pop()
             out.append(p)
         return out
+
     lower, upper = half(pts), half(pts[::-1])
     hull = np.array(lower[:-1] + upper[:-1])
     return dedupe(hull, tol)

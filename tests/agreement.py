@@ -16,9 +16,10 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-import equilibrium as eq  # noqa: E402
 from cases import battery  # noqa: E402
 from reference import near_boundary, reference_stable  # noqa: E402
+
+import equilibrium as eq  # noqa: E402
 
 GENERATORS = (4, 8)
 E_MAX = (0.0, 8.0)  # newtons
@@ -26,12 +27,12 @@ E_MAX = (0.0, 8.0)  # newtons
 BOUNDARY_DELTA = 1e-6
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def cases(seed: int, per_group: int):
     return battery(seed, per_group)
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def reference(seed: int, per_group: int, index: int, m: int, e: float) -> np.ndarray:
     _, case = cases(seed, per_group)[index]
     return np.array([reference_stable(*case.arrays(), case.mass, m, e, c) for c in case.coms])

@@ -49,7 +49,9 @@ def random_case(rng: np.random.Generator, n_feet: int, max_tilt_deg: float = 50.
         tan.append(np.tile(R[:, 0], (4, 1)))
     points = np.vstack(pts)
     lo, hi = points[:, :2].min(0) - 0.15, points[:, :2].max(0) + 0.15
-    coms = np.column_stack([rng.uniform(lo, hi, size=(n_coms, 2)), np.full(n_coms, 0.9)])
+    near = points[:, :2].mean(0) + rng.uniform(-0.25, 0.25, size=(n_coms // 2, 2))
+    xy = np.vstack([rng.uniform(lo, hi, size=(n_coms - n_coms // 2, 2)), near])
+    coms = np.column_stack([xy, np.full(n_coms, 0.9)])
     mu = float(rng.uniform(0.3, 1.0))
     return Case(points, np.vstack(nrm), np.vstack(tan), mu, coms)
 

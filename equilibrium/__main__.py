@@ -1,0 +1,26 @@
+"""Command line: ``python -m equilibrium demo [--out DIR] [--e-max N] [--generators M]``."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(prog="python -m equilibrium", description="Robust static-equilibrium tests")
+    sub = parser.add_subparsers(dest="command", required=True)
+    demo = sub.add_parser("demo", help="every method on a built-in biped stance: verdict table and PNG")
+    demo.add_argument("--out", type=Path, default=Path("out"), help="output folder (default: out)")
+    demo.add_argument("--e-max", type=float, default=10.0, help="robust force-error bound, N (default 10)")
+    demo.add_argument("--generators", type=int, default=4, help="generators per friction cone (default 4)")
+    args = parser.parse_args(argv)
+    if args.command == "demo":
+        from .demo import run
+
+        path = run(args.out, e_max=args.e_max, generators=args.generators)
+        print(f"wrote {path}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

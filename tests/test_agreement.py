@@ -1,0 +1,31 @@
+"""Every registered backend against the independent face-form LP (tests/reference.py)."""
+
+import pytest
+from agreement import BOUNDARY_DELTA, compare
+
+import equilibrium as eq
+
+PER_GROUP = 60  # random 2-contact and 4-contact configurations each; x 2 generator counts x 2 e_max
+
+
+@pytest.mark.parametrize("method", eq.available_methods())
+def test_verdicts_agree_with_reference_lp(method):
+    r = compare(method, seed=1, per_group=PER_GROUP)
+    assert r["verdicts"] > 0
+    assert r["far_mismatch_examples"] == [], (
+        f"{method}: {len(r['far_mismatch_examples'])} verdicts differ from the reference LP farther than "
+        f"{BOUNDARY_DELTA} m from the boundary, e.g. (case, m, e_max, com) {r['far_mismatch_examples'][:5]}"
+    )
+    print(f"{method}: {r}")
+
+
+def test_battery_is_not_trivial():
+    """The random cases hold both stable and unstable CoMs, nominal and robust."""
+    from agreement import E_MAX, GENERATORS, cases, reference
+
+    for e in E_MAX:
+        for m in GENERATORS:
+            verdicts = [reference(1, PER_GROUP, i, m, e) for i in range(len(cases(1, PER_GROUP)))]
+            stable = sum(int(v.sum()) for v in verdicts)
+            total = sum(len(v) for v in verdicts)
+            assert 0.1 * total < stable < 0.9 * total, (m, e, stable, total)

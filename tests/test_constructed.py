@@ -1,0 +1,114 @@
+"""Cases whose answer is known by construction, for every backend."""
+
+import numpy as np
+import pytest
+
+import equilibrium as eq
+
+MASS = 58.0
+ALL = eq.available_methods()
+
+
+def flat(points, mu=2.0):
+    points = np.asarray(points, float)
+    return eq.ContactSet(points, np.tile([0.0, 0.0, 1.0], (len(points), 1)), mu)
+
+
+def test_available_methods_lists_the_paper_methods():
+    assert set(ALL) >= {"ip", "ipr", "lp", "pp", "qf", "socp"}
+
+
+@pytest.mark.parametrize("method", ALL)
+@pytest.mark.parametrize("generators", [4, 8])
+def test_flat_ground_large_mu_is_the_hull(method, generators):
+    rng = np.random.default_rng(3)
+    pts = np.column_stack([rng.uniform(-0.3, 0.3, (6, 2)), np.zeros(6)])
+    test = eq.make_test(method, flat(pts), mass=MASS, generators=generators)
+    coms = np.column_stack([rng.uniform(-0.5, 0.5, (200, 2)), np.full(200, 0.8)])
+    hull = eq.polygon.convex_hull(pts[:, :2])
+    d = eq.polygon.signed_distance(hull, coms[:, :2])
+    decided = np.abs(d) > 1e-6
+    got = test.are_stable(coms)
+    assert np.array_equal(got[decided], d[decided] < 0)
+    assert 10 < np.count_nonzero(got) < 190
+
+
+@pytest.mark.parametrize("method", ALL)
+def test_far_outside_is_unstable(method):
+    feet = [[0.1, 0.05, 0], [0.1, -0.05, 0], [-0.1, 0.05, 0], [-0.1, -0.05, 0]]
+    test = eq.make_test(method, flat(feet, 0.5), mass=MASS)
+    assert test.is_stable([0.0, 0.0, 0.8])
+    for com in ([5.0, 0.0, 0.8], [0.0, -3.0, 0.2], [250.0, 250.0, 1.0]):
+        assert not test.is_stable(com)
+
+
+@pytest.mark.parametrize("method", ALL)
+def test_single_point_is_stable_only_exactly_above_it(method):
+    p = [0.3, -0.2, 0.1]
+    test = eq.make_test(method, flat([p], 0.4), mass=MASS)
+    assert test.is_stable([0.3, -0.2, 1.0])
+    for dx, dy in ((1e-4, 0), (0, -1e-4), (0.05, 0.05)):
+        assert not test.is_stable([0.3 + dx, -0.2 + dy, 1.0])
+
+
+@pytest.mark.parametrize("method", ALL)
+def test_collinear_and_coincident_points(method):
+    pts = [[0.0, 0.0, 0.0], [0.2, 0.0, 0.0], [0.4, 0.0, 0.0], [0.4, 0.0, 0.0]]
+    test = eq.make_test(method, flat(pts, 1.0), mass=MASS)
+    assert test.is_stable([0.1, 0.0, 1.0])
+    assert test.is_stable([0.4, 0.0, 1.0])
+    assert not test.is_stable([0.1, 0.01, 1.0])
+    assert not test.is_stable([0.45, 0.0, 1.0])
+
+
+def walls(mu):
+    """Two opposing vertical walls at x = +-0.5, four points each: normals point inwards."""
+    pts, nrm = [], []
+    for side in (-1.0, 1.0):
+        for y in (-0.1, 0.1):
+            for z in (0.8, 1.0):
+                pts.append([0.5 * side, y, z])
+                nrm.append([-side, 0.0, 0.0])
+    return eq.ContactSet(np.array(pts), np.array(nrm), mu)
+
+
+@pytest.mark.parametrize("method", [m for m in ALL if m != "qf"])
+def test_unbounded_region_between_walls(method):
+    test = eq.make_test(method, walls(1.0), mass=MASS)
+    lp = eq.make_test("lp", walls(1.0), mass=MASS)
+    coms = np.array([[0.0, 0.0, 1.0], [3.0, 0.0, 1.0], [-40.0, 0.0, 1.0], [0.0, 7.0, 1.0], [300.0, 0.0, 1.0]])
+    expected = lp.are_stable(coms)
+    assert expected[:3].all()  # squeezing holds any CoM along x
+    assert np.array_equal(test.are_stable(coms), expected)
+
+
+def test_walls_are_not_quasi_flat():
+    with pytest.raises(eq.NotQuasiFlatError, match="quasi-flat"):
+        eq.make_test("qf", walls(1.0), mass=MASS)
+
+
+@pytest.mark.parametrize("method", [m for m in ALL if m != "qf"])
+def test_empty_region_single_wall(method):
+    cs = eq.ContactSet([[0.5, 0.0, 1.0], [0.5, 0.2, 1.2]], [[-1.0, 0, 0], [-1.0, 0, 0]], 0.3)
+    test = eq.make_test(method, cs, mass=MASS)
+    coms = np.array([[0.0, 0.0, 1.0], [0.5, 0.1, 1.0], [0.4, 0.1, 0.0]])
+    assert not test.are_stable(coms).any()
+    if method in eq.base.POLYGON_METHODS:
+        assert test.support_polygon().shape == (0, 2)
+
+
+@pytest.mark.parametrize("method", ["pp", "ip", "ipr", "qf"])
+def test_support_polygon_is_ccw_and_matches_flat_hull(method):
+    feet = np.array([[0.1, 0.05, 0], [0.1, -0.05, 0], [-0.1, 0.05, 0], [-0.1, -0.05, 0]]) + [0.4, 0.3, 0.0]
+    poly = eq.make_test(method, flat(feet, 1.0), mass=MASS).support_polygon()
+    assert poly.shape == (4, 2)
+    area = 0.5 * np.sum(poly[:, 0] * np.roll(poly[:, 1], -1) - np.roll(poly[:, 0], -1) * poly[:, 1])
+    assert area == pytest.approx(0.2 * 0.1, rel=1e-6)
+    for corner in feet[:, :2]:
+        assert np.min(np.linalg.norm(poly - corner, axis=1)) < 1e-6
+
+
+def test_unbounded_support_polygon_is_clipped_to_documented_square():
+    poly = eq.make_test("pp", walls(1.0), mass=MASS).support_polygon()
+    half = eq.base.REGION_HALF_WIDTH
+    assert np.max(np.abs(poly[:, 0])) == pytest.approx(half, rel=1e-9)
