@@ -59,3 +59,19 @@ def random_case(rng: np.random.Generator, n_feet: int, max_tilt_deg: float = 50.
 def battery(seed: int, per_group: int) -> list[tuple[int, Case]]:
     rng = np.random.default_rng(seed)
     return [(n, random_case(rng, n)) for n in (2, 4) for _ in range(per_group)]
+
+
+def cdd_hard_cases() -> list[tuple[int, Case]]:
+    """(generators, case) pairs on which floating-point cdd (pycddlib 3.0) drops facets.
+
+    Regenerated from seed 7: the 2-foot case 7 and the 4-foot case 2 of the m = 8 groups
+    (found by running ``pp`` and counting its certification cuts).
+    """
+    rng = np.random.default_rng(7)
+    out = []
+    for n_feet in (2, 4):
+        for m in (4, 8):
+            group = [random_case(rng, n_feet, max_tilt_deg=30.0, n_coms=100) for _ in range(15)]
+            if m == 8:
+                out.append((m, group[7 if n_feet == 2 else 2]))
+    return out
