@@ -12,7 +12,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ._validate import float_array, readonly
+from ._validate import cross, float_array, readonly
 
 #: Normals whose norm differs from 1 by at most this are normalised; others are refused.
 NORMAL_NORM_TOLERANCE = 1e-3
@@ -104,7 +104,7 @@ class ContactSet:
                 )
             t1 = t1 - np.sum(t1 * normals, axis=1, keepdims=True) * normals
             t1 /= np.linalg.norm(t1, axis=1, keepdims=True)
-        t2 = np.cross(normals, t1)
+        t2 = cross(normals, t1)
         for name, value in (("points", points), ("normals", normals), ("mu", mu_arr)):
             object.__setattr__(self, name, readonly(value))
         object.__setattr__(self, "tangents", readonly(t1) if self.tangents is not None else None)

@@ -14,12 +14,13 @@ equilibrium wrench of a CoM ``c`` (relative to ``origin``) is
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass, field
 
 import numpy as np
 from scipy.optimize import nnls
 
-from ._validate import float_array, positive_float, readonly
+from ._validate import cross, float_array, positive_float, readonly
 from .contacts import ContactSet
 
 #: Default gravity, m/s^2, world frame (z up).
@@ -29,6 +30,7 @@ GRAVITY = (0.0, 0.0, -9.81)
 FEASIBILITY_TOLERANCE = 1e-9
 
 
+@functools.lru_cache(maxsize=64)
 def cone_angles(generators: int) -> tuple[np.ndarray, np.ndarray]:
     """Generator angles ``theta_j = pi/4 + 2 pi j / m`` and face angles ``theta_j + pi/m``.
 
@@ -36,7 +38,7 @@ def cone_angles(generators: int) -> tuple[np.ndarray, np.ndarray]:
     at angle ``a`` is ``sin(a) t1 + cos(a) t2``.
     """
     theta = np.pi / 4 + 2 * np.pi * np.arange(generators) / generators
-    return theta, theta + np.pi / generators
+    return readonly(theta), readonly(theta + np.pi / generators)
 
 
 @dataclass(frozen=True, eq=False)
@@ -113,11 +115,11 @@ class EquilibriumProblem:
         rel = c.points - origin
         k = len(c)
         gens_flat = gens.reshape(k * m, 3)
-        torques = np.cross(np.repeat(rel, m, axis=0), gens_flat)
+        torques = cross(np.repeat(rel, m, axis=0), gens_flat)
         V_w = np.vstack([gens_flat.T, torques.T])
         weight = mass * g0
         unit_shift = kappa[:, None] * c.normals
-        unit_shift_wrench = np.concatenate([unit_shift.sum(0), np.cross(rel, unit_shift).sum(0)])
+        unit_shift_wrench = np.concatenate([unit_shift.sum(0), cross(rel, unit_shift).sum(0)])
         object.__setattr__(self, "mass", mass)
         object.__setattr__(self, "generators", m)
         object.__setattr__(self, "e_max", e_max)

@@ -20,7 +20,7 @@ def test_verdicts_agree_with_reference_lp(method):
 
 
 def test_battery_is_not_trivial():
-    """The random cases hold both stable and unstable CoMs, nominal and robust."""
+    """The random cases hold at least 50 stable and 50 unstable CoMs in every group."""
     from agreement import E_MAX, GENERATORS, cases, reference
 
     for e in E_MAX:
@@ -28,4 +28,4 @@ def test_battery_is_not_trivial():
             verdicts = [reference(1, PER_GROUP, i, m, e) for i in range(len(cases(1, PER_GROUP)))]
             stable = sum(int(v.sum()) for v in verdicts)
             total = sum(len(v) for v in verdicts)
-            assert 0.1 * total < stable < 0.9 * total, (m, e, stable, total)
+            assert stable >= 50 and total - stable >= 50, (m, e, stable, total)
