@@ -7,6 +7,7 @@ from typing import Protocol, runtime_checkable
 import numpy as np
 
 from ._validate import float_array
+from .errors import SolverError
 from .problem import FEASIBILITY_TOLERANCE, EquilibriumProblem
 
 #: Region methods decide CoMs within this half width (m) of the contacts' centroid;
@@ -111,3 +112,79 @@ class BaseTest:
 def outside_region_box(rel_xy: np.ndarray) -> np.ndarray:
     """Relative CoMs beyond ``REGION_HALF_WIDTH`` (decided by the exact LP)."""
     return np.any(np.abs(rel_xy) > REGION_HALF_WIDTH, axis=1)
+
+
+class IncrementalTest(BaseTest):
+    """Shared query loop of the incremental methods (``ip``, ``ipr``).
+
+    Subclasses keep an inner and an outer approximation of the section and implement
+    ``_in_inner``, ``_in_outer`` (vectorised over relative CoMs) and ``_refine`` (one LP
+    aimed at deciding a CoM; False when it cannot refine). A CoM still undecided after
+    ``MAX_ITERATIONS`` refinements goes to the exact LP (counted in ``fallbacks``), as do
+    CoMs outside the region square. ``lp_count`` counts the LPs solved.
+    """
+
+    MAX_ITERATIONS = 100
+
+    def __init__(self, problem: EquilibriumProblem) -> None:
+        super().__init__(problem)
+        self.lp_count = 0
+        self.fallbacks = 0
+        self._d = problem.wrench(np.zeros((1, 2)))[0]  # d - A l (scaled): w0 at c = origin
+
+    def _refine(self, rel_xy: np.ndarray) -> bool:  # pragma: no cover - abstract
+        raise NotImplementedError
+
+    def _resolve(self, c: np.ndarray) -> bool:
+        for _ in range(self.MAX_ITERATIONS):
+            if not self._in_outer(c[None])[0]:
+                return False
+            if self._in_inner(c[None])[0]:
+                return True
+            if not self._refine(c):
+                break
+        self.fallbacks += 1
+        return bool(self._lp_decide(c[None])[0])
+
+    def _converged_polygon(self) -> np.ndarray | None:  # pragma: no cover - abstract
+        """The relative polygon once inner and outer approximations meet, else None."""
+        raise NotImplementedError
+
+    def _refine_polygon(self) -> bool:  # pragma: no cover - abstract
+        """One refinement towards convergence; False when none is possible."""
+        raise NotImplementedError
+
+    def support_polygon(self) -> np.ndarray:
+        """Counter-clockwise vertices (world xy, m) of the section, refined to convergence.
+
+        Empty region: (0, 2). Unbounded: clipped to the square of half width
+        ``REGION_HALF_WIDTH`` (m) around the contacts' centroid.
+        """
+        for _ in range(50 * self.MAX_ITERATIONS):
+            if self.empty:
+                return np.zeros((0, 2))
+            poly = self._converged_polygon()
+            if poly is not None:
+                return poly + self.problem.origin[:2]
+            if not self._refine_polygon():
+                break
+        raise SolverError(f"{self.name}: support polygon did not converge (degenerate section?)")
+
+    def _in_inner(self, rel_xy: np.ndarray) -> np.ndarray:  # pragma: no cover - abstract
+        raise NotImplementedError
+
+    def _in_outer(self, rel_xy: np.ndarray) -> np.ndarray:  # pragma: no cover - abstract
+        raise NotImplementedError
+
+    def _decide(self, rel_xy: np.ndarray) -> np.ndarray:
+        out = np.zeros(len(rel_xy), dtype=bool)
+        far = outside_region_box(rel_xy)
+        if np.any(far):
+            out[far] = self._lp_decide(rel_xy[far])
+        near = np.flatnonzero(~far)
+        inside = self._in_inner(rel_xy[near])
+        outside = ~self._in_outer(rel_xy[near])
+        out[near[inside]] = True
+        for i in near[~inside & ~outside]:
+            out[i] = self._resolve(rel_xy[i])
+        return out

@@ -14,33 +14,28 @@ from __future__ import annotations
 import numpy as np
 
 from ._lp import INFEASIBLE, OPTIMAL, solve_lp
-from .base import REGION_HALF_WIDTH, REGION_TOLERANCE, BaseTest, outside_region_box
+from .base import REGION_HALF_WIDTH, REGION_TOLERANCE, IncrementalTest
 from .errors import SolverError
 from .polygon import box, contains, convex_hull, edge_halfplanes, from_halfplanes, nearest_point
 from .problem import EquilibriumProblem
 
-#: Iterations per query before the exact LP decides it (counted in ``fallbacks``).
-MAX_ITERATIONS = 100
 #: ``support_polygon`` stops when every outer vertex is this close (m) to the inner set.
 POLYGON_TOLERANCE = 1e-7
 _INITIAL_ANGLES = np.deg2rad([90.0, 210.0, 330.0])
 
 
-class IPTest(BaseTest):
+class IPTest(IncrementalTest):
     """Bretl and Lall's adaptive test; ``lp_count`` counts the LPs (10) solved."""
 
     name = "ip"
 
     def __init__(self, problem: EquilibriumProblem) -> None:
         super().__init__(problem)
-        self.lp_count = 0
-        self.fallbacks = 0
         self.empty = False
         self._points: list[np.ndarray] = []
         self._A: list[np.ndarray] = []
         self._b: list[float] = []
         self._inner = np.zeros((0, 2))
-        self._d = problem.wrench(np.zeros((1, 2)))[0]  # d - A l (scaled): w0 at c = origin
         for t in _INITIAL_ANGLES:
             if not self._cut(np.array([np.cos(t), np.sin(t)])):
                 break
@@ -72,55 +67,31 @@ class IPTest(BaseTest):
             return np.zeros(len(c))
         return (c @ np.array(self._A).T - np.array(self._b)).max(axis=1)
 
-    def _resolve(self, c: np.ndarray) -> bool:
-        for _ in range(MAX_ITERATIONS):
-            if self.empty:
-                return False
-            if contains(self._inner, c[None], REGION_TOLERANCE)[0]:
-                return True
-            if self._outer_violation(c[None])[0] > REGION_TOLERANCE:
-                return False
-            if len(self._inner) >= 3:
-                A, b = edge_halfplanes(self._inner)
-                a = A[np.argmax(A @ c - b)]
-            else:
-                a = c - nearest_point(self._inner, c)
-                a = a / np.linalg.norm(a)
-            self._cut(a)
-        self.fallbacks += 1
-        return bool(self._lp_decide(c[None])[0])
+    def _refine(self, c: np.ndarray) -> bool:
+        if len(self._inner) >= 3:
+            A, b = edge_halfplanes(self._inner)
+            a = A[np.argmax(A @ c - b)]
+        else:
+            a = c - nearest_point(self._inner, c)
+            a = a / np.linalg.norm(a)
+        self._cut(a)
+        return True
 
-    def _decide(self, rel_xy: np.ndarray) -> np.ndarray:
-        out = np.zeros(len(rel_xy), dtype=bool)
-        far = outside_region_box(rel_xy)
-        if np.any(far):
-            out[far] = self._lp_decide(rel_xy[far])
-        if self.empty:
-            return out
-        near = np.flatnonzero(~far)
-        inside = contains(self._inner, rel_xy[near], REGION_TOLERANCE)
-        outside = self._outer_violation(rel_xy[near]) > REGION_TOLERANCE
-        out[near[inside]] = True
-        for i in near[~inside & ~outside]:
-            out[i] = self._resolve(rel_xy[i])
-        return out
+    def _in_inner(self, c: np.ndarray) -> np.ndarray:
+        return np.zeros(len(c), dtype=bool) if self.empty else contains(self._inner, c, REGION_TOLERANCE)
+
+    def _in_outer(self, c: np.ndarray) -> np.ndarray:
+        return np.zeros(len(c), dtype=bool) if self.empty else self._outer_violation(c) <= REGION_TOLERANCE
 
     def _outer_polygon(self) -> np.ndarray:
         start = box(np.zeros(2), REGION_HALF_WIDTH)
         return from_halfplanes(np.array(self._A), np.array(self._b), start) if self._A else start
 
-    def support_polygon(self) -> np.ndarray:
-        """Counter-clockwise vertices (world xy, m) of the section, refined to convergence.
+    def _converged_polygon(self) -> np.ndarray | None:
+        outer = self._outer_polygon()
+        self._far = outer[~contains(self._inner, outer, POLYGON_TOLERANCE)]
+        return self._inner if len(self._far) == 0 else None
 
-        Empty region: (0, 2). Unbounded: clipped to the square of half width
-        ``REGION_HALF_WIDTH`` (m) around the contacts' centroid.
-        """
-        for _ in range(50 * MAX_ITERATIONS):
-            if self.empty:
-                return np.zeros((0, 2))
-            outer = self._outer_polygon()
-            far = outer[~contains(self._inner, outer, POLYGON_TOLERANCE)]
-            if len(far) == 0:
-                return self._inner + self.problem.origin[:2]
-            self._resolve(far[0])
-        raise SolverError("ip: support polygon did not converge")
+    def _refine_polygon(self) -> bool:
+        self._resolve(self._far[0])
+        return True

@@ -23,12 +23,11 @@ from __future__ import annotations
 import numpy as np
 
 from ._lp import INFEASIBLE, OPTIMAL, UNBOUNDED, solve_lp
-from .base import REGION_HALF_WIDTH, REGION_TOLERANCE, BaseTest, outside_region_box
+from .base import REGION_HALF_WIDTH, REGION_TOLERANCE, IncrementalTest
 from .errors import SolverError
 from .polygon import box, contains
 from .problem import EquilibriumProblem
 
-MAX_ITERATIONS = 100
 _INITIAL_ANGLES = np.deg2rad([90.0, 210.0, 330.0])
 _START_HALF_WIDTH = 1e3 * REGION_HALF_WIDTH
 _FREE = [0, 1, 2, 5]
@@ -40,17 +39,14 @@ class _Unbounded(Exception):
     pass
 
 
-class IPRTest(BaseTest):
+class IPRTest(IncrementalTest):
     """The paper's IPR; ``lp_count`` counts the 4-D LPs (12) solved."""
 
     name = "ipr"
 
     def __init__(self, problem: EquilibriumProblem) -> None:
         super().__init__(problem)
-        self.lp_count = 0
-        self.fallbacks = 0
         self.boxed = False
-        self._d = problem.wrench(np.zeros((1, 2)))[0]
         try:
             self._reset()
         except _Unbounded:
@@ -178,53 +174,20 @@ class IPRTest(BaseTest):
         j = int(np.argmax(c @ A.T - b))
         self._cut(A[j], vertex=int(idx[j]))
 
-    def _resolve(self, c: np.ndarray) -> bool:
-        for _ in range(MAX_ITERATIONS):
-            if not self._in_outer(c[None])[0]:
-                return False
-            if self._in_inner(c[None])[0]:
-                return True
-            if len(self._v) < 3:
-                break
-            try:
-                self._step(c)
-            except _Unbounded:
-                self.boxed = True
-                self._reset()
-        self.fallbacks += 1
-        return bool(self._lp_decide(c[None])[0])
+    def _refine(self, c: np.ndarray) -> bool:
+        if len(self._v) < 3:
+            return False
+        try:
+            self._step(c)
+        except _Unbounded:
+            self.boxed = True
+            self._reset()
+        return True
 
-    def _decide(self, rel_xy: np.ndarray) -> np.ndarray:
-        out = np.zeros(len(rel_xy), dtype=bool)
-        far = outside_region_box(rel_xy)
-        if np.any(far):
-            out[far] = self._lp_decide(rel_xy[far])
-        near = np.flatnonzero(~far)
-        inside = self._in_inner(rel_xy[near])
-        outside = ~self._in_outer(rel_xy[near])
-        out[near[inside]] = True
-        for i in near[~inside & ~outside]:
-            out[i] = self._resolve(rel_xy[i])
-        return out
+    def _converged_polygon(self) -> np.ndarray | None:
+        done = len(self._v) >= 3 and np.all(self._tangent) and np.all(self._confirmed)
+        return self._v if done else None
 
-    def support_polygon(self) -> np.ndarray:
-        """Counter-clockwise vertices (world xy, m), refined until every vertex is confirmed.
-
-        Empty region: (0, 2). Unbounded: clipped to the square of half width
-        ``REGION_HALF_WIDTH`` (m) around the contacts' centroid.
-        """
-        for _ in range(50 * MAX_ITERATIONS):
-            if self.empty:
-                return np.zeros((0, 2))
-            if len(self._v) < 3:
-                break
-            if np.all(self._tangent) and np.all(self._confirmed):
-                return self._v + self.problem.origin[:2]
-            todo = np.flatnonzero(~self._confirmed)
-            target = self._v[todo[0]] if len(todo) else self._v.mean(axis=0)
-            try:
-                self._step(target)
-            except _Unbounded:
-                self.boxed = True
-                self._reset()
-        raise SolverError("ipr: support polygon did not converge")
+    def _refine_polygon(self) -> bool:
+        todo = np.flatnonzero(~self._confirmed)
+        return self._refine(self._v[todo[0]] if len(todo) else self._v.mean(axis=0))
