@@ -25,7 +25,7 @@ from ._validate import float_array
 from .base import REGION_HALF_WIDTH, REGION_TOLERANCE, BaseTest, outside_region_box
 from .errors import SolverError
 from .lp import lp_robustness
-from .polygon import box, contains, edge_halfplanes, from_halfplanes
+from .polygon import box, contains, from_halfplanes
 from .problem import EquilibriumProblem
 
 #: A polygon vertex passes certification when its LP residual is at most this (m).
@@ -104,7 +104,6 @@ class PPTest(BaseTest):
                     break
             if bad is None:
                 self._poly = poly
-                self._edges = edge_halfplanes(poly) if len(poly) >= 3 else None
                 return
             self._add_row(bad)
         raise SolverError(f"pp: support polygon not certified after {_MAX_CERTIFY_ROUNDS} rounds")
