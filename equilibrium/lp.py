@@ -9,11 +9,10 @@ in finitely many pivots (residual <= ``FEASIBILITY_TOLERANCE``).
 from __future__ import annotations
 
 import numpy as np
-from scipy.optimize import linprog
 
+from ._lp import OPTIMAL, UNBOUNDED, solve_lp
 from ._validate import float_array
 from .base import BaseTest
-from .errors import SolverError
 
 
 class LPTest(BaseTest):
@@ -44,11 +43,7 @@ def lp_robustness(problem, com: np.ndarray) -> float:
     cost = np.zeros(n + 1)
     cost[-1] = -1.0
     bounds = [(0, None)] * n + [(None, None)]
-    res = linprog(cost, A_eq=A_eq, b_eq=w, bounds=bounds, method="highs")
-    if res.status == 0:
-        return float(res.x[-1])
-    if res.status == 3:
-        return float("inf")
-    if res.status == 2:
-        return float("-inf")
-    raise SolverError(f"robustness LP failed: {res.message}")
+    status, x, _ = solve_lp(cost, A_eq=A_eq, b_eq=w, bounds=bounds)
+    if status == OPTIMAL:
+        return float(x[-1])
+    return float("inf") if status == UNBOUNDED else float("-inf")

@@ -23,7 +23,7 @@ def problems(draw):
     return eq.ContactSet(pts, nrm, mu), m, e, coms
 
 
-@settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=400, deadline=None, derandomize=True, suppress_health_check=[HealthCheck.too_slow])
 @given(problems(), st.sampled_from(eq.available_methods()))
 def test_is_stable_matches_are_stable_and_lp(case, method):
     contacts, m, e, coms = case
