@@ -1,0 +1,250 @@
+"""Inverse kinematics: place chosen end effectors, keep others fixed, respect joint limits.
+
+Each iteration solves the QP (proxsuite, box constraints)
+
+    min_dq  1/2 ||J dq + e||^2 + 1/2 damping ||dq||^2
+    s.t.    q_lower - q <= dq_joints <= q_upper - q,   |dq| <= max_step
+
+over the selected velocity coordinates (the moved limbs, the fixed limbs when the root
+moves, and the root when ``move_root``). Tasks, all in the world frame:
+
+- ``"pose"`` (feet): position and orientation of the contact frame, error
+  ``(p - p*, log3(R*^T R))``, 6 rows;
+- ``"normal"`` (hands): position and the frame's z axis aligned with the target normal,
+  error ``(p - p*, z - n*)``, 6 rows of rank 5 (rotation about the normal is free);
+- every limb listed in ``fixed`` keeps its current placement (pose task).
+
+The result says ``success`` only when every task is within ``IKOptions`` tolerances;
+otherwise it carries the best configuration found and the reason, never a silent wrong
+posture.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+
+import numpy as np
+import pinocchio as pin
+import proxsuite
+
+from .humanoid import Humanoid
+
+
+@dataclass(frozen=True)
+class IKOptions:
+    """IK settings.
+
+    Attributes:
+        max_iterations: QP iterations before giving up (default 100).
+        position_tolerance: success threshold on every position error, m (default 1e-5).
+        orientation_tolerance: success threshold on every orientation error, rad
+            (default 1e-4; for hands, the angle between z axis and target normal).
+        damping: Levenberg-Marquardt damping of the step (default 1e-6).
+        max_step: bound on each velocity coordinate per iteration, rad or m (default 0.3).
+        move_root: whether the free-flyer root may move (default False: the planner's
+            root comes from the root path).
+    """
+
+    max_iterations: int = 100
+    position_tolerance: float = 1e-5
+    orientation_tolerance: float = 1e-4
+    damping: float = 1e-6
+    max_step: float = 0.3
+    move_root: bool = False
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.max_iterations, int) or self.max_iterations < 1:
+            raise ValueError(f"max_iterations must be an integer >= 1, got {self.max_iterations!r}")
+        for name in ("position_tolerance", "orientation_tolerance", "damping", "max_step"):
+            v = getattr(self, name)
+            if not (isinstance(v, (int, float)) and np.isfinite(v) and v > 0):
+                raise ValueError(f"{name} must be a finite number > 0, got {v!r}")
+
+
+@dataclass(frozen=True)
+class Target:
+    """Where a limb's contact frame must go: a pose (feet) or a position and normal (hands).
+
+    Attributes:
+        position: (3,) m, world.
+        rotation: (3, 3) world orientation for a ``"pose"`` target, else None.
+        normal: (3,) unit world normal the frame's z axis must align with, for a
+            ``"normal"`` target, else None.
+    """
+
+    position: np.ndarray
+    rotation: np.ndarray | None = None
+    normal: np.ndarray | None = None
+
+    def __post_init__(self) -> None:
+        p = np.asarray(self.position, float)
+        if p.shape != (3,) or not np.all(np.isfinite(p)):
+            raise ValueError(f"position must be a finite (3,) array, got {self.position!r}")
+        if (self.rotation is None) == (self.normal is None):
+            raise ValueError("a Target needs exactly one of rotation (pose) or normal (position + normal)")
+        if self.rotation is not None:
+            R = np.asarray(self.rotation, float)
+            if R.shape != (3, 3) or not np.allclose(R.T @ R, np.eye(3), atol=1e-6) or np.linalg.det(R) < 0:
+                raise ValueError("rotation must be a (3, 3) rotation matrix")
+            object.__setattr__(self, "rotation", R)
+        if self.normal is not None:
+            n = np.asarray(self.normal, float)
+            if n.shape != (3,) or not np.all(np.isfinite(n)) or abs(np.linalg.norm(n) - 1) > 1e-6:
+                raise ValueError(f"normal must be a unit (3,) vector, got {self.normal!r}")
+            object.__setattr__(self, "normal", n)
+        object.__setattr__(self, "position", p)
+
+    @staticmethod
+    def from_placement(M: pin.SE3) -> Target:
+        return Target(position=np.array(M.translation), rotation=np.array(M.rotation))
+
+
+@dataclass(frozen=True)
+class IKResult:
+    """Outcome of :func:`solve_ik`.
+
+    Attributes:
+        success: every task within tolerance and every joint within its limits.
+        q: the final configuration (the best one found when not successful).
+        position_error: largest position error over the tasks, m.
+        orientation_error: largest orientation error over the tasks, rad.
+        iterations: QP iterations used.
+        reason: "converged", or why not.
+    """
+
+    success: bool
+    q: np.ndarray
+    position_error: float
+    orientation_error: float
+    iterations: int
+    reason: str
+
+
+def _skew(v: np.ndarray) -> np.ndarray:
+    return np.array([[0.0, -v[2], v[1]], [v[2], 0.0, -v[0]], [-v[1], v[0], 0.0]])
+
+
+def _tasks_error(robot: Humanoid, q: np.ndarray, tasks, with_jacobian: bool):
+    model, data = robot.model, robot.data
+    pin.forwardKinematics(model, data, q)
+    pin.updateFramePlacements(model, data)
+    if with_jacobian:
+        pin.computeJointJacobians(model, data, q)
+    errs, jacs, pos_err, rot_err = [], [], 0.0, 0.0
+    for fid, target in tasks:
+        M = data.oMf[fid]
+        ep = M.translation - target.position
+        if target.rotation is not None:
+            E = target.rotation.T @ M.rotation
+            er = pin.log3(E)
+            rot_err = max(rot_err, float(np.linalg.norm(er)))
+        else:
+            z = M.rotation[:, 2]
+            er = z - target.normal
+            rot_err = max(rot_err, float(np.arccos(np.clip(z @ target.normal, -1.0, 1.0))))
+        pos_err = max(pos_err, float(np.linalg.norm(ep)))
+        errs.append(np.concatenate([ep, er]))
+        if with_jacobian:
+            J = pin.getFrameJacobian(model, data, fid, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)
+            Jr = pin.Jlog3(E) @ M.rotation.T @ J[3:] if target.rotation is not None else -_skew(z) @ J[3:]
+            jacs.append(np.vstack([J[:3], Jr]))
+    e = np.concatenate(errs)
+    return e, (np.vstack(jacs) if with_jacobian else None), pos_err, rot_err
+
+
+def solve_ik(
+    robot: Humanoid,
+    q0: np.ndarray,
+    targets: Mapping[str, Target],
+    fixed: Sequence[str] = (),
+    options: IKOptions | None = None,
+) -> IKResult:
+    """Move the limbs in ``targets`` to their targets from ``q0``, keeping ``fixed`` limbs' placements.
+
+    Args:
+        robot: the humanoid.
+        q0: start configuration (model.nq,).
+        targets: limb name -> :class:`Target`.
+        fixed: limb names whose contact frames keep their placement at ``q0``.
+        options: :class:`IKOptions` (defaults when None).
+    """
+    opts = options or IKOptions()
+    model = robot.model
+    q0 = np.asarray(q0, float)
+    if q0.shape != (model.nq,) or not np.all(np.isfinite(q0)):
+        raise ValueError(f"q0 must be a finite ({model.nq},) configuration, got shape {q0.shape}")
+    for name in list(targets) + list(fixed):
+        if name not in robot.limbs:
+            raise ValueError(f"unknown limb {name!r}; limbs: {', '.join(robot.limbs)}")
+    if not targets:
+        raise ValueError("targets must name at least one limb")
+    if set(targets) & set(fixed):
+        raise ValueError(f"limbs both targeted and fixed: {sorted(set(targets) & set(fixed))}")
+    tasks = [(model.getFrameId(robot.limbs[n].frame), t) for n, t in targets.items()]
+    tasks += [
+        (model.getFrameId(robot.limbs[n].frame), Target.from_placement(robot.frame_placement(n, q0))) for n in fixed
+    ]
+    cols = [v for n in targets for v in robot.limbs[n].idx_v]
+    if opts.move_root:
+        cols = list(range(6)) + cols + [v for n in fixed for v in robot.limbs[n].idx_v]
+    cols = np.array(sorted(set(cols)))
+    # joint limits for the selected columns (root columns are unbounded)
+    lower = np.full(len(cols), -np.inf)
+    upper = np.full(len(cols), np.inf)
+    joint_cols = cols >= 6
+    qi = cols[joint_cols] + 1  # revolute joints: idx_q = idx_v + 1 (free flyer: nq = nv + 1)
+    q = q0.copy()
+    n = len(cols)
+    qp = proxsuite.proxqp.dense.QP(n, 0, 0, True)
+    qp.settings.eps_abs = 1e-10
+    qp.settings.verbose = False
+    e, J, pos_err, rot_err = _tasks_error(robot, q, tasks, True)
+    best = (np.linalg.norm(e), q.copy(), pos_err, rot_err)
+    it = 0
+    for it in range(1, opts.max_iterations + 1):
+        if pos_err <= opts.position_tolerance and rot_err <= opts.orientation_tolerance:
+            break
+        Js = J[:, cols]
+        H = Js.T @ Js + opts.damping * np.eye(n)
+        g = Js.T @ e
+        lower[:] = -opts.max_step
+        upper[:] = opts.max_step
+        lower[joint_cols] = np.maximum(-opts.max_step, model.lowerPositionLimit[qi] - q[qi])
+        upper[joint_cols] = np.minimum(opts.max_step, model.upperPositionLimit[qi] - q[qi])
+        upper = np.maximum(upper, lower)
+        if it == 1:
+            qp.init(H, g, None, None, None, None, None, lower, upper)
+        else:
+            qp.update(H, g, None, None, None, None, None, lower, upper)
+        qp.solve()
+        dq = np.zeros(model.nv)
+        dq[cols] = qp.results.x
+        step = 1.0
+        for _ in range(8):  # backtracking on the task error
+            cand = pin.integrate(model, q, step * dq)
+            cand[qi] = np.clip(cand[qi], model.lowerPositionLimit[qi], model.upperPositionLimit[qi])
+            e_c, _, p_c, r_c = _tasks_error(robot, cand, tasks, False)
+            if np.linalg.norm(e_c) < np.linalg.norm(e):
+                break
+            step *= 0.5
+        else:
+            break  # no descent: a local minimum or an unreachable target
+        q = cand
+        e, J, pos_err, rot_err = _tasks_error(robot, q, tasks, True)
+        if np.linalg.norm(e) < best[0]:
+            best = (np.linalg.norm(e), q.copy(), pos_err, rot_err)
+    _, q_best, pos_err, rot_err = best
+    within = np.all(q_best[7:] >= model.lowerPositionLimit[7:] - 1e-9) and np.all(
+        q_best[7:] <= model.upperPositionLimit[7:] + 1e-9
+    )
+    ok = pos_err <= opts.position_tolerance and rot_err <= opts.orientation_tolerance and bool(within)
+    if ok:
+        reason = "converged"
+    elif not within:
+        reason = "joint limits violated"
+    else:
+        reason = (
+            f"not reached: position error {pos_err:.3g} m, orientation error {rot_err:.3g} rad after {it} iterations"
+        )
+    return IKResult(ok, q_best, pos_err, rot_err, it, reason)
