@@ -1,1 +1,21 @@
-"""Placeholder: see the open issues; this package lands after the equilibrium library."""
+"""Environments as data: surfaces (oriented boxes), start and goal, built-ins, files.
+
+World frame, z up, metres, degrees in files.
+"""
+
+from .builtin import BUILTINS, load, rubble, stairs
+from .errors import ScenarioError, UnknownScenarioError
+from .model import Pose, Scenario, Surface, from_dict
+
+__all__ = [
+    "BUILTINS",
+    "Pose",
+    "Scenario",
+    "ScenarioError",
+    "Surface",
+    "UnknownScenarioError",
+    "from_dict",
+    "load",
+    "rubble",
+    "stairs",
+]

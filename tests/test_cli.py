@@ -1,0 +1,32 @@
+"""The documented commands run and print what they promise."""
+
+import subprocess
+import sys
+
+
+def run(*args, cwd=None):
+    out = subprocess.run([sys.executable, "-m", *args], capture_output=True, text=True, cwd=cwd, timeout=300)
+    assert out.returncode == 0, out.stderr
+    return out.stdout
+
+
+def test_equilibrium_demo(tmp_path):
+    out = run("equilibrium", "demo", "--out", str(tmp_path))
+    assert "socp" in out and "ipr" in out
+    assert (tmp_path / "support_regions.png").stat().st_size > 10_000
+
+
+def test_robots_info():
+    out = run("robots", "info")
+    assert "mass 58.0" in out and "height 1.53" in out or "height 1.54" in out
+    for limb in ("left_leg", "right_leg", "left_arm", "right_arm"):
+        assert limb in out
+
+
+def test_scenarios_list_and_show(tmp_path):
+    assert "rubble" in run("scenarios", "list") and "stairs" in run("scenarios", "list")
+    out = run("scenarios", "show", "rubble", "--seed", "2", "--out", str(tmp_path))
+    assert "block_4_2" in out
+    assert (tmp_path / "rubble_top.png").stat().st_size > 10_000
+    run("scenarios", "export", "stairs", "-o", str(tmp_path / "stairs.json"))
+    assert "handrail" in run("scenarios", "show", str(tmp_path / "stairs.json"), "--out", str(tmp_path))

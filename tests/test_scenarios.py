@@ -1,0 +1,192 @@
+"""Scenarios: built geometry matches the specification, files round-trip, errors are specific."""
+
+import json
+
+import numpy as np
+import pytest
+
+import equilibrium as eq
+import scenarios as sc
+from scenarios.builtin import BLUE, GREEN, RED
+
+SOLE = np.array([[0.12, 0.07, 0.0], [-0.12, 0.07, 0.0], [-0.12, -0.07, 0.0], [0.12, -0.07, 0.0]])
+
+
+@pytest.mark.parametrize("name", list(sc.BUILTINS))
+def test_builtins_load(name):
+    s = sc.load(name)
+    assert s.surfaces and s.name == name
+    assert s.start.position != s.goal.position
+
+
+def test_rubble_inclinations_and_colours():
+    s = sc.rubble(3)
+    blocks = [b for b in s.surfaces if b.kind == "block"]
+    assert len(blocks) == 15
+    by_inc = {}
+    for b in blocks:
+        inc = round(b.inclination_deg, 6)
+        by_inc.setdefault(inc, []).append(b.color)
+    assert sorted(by_inc) == [0.0, 15.0, 20.0]
+    assert all(len(v) == 5 for v in by_inc.values())
+    assert set(by_inc[0.0]) == {GREEN} and set(by_inc[15.0]) == {BLUE} and set(by_inc[20.0]) == {RED}
+    xs = [b.top_center[0] for b in blocks]
+    assert 2.0 <= max(xs) - min(xs) + 0.4 <= 3.0  # about 2-3 m of blocks to cross
+    # measured from the built box: the top face normal is the box's third axis
+    for b in blocks:
+        corners = np.array([[0.2, 0.2, 0.15], [-0.2, 0.2, 0.15], [-0.2, -0.2, 0.15]]) @ b.rotation.T + b.center
+        n = np.cross(corners[1] - corners[0], corners[2] - corners[1])
+        n /= np.linalg.norm(n)
+        assert np.degrees(np.arccos(n[2])) == pytest.approx(b.inclination_deg, abs=1e-9)
+
+
+def test_rubble_is_seeded():
+    a, b, c = sc.rubble(1), sc.rubble(1), sc.rubble(2)
+    assert a.to_dict() == b.to_dict()
+    assert a.to_dict() != c.to_dict()
+
+
+def foot_on(surface, yaw):
+    """Sole rectangle lying on the surface's top face at its centre, yawed by ``yaw`` about the normal."""
+    R = surface.rotation
+    c, s = np.cos(yaw), np.sin(yaw)
+    Rf = R @ np.array([[c, -s, 0], [s, c, 0], [0, 0, 1.0]])
+    pts = SOLE @ Rf.T + surface.top_center
+    return eq.ContactSet(pts, np.tile(Rf[:, 2], (4, 1)), surface.mu, tangents=np.tile(Rf[:, 0], (4, 1)))
+
+
+def test_rubble_parameters_make_20_degree_blocks_feasible_but_not_robust():
+    s = sc.rubble(0)
+    m, e_max = int(s.parameters["generators"]), s.parameters["e_max"]
+    rob = {0: [], 15: [], 20: []}
+    for b in s.surfaces:
+        if b.kind != "block":
+            continue
+        for yaw in np.linspace(0, np.pi, 7):
+            contacts = foot_on(b, yaw)
+            com = b.top_center + [0, 0, 0.8]
+            rob[round(b.inclination_deg)].append(eq.make_test("lp", contacts, mass=58.0, generators=m).robustness(com))
+    assert min(rob[15]) > e_max and min(rob[0]) > e_max
+    assert 0 < min(rob[20]) and max(rob[20]) < e_max
+
+
+def test_stairs_geometry():
+    s = sc.stairs()
+    steps = sorted((x for x in s.surfaces if x.kind == "step"), key=lambda x: x.top_center[0])
+    assert [round(x.top_center[2], 9) for x in steps] == [0.15, 0.30, 0.45]
+    assert all(x.size[0] == pytest.approx(0.30) and x.size[1] == pytest.approx(1.77) for x in steps)
+    assert s.surface("landing").top_center[2] == pytest.approx(0.60)
+    rail = s.surface("handrail")
+    assert rail.inclination_deg == pytest.approx(27.0, abs=0.1)
+    assert rail.size[1] == pytest.approx(0.05) and rail.size[2] == pytest.approx(0.05)
+    axis = rail.rotation[:, 0]
+    top_line = rail.top_center + np.outer([-0.5, 0.5], rail.size[0] * axis)
+    np.testing.assert_allclose(top_line, [[0.40, -1.2, 0.815], [2.02, -1.2, 1.641]], atol=2e-3)
+
+
+def test_queries():
+    s = sc.stairs()
+    p, n = s.surface("step_2").closest_point([1.0, 0.0, 1.0])
+    np.testing.assert_allclose(p, [1.0, 0.0, 0.30])
+    np.testing.assert_allclose(n, [0, 0, 1])
+    assert s.surface_at([1.0, 0.0, 0.3005]).label == "step_2"
+    assert s.surface_at([1.0, 0.0, 0.35]) is None
+    near = s.surfaces_near([0.9, 0.0, 0.35], 0.12)
+    assert [x.label for x in near][:2] == ["step_2", "step_1"] or near[0].label == "step_2"
+    assert all(x.normal[2] >= 0.4 for x in s.surfaces_near([0.9, 0.0, 0.35], 5.0, min_normal_z=0.4))
+    assert "handrail" not in [x.label for x in s.surfaces_near([0.9, -1.2, 1.0], 1.0, min_normal_z=0.95)]
+
+
+def test_round_trip_is_lossless(tmp_path):
+    for s in (sc.rubble(5), sc.stairs()):
+        p1 = s.save(tmp_path / f"{s.name}.json")
+        back = sc.Scenario.load(p1)
+        assert back.to_dict() == s.to_dict()
+        p2 = back.save(tmp_path / f"{s.name}_2.json")
+        assert p1.read_bytes() == p2.read_bytes()
+        assert sc.load(str(p1)).to_dict() == s.to_dict()
+
+
+def test_obstacles_and_visual_description():
+    s = sc.rubble(0)
+    obs = s.obstacles()
+    assert [o.name for o in obs] == [x.label for x in s.surfaces]
+    vis = s.visual_description()
+    assert {tuple(v["color"]) for v in vis} >= {GREEN, BLUE, RED}
+    assert all(np.allclose(v["transform"][:3, :3] @ v["transform"][:3, :3].T, np.eye(3)) for v in vis)
+
+
+def good_doc():
+    return sc.stairs().to_dict()
+
+
+def write(tmp_path, doc, raw=None):
+    p = tmp_path / "s.json"
+    p.write_text(raw if raw is not None else json.dumps(doc))
+    return p
+
+
+@pytest.mark.parametrize(
+    "mutate, match",
+    [
+        (lambda d: d["surfaces"][0].pop("mu"), r"surfaces\[0\]: missing field\(s\) \['mu'\]"),
+        (
+            lambda d: d["surfaces"][1].__setitem__("size", [0.3, -1.0, 0.1]),
+            r"surfaces\[1\].size\[1\]: expected a number > 0",
+        ),
+        (lambda d: d["surfaces"][0].__setitem__("colour", [1, 0, 0]), r"surfaces\[0\]: unknown key\(s\) \['colour'\]"),
+        (lambda d: d.__setitem__("extra", 1), r"top level: unknown key\(s\) \['extra'\]"),
+        (
+            lambda d: d["surfaces"][0].__setitem__("center", [0, float("nan"), 0]),
+            r"surfaces\[0\].center\[1\]: expected a finite",
+        ),
+        (lambda d: d["surfaces"][2].__setitem__("mu", 0), r"surfaces\[2\].mu: expected a number > 0"),
+        (
+            lambda d: d["surfaces"][0].__setitem__("color", [1.5, 0, 0]),
+            r"surfaces\[0\].color\[0\]: expected a number >= 0.0 and <= 1.0",
+        ),
+        (lambda d: d["surfaces"][0].__setitem__("kind", "lava"), r"surfaces\[0\].kind: expected one of"),
+        (
+            lambda d: d["surfaces"][0].__setitem__("rpy_deg", [0, 0]),
+            r"surfaces\[0\].rpy_deg: expected a list of 3 numbers",
+        ),
+        (lambda d: d["surfaces"][1].__setitem__("label", d["surfaces"][0]["label"]), r"labels must be unique"),
+        (lambda d: d.__setitem__("version", 2), r"version: expected 1"),
+        (lambda d: d.__setitem__("format", "other"), r"format: expected"),
+        (lambda d: d["start"].pop("position"), r"start: missing field"),
+        (lambda d: d["parameters"].__setitem__("gravity", 9.8), r"parameters.gravity: unknown parameter"),
+        (lambda d: d.__setitem__("surfaces", []), r"surfaces: expected a non-empty list"),
+        (lambda d: d["goal"].__setitem__("yaw_deg", "north"), r"goal.yaw_deg: expected a number"),
+    ],
+)
+def test_malformed_files_give_specific_errors(tmp_path, mutate, match):
+    doc = good_doc()
+    mutate(doc)
+    p = write(tmp_path, doc)
+    with pytest.raises(sc.ScenarioError, match=match) as info:
+        sc.Scenario.load(p)
+    assert str(p) in str(info.value)
+
+
+def test_not_json_and_missing_file(tmp_path):
+    with pytest.raises(sc.ScenarioError, match="not valid JSON"):
+        sc.Scenario.load(write(tmp_path, None, raw="{surfaces: ["))
+    with pytest.raises(sc.ScenarioError, match="no such file"):
+        sc.Scenario.load(tmp_path / "missing.json")
+    with pytest.raises(sc.UnknownScenarioError, match="rubble, stairs"):
+        sc.load("volcano")
+
+
+@pytest.mark.parametrize("name, ground", [("rubble", "ground_start"), ("stairs", "ground")])
+def test_robot_stands_collision_free_at_start(name, ground):
+    from robots import CollisionChecker, load_humanoid
+
+    s = sc.load(name)
+    robot = load_humanoid()
+    q = robot.q_ref.copy()
+    q[:2] = s.start.position[:2]
+    cc = CollisionChecker(robot, s.obstacles())
+    assert cc.colliding_pairs(q, ignore=[("left_leg", ground), ("right_leg", ground)]) == []
+    q[:2] = (1.0, -0.8) if name == "stairs" else (0.55, 0.0)  # feet sunk into a step / a block
+    hits = cc.colliding_pairs(q, ignore=[("left_leg", ground), ("right_leg", ground)])
+    assert any(b.startswith("env:step") or b.startswith("env:block") for _, b in hits)
