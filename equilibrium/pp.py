@@ -11,7 +11,8 @@
    until every vertex passes. The polygon is then exact (to ``CERTIFY_TOLERANCE``)
    inside the square of half width ``REGION_HALF_WIDTH`` around the contacts; CoMs
    outside it are decided by the LP. Rows of ``H`` that some generator violates are
-   dropped (they would reject stable CoMs).
+   dropped (they would reject stable CoMs). When cdd itself fails ("numerical
+   inconsistency"), the section is built by these cuts alone, starting from the square.
 
 Tests are then one matrix product over the polygon's edges.
 """
@@ -30,7 +31,7 @@ from .problem import EquilibriumProblem
 
 #: A polygon vertex passes certification when its LP residual is at most this (m).
 CERTIFY_TOLERANCE = 1e-7
-_MAX_CERTIFY_ROUNDS = 200
+_MAX_CERTIFY_ROUNDS = 1000
 
 
 def face_form(V: np.ndarray) -> np.ndarray:
@@ -58,10 +59,18 @@ class PPTest(BaseTest):
     def __init__(self, problem: EquilibriumProblem) -> None:
         super().__init__(problem)
         p = problem
-        H = face_form(p.V_w)
+        V = p.V_w / np.linalg.norm(p.V_w, axis=0)
+        #: whether cdd failed (numerical inconsistency); the section is then built by the
+        #: certification cuts alone
+        self.cdd_failed = False
+        try:
+            H = face_form(V)
+        except RuntimeError:
+            self.cdd_failed = True
+            H = np.zeros((0, 6))
         norms = np.linalg.norm(H, axis=1)
         H = H[norms > 0] / norms[norms > 0, None]
-        valid = np.all(H @ p.V_w <= 1e-9 * np.linalg.norm(p.V_w, axis=0).max(), axis=1)
+        valid = np.all(H @ V <= 1e-9, axis=1)
         #: rows of the face form that failed the validity check (dropped)
         self.invalid_rows = int(np.count_nonzero(~valid))
         self.H = H[valid]

@@ -12,7 +12,9 @@ moves, and the root when ``move_root``). Tasks, all in the world frame:
   ``(p - p*, log3(R*^T R))``, 6 rows;
 - ``"normal"`` (hands): position and the frame's z axis aligned with the target normal,
   error ``(p - p*, z - n*)``, 6 rows of rank 5 (rotation about the normal is free);
-- every limb listed in ``fixed`` keeps its current placement (pose task).
+- every limb listed in ``fixed`` keeps its current placement (pose task);
+- optionally the CoM's horizontal position (``com_xy``, 2 rows), and, when the root
+  moves, the root's orientation is kept (3 rows) so that the trunk stays upright.
 
 The result says ``success`` only when every task is within ``IKOptions`` tolerances;
 otherwise it carries the best configuration found and the reason, never a silent wrong
@@ -125,13 +127,30 @@ def _skew(v: np.ndarray) -> np.ndarray:
     return np.array([[0.0, -v[2], v[1]], [v[2], 0.0, -v[0]], [-v[1], v[0], 0.0]])
 
 
-def _tasks_error(robot: Humanoid, q: np.ndarray, tasks, with_jacobian: bool):
+def _tasks_error(robot: Humanoid, q: np.ndarray, tasks, with_jacobian: bool, com_xy=None, root_rotation=None):
     model, data = robot.model, robot.data
     pin.forwardKinematics(model, data, q)
     pin.updateFramePlacements(model, data)
     if with_jacobian:
         pin.computeJointJacobians(model, data, q)
     errs, jacs, pos_err, rot_err = [], [], 0.0, 0.0
+    if com_xy is not None:
+        c = pin.centerOfMass(model, data, q, False)
+        ec = c[:2] - com_xy
+        pos_err = max(pos_err, float(np.linalg.norm(ec)))
+        errs.append(ec)
+        if with_jacobian:
+            jacs.append(pin.jacobianCenterOfMass(model, data, q, False)[:2])
+    if root_rotation is not None:
+        R = pin.Quaternion(q[3:7]).normalized().toRotationMatrix()
+        E = root_rotation.T @ R
+        er = pin.log3(E)
+        rot_err = max(rot_err, float(np.linalg.norm(er)))
+        errs.append(er)
+        if with_jacobian:
+            Jr = np.zeros((3, model.nv))
+            Jr[:, 3:6] = pin.Jlog3(E)  # free-flyer angular velocity is in the root frame
+            jacs.append(Jr)
     for fid, target in tasks:
         M = data.oMf[fid]
         ep = M.translation - target.position
@@ -159,6 +178,7 @@ def solve_ik(
     targets: Mapping[str, Target],
     fixed: Sequence[str] = (),
     options: IKOptions | None = None,
+    com_xy: np.ndarray | None = None,
 ) -> IKResult:
     """Move the limbs in ``targets`` to their targets from ``q0``, keeping ``fixed`` limbs' placements.
 
@@ -168,6 +188,8 @@ def solve_ik(
         targets: limb name -> :class:`Target`.
         fixed: limb names whose contact frames keep their placement at ``q0``.
         options: :class:`IKOptions` (defaults when None).
+        com_xy: optional (2,) target of the CoM's horizontal position, m (world); it needs
+            ``options.move_root`` or enough moving joints.
     """
     opts = options or IKOptions()
     model = robot.model
@@ -177,8 +199,13 @@ def solve_ik(
     for name in list(targets) + list(fixed):
         if name not in robot.limbs:
             raise ValueError(f"unknown limb {name!r}; limbs: {', '.join(robot.limbs)}")
-    if not targets:
-        raise ValueError("targets must name at least one limb")
+    if not targets and com_xy is None:
+        raise ValueError("targets must name at least one limb (or give com_xy)")
+    if com_xy is not None:
+        com_xy = np.asarray(com_xy, float)
+        if com_xy.shape != (2,) or not np.all(np.isfinite(com_xy)):
+            raise ValueError(f"com_xy must be a finite (2,) array, got {com_xy!r}")
+    root_rotation = pin.Quaternion(q0[3:7]).normalized().toRotationMatrix() if opts.move_root else None
     if set(targets) & set(fixed):
         raise ValueError(f"limbs both targeted and fixed: {sorted(set(targets) & set(fixed))}")
     tasks = [(model.getFrameId(robot.limbs[n].frame), t) for n, t in targets.items()]
@@ -199,7 +226,8 @@ def solve_ik(
     qp = proxsuite.proxqp.dense.QP(n, 0, 0, True)
     qp.settings.eps_abs = 1e-10
     qp.settings.verbose = False
-    e, J, pos_err, rot_err = _tasks_error(robot, q, tasks, True)
+    extra = {"com_xy": com_xy, "root_rotation": root_rotation}
+    e, J, pos_err, rot_err = _tasks_error(robot, q, tasks, True, **extra)
     best = (np.linalg.norm(e), q.copy(), pos_err, rot_err)
     it = 0
     for it in range(1, opts.max_iterations + 1):
@@ -224,14 +252,14 @@ def solve_ik(
         for _ in range(8):  # backtracking on the task error
             cand = pin.integrate(model, q, step * dq)
             cand[qi] = np.clip(cand[qi], model.lowerPositionLimit[qi], model.upperPositionLimit[qi])
-            e_c, _, p_c, r_c = _tasks_error(robot, cand, tasks, False)
+            e_c, _, p_c, r_c = _tasks_error(robot, cand, tasks, False, **extra)
             if np.linalg.norm(e_c) < np.linalg.norm(e):
                 break
             step *= 0.5
         else:
             break  # no descent: a local minimum or an unreachable target
         q = cand
-        e, J, pos_err, rot_err = _tasks_error(robot, q, tasks, True)
+        e, J, pos_err, rot_err = _tasks_error(robot, q, tasks, True, **extra)
         if np.linalg.norm(e) < best[0]:
             best = (np.linalg.norm(e), q.copy(), pos_err, rot_err)
     _, q_best, pos_err, rot_err = best

@@ -1,0 +1,143 @@
+"""Stage 1: a collision-free root path under the reachability condition (seeded RRT).
+
+A root configuration is ``(x, y)``; its height is the highest supporting surface under
+it plus the scenario's ``root_height`` and its heading points towards the goal. It is
+valid when (i) the trunk volume (a box around torso and head) does not collide with the
+environment and (ii) the reachable volume of each leg (a sphere around its hip) meets a
+surface that can support it (normal z >= ``min_normal_z``), as in Tonneau et al. The
+path from an RRT is then shortened by random shortcuts.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import coal
+import numpy as np
+
+from scenarios import Scenario
+
+from .options import PlannerOptions
+
+TRUNK_SIZE = (0.30, 0.40, 0.65)  # m, box around torso and head
+TRUNK_OFFSET = 0.33  # m above the root
+HIP_OFFSET = (0.0, 0.085, -0.08)  # m, left hip from the root (mirrored for the right)
+LEG_REACH = 0.90  # m, radius of a leg's reachable volume from its hip
+
+
+@dataclass(frozen=True)
+class RootPath:
+    """Waypoints (n, 3) of the root, m, and the yaw (n,) along the path, rad."""
+
+    points: np.ndarray
+    yaw: np.ndarray
+
+    def key_poses(self, step: float) -> list[tuple[np.ndarray, float]]:
+        """Poses every ``step`` m along the path (the last one is the goal)."""
+        seg = np.diff(self.points[:, :2], axis=0)
+        lengths = np.linalg.norm(seg, axis=1)
+        total = float(lengths.sum())
+        out = []
+        for s in np.append(np.arange(step, total, step), total):
+            i = min(int(np.searchsorted(np.cumsum(lengths), s)), len(lengths) - 1)
+            t = (s - lengths[:i].sum()) / max(lengths[i], 1e-12)
+            p = self.points[i] + t * (self.points[i + 1] - self.points[i])
+            out.append((p, float(np.arctan2(seg[i, 1], seg[i, 0]))))
+        return out
+
+
+class RootValidity:
+    """The reachability condition for root positions in one scenario."""
+
+    def __init__(self, scenario: Scenario, options: PlannerOptions) -> None:
+        self.scenario = scenario
+        self.options = options
+        self.supports = scenario.contact_surfaces(options.min_normal_z)
+        self.root_height = float(scenario.parameters.get("root_height", 0.9))
+        self._trunk = coal.CollisionObject(coal.Box(*TRUNK_SIZE))
+        self._env = [coal.CollisionObject(coal.Box(*s.size), coal.Transform3s(s.rotation, np.asarray(s.center)))
+                     for s in scenario.surfaces]
+
+    def height(self, xy: np.ndarray) -> float | None:
+        """Support height under ``xy`` (highest top face within 0.25 m horizontally), or None."""
+        best = None
+        for s in self.supports:
+            p, _ = s.closest_point(np.array([xy[0], xy[1], s.top_center[2]]))
+            if np.linalg.norm(p[:2] - xy) <= 0.25:
+                best = p[2] if best is None else max(best, p[2])
+        return best
+
+    def root(self, xy: np.ndarray) -> np.ndarray | None:
+        h = self.height(xy)
+        return None if h is None else np.array([xy[0], xy[1], h + self.root_height])
+
+    def valid(self, xy: np.ndarray, yaw: float) -> bool:
+        root = self.root(xy)
+        if root is None:
+            return False
+        c, s = np.cos(yaw), np.sin(yaw)
+        R = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+        self._trunk.setTransform(coal.Transform3s(R, root + [0.0, 0.0, TRUNK_OFFSET]))
+        req = coal.CollisionRequest()
+        for env in self._env:
+            res = coal.CollisionResult()
+            if coal.collide(self._trunk, env, req, res):
+                return False
+        for side in (1.0, -1.0):
+            hip = root + R @ (np.array(HIP_OFFSET) * [1.0, side, 1.0])
+            if not any(sf.distance(hip) <= LEG_REACH for sf in self.supports):
+                return False
+        return True
+
+
+def _edge_ok(validity: RootValidity, a: np.ndarray, b: np.ndarray, resolution: float = 0.05) -> bool:
+    d = b - a
+    yaw = float(np.arctan2(d[1], d[0]))
+    n = max(int(np.ceil(np.linalg.norm(d) / resolution)), 1)
+    return all(validity.valid(a + t * d, yaw) for t in np.linspace(0.0, 1.0, n + 1))
+
+
+def plan_root_path(scenario: Scenario, options: PlannerOptions, rng: np.random.Generator) -> RootPath | None:
+    """RRT from start to goal xy (goal bias 0.2), then shortcuts; None when not found."""
+    validity = RootValidity(scenario, options)
+    start = np.array(scenario.start.position[:2], float)
+    goal = np.array(scenario.goal.position[:2], float)
+    lo = np.min([np.asarray(s.top_center[:2]) - max(s.size[:2]) / 2 for s in scenario.surfaces], axis=0)
+    hi = np.max([np.asarray(s.top_center[:2]) + max(s.size[:2]) / 2 for s in scenario.surfaces], axis=0)
+    nodes, parent = [start], [-1]
+    found = None
+    for _ in range(options.rrt_iterations):
+        sample = goal if rng.random() < 0.2 else rng.uniform(lo, hi)
+        i = int(np.argmin([np.linalg.norm(n - sample) for n in nodes]))
+        d = sample - nodes[i]
+        dist = np.linalg.norm(d)
+        if dist < 1e-9:
+            continue
+        new = nodes[i] + d * min(1.0, options.rrt_step / dist)
+        if not _edge_ok(validity, nodes[i], new):
+            continue
+        nodes.append(new)
+        parent.append(i)
+        if np.linalg.norm(new - goal) <= options.rrt_step and _edge_ok(validity, new, goal):
+            nodes.append(goal)
+            parent.append(len(nodes) - 2)
+            found = len(nodes) - 1
+            break
+    if found is None:
+        return None
+    path = []
+    k = found
+    while k != -1:
+        path.append(nodes[k])
+        k = parent[k]
+    path = path[::-1]
+    for _ in range(options.shortcut_tries):
+        if len(path) <= 2:
+            break
+        i, j = sorted(rng.choice(len(path), size=2, replace=False))
+        if j - i >= 2 and _edge_ok(validity, path[i], path[j]):
+            path = path[: i + 1] + path[j:]
+    pts = np.array([validity.root(p) for p in path])
+    seg = np.diff(pts[:, :2], axis=0)
+    yaw = np.append(np.arctan2(seg[:, 1], seg[:, 0]), np.arctan2(seg[-1, 1], seg[-1, 0]))
+    return RootPath(pts, yaw)

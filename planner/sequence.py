@@ -1,0 +1,319 @@
+"""Stages 2-4: key poses along the root path and acyclic contact changes.
+
+At each key pose the planner moves one limb (a foot that has fallen behind, or a free
+hand that can reach a surface): first a "lift" state (the limb leaves its surface by
+``lift_height`` while the CoM is moved over the support section of the remaining
+contacts), then a "place" state (the limb's new contact). Candidates for the new contact
+come from the limb's database placed at the key pose, nearest supporting surfaces; each
+is projected on its surface, made exact by IK (the other contacts fixed, the root free
+to move, the trunk upright), checked for collisions (excluding each effector against its
+own surface) and filtered by the equilibrium test; the first that passes is taken, else
+the most robust nominally stable one. Every state is tested, so the whole sequence is in
+(robust) static equilibrium when every state says ``robust``.
+"""
+
+from __future__ import annotations
+
+import sys
+import time
+from collections import defaultdict
+
+import numpy as np
+import pinocchio as pin
+
+from robots import CollisionChecker, Humanoid, IKOptions, Target, solve_ik
+from scenarios import Scenario
+
+from .contacts import contact_of, on_surface, project
+from .limb_db import LimbDatabase
+from .options import PlannerOptions
+from .plan import Contact, Plan, State
+from .root_path import plan_root_path
+from .stability import Stability
+
+#: preferred position of a new contact ahead of the key pose, m
+_AHEAD = 0.10
+_NOMINAL_LATERAL = {"left_leg": 0.085, "right_leg": -0.085, "left_arm": 0.25, "right_arm": -0.25}
+
+
+class _Timers(defaultdict):
+    def __init__(self):
+        super().__init__(float)
+
+    def add(self, key, t0):
+        self[key] += time.perf_counter() - t0
+
+
+def _yaw_rotation(yaw: float) -> np.ndarray:
+    c, s = np.cos(yaw), np.sin(yaw)
+    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+
+
+class Planner:
+    """One planning run (state of the search, timers, counters)."""
+
+    def __init__(self, scenario: Scenario, robot: Humanoid, method: str, e_max: float, seed: int,
+                 options: PlannerOptions, progress: bool) -> None:
+        self.scenario, self.robot, self.options, self.progress = scenario, robot, options, progress
+        self.rng = np.random.default_rng(seed)
+        self.generators = int(scenario.parameters.get("generators", 4))
+        self.stability = Stability(method, e_max, self.generators, robot.mass)
+        self.collisions = CollisionChecker(robot, scenario.obstacles())
+        self.supports = scenario.contact_surfaces(options.min_normal_z)
+        self.timers = _Timers()
+        self.counts = defaultdict(int)
+        self.settings = {"method": method, "e_max": float(e_max), "generators": self.generators, "seed": int(seed)}
+        self.ik = IKOptions(move_root=True, max_iterations=60)
+
+    # -- helpers ---------------------------------------------------------------------------------
+    def _log(self, msg: str) -> None:
+        if self.progress:
+            print(msg, file=sys.stderr, flush=True)
+
+    def _collision_free(self, q, contacts) -> bool:
+        t0 = time.perf_counter()
+        ok = self.collisions.is_collision_free(q, [(limb, c.surface) for limb, c in contacts.items()])
+        self.timers.add("collision", t0)
+        return ok
+
+    def _solve(self, q, targets, fixed, com_xy):
+        t0 = time.perf_counter()
+        r = solve_ik(self.robot, q, targets, fixed=fixed, options=self.ik, com_xy=com_xy)
+        self.timers.add("ik", t0)
+        self.counts["ik"] += 1
+        return r
+
+    def _stable(self, contacts, com) -> bool:
+        t0 = time.perf_counter()
+        ok = self.stability.is_stable(contacts, com)
+        self.timers.add("equilibrium", t0)
+        return ok
+
+    def _state(self, kind, moving, q, contacts, robust) -> State:
+        com = self.robot.com(q)
+        t0 = time.perf_counter()
+        rob = self.stability.robustness(contacts, com)
+        border = self.stability.border_distance(contacts, com)
+        self.timers.add("measures", t0)
+        return State(kind, moving, q.copy(), com, dict(contacts), rob, border, robust)
+
+    # -- one contact change ------------------------------------------------------------------------
+    def _lift(self, limb: str, q: np.ndarray, contacts: dict[str, Contact]):
+        remaining = {k: c for k, c in contacts.items() if k != limb}
+        if not remaining:
+            return None
+        t0 = time.perf_counter()
+        poly = self.stability.support_polygon(remaining)
+        self.timers.add("equilibrium", t0)
+        if len(poly) == 0:
+            return None
+        centre = poly.mean(axis=0)
+        old = contacts[limb]
+        up = old.position + self.options.lift_height * old.normal
+        target = Target(position=up, rotation=old.rotation) if self.robot.limbs[limb].kind == "foot" else Target(
+            position=up, normal=old.normal)
+        r = self._solve(q, {limb: target}, list(remaining), centre)
+        if not r.success:
+            self.counts["lift_ik_failed"] += 1
+            return None
+        if not self._collision_free(r.q, remaining):
+            self.counts["lift_collision"] += 1
+            return None
+        if not self._stable(remaining, self.robot.com(r.q)):
+            self.counts["lift_unstable"] += 1
+            return None
+        return r.q, remaining
+
+    def _place(self, limb, q, remaining, pose, yaw, old: Contact | None):
+        L = self.robot.limbs[limb]
+        t0 = time.perf_counter()
+        cands = self.dbs[limb].query(_yaw_rotation(yaw), pose, self.supports, self.options.contact_distance,
+                                     0.8 if L.kind == "foot" else 0.5)
+        heading = np.array([np.cos(yaw), np.sin(yaw), 0.0])
+        side = np.array([-heading[1], heading[0], 0.0])
+        ahead = (cands.position - pose) @ heading
+        lateral = (cands.position - pose) @ side
+        score = -2.0 * np.abs(ahead - _AHEAD) - 2.0 * np.abs(lateral - _NOMINAL_LATERAL[limb]) - 3.0 * cands.distance
+        if old is not None:
+            score[(cands.position - old.position) @ heading < 0.05] -= 10.0  # prefer forward steps
+        order = np.argsort(-score, kind="stable")
+        self.timers.add("candidates", t0)
+        com_xy = self.robot.com(q)[:2]
+        best = None
+        attempts = 0
+        for j in order:
+            if attempts >= self.options.candidates:
+                break
+            surface = cands.surface[j]
+            target, contact = project(self.robot, limb, surface, cands.position[j], yaw)
+            if L.kind == "foot" and any(  # a step stays within reach of the other feet
+                np.linalg.norm((target.position - c.position)[:2]) > self.options.max_foot_distance
+                for other, c in remaining.items()
+                if self.robot.limbs[other].kind == "foot"
+            ):
+                self.counts["place_too_far"] += 1
+                continue
+            attempts += 1
+            self.counts["candidates"] += 1
+            q0 = q.copy()
+            q0[list(L.idx_q)] = self.dbs[limb].joints[cands.index[j]]
+            r = self._solve(q0, {limb: target}, list(remaining), com_xy)
+            if not r.success:
+                self.counts["place_ik_failed"] += 1
+                continue
+            contact = contact_of(self.robot, limb, r.q, surface)
+            if not on_surface(contact, surface):
+                self.counts["place_off_surface"] += 1
+                continue
+            contacts = dict(remaining)
+            contacts[limb] = contact
+            if not self._collision_free(r.q, contacts):
+                self.counts["place_collision"] += 1
+                continue
+            com = self.robot.com(r.q)
+            if not self._liftable(contacts, limb, pose, yaw):
+                self.counts["place_dead_end"] += 1
+                continue
+            if self._stable(contacts, com):
+                return r.q, contacts, True
+            self.counts["place_not_robust"] += 1
+            rob = self.stability.robustness(contacts, com)
+            if rob >= 0 and (best is None or rob > best[0]):
+                best = (rob, r.q, contacts)
+        if best is not None:
+            return best[1], best[2], False
+        return None
+
+    def _liftable(self, contacts, placed, pose, yaw) -> bool:
+        """Look-ahead of one step: the foot that moves next (the most behind other than
+        ``placed``) can be lifted, i.e. the other contacts keep a non-empty (robust)
+        support section."""
+        heading = np.array([np.cos(yaw), np.sin(yaw), 0.0])
+        feet = [x for x in contacts if x != placed and self.robot.limbs[x].kind == "foot"]
+        if not feet:
+            return True
+        nxt = min(feet, key=lambda x: (contacts[x].position - pose) @ heading)
+        rest = {k: c for k, c in contacts.items() if k != nxt}
+        t0 = time.perf_counter()
+        poly = self.stability.support_polygon(rest, method="pp")
+        self.timers.add("equilibrium", t0)
+        return len(poly) >= 3
+
+    def _step(self, limb, q, contacts, pose, yaw):
+        """Lift (if in contact) and place ``limb``; returns the new states or None."""
+        new_states = []
+        if limb in contacts:
+            lifted = self._lift(limb, q, contacts)
+            if lifted is None:
+                return None
+            q, remaining = lifted
+            new_states.append(self._state("lift", limb, q, remaining, True))
+        else:
+            remaining = dict(contacts)
+        placed = self._place(limb, q, remaining, pose, yaw, contacts.get(limb))
+        if placed is None:
+            return None
+        q, new_contacts, robust = placed
+        new_states.append(self._state("place", limb, q, new_contacts, robust))
+        return new_states
+
+    def _limb_order(self, contacts, pose, yaw):
+        heading = np.array([np.cos(yaw), np.sin(yaw), 0.0])
+        limbs = [x for x in self.options.limbs if x in self.robot.limbs]
+        free = [x for x in limbs if x not in contacts]
+        held = sorted((x for x in limbs if x in contacts), key=lambda x: (contacts[x].position - pose) @ heading)
+        behind = [x for x in held if (contacts[x].position - pose) @ heading < 0.05]
+        rest = [x for x in held if x not in behind]
+        return behind + free + rest
+
+    # -- the whole plan ------------------------------------------------------------------------------
+    def run(self) -> Plan:
+        t_start = time.perf_counter()
+        t0 = time.perf_counter()
+        path = plan_root_path(self.scenario, self.options, self.rng)
+        self.timers.add("root_path", t0)
+        scenario_doc = self.scenario.to_dict()
+        if path is None:
+            return Plan("failure", "no root path from start to goal", (), scenario_doc, self.settings, self._stats(0, t_start))
+        t0 = time.perf_counter()
+        self.dbs = {limb: LimbDatabase(self.robot, limb, self.options.db_samples, self.rng)
+                    for limb in self.options.limbs if limb in self.robot.limbs}
+        self.timers.add("database", t0)
+        q = self.robot.q_ref.copy()
+        q[:3] = self.scenario.start.position
+        q[3:7] = pin.Quaternion(_yaw_rotation(np.deg2rad(self.scenario.start.yaw_deg))).coeffs()
+        contacts = {}
+        for leg in ("left_leg", "right_leg"):
+            centre = self.robot.contact_points_world(leg, q).mean(axis=0)
+            surface = self.scenario.surface_at(centre, tol=5e-3)
+            if surface is None:
+                return Plan("failure", f"the start pose does not put {leg} on a surface", (), scenario_doc,
+                            self.settings, self._stats(0, t_start))
+            contacts[leg] = contact_of(self.robot, leg, q, surface)
+        ok = self._stable(contacts, self.robot.com(q))
+        states = [self._state("start", None, q, contacts, ok)]
+        if not ok:
+            return Plan("failure", "the start state is not in (robust) equilibrium", tuple(states), scenario_doc,
+                        self.settings, self._stats(1, t_start))
+        poses = path.key_poses(self.options.step_length)
+        goal = np.array(self.scenario.goal.position[:2])
+        stuck = 0
+        schedule = poses + [poses[-1]] * self.options.max_key_pose_attempts
+        for k, (pose, yaw) in enumerate(schedule):
+            t_pose = time.perf_counter()
+            moved = None
+            for limb in self._limb_order(contacts, pose, yaw):
+                new_states = self._step(limb, q, contacts, pose, yaw)
+                if new_states:
+                    states += new_states
+                    q, contacts = new_states[-1].q, new_states[-1].contacts
+                    moved = limb
+                    break
+            self.counts["key_poses"] += 1
+            self.key_pose_seconds.append(time.perf_counter() - t_pose)
+            stuck = 0 if moved else stuck + 1
+            where = f"{contacts[moved].surface}" if moved else "-"
+            self._log(f"key pose {k + 1}/{len(schedule)}: {'moved ' + moved + ' to ' + where if moved else 'no move'}"
+                      f"  ({len(states)} states, {time.perf_counter() - t_start:.1f} s)")
+            feet_home = all(leg in contacts and np.linalg.norm(contacts[leg].position[:2] - goal) <= self.options.goal_tolerance
+                            for leg in ("left_leg", "right_leg"))
+            if k >= len(poses) - 1 and feet_home:
+                return Plan("success", "goal reached", tuple(states), scenario_doc, self.settings,
+                            self._stats(len(states), t_start))
+            if stuck >= 4:
+                break
+        return Plan("failure", f"goal not reached: stuck after {len(states)} states (no limb could move)",
+                    tuple(states), scenario_doc, self.settings, self._stats(len(states), t_start))
+
+    key_pose_seconds: list
+
+    def _stats(self, n_states: int, t_start: float) -> dict:
+        return {
+            "states": n_states,
+            "seconds": time.perf_counter() - t_start,
+            "timers": dict(self.timers),
+            "counts": dict(self.counts),
+            "equilibrium_tests": self.stability.tests,
+            "key_pose_seconds": list(getattr(self, "key_pose_seconds", [])),
+        }
+
+
+def plan(scenario: Scenario, robot: Humanoid, *, method: str = "ipr", e_max: float = 0.0, seed: int = 0,
+         options: PlannerOptions | None = None, progress: bool = False) -> Plan:
+    """Plan a contact sequence from the scenario's start to its goal.
+
+    Args:
+        scenario: the environment. robot: the humanoid.
+        method: a registered equilibrium method. e_max: robust force-error bound, N.
+        seed: seeds every random choice (root path, databases): same seed, same plan.
+        options: :class:`PlannerOptions`. progress: log a line per key pose to stderr.
+
+    Returns a :class:`Plan` whose ``status`` is "success" or "failure" (with a reason).
+    """
+    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)):
+        raise TypeError(f"seed must be an integer, got {seed!r}")
+    if not (isinstance(e_max, (int, float)) and np.isfinite(e_max) and e_max >= 0):
+        raise ValueError(f"e_max must be a finite number >= 0 (N), got {e_max!r}")
+    planner = Planner(scenario, robot, method, float(e_max), int(seed), options or PlannerOptions(), progress)
+    planner.key_pose_seconds = []
+    return planner.run()
