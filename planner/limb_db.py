@@ -54,8 +54,9 @@ class LimbDatabase:
         self.position = pos
         self.rotation = rot
 
-    def query(self, root_R: np.ndarray, root_p: np.ndarray, surfaces, distance: float,
-              min_alignment: float) -> Candidates:
+    def query(
+        self, root_R: np.ndarray, root_p: np.ndarray, surfaces, distance: float, min_alignment: float
+    ) -> Candidates:
         """Samples whose effector, with the root at (R, p), is within ``distance`` of a surface
         and whose frame z axis is within ``arccos(min_alignment)`` of that surface's normal."""
         P = self.position @ root_R.T + root_p
@@ -66,12 +67,18 @@ class LimbDatabase:
             R = s.rotation
             local = (P - s.top_center) @ R
             half = np.asarray(s.size[:2]) / 2
-            clamped = np.column_stack([np.clip(local[:, 0], -half[0], half[0]), np.clip(local[:, 1], -half[1], half[1]),
-                                       np.zeros(len(P))])
+            clamped = np.column_stack(
+                [np.clip(local[:, 0], -half[0], half[0]), np.clip(local[:, 1], -half[1], half[1]), np.zeros(len(P))]
+            )
             d = np.linalg.norm(local - clamped, axis=1)
             ok = (Z @ R[:, 2] >= min_alignment) & (d < best_d)
             best_d[ok] = d[ok]
             best_s[ok] = k
         keep = np.flatnonzero(best_d <= distance)
-        return Candidates(keep, P[keep], np.einsum("ij,njk->nik", root_R, self.rotation[keep]),
-                          [surfaces[i] for i in best_s[keep]], best_d[keep])
+        return Candidates(
+            keep,
+            P[keep],
+            np.einsum("ij,njk->nik", root_R, self.rotation[keep]),
+            [surfaces[i] for i in best_s[keep]],
+            best_d[keep],
+        )

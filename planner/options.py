@@ -43,7 +43,14 @@ class PlannerOptions:
     limbs: tuple[str, ...] = ("left_leg", "right_leg", "left_arm", "right_arm")
 
     def __post_init__(self) -> None:
-        for name in ("step_length", "rrt_step", "contact_distance", "lift_height", "goal_tolerance", "max_foot_distance"):
+        for name in (
+            "step_length",
+            "rrt_step",
+            "contact_distance",
+            "lift_height",
+            "goal_tolerance",
+            "max_foot_distance",
+        ):
             v = getattr(self, name)
             if not (isinstance(v, (int, float)) and v > 0):
                 raise ValueError(f"{name} must be a number > 0 (m), got {v!r}")

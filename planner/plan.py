@@ -189,10 +189,15 @@ def _keys(src, where, obj, required: set[str]) -> dict:
 
 def from_dict(doc, src: str = "<plan>", nq: int | None = None) -> Plan:
     """Validate a parsed plan document."""
-    from scenarios import ScenarioError, from_dict as scenario_from_dict
+    from scenarios import ScenarioError
+    from scenarios import from_dict as scenario_from_dict
 
-    top = _keys(src, "top level", doc, {"format", "version", "status", "reason", "robot", "scenario", "settings",
-                                        "states", "stats"})
+    top = _keys(
+        src,
+        "top level",
+        doc,
+        {"format", "version", "status", "reason", "robot", "scenario", "settings", "states", "stats"},
+    )
     if top["format"] != FORMAT:
         _fail(src, "format", f"expected {FORMAT!r}, got {top['format']!r}")
     if top["version"] != VERSION:
@@ -239,14 +244,27 @@ def from_dict(doc, src: str = "<plan>", nq: int | None = None) -> Plan:
             normal = _array(src, f"{cw}.normal", c["normal"], (3,))
             if not np.allclose(normal, R[:, 2], atol=1e-9):
                 _fail(src, f"{cw}.normal", "does not match the rotation's z axis")
-            contacts[limb] = Contact(c["surface"], _array(src, f"{cw}.position", c["position"], (3,)), R,
-                                     _float(src, f"{cw}.mu", c["mu"]), _array(src, f"{cw}.points", c["points"], (4, 3)))
+            contacts[limb] = Contact(
+                c["surface"],
+                _array(src, f"{cw}.position", c["position"], (3,)),
+                R,
+                _float(src, f"{cw}.mu", c["mu"]),
+                _array(src, f"{cw}.points", c["points"], (4, 3)),
+            )
         if not isinstance(s["robust"], bool):
             _fail(src, f"{w}.robust", "expected true or false")
-        states.append(State(s["kind"], s["moving"], _array(src, f"{w}.q", s["q"], (n,)),
-                            _array(src, f"{w}.com", s["com"], (3,)), contacts,
-                            _float(src, f"{w}.robustness", s["robustness"]),
-                            _float(src, f"{w}.border_distance", s["border_distance"]), s["robust"]))
+        states.append(
+            State(
+                s["kind"],
+                s["moving"],
+                _array(src, f"{w}.q", s["q"], (n,)),
+                _array(src, f"{w}.com", s["com"], (3,)),
+                contacts,
+                _float(src, f"{w}.robustness", s["robustness"]),
+                _float(src, f"{w}.border_distance", s["border_distance"]),
+                s["robust"],
+            )
+        )
     if not isinstance(top["reason"], str) or not isinstance(top["stats"], dict):
         _fail(src, "reason/stats", "expected a string and an object")
     return Plan(top["status"], top["reason"], tuple(states), top["scenario"], dict(settings), top["stats"])

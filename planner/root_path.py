@@ -55,8 +55,10 @@ class RootValidity:
         self.supports = scenario.contact_surfaces(options.min_normal_z)
         self.root_height = float(scenario.parameters.get("root_height", 0.9))
         self._trunk = coal.CollisionObject(coal.Box(*TRUNK_SIZE))
-        self._env = [coal.CollisionObject(coal.Box(*s.size), coal.Transform3s(s.rotation, np.asarray(s.center)))
-                     for s in scenario.surfaces]
+        self._env = [
+            coal.CollisionObject(coal.Box(*s.size), coal.Transform3s(s.rotation, np.asarray(s.center)))
+            for s in scenario.surfaces
+        ]
 
     def height(self, xy: np.ndarray) -> float | None:
         """Support height under ``xy`` (highest top face within 0.25 m horizontally), or None."""

@@ -33,6 +33,10 @@ from .stability import Stability
 
 #: preferred position of a new contact ahead of the key pose, m
 _AHEAD = 0.10
+#: projected targets closer than this (m) count as the same candidate
+_DISTINCT = 0.03
+#: contact changes explored (depth-first, with backtracking) before giving up
+_SEARCH_BUDGET = 400
 _NOMINAL_LATERAL = {"left_leg": 0.085, "right_leg": -0.085, "left_arm": 0.25, "right_arm": -0.25}
 
 
@@ -52,8 +56,16 @@ def _yaw_rotation(yaw: float) -> np.ndarray:
 class Planner:
     """One planning run (state of the search, timers, counters)."""
 
-    def __init__(self, scenario: Scenario, robot: Humanoid, method: str, e_max: float, seed: int,
-                 options: PlannerOptions, progress: bool) -> None:
+    def __init__(
+        self,
+        scenario: Scenario,
+        robot: Humanoid,
+        method: str,
+        e_max: float,
+        seed: int,
+        options: PlannerOptions,
+        progress: bool,
+    ) -> None:
         self.scenario, self.robot, self.options, self.progress = scenario, robot, options, progress
         self.rng = np.random.default_rng(seed)
         self.generators = int(scenario.parameters.get("generators", 4))
@@ -109,55 +121,86 @@ class Planner:
             return None
         centre = poly.mean(axis=0)
         old = contacts[limb]
-        up = old.position + self.options.lift_height * old.normal
-        target = Target(position=up, rotation=old.rotation) if self.robot.limbs[limb].kind == "foot" else Target(
-            position=up, normal=old.normal)
-        r = self._solve(q, {limb: target}, list(remaining), centre)
-        if not r.success:
-            self.counts["lift_ik_failed"] += 1
-            return None
-        if not self._collision_free(r.q, remaining):
-            self.counts["lift_collision"] += 1
-            return None
-        if not self._stable(remaining, self.robot.com(r.q)):
-            self.counts["lift_unstable"] += 1
+        h = self.options.lift_height
+        feet = [c.position for k, c in remaining.items() if self.robot.limbs[k].kind == "foot"]
+        spots = [old.position + h * old.normal]  # straight up, then tucked towards the stance
+        if feet and self.robot.limbs[limb].kind == "foot":
+            stance = np.mean(feet, axis=0)
+            mid = 0.5 * (old.position + stance)
+            mid[2] = max(old.position[2], stance[2]) + h
+            spots.append(mid)
+        r, reason = None, "lift_ik_failed"
+        for up in spots:
+            target = (
+                Target(position=up, rotation=old.rotation)
+                if self.robot.limbs[limb].kind == "foot"
+                else Target(position=up, normal=old.normal)
+            )
+            r = self._solve(q, {limb: target}, list(remaining), centre)
+            if not r.success:
+                reason = "lift_ik_failed"
+                continue
+            if not self._collision_free(r.q, remaining):
+                reason = "lift_collision"
+                continue
+            if not self._stable(remaining, self.robot.com(r.q)):
+                reason = "lift_unstable"
+                continue
+            break
+        else:
+            self.counts[reason] += 1
             return None
         return r.q, remaining
 
-    def _place(self, limb, q, remaining, pose, yaw, old: Contact | None):
+    def _placements(self, limb, q, remaining, pose, yaw, old: Contact | None):
+        """New contacts of ``limb`` that pass every check, best candidates first (a generator).
+
+        Candidates whose projected target lies within ``_DISTINCT`` of one already tried are
+        skipped, so that the IK budget (``options.candidates``) buys distinct contacts. The
+        ones that fail only the robust test are yielded last, most robust first, flagged.
+        """
         L = self.robot.limbs[limb]
         t0 = time.perf_counter()
-        cands = self.dbs[limb].query(_yaw_rotation(yaw), pose, self.supports, self.options.contact_distance,
-                                     0.8 if L.kind == "foot" else 0.5)
+        cands = self.dbs[limb].query(
+            _yaw_rotation(yaw), pose, self.supports, self.options.contact_distance, 0.8 if L.kind == "foot" else 0.5
+        )
         heading = np.array([np.cos(yaw), np.sin(yaw), 0.0])
         side = np.array([-heading[1], heading[0], 0.0])
         ahead = (cands.position - pose) @ heading
         lateral = (cands.position - pose) @ side
-        score = -2.0 * np.abs(ahead - _AHEAD) - 2.0 * np.abs(lateral - _NOMINAL_LATERAL[limb]) - 3.0 * cands.distance
+        score = -2.0 * np.abs(ahead - _AHEAD) - 1.0 * np.abs(lateral - _NOMINAL_LATERAL[limb]) - 3.0 * cands.distance
         if old is not None:
             score[(cands.position - old.position) @ heading < 0.05] -= 10.0  # prefer forward steps
-        order = np.argsort(-score, kind="stable")
+        feet = [c.position for k, c in remaining.items() if self.robot.limbs[k].kind == "foot"]
+        if L.kind == "foot" and feet:  # cheap pre-filter on the unprojected positions
+            gap = np.max([np.linalg.norm((cands.position - f)[:, :2], axis=1) for f in feet], axis=0)
+            score[gap > self.options.max_foot_distance + 0.1] = -np.inf
+        order = [j for j in np.argsort(-score, kind="stable") if np.isfinite(score[j])]
         self.timers.add("candidates", t0)
         com_xy = self.robot.com(q)[:2]
-        best = None
+        fallback = []
+        tried: list[np.ndarray] = []
         attempts = 0
         for j in order:
             if attempts >= self.options.candidates:
                 break
             surface = cands.surface[j]
             target, contact = project(self.robot, limb, surface, cands.position[j], yaw)
-            if L.kind == "foot" and any(  # a step stays within reach of the other feet
-                np.linalg.norm((target.position - c.position)[:2]) > self.options.max_foot_distance
-                for other, c in remaining.items()
-                if self.robot.limbs[other].kind == "foot"
+            if any(np.linalg.norm(target.position - t) < _DISTINCT for t in tried):
+                continue
+            if L.kind == "foot" and any(
+                np.linalg.norm((target.position - f)[:2]) > self.options.max_foot_distance for f in feet
             ):
                 self.counts["place_too_far"] += 1
                 continue
+            tried.append(target.position)
             attempts += 1
             self.counts["candidates"] += 1
             q0 = q.copy()
             q0[list(L.idx_q)] = self.dbs[limb].joints[cands.index[j]]
             r = self._solve(q0, {limb: target}, list(remaining), com_xy)
+            if not r.success:  # the CoM may have to move once the new contact is made
+                r = self._solve(q0, {limb: target}, list(remaining), None)
             if not r.success:
                 self.counts["place_ik_failed"] += 1
                 continue
@@ -175,13 +218,31 @@ class Planner:
                 self.counts["place_dead_end"] += 1
                 continue
             if self._stable(contacts, com):
-                return r.q, contacts, True
+                yield r.q, contacts, True
+                continue
+            shifted = self._recentre(r.q, contacts)
+            if shifted is not None:
+                yield shifted, contacts, True
+                continue
             self.counts["place_not_robust"] += 1
             rob = self.stability.robustness(contacts, com)
-            if rob >= 0 and (best is None or rob > best[0]):
-                best = (rob, r.q, contacts)
-        if best is not None:
-            return best[1], best[2], False
+            if rob >= 0:
+                fallback.append((rob, r.q, contacts))
+        for _, q_f, contacts_f in sorted(fallback, key=lambda t: -t[0]):
+            yield q_f, contacts_f, False
+
+    def _recentre(self, q, contacts):
+        """Move the CoM to the centre of the (robust) section of ``contacts``, contacts kept;
+        the new configuration when it is collision-free and stable, else None."""
+        t0 = time.perf_counter()
+        poly = self.stability.support_polygon(contacts)
+        self.timers.add("equilibrium", t0)
+        if len(poly) == 0:
+            return None
+        r = self._solve(q, {}, list(contacts), poly.mean(axis=0))
+        if r.success and self._collision_free(r.q, contacts) and self._stable(contacts, self.robot.com(r.q)):
+            self.counts["recentred"] += 1
+            return r.q
         return None
 
     def _liftable(self, contacts, placed, pose, yaw) -> bool:
@@ -199,23 +260,19 @@ class Planner:
         self.timers.add("equilibrium", t0)
         return len(poly) >= 3
 
-    def _step(self, limb, q, contacts, pose, yaw):
-        """Lift (if in contact) and place ``limb``; returns the new states or None."""
-        new_states = []
+    def _steps(self, limb, q, contacts, pose, yaw):
+        """Ways to move ``limb`` at this key pose: lists of new states (lift?, place), a generator."""
+        head = []
         if limb in contacts:
             lifted = self._lift(limb, q, contacts)
             if lifted is None:
-                return None
+                return
             q, remaining = lifted
-            new_states.append(self._state("lift", limb, q, remaining, True))
+            head.append(self._state("lift", limb, q, remaining, True))
         else:
             remaining = dict(contacts)
-        placed = self._place(limb, q, remaining, pose, yaw, contacts.get(limb))
-        if placed is None:
-            return None
-        q, new_contacts, robust = placed
-        new_states.append(self._state("place", limb, q, new_contacts, robust))
-        return new_states
+        for q_new, new_contacts, robust in self._placements(limb, q, remaining, pose, yaw, contacts.get(limb)):
+            yield head + [self._state("place", limb, q_new, new_contacts, robust)]
 
     def _limb_order(self, contacts, pose, yaw):
         heading = np.array([np.cos(yaw), np.sin(yaw), 0.0])
@@ -234,10 +291,15 @@ class Planner:
         self.timers.add("root_path", t0)
         scenario_doc = self.scenario.to_dict()
         if path is None:
-            return Plan("failure", "no root path from start to goal", (), scenario_doc, self.settings, self._stats(0, t_start))
+            return Plan(
+                "failure", "no root path from start to goal", (), scenario_doc, self.settings, self._stats(0, t_start)
+            )
         t0 = time.perf_counter()
-        self.dbs = {limb: LimbDatabase(self.robot, limb, self.options.db_samples, self.rng)
-                    for limb in self.options.limbs if limb in self.robot.limbs}
+        self.dbs = {
+            limb: LimbDatabase(self.robot, limb, self.options.db_samples, self.rng)
+            for limb in self.options.limbs
+            if limb in self.robot.limbs
+        }
         self.timers.add("database", t0)
         q = self.robot.q_ref.copy()
         q[:3] = self.scenario.start.position
@@ -247,43 +309,91 @@ class Planner:
             centre = self.robot.contact_points_world(leg, q).mean(axis=0)
             surface = self.scenario.surface_at(centre, tol=5e-3)
             if surface is None:
-                return Plan("failure", f"the start pose does not put {leg} on a surface", (), scenario_doc,
-                            self.settings, self._stats(0, t_start))
+                return Plan(
+                    "failure",
+                    f"the start pose does not put {leg} on a surface",
+                    (),
+                    scenario_doc,
+                    self.settings,
+                    self._stats(0, t_start),
+                )
             contacts[leg] = contact_of(self.robot, leg, q, surface)
         ok = self._stable(contacts, self.robot.com(q))
         states = [self._state("start", None, q, contacts, ok)]
         if not ok:
-            return Plan("failure", "the start state is not in (robust) equilibrium", tuple(states), scenario_doc,
-                        self.settings, self._stats(1, t_start))
+            return Plan(
+                "failure",
+                "the start state is not in (robust) equilibrium",
+                tuple(states),
+                scenario_doc,
+                self.settings,
+                self._stats(1, t_start),
+            )
         poses = path.key_poses(self.options.step_length)
-        goal = np.array(self.scenario.goal.position[:2])
-        stuck = 0
-        schedule = poses + [poses[-1]] * self.options.max_key_pose_attempts
-        for k, (pose, yaw) in enumerate(schedule):
-            t_pose = time.perf_counter()
-            moved = None
-            for limb in self._limb_order(contacts, pose, yaw):
-                new_states = self._step(limb, q, contacts, pose, yaw)
-                if new_states:
-                    states += new_states
-                    q, contacts = new_states[-1].q, new_states[-1].contacts
-                    moved = limb
-                    break
-            self.counts["key_poses"] += 1
-            self.key_pose_seconds.append(time.perf_counter() - t_pose)
-            stuck = 0 if moved else stuck + 1
-            where = f"{contacts[moved].surface}" if moved else "-"
-            self._log(f"key pose {k + 1}/{len(schedule)}: {'moved ' + moved + ' to ' + where if moved else 'no move'}"
-                      f"  ({len(states)} states, {time.perf_counter() - t_start:.1f} s)")
-            feet_home = all(leg in contacts and np.linalg.norm(contacts[leg].position[:2] - goal) <= self.options.goal_tolerance
-                            for leg in ("left_leg", "right_leg"))
-            if k >= len(poses) - 1 and feet_home:
-                return Plan("success", "goal reached", tuple(states), scenario_doc, self.settings,
-                            self._stats(len(states), t_start))
-            if stuck >= 4:
-                break
-        return Plan("failure", f"goal not reached: stuck after {len(states)} states (no limb could move)",
-                    tuple(states), scenario_doc, self.settings, self._stats(len(states), t_start))
+        self.schedule = poses + [poses[-1]] * self.options.max_key_pose_attempts
+        self.n_poses = len(poses)
+        self.goal = np.array(self.scenario.goal.position[:2])
+        self.budget = _SEARCH_BUDGET
+        self.t_start = t_start
+        rest = self._search(q, contacts, 0, 0)
+        if rest is not None:
+            states += rest
+            return Plan(
+                "success", "goal reached", tuple(states), scenario_doc, self.settings, self._stats(len(states), t_start)
+            )
+        best = self.deepest
+        states += best
+        why = "search budget exhausted" if self.budget <= 0 else "no limb could move"
+        return Plan(
+            "failure",
+            f"goal not reached: {why} after {len(states)} states (best branch kept)",
+            tuple(states),
+            scenario_doc,
+            self.settings,
+            self._stats(len(states), t_start),
+        )
+
+    deepest: list = []
+
+    def _at_goal(self, contacts) -> bool:
+        return all(
+            leg in contacts and np.linalg.norm(contacts[leg].position[:2] - self.goal) <= self.options.goal_tolerance
+            for leg in ("left_leg", "right_leg")
+        )
+
+    def _search(self, q, contacts, k: int, skipped: int, prefix: tuple = ()) -> list | None:
+        """Depth-first over contact changes from key pose ``k``; the states after ``q``, or None."""
+        if k >= self.n_poses - 1 and self._at_goal(contacts):
+            return []
+        if k >= len(self.schedule) or self.budget <= 0:
+            return None
+        pose, yaw = self.schedule[k]
+        t_pose = time.perf_counter()
+        self.counts["key_poses"] += 1
+        for limb in self._limb_order(contacts, pose, yaw):
+            for new_states in self._steps(limb, q, contacts, pose, yaw):
+                self.budget -= 1
+                self.key_pose_seconds.append(time.perf_counter() - t_pose)
+                branch = prefix + tuple(new_states)
+                if len(branch) > len(self.deepest):
+                    self.deepest = list(branch)
+                last = new_states[-1]
+                self._log(
+                    f"key pose {k + 1}/{len(self.schedule)}: {limb} -> {last.contacts[limb].surface}"
+                    f"{'' if last.robust else ' (not robust)'}  [{len(branch)} states, "
+                    f"{time.perf_counter() - self.t_start:.1f} s]"
+                )
+                rest = self._search(last.q, last.contacts, k + 1, 0, branch)
+                if rest is not None:
+                    return new_states + rest
+                if self.budget <= 0:
+                    return None
+                self.counts["backtracks"] += 1
+                t_pose = time.perf_counter()
+        self.key_pose_seconds.append(time.perf_counter() - t_pose)
+        if skipped < 2:  # no move here: try the next key pose from the same state
+            return self._search(q, contacts, k + 1, skipped + 1, prefix)
+        return None
 
     key_pose_seconds: list
 
@@ -298,8 +408,16 @@ class Planner:
         }
 
 
-def plan(scenario: Scenario, robot: Humanoid, *, method: str = "ipr", e_max: float = 0.0, seed: int = 0,
-         options: PlannerOptions | None = None, progress: bool = False) -> Plan:
+def plan(
+    scenario: Scenario,
+    robot: Humanoid,
+    *,
+    method: str = "ipr",
+    e_max: float = 0.0,
+    seed: int = 0,
+    options: PlannerOptions | None = None,
+    progress: bool = False,
+) -> Plan:
     """Plan a contact sequence from the scenario's start to its goal.
 
     Args:
@@ -316,4 +434,5 @@ def plan(scenario: Scenario, robot: Humanoid, *, method: str = "ipr", e_max: flo
         raise ValueError(f"e_max must be a finite number >= 0 (N), got {e_max!r}")
     planner = Planner(scenario, robot, method, float(e_max), int(seed), options or PlannerOptions(), progress)
     planner.key_pose_seconds = []
+    planner.deepest = []
     return planner.run()

@@ -43,8 +43,9 @@ class Stability:
             return False
         t0 = time.perf_counter()
         try:
-            test = eq.make_test(self.method, self.contact_set(contacts), mass=self.mass, generators=self.generators,
-                                e_max=self.e_max)
+            test = eq.make_test(
+                self.method, self.contact_set(contacts), mass=self.mass, generators=self.generators, e_max=self.e_max
+            )
         except eq.NotQuasiFlatError:
             self.seconds += time.perf_counter() - t0
             return False
@@ -64,7 +65,9 @@ class Stability:
         region method."""
         cs = self.contact_set(contacts)
         try:
-            test = eq.make_test(method or self.region_method, cs, mass=self.mass, generators=self.generators, e_max=self.e_max)
+            test = eq.make_test(
+                method or self.region_method, cs, mass=self.mass, generators=self.generators, e_max=self.e_max
+            )
         except eq.NotQuasiFlatError:
             test = eq.make_test("pp", cs, mass=self.mass, generators=self.generators, e_max=self.e_max)
         return test.support_polygon()

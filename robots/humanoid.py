@@ -27,7 +27,7 @@ MASS_SCALE = 0.643
 #: rectangle, separate from the collision geometry.
 SOLE_SIZE = (0.24, 0.14)
 #: Side of the square contact patch of a hand, m.
-HAND_PATCH = 0.04
+HAND_PATCH = 0.03
 #: Hand contact frame: from the gripper base frame, along its -z towards the fingertips.
 HAND_OFFSET = 0.08 * LENGTH_SCALE
 

@@ -32,6 +32,10 @@ import proxsuite
 
 from .humanoid import Humanoid
 
+#: IK gives up when the error fell by less than this fraction over the last window
+_STALL_RATE = 0.02
+_STALL_WINDOW = 6
+
 
 @dataclass(frozen=True)
 class IKOptions:
@@ -229,6 +233,7 @@ def solve_ik(
     extra = {"com_xy": com_xy, "root_rotation": root_rotation}
     e, J, pos_err, rot_err = _tasks_error(robot, q, tasks, True, **extra)
     best = (np.linalg.norm(e), q.copy(), pos_err, rot_err)
+    history = [np.linalg.norm(e)]
     it = 0
     for it in range(1, opts.max_iterations + 1):
         if pos_err <= opts.position_tolerance and rot_err <= opts.orientation_tolerance:
@@ -262,6 +267,13 @@ def solve_ik(
         e, J, pos_err, rot_err = _tasks_error(robot, q, tasks, True, **extra)
         if np.linalg.norm(e) < best[0]:
             best = (np.linalg.norm(e), q.copy(), pos_err, rot_err)
+        history.append(np.linalg.norm(e))
+        if (
+            len(history) > _STALL_WINDOW
+            and history[-1] > (1 - _STALL_RATE) * history[-1 - _STALL_WINDOW]
+            and (pos_err > 100 * opts.position_tolerance)
+        ):
+            break  # stalled far from the target: unreachable (or a local minimum)
     _, q_best, pos_err, rot_err = best
     within = np.all(q_best[7:] >= model.lowerPositionLimit[7:] - 1e-9) and np.all(
         q_best[7:] <= model.upperPositionLimit[7:] + 1e-9

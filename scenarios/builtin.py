@@ -1,9 +1,13 @@
 """The built-in scenarios: ``rubble`` (seeded block field) and ``stairs`` (with a handrail).
 
-Rubble design (the paper's own rubble is not public). 5 x 3 blocks of 0.40 x 0.40 m
-top faces (2 cm gaps, 2.1 m to cross), five of each inclination 0 / 15 / 20 degrees
-(green / blue / red), tilt directions and top heights (4-10 cm) drawn from the seed, flat
-ground before and after. Friction ``mu = 0.5`` on every surface and the suggested
+Rubble design (the paper's own rubble is not public). 5 columns x 2 rows of blocks with
+0.50 x 0.50 m top faces (2 cm gaps, 2.6 m to cross; one row under each foot's natural
+track, wide enough for both feet), inclined 0 / 15 / 20 degrees (4 green, 3 blue, 3 red),
+the order, tilt directions and top heights (4-10 cm) drawn from the seed, every column
+keeping at least one block that is not red (so that a robust crossing can exist), flat
+ground before and after. (A 3 x 5 field of 0.40 m blocks was tried first: there the
+robust planner often found no crossing within a 0.45 m step, because avoiding a red
+block meant a diagonal step of 0.59 m.) Friction ``mu = 0.5`` on every surface and the suggested
 equilibrium settings ``generators = 8``, ``e_max = 12 N`` make the Test 3 effect possible:
 a foot alone on a block, CoM above the sole centre, has a robustness (the largest e_max it
 withstands, ``lp`` with 8 generators) of 15.1-16.7 N on 15-degree blocks (robust at 12 N)
@@ -48,15 +52,19 @@ def _tilt(angle_deg: float, direction_rad: float) -> np.ndarray:
     return np.eye(3) + np.sin(a) * K + (1 - np.cos(a)) * K @ K
 
 
-def rubble(seed: int = 0) -> Scenario:
-    """The rubble field drawn from ``seed``."""
+def rubble(seed: int = 0, *, side: float = 0.50, rows: int = 2, cols: int = 5) -> Scenario:
+    """The rubble field drawn from ``seed`` (``side`` m blocks in ``rows`` x ``cols``)."""
     if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)):
         raise TypeError(f"seed must be an integer, got {seed!r}")
     rng = np.random.default_rng(seed)
-    side, gap, thick = 0.40, 0.02, 0.30
-    cols, rows = 5, 3
+    gap, thick = 0.02, 0.30
     x0 = 0.35
-    inclinations = rng.permutation([0, 15, 20] * 5)
+    n = rows * cols
+    base = ([0, 15, 20] * n)[:n]
+    while True:  # every column keeps a block that is not 20 degrees (a robust route can exist)
+        inclinations = rng.permutation(base)
+        if all(min(inclinations[i * rows : (i + 1) * rows]) < 20 for i in range(cols)):
+            break
     surfaces = [
         Surface("ground_start", "ground", (-0.45, 0.0, -0.05), (1.6, 1.6, 0.1), (0.0, 0.0, 0.0), RUBBLE_MU, GREY),
     ]
@@ -66,7 +74,9 @@ def rubble(seed: int = 0) -> Scenario:
             inc = int(inclinations[k])
             k += 1
             R = _tilt(inc, rng.uniform(-np.pi, np.pi)) if inc else np.eye(3)
-            top = np.array([x0 + side / 2 + i * (side + gap), (j - 1) * (side + gap), rng.uniform(0.04, 0.10)])
+            top = np.array(
+                [x0 + side / 2 + i * (side + gap), (j - (rows - 1) / 2) * (side + gap), rng.uniform(0.04, 0.10)]
+            )
             centre = top - R @ np.array([0.0, 0.0, thick / 2])
             surfaces.append(
                 Surface(
@@ -89,7 +99,7 @@ def rubble(seed: int = 0) -> Scenario:
         start=Pose((-0.4, 0.0, ROOT_HEIGHT), 0.0),
         goal=Pose((x_end + 0.55, 0.0, ROOT_HEIGHT), 0.0),
         parameters={"generators": 8, "e_max": 12.0, "root_height": ROOT_HEIGHT},
-        description=f"rubble field, seed {seed}: 15 blocks inclined 0/15/20 deg (green/blue/red), mu {RUBBLE_MU}",
+        description=f"rubble field, seed {seed}: {n} blocks inclined 0/15/20 deg (green/blue/red), mu {RUBBLE_MU}",
     )
 
 

@@ -26,7 +26,7 @@ def test_robots_info():
 def test_scenarios_list_and_show(tmp_path):
     assert "rubble" in run("scenarios", "list") and "stairs" in run("scenarios", "list")
     out = run("scenarios", "show", "rubble", "--seed", "2", "--out", str(tmp_path))
-    assert "block_4_2" in out
+    assert "block_4_1" in out
     assert (tmp_path / "rubble_top.png").stat().st_size > 10_000
     run("scenarios", "export", "stairs", "-o", str(tmp_path / "stairs.json"))
     assert "handrail" in run("scenarios", "show", str(tmp_path / "stairs.json"), "--out", str(tmp_path))

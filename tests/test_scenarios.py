@@ -22,19 +22,21 @@ def test_builtins_load(name):
 def test_rubble_inclinations_and_colours():
     s = sc.rubble(3)
     blocks = [b for b in s.surfaces if b.kind == "block"]
-    assert len(blocks) == 15
+    assert len(blocks) == 10
     by_inc = {}
     for b in blocks:
         inc = round(b.inclination_deg, 6)
         by_inc.setdefault(inc, []).append(b.color)
     assert sorted(by_inc) == [0.0, 15.0, 20.0]
-    assert all(len(v) == 5 for v in by_inc.values())
+    assert sorted(len(v) for v in by_inc.values()) == [3, 3, 4]
+    for col in range(5):  # every column keeps a block that is not red
+        assert any(round(b.inclination_deg) < 20 for b in blocks if b.label.startswith(f"block_{col}_"))
     assert set(by_inc[0.0]) == {GREEN} and set(by_inc[15.0]) == {BLUE} and set(by_inc[20.0]) == {RED}
     xs = [b.top_center[0] for b in blocks]
-    assert 2.0 <= max(xs) - min(xs) + 0.4 <= 3.0  # about 2-3 m of blocks to cross
+    assert 2.0 <= max(xs) - min(xs) + 0.5 <= 3.0  # about 2-3 m of blocks to cross
     # measured from the built box: the top face normal is the box's third axis
     for b in blocks:
-        corners = np.array([[0.2, 0.2, 0.15], [-0.2, 0.2, 0.15], [-0.2, -0.2, 0.15]]) @ b.rotation.T + b.center
+        corners = np.array([[0.25, 0.25, 0.15], [-0.25, 0.25, 0.15], [-0.25, -0.25, 0.15]]) @ b.rotation.T + b.center
         n = np.cross(corners[1] - corners[0], corners[2] - corners[1])
         n /= np.linalg.norm(n)
         assert np.degrees(np.arccos(n[2])) == pytest.approx(b.inclination_deg, abs=1e-9)
