@@ -6,6 +6,8 @@ import numpy as np
 
 #: Vertices closer than this (m) are merged.
 MERGE_TOLERANCE = 1e-10
+#: Edges shorter than this (m) are ignored by the distance tests (their direction is noise).
+EDGE_TOLERANCE = 1e-7
 
 
 def dedupe(vertices: np.ndarray, tol: float = MERGE_TOLERANCE) -> np.ndarray:
@@ -108,6 +110,7 @@ def signed_distance(vertices: np.ndarray, points: np.ndarray) -> np.ndarray:
     distance, >= 0. An empty set gives +inf.
     """
     points = np.atleast_2d(points)
+    vertices = dedupe(vertices, EDGE_TOLERANCE)
     n = len(vertices)
     if n == 0:
         return np.full(len(points), np.inf)

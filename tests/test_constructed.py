@@ -112,3 +112,30 @@ def test_unbounded_support_polygon_is_clipped_to_documented_square():
     poly = eq.make_test("pp", walls(1.0), mass=MASS).support_polygon()
     half = eq.base.REGION_HALF_WIDTH
     assert np.max(np.abs(poly[:, 0])) == pytest.approx(half, rel=1e-9)
+
+
+# Two flat HRP-2 soles as the planner builds them (8 points, m = 8, e_max = 12 N): IPR's
+# outer polygon once held near-coincident vertices whose edge direction was noise, and it
+# rejected this CoM that every other method accepts.
+PLANNER_FEET = [
+    [-0.28804188017826293, 0.14709877277255667, -0.0001378288095114262],
+    [-0.5280418801782629, 0.14709877277255667, -0.0001378288095114262],
+    [-0.5280418801782629, 0.007098976980987021, 0.00010129107422589614],
+    [-0.28804188017826293, 0.007098976980987021, 0.00010129107422589614],
+    [-0.28804188017826293, -0.007431227227443354, -0.0001378288095114262],
+    [-0.5280418801782629, -0.007431227227443354, -0.0001378288095114262],
+    [-0.5280418801782629, -0.147431023019013, 0.00010129107422589614],
+    [-0.28804188017826293, -0.147431023019013, 0.00010129107422589614],
+]
+
+
+@pytest.mark.parametrize("method", ALL)
+def test_planner_double_support_regression(method):
+    normal = [0.0, 0.0017079991695523027, 0.9999985413683546]
+    cs = eq.ContactSet(PLANNER_FEET, np.tile(normal, (8, 1)), 0.5, tangents=np.tile([1.0, 0, 0], (8, 1)))
+    test = eq.make_test(method, cs, mass=58.045019456000006, generators=8, e_max=12.0)
+    com = [-0.4028759851132072, 0.0011247823207041897, 0.7968869534127027]
+    assert test.is_stable(com)
+    if method in eq.base.POLYGON_METHODS:
+        poly = test.support_polygon()
+        assert eq.polygon.signed_distance(poly, np.array([com[:2]]))[0] < -0.03

@@ -1,0 +1,92 @@
+"""Command line: ``python -m planner plan | check | test3``."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+import numpy as np
+
+
+def _summary(plan, scenario) -> str:
+    from .test3 import RED_DEG
+
+    place = [s for s in plan.states if s.kind == "place"]
+    feet = [s.contacts[s.moving].surface for s in place if s.moving in ("left_leg", "right_leg")]
+    red = [f for f in feet if scenario.surface(f).inclination_deg > RED_DEG]
+    rob = np.array([s.robustness for s in plan.states])
+    bor = np.array([s.border_distance for s in plan.states])
+    t = plan.stats.get("timers", {})
+    lines = [
+        f"status: {plan.status} ({plan.reason})",
+        f"settings: {plan.settings}",
+        f"states: {len(plan.states)}, contact changes: {len(place)}, "
+        f"key poses: {plan.stats.get('counts', {}).get('key_poses')}",
+        f"foot contacts on 20-degree blocks: {len(red)} / {len(feet)}",
+        f"robustness (lp) of the states: min {np.min(rob):.2f} N, median {np.median(rob):.2f} N; "
+        f"CoM-border distance: min {np.min(bor):.4f} m, median {np.median(bor):.4f} m",
+        f"not robust states: {sum(not s.robust for s in plan.states)}",
+        f"time {plan.stats.get('seconds', 0):.1f} s: " + ", ".join(f"{k} {v:.2f}" for k, v in sorted(t.items())),
+        f"equilibrium tests: {plan.stats.get('equilibrium_tests')}",
+    ]
+    return "\n".join(lines)
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(prog="python -m planner", description="reachability-based contact planner")
+    sub = parser.add_subparsers(dest="command", required=True)
+    p = sub.add_parser("plan", help="plan a scenario (built-in name or scenario file)")
+    p.add_argument("scenario")
+    p.add_argument("--method", default="ipr", help="equilibrium method (default ipr)")
+    p.add_argument("--e-max", type=float, default=None, help="robust force-error bound, N (default: the scenario's)")
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("-o", "--output", type=Path, default=None, help="plan file (default out/<scenario>_plan.json)")
+    p.add_argument("--view", action="store_true", help="open the result in the viewer (not available yet)")
+    c = sub.add_parser("check", help="re-validate a plan file independently")
+    c.add_argument("plan", type=Path)
+    t = sub.add_parser("test3", help="Test 3: robust vs non-robust over seeds")
+    t.add_argument("--seeds", type=int, default=5)
+    t.add_argument("--method", default="ipr")
+    t.add_argument("--jobs", type=int, default=2)
+    t.add_argument("--out", type=Path, default=Path("out/test3"))
+    args = parser.parse_args(argv)
+
+    import scenarios
+    from robots import load_humanoid
+
+    if args.command == "plan":
+        from .sequence import plan
+
+        scenario = scenarios.load(args.scenario, seed=args.seed)
+        e_max = float(scenario.parameters.get("e_max", 0.0)) if args.e_max is None else args.e_max
+        print("loading the robot ...", file=sys.stderr, flush=True)
+        robot = load_humanoid()
+        result = plan(scenario, robot, method=args.method, e_max=e_max, seed=args.seed, progress=True)
+        out = args.output or Path("out") / f"{scenario.name}_plan.json"
+        result.save(out)
+        print(_summary(result, scenario))
+        print(f"wrote {out}")
+        if args.view:
+            print("the meshcat viewer is not available yet (see the open viewer issue)", file=sys.stderr)
+        return 0 if result.success else 1
+    if args.command == "check":
+        from .check import check_plan
+        from .plan import Plan
+
+        robot = load_humanoid()
+        report = check_plan(Plan.load(args.plan, nq=robot.model.nq), robot)
+        for problem in report.problems:
+            print(problem)
+        print(f"{args.plan}: {report.states} states, {'valid' if report.ok else f'{len(report.problems)} problem(s)'}")
+        return 0 if report.ok else 1
+    if args.command == "test3":
+        from .test3 import run_test3
+
+        run_test3(args.seeds, args.method, args.out, jobs=args.jobs)
+        return 0
+    return 2
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
