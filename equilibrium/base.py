@@ -160,7 +160,7 @@ class IncrementalTest(BaseTest):
         Empty region: (0, 2). Unbounded: clipped to the square of half width
         ``REGION_HALF_WIDTH`` (m) around the contacts' centroid.
         """
-        for _ in range(50 * self.MAX_ITERATIONS):
+        for _ in range(5 * self.MAX_ITERATIONS):
             if self.empty:
                 return np.zeros((0, 2))
             poly = self._converged_polygon()

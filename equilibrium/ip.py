@@ -16,11 +16,12 @@ import numpy as np
 from ._lp import INFEASIBLE, OPTIMAL, solve_lp
 from .base import REGION_HALF_WIDTH, REGION_TOLERANCE, IncrementalTest
 from .errors import SolverError
-from .polygon import box, contains, convex_hull, edge_halfplanes, from_halfplanes, nearest_point
+from .polygon import box, contains, convex_hull, from_halfplanes, nearest_point
 from .problem import EquilibriumProblem
 
-#: ``support_polygon`` stops when every outer vertex is this close (m) to the inner set.
-POLYGON_TOLERANCE = 1e-7
+#: ``support_polygon`` stops when every outer vertex is this close (m) to the inner set;
+#: above the accuracy of the LP optima (HiGHS' feasibility tolerance is 1e-7).
+POLYGON_TOLERANCE = 1e-6
 _INITIAL_ANGLES = np.deg2rad([90.0, 210.0, 330.0])
 
 
@@ -68,14 +69,17 @@ class IPTest(IncrementalTest):
         return (c @ np.array(self._A).T - np.array(self._b)).max(axis=1)
 
     def _refine(self, c: np.ndarray) -> bool:
-        if len(self._inner) >= 3:
-            A, b = edge_halfplanes(self._inner)
-            a = A[np.argmax(A @ c - b)]
-        else:
-            a = c - nearest_point(self._inner, c)
-            a = a / np.linalg.norm(a)
-        self._cut(a)
-        return True
+        # the line through the inner point nearest to c, normal to (c - that point), separates
+        # c from the inner approximation (the paper's "line separating c and Y_in"); unlike the
+        # most violated inner edge, it cannot stall on an edge collinear with a true edge of Y
+        a = c - nearest_point(self._inner, c)
+        norm = np.linalg.norm(a)
+        if norm <= REGION_TOLERANCE:
+            return False
+        before = (len(self._A), len(self._inner))
+        self._cut(a / norm)
+        stalled = np.allclose(self._A[-1], self._A[-2]) if len(self._A) >= 2 else False
+        return not (stalled and len(self._inner) == before[1] and abs(self._b[-1] - self._b[-2]) <= REGION_TOLERANCE)
 
     def _in_inner(self, c: np.ndarray) -> np.ndarray:
         return np.zeros(len(c), dtype=bool) if self.empty else contains(self._inner, c, REGION_TOLERANCE)
@@ -93,5 +97,6 @@ class IPTest(IncrementalTest):
         return self._inner if len(self._far) == 0 else None
 
     def _refine_polygon(self) -> bool:
+        before = (len(self._A), len(self._inner))
         self._resolve(self._far[0])
-        return True
+        return (len(self._A), len(self._inner)) != before

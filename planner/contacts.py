@@ -31,7 +31,10 @@ def project(robot: Humanoid, limb: str, surface: Surface, point: np.ndarray, hea
     frame = oriented_frame(n, heading)
     # keep the contact patch inside the face: shrink the allowed area by the patch's extent
     local = R.T @ (p - surface.top_center)
-    extent = np.abs((L.contact_points @ frame.T) @ R)[:, :2].max(axis=0)
+    if L.kind == "foot":
+        extent = np.abs((L.contact_points @ frame.T) @ R)[:, :2].max(axis=0)
+    else:  # a hand may turn about the normal: keep its whole patch in, whatever the turn
+        extent = np.full(2, np.linalg.norm(L.contact_points, axis=1).max())
     half = np.maximum(np.asarray(surface.size[:2]) / 2 - extent - 1e-3, 0.0)
     local[:2] = np.clip(local[:2], -half, half)
     p = surface.top_center + R @ np.array([local[0], local[1], 0.0])

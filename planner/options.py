@@ -25,6 +25,8 @@ class PlannerOptions:
         max_key_pose_attempts: contact changes tried at the final pose to reach the goal (6).
         goal_tolerance: the plan succeeds when both feet are within this of the goal's xy, m (0.35).
         max_foot_distance: largest horizontal distance between two feet contacts, m (0.45).
+        search_budget: contact changes explored (depth-first with backtracking) before the
+            search gives up (default 80).
         limbs: the limbs the planner may move.
     """
 
@@ -40,6 +42,7 @@ class PlannerOptions:
     max_key_pose_attempts: int = 6
     goal_tolerance: float = 0.35
     max_foot_distance: float = 0.45
+    search_budget: int = 80
     limbs: tuple[str, ...] = ("left_leg", "right_leg", "left_arm", "right_arm")
 
     def __post_init__(self) -> None:
@@ -54,7 +57,14 @@ class PlannerOptions:
             v = getattr(self, name)
             if not (isinstance(v, (int, float)) and v > 0):
                 raise ValueError(f"{name} must be a number > 0 (m), got {v!r}")
-        for name in ("rrt_iterations", "shortcut_tries", "db_samples", "candidates", "max_key_pose_attempts"):
+        for name in (
+            "rrt_iterations",
+            "shortcut_tries",
+            "db_samples",
+            "candidates",
+            "max_key_pose_attempts",
+            "search_budget",
+        ):
             v = getattr(self, name)
             if not isinstance(v, int) or isinstance(v, bool) or v < 1:
                 raise ValueError(f"{name} must be an integer >= 1, got {v!r}")

@@ -35,8 +35,6 @@ from .stability import Stability
 _AHEAD = 0.10
 #: projected targets closer than this (m) count as the same candidate
 _DISTINCT = 0.03
-#: contact changes explored (depth-first, with backtracking) before giving up
-_SEARCH_BUDGET = 400
 _NOMINAL_LATERAL = {"left_leg": 0.085, "right_leg": -0.085, "left_arm": 0.25, "right_arm": -0.25}
 
 
@@ -333,7 +331,7 @@ class Planner:
         self.schedule = poses + [poses[-1]] * self.options.max_key_pose_attempts
         self.n_poses = len(poses)
         self.goal = np.array(self.scenario.goal.position[:2])
-        self.budget = _SEARCH_BUDGET
+        self.budget = self.options.search_budget
         self.t_start = t_start
         rest = self._search(q, contacts, 0, 0)
         if rest is not None:

@@ -27,6 +27,7 @@ class Stability:
         self.region_method = method if method in POLYGON_METHODS else "pp"
         self.tests = 0
         self.configurations = 0
+        self.region_fallbacks = 0
         self.seconds = 0.0
 
     @staticmethod
@@ -64,13 +65,12 @@ class Stability:
         """The (robust) support section of ``contacts`` (world xy, ccw), by ``method`` or the
         region method."""
         cs = self.contact_set(contacts)
+        kwargs = dict(mass=self.mass, generators=self.generators, e_max=self.e_max)
         try:
-            test = eq.make_test(
-                method or self.region_method, cs, mass=self.mass, generators=self.generators, e_max=self.e_max
-            )
-        except eq.NotQuasiFlatError:
-            test = eq.make_test("pp", cs, mass=self.mass, generators=self.generators, e_max=self.e_max)
-        return test.support_polygon()
+            return eq.make_test(method or self.region_method, cs, **kwargs).support_polygon()
+        except (eq.NotQuasiFlatError, eq.SolverError):  # qf refuses the set / ip, ipr did not converge
+            self.region_fallbacks += 1
+            return eq.make_test("pp", cs, **kwargs).support_polygon()
 
     def border_distance(self, contacts: dict[str, Contact], com: np.ndarray) -> float:
         """Signed distance (m) of the CoM's xy to the border of the robust section, > 0 inside."""

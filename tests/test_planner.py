@@ -1,0 +1,147 @@
+"""The contact planner: valid plans, determinism, every method, plan files, failures."""
+
+import json
+
+import numpy as np
+import pytest
+
+import equilibrium as eq
+import planner
+import scenarios as sc
+from planner.check import check_plan
+from robots import load_humanoid
+
+SMALL = planner.PlannerOptions(db_samples=3000, candidates=15, search_budget=30)
+
+
+@pytest.fixture(scope="module")
+def robot():
+    return load_humanoid()
+
+
+def flat_walk(length=0.6):
+    """A small scenario: flat ground, walk ``length`` m forward."""
+    ground = sc.Surface("ground", "ground", (0.5, 0.0, -0.05), (3.0, 2.0, 0.1), (0.0, 0.0, 0.0), 0.6, (0.6, 0.6, 0.6))
+    return sc.Scenario(
+        "flat",
+        (ground,),
+        sc.Pose((0.0, 0.0, 0.9265)),
+        sc.Pose((length, 0.0, 0.9265)),
+        {"generators": 4, "e_max": 5.0, "root_height": 0.9265},
+        "flat ground",
+    )
+
+
+@pytest.fixture(scope="module")
+def rubble_plan(robot):
+    return planner.plan(sc.rubble(0), robot, method="lp", e_max=12.0, seed=0)
+
+
+def test_rubble_plan_is_valid_and_robust(rubble_plan, robot):
+    assert rubble_plan.success, rubble_plan.reason
+    report = check_plan(rubble_plan, robot)
+    assert report.ok, report.problems
+    assert all(s.robust for s in rubble_plan.states)
+    assert min(s.robustness for s in rubble_plan.states) >= 12.0 - 1e-6
+    scenario = sc.rubble(0)
+    feet = [s.contacts[s.moving].surface for s in rubble_plan.states if s.kind == "place" and "leg" in s.moving]
+    assert feet and all(scenario.surface(f).inclination_deg < 17.5 for f in feet)
+    assert any(f.startswith("block") for f in feet)  # it crossed the blocks, not around them
+
+
+def test_same_seed_same_plan(robot):
+    a = planner.plan(flat_walk(), robot, method="lp", e_max=5.0, seed=3, options=SMALL)
+    b = planner.plan(flat_walk(), robot, method="lp", e_max=5.0, seed=3, options=SMALL)
+    assert a.success
+    assert len(a.states) == len(b.states)
+    # the same decisions; configurations equal up to floating-point noise of the BLAS/QP kernels
+    assert [(x.kind, x.moving, {k: c.surface for k, c in x.contacts.items()}) for x in a.states] == [
+        (y.kind, y.moving, {k: c.surface for k, c in y.contacts.items()}) for y in b.states
+    ]
+    assert max(float(np.abs(x.q - y.q).max()) for x, y in zip(a.states, b.states, strict=True)) < 1e-9
+
+
+@pytest.mark.parametrize("method", eq.available_methods())
+def test_every_method_drives_the_planner(robot, method):
+    p = planner.plan(flat_walk(0.4), robot, method=method, e_max=5.0, seed=1, options=SMALL)
+    assert p.success, (method, p.reason)
+    assert p.settings["method"] == method
+    assert check_plan(p, robot).ok
+
+
+def test_plan_file_round_trip(tmp_path, rubble_plan, robot):
+    path = rubble_plan.save(tmp_path / "plan.json")
+    back = planner.Plan.load(path, nq=robot.model.nq)
+    assert back.to_dict() == json.loads(path.read_text())
+    assert back.to_dict() == json.loads(json.dumps(rubble_plan.to_dict()))
+    assert check_plan(back, robot).ok
+
+
+@pytest.mark.parametrize(
+    "mutate, match",
+    [
+        (lambda d: d.__setitem__("version", 9), "version: expected 1"),
+        (lambda d: d.pop("states"), r"missing field\(s\) \['states'\]"),
+        (lambda d: d["states"][0].__setitem__("q", [0.0] * 5), r"states\[0\].q: expected finite numbers of shape"),
+        (lambda d: d["states"][0]["contacts"]["left_leg"].__setitem__("surface", "lava"), "no surface 'lava'"),
+        (lambda d: d["robot"].__setitem__("nq", 12), "robot.nq"),
+        (lambda d: d["settings"].__setitem__("generators", 2), "settings.generators"),
+        (lambda d: d["scenario"]["surfaces"][0].__setitem__("size", [1, -1, 1]), r"surfaces\[0\].size\[1\]"),
+        (lambda d: d["states"][0].__setitem__("kind", "jump"), r"states\[0\].kind"),
+    ],
+)
+def test_malformed_plan_files_are_refused(tmp_path, rubble_plan, robot, mutate, match):
+    doc = json.loads(json.dumps(rubble_plan.to_dict()))
+    mutate(doc)
+    path = tmp_path / "bad.json"
+    path.write_text(json.dumps(doc))
+    with pytest.raises(planner.PlanFileError, match=match):
+        planner.Plan.load(path, nq=robot.model.nq)
+
+
+def test_unreachable_goal_is_a_failure_result(robot):
+    s = flat_walk()
+    far = sc.Scenario("island", s.surfaces, s.start, sc.Pose((9.0, 0.0, 0.9265)), s.parameters, "goal off the ground")
+    p = planner.plan(far, robot, method="lp", e_max=0.0, seed=0, options=SMALL)
+    assert p.status == "failure"
+    assert "root path" in p.reason
+
+
+def test_check_detects_a_broken_plan(rubble_plan, robot):
+    bad_state = rubble_plan.states[3]
+    q = bad_state.q.copy()
+    q[2] -= 0.05  # sink the robot: contacts off their surfaces
+    broken = planner.Plan(
+        rubble_plan.status,
+        rubble_plan.reason,
+        (
+            *rubble_plan.states[:3],
+            planner.State(
+                bad_state.kind,
+                bad_state.moving,
+                q,
+                bad_state.com,
+                bad_state.contacts,
+                bad_state.robustness,
+                bad_state.border_distance,
+                bad_state.robust,
+            ),
+        ),
+        rubble_plan.scenario,
+        rubble_plan.settings,
+        rubble_plan.stats,
+    )
+    report = check_plan(broken, robot)
+    assert not report.ok
+    assert any("state 3" in p for p in report.problems)
+
+
+def test_bad_arguments(robot):
+    with pytest.raises(eq.UnknownMethodError):
+        planner.plan(flat_walk(), robot, method="magic", options=SMALL)
+    with pytest.raises(ValueError, match="e_max"):
+        planner.plan(flat_walk(), robot, e_max=-1.0, options=SMALL)
+    with pytest.raises(TypeError, match="seed"):
+        planner.plan(flat_walk(), robot, seed=1.5, options=SMALL)
+    with pytest.raises(ValueError, match="search_budget"):
+        planner.PlannerOptions(search_budget=0)
