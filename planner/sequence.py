@@ -169,6 +169,17 @@ class Planner:
         score = -2.0 * np.abs(ahead - _AHEAD) - 1.0 * np.abs(lateral - _NOMINAL_LATERAL[limb]) - 3.0 * cands.distance
         if old is not None:
             score[(cands.position - old.position) @ heading < 0.05] -= 10.0  # prefer forward steps
+        # on narrow treads (shallower than a foot and a half along the heading) prefer the
+        # middle: a foot at the riser puts the knee into the next step
+        centres = np.array([sf.top_center for sf in cands.surface]).reshape(-1, 3)
+        depth = np.array(
+            [
+                max(abs(sf.rotation[:, 0] @ heading) * sf.size[0], abs(sf.rotation[:, 1] @ heading) * sf.size[1])
+                for sf in cands.surface
+            ]
+        )
+        narrow = depth < 0.36
+        score[narrow] -= 0.3 * np.abs((cands.position[narrow] - centres[narrow]) @ heading) / (depth[narrow] / 2)
         feet = [c.position for k, c in remaining.items() if self.robot.limbs[k].kind == "foot"]
         if L.kind == "foot" and feet:  # cheap pre-filter on the unprojected positions
             gap = np.max([np.linalg.norm((cands.position - f)[:, :2], axis=1) for f in feet], axis=0)
@@ -176,7 +187,7 @@ class Planner:
         order = [j for j in np.argsort(-score, kind="stable") if np.isfinite(score[j])]
         self.timers.add("candidates", t0)
         com_xy = self.robot.com(q)[:2]
-        fallback = []
+        fallback, second = [], []
         tried: list[np.ndarray] = []
         attempts = 0
         for j in order:
@@ -212,22 +223,26 @@ class Planner:
                 self.counts["place_collision"] += 1
                 continue
             com = self.robot.com(r.q)
-            if not self._liftable(contacts, limb, pose, yaw):
-                self.counts["place_dead_end"] += 1
-                continue
-            if self._stable(contacts, com):
-                yield r.q, contacts, True
-                continue
-            shifted = self._recentre(r.q, contacts)
-            if shifted is not None:
-                yield shifted, contacts, True
+            q_ok = r.q if self._stable(contacts, com) else self._recentre(r.q, contacts)
+            if q_ok is not None:
+                if not self._supportable(contacts, limb, pose, yaw):
+                    self.counts["place_dead_end"] += 1
+                elif self._liftable(q_ok, contacts, limb, pose, yaw):
+                    yield q_ok, contacts, True
+                else:  # kept for later: the next move may be another limb's
+                    second.append((q_ok, contacts))
                 continue
             self.counts["place_not_robust"] += 1
             rob = self.stability.robustness(contacts, com)
             if rob >= 0:
                 fallback.append((rob, r.q, contacts))
+        for q_s, contacts_s in second:
+            yield q_s, contacts_s, True
         for _, q_f, contacts_f in sorted(fallback, key=lambda t: -t[0]):
-            yield q_f, contacts_f, False
+            if self._supportable(contacts_f, limb, pose, yaw):
+                yield q_f, contacts_f, False
+            else:
+                self.counts["place_dead_end"] += 1
 
     def _recentre(self, q, contacts):
         """Move the CoM to the centre of the (robust) section of ``contacts``, contacts kept;
@@ -243,18 +258,25 @@ class Planner:
             return r.q
         return None
 
-    def _liftable(self, contacts, placed, pose, yaw) -> bool:
-        """Look-ahead of one step: the foot that moves next (the most behind other than
-        ``placed``) can be lifted, i.e. the other contacts keep a non-empty (robust)
-        support section."""
+    def _next_foot(self, contacts, placed, pose, yaw):
         heading = np.array([np.cos(yaw), np.sin(yaw), 0.0])
         feet = [x for x in contacts if x != placed and self.robot.limbs[x].kind == "foot"]
-        if not feet:
+        return min(feet, key=lambda x: (contacts[x].position - pose) @ heading) if feet else None
+
+    def _liftable(self, q, contacts, placed, pose, yaw) -> bool:
+        """Kinematic look-ahead: the foot that moves next (the most behind other than
+        ``placed``) can be lifted from ``q`` (IK, collisions, equilibrium)."""
+        nxt = self._next_foot(contacts, placed, pose, yaw)
+        return nxt is None or self._lift(nxt, q, contacts) is not None
+
+    def _supportable(self, contacts, placed, pose, yaw) -> bool:
+        """Static look-ahead: without the next foot, the contacts keep a non-empty (robust)
+        support section."""
+        nxt = self._next_foot(contacts, placed, pose, yaw)
+        if nxt is None:
             return True
-        nxt = min(feet, key=lambda x: (contacts[x].position - pose) @ heading)
-        rest = {k: c for k, c in contacts.items() if k != nxt}
         t0 = time.perf_counter()
-        poly = self.stability.support_polygon(rest, method="pp")
+        poly = self.stability.support_polygon({k: c for k, c in contacts.items() if k != nxt}, method="pp")
         self.timers.add("equilibrium", t0)
         return len(poly) >= 3
 
@@ -272,14 +294,22 @@ class Planner:
         for q_new, new_contacts, robust in self._placements(limb, q, remaining, pose, yaw, contacts.get(limb)):
             yield head + [self._state("place", limb, q_new, new_contacts, robust)]
 
-    def _limb_order(self, contacts, pose, yaw):
+    def _limb_order(self, contacts, pose, yaw, last=None):
+        """Limbs to try: held feet that are behind, held hands behind, the other held limbs,
+        then free limbs (a hand is added when the feet cannot move: with a hand fixed on the
+        rail, lifting a foot is often out of the arm's reach); the limb that moved last goes
+        before the free limbs (it rarely needs to move twice)."""
         heading = np.array([np.cos(yaw), np.sin(yaw), 0.0])
         limbs = [x for x in self.options.limbs if x in self.robot.limbs]
-        free = [x for x in limbs if x not in contacts]
         held = sorted((x for x in limbs if x in contacts), key=lambda x: (contacts[x].position - pose) @ heading)
         behind = [x for x in held if (contacts[x].position - pose) @ heading < 0.05]
-        rest = [x for x in held if x not in behind]
-        return behind + free + rest
+        feet = [x for x in behind if self.robot.limbs[x].kind == "foot"]
+        order = feet + [x for x in behind if x not in feet]
+        order += [x for x in held if x not in order]
+        if last in order:
+            order.remove(last)
+            order.append(last)
+        return order + [x for x in limbs if x not in contacts]
 
     # -- the whole plan ------------------------------------------------------------------------------
     def run(self) -> Plan:
@@ -368,7 +398,8 @@ class Planner:
         pose, yaw = self.schedule[k]
         t_pose = time.perf_counter()
         self.counts["key_poses"] += 1
-        for limb in self._limb_order(contacts, pose, yaw):
+        last = prefix[-1].moving if prefix else None
+        for limb in self._limb_order(contacts, pose, yaw, last):
             for new_states in self._steps(limb, q, contacts, pose, yaw):
                 self.budget -= 1
                 self.key_pose_seconds.append(time.perf_counter() - t_pose)

@@ -142,8 +142,8 @@ def stairs() -> Scenario:
     return Scenario(
         name="stairs",
         surfaces=tuple(surfaces),
-        start=Pose((0.0, -0.8, ROOT_HEIGHT), 0.0),
-        goal=Pose((1.9, -0.8, 0.60 + ROOT_HEIGHT), 0.0),
+        start=Pose((0.0, -0.7, ROOT_HEIGHT), 0.0),
+        goal=Pose((1.9, -0.7, 0.60 + ROOT_HEIGHT), 0.0),
         parameters={"generators": 4, "e_max": 10.0, "root_height": ROOT_HEIGHT},
         description="three 0.15 m steps of 0.30 m tread, landing at 0.60 m, handrail inclined 27 deg at y = -1.2 m",
     )

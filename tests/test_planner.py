@@ -145,3 +145,11 @@ def test_bad_arguments(robot):
         planner.plan(flat_walk(), robot, seed=1.5, options=SMALL)
     with pytest.raises(ValueError, match="search_budget"):
         planner.PlannerOptions(search_budget=0)
+
+
+@pytest.mark.parametrize("e_max", [0.0, 10.0])
+def test_stairs_plans_are_valid(robot, e_max):
+    p = planner.plan(sc.stairs(), robot, method="lp", e_max=e_max, seed=0)
+    assert p.success, p.reason
+    assert check_plan(p, robot).ok
+    assert p.states[-1].contacts["left_leg"].surface == "landing"

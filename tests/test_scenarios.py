@@ -189,6 +189,6 @@ def test_robot_stands_collision_free_at_start(name, ground):
     q[:2] = s.start.position[:2]
     cc = CollisionChecker(robot, s.obstacles())
     assert cc.colliding_pairs(q, ignore=[("left_leg", ground), ("right_leg", ground)]) == []
-    q[:2] = (1.0, -0.8) if name == "stairs" else (0.55, 0.0)  # feet sunk into a step / a block
+    q[:2] = (1.0, -0.7) if name == "stairs" else (0.55, 0.0)  # feet sunk into a step / a block
     hits = cc.colliding_pairs(q, ignore=[("left_leg", ground), ("right_leg", ground)])
     assert any(b.startswith("env:step") or b.startswith("env:block") for _, b in hits)
