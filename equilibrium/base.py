@@ -130,6 +130,9 @@ class IncrementalTest(BaseTest):
         super().__init__(problem)
         self.lp_count = 0
         self.fallbacks = 0
+        #: set when the LP solver failed (HiGHS "solve error" on a degenerate set): every
+        #: verdict is then the exact LP's
+        self.solver_failed = False
         self._d = problem.wrench(np.zeros((1, 2)))[0]  # d - A l (scaled): w0 at c = origin
 
     def _refine(self, rel_xy: np.ndarray) -> bool:  # pragma: no cover - abstract
@@ -141,7 +144,11 @@ class IncrementalTest(BaseTest):
                 return False
             if self._in_inner(c[None])[0]:
                 return True
-            if not self._refine(c):
+            try:
+                if not self._refine(c):
+                    break
+            except SolverError:
+                self.solver_failed = True
                 break
         self.fallbacks += 1
         return bool(self._lp_decide(c[None])[0])
@@ -161,6 +168,8 @@ class IncrementalTest(BaseTest):
         ``REGION_HALF_WIDTH`` (m) around the contacts' centroid.
         """
         for _ in range(5 * self.MAX_ITERATIONS):
+            if self.solver_failed:
+                break
             if self.empty:
                 return np.zeros((0, 2))
             poly = self._converged_polygon()
@@ -177,6 +186,9 @@ class IncrementalTest(BaseTest):
         raise NotImplementedError
 
     def _decide(self, rel_xy: np.ndarray) -> np.ndarray:
+        if self.solver_failed:
+            self.fallbacks += len(rel_xy)
+            return self._lp_decide(rel_xy)
         out = np.zeros(len(rel_xy), dtype=bool)
         far = outside_region_box(rel_xy)
         if np.any(far):

@@ -37,9 +37,12 @@ class IPTest(IncrementalTest):
         self._A: list[np.ndarray] = []
         self._b: list[float] = []
         self._inner = np.zeros((0, 2))
-        for t in _INITIAL_ANGLES:
-            if not self._cut(np.array([np.cos(t), np.sin(t)])):
-                break
+        try:
+            for t in _INITIAL_ANGLES:
+                if not self._cut(np.array([np.cos(t), np.sin(t)])):
+                    break
+        except SolverError:
+            self.solver_failed = True
 
     def _cut(self, a: np.ndarray) -> bool:
         """One LP (10) in direction ``a``; False when the section is empty."""

@@ -48,10 +48,13 @@ class IPRTest(IncrementalTest):
         super().__init__(problem)
         self.boxed = False
         try:
-            self._reset()
-        except _Unbounded:
-            self.boxed = True
-            self._reset()
+            try:
+                self._reset()
+            except _Unbounded:
+                self.boxed = True
+                self._reset()
+        except SolverError:
+            self.solver_failed = True
 
     # -- the support function ------------------------------------------------------------
     def _support(self, a: np.ndarray) -> float | None:

@@ -139,3 +139,21 @@ def test_planner_double_support_regression(method):
     if method in eq.base.POLYGON_METHODS:
         poly = test.support_polygon()
         assert eq.polygon.signed_distance(poly, np.array([com[:2]]))[0] < -0.03
+
+
+@pytest.mark.parametrize("method", ["ip", "ipr"])
+def test_lp_solver_failure_falls_back_to_the_exact_lp(method, monkeypatch):
+    """HiGHS can return "solve error" on degenerate sets: the verdicts are then the LP's."""
+    import equilibrium.ip
+    import equilibrium.ipr
+
+    def broken(*args, **kwargs):
+        raise eq.SolverError("LP solver failed: (HiGHS Status 4: Solve error)")
+
+    monkeypatch.setattr(getattr(equilibrium, method), "solve_lp", broken)
+    feet = [[0.1, 0.05, 0], [0.1, -0.05, 0], [-0.1, 0.05, 0], [-0.1, -0.05, 0]]
+    test = eq.make_test(method, flat(feet, 0.5), mass=MASS)
+    coms = np.array([[0.0, 0.0, 1.0], [0.3, 0.0, 1.0], [0.09, 0.04, 1.0]])
+    assert test.solver_failed
+    assert test.are_stable(coms).tolist() == [True, False, True]
+    assert test.fallbacks == 3
