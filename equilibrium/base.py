@@ -8,6 +8,7 @@ import numpy as np
 
 from ._validate import float_array
 from .errors import SolverError
+from .polygon import EDGE_TOLERANCE, convex_hull, dedupe
 from .problem import FEASIBILITY_TOLERANCE, EquilibriumProblem
 
 #: Region methods decide CoMs within this half width (m) of the contacts' centroid;
@@ -173,8 +174,8 @@ class IncrementalTest(BaseTest):
             if self.empty:
                 return np.zeros((0, 2))
             poly = self._converged_polygon()
-            if poly is not None:
-                return poly + self.problem.origin[:2]
+            if poly is not None:  # ccw, near-coincident vertices merged
+                return dedupe(convex_hull(poly), EDGE_TOLERANCE) + self.problem.origin[:2]
             if not self._refine_polygon():
                 break
         raise SolverError(f"{self.name}: support polygon did not converge (degenerate section?)")
