@@ -92,4 +92,5 @@ def _plot(out_dir: Path, contacts: ContactSet, coms: np.ndarray, polygons: dict,
     fig.savefig(tmp, dpi=110, bbox_inches="tight")
     plt.close(fig)
     os.replace(tmp, path)
+    os.chmod(path, 0o644)  # mkstemp creates 0600
     return path

@@ -110,8 +110,7 @@ def signed_distance(vertices: np.ndarray, points: np.ndarray) -> np.ndarray:
     distance, >= 0. An empty set gives +inf.
     """
     points = np.atleast_2d(points)
-    # the hull of the vertices: robust to near-coincident vertices whose order is noise
-    vertices = dedupe(convex_hull(vertices) if len(vertices) >= 3 else vertices, EDGE_TOLERANCE)
+    vertices = dedupe(vertices, EDGE_TOLERANCE)
     n = len(vertices)
     if n == 0:
         return np.full(len(points), np.inf)

@@ -136,6 +136,7 @@ class Plan:
                 json.dump(self.to_dict(), fh)
                 fh.write("\n")
             os.replace(tmp, path)
+            os.chmod(path, 0o644)  # mkstemp creates 0600
         except BaseException:
             Path(tmp).unlink(missing_ok=True)
             raise

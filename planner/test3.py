@@ -161,6 +161,7 @@ def _plot(out: Path, name: str, runs: dict) -> Path:
     fig.savefig(tmp, dpi=100, bbox_inches="tight")
     plt.close(fig)
     os.replace(tmp, path)
+    os.chmod(path, 0o644)  # mkstemp creates 0600
     return path
 
 
@@ -204,5 +205,6 @@ def run_test3(seeds: int, method: str, out: Path, jobs: int = 2, scenario_names=
     with os.fdopen(fd, "w") as fh:
         json.dump(report, fh, indent=1, default=float)
     os.replace(tmp, path)
+    os.chmod(path, 0o644)  # mkstemp creates 0600
     print(f"wrote {path}")
     return report

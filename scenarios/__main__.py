@@ -45,6 +45,7 @@ def top_view(scenario, path: Path) -> Path:
     fig.savefig(tmp, dpi=110, bbox_inches="tight")
     plt.close(fig)
     os.replace(tmp, path)
+    os.chmod(path, 0o644)  # mkstemp creates 0600
     return path
 
 

@@ -252,6 +252,7 @@ class Scenario:
                 json.dump(self.to_dict(), fh, indent=1)
                 fh.write("\n")
             os.replace(tmp, path)
+            os.chmod(path, 0o644)  # mkstemp creates 0600
         except BaseException:
             Path(tmp).unlink(missing_ok=True)
             raise
