@@ -6,8 +6,6 @@ the right one on a block 10 cm higher tilted by 15 degrees, mu = 0.6, mass 58 kg
 
 from __future__ import annotations
 
-import os
-import tempfile
 import time
 from pathlib import Path
 
@@ -15,6 +13,7 @@ import numpy as np
 
 from .contacts import ContactSet
 from .errors import NotQuasiFlatError
+from .files import save_figure_atomic
 from .registry import available_methods, make_test
 
 MASS = 58.0
@@ -62,10 +61,8 @@ def _plot(out_dir: Path, contacts: ContactSet, coms: np.ndarray, polygons: dict,
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from .registry import make_test as _make
-
     fig, ax = plt.subplots(figsize=(6, 6))
-    socp = _make("socp", contacts, mass=MASS)
+    socp = make_test("socp", contacts, mass=MASS)
     xs = np.linspace(-0.25, 0.45, 36)
     ys = np.linspace(-0.35, 0.35, 36)
     grid = np.array([[x, y, 0.8] for x in xs for y in ys])
@@ -85,12 +82,4 @@ def _plot(out_dir: Path, contacts: ContactSet, coms: np.ndarray, polygons: dict,
     ax.set_ylabel("y [m]")
     ax.set_title("Support section: flat left foot, right foot +10 cm, tilted 15 deg")
     ax.legend(loc="lower left", fontsize=8)
-    out_dir.mkdir(parents=True, exist_ok=True)
-    path = out_dir / "support_regions.png"
-    fd, tmp = tempfile.mkstemp(dir=out_dir, suffix=".png")
-    os.close(fd)
-    fig.savefig(tmp, dpi=110, bbox_inches="tight")
-    plt.close(fig)
-    os.replace(tmp, path)
-    os.chmod(path, 0o644)  # mkstemp creates 0600
-    return path
+    return save_figure_atomic(fig, out_dir / "support_regions.png", dpi=110)

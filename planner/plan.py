@@ -19,11 +19,12 @@ from __future__ import annotations
 import json
 import math
 import os
-import tempfile
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
+
+from equilibrium.files import write_text_atomic
 
 from .errors import PlanFileError
 
@@ -128,19 +129,7 @@ class Plan:
 
     def save(self, path: str | os.PathLike) -> Path:
         """Write the plan as JSON atomically (temporary file, then rename)."""
-        path = Path(path)
-        path.parent.mkdir(parents=True, exist_ok=True)
-        fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-        try:
-            with os.fdopen(fd, "w") as fh:
-                json.dump(self.to_dict(), fh)
-                fh.write("\n")
-            os.replace(tmp, path)
-            os.chmod(path, 0o644)  # mkstemp creates 0600
-        except BaseException:
-            Path(tmp).unlink(missing_ok=True)
-            raise
-        return path
+        return write_text_atomic(path, json.dumps(self.to_dict()) + "\n")
 
     @staticmethod
     def load(path: str | os.PathLike, nq: int | None = None) -> Plan:

@@ -3,14 +3,14 @@
 from __future__ import annotations
 
 import json
-import os
 import sys
-import tempfile
 import time
 from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
 import numpy as np
+
+from equilibrium.files import save_figure_atomic, write_text_atomic
 
 RED_DEG = 17.5  # blocks steeper than this are the red (20 degree) ones
 
@@ -155,14 +155,7 @@ def _plot(out: Path, name: str, runs: dict) -> Path:
         ax.set_ylabel("states")
         ax.legend()
     fig.suptitle(f"Test 3, {name}")
-    path = out / f"test3_{name}.png"
-    fd, tmp = tempfile.mkstemp(dir=out, suffix=".png")
-    os.close(fd)
-    fig.savefig(tmp, dpi=100, bbox_inches="tight")
-    plt.close(fig)
-    os.replace(tmp, path)
-    os.chmod(path, 0o644)  # mkstemp creates 0600
-    return path
+    return save_figure_atomic(fig, out / f"test3_{name}.png", dpi=100)
 
 
 def run_test3(seeds: int, method: str, out: Path, jobs: int = 2, scenario_names=("rubble", "stairs")) -> dict:
@@ -200,11 +193,6 @@ def run_test3(seeds: int, method: str, out: Path, jobs: int = 2, scenario_names=
         }
         print(table(name, summary, e_of[name]))
         print(f"wrote {_plot(out, name, results[name])}")
-    path = out / "test3.json"
-    fd, tmp = tempfile.mkstemp(dir=out, suffix=".json")
-    with os.fdopen(fd, "w") as fh:
-        json.dump(report, fh, indent=1, default=float)
-    os.replace(tmp, path)
-    os.chmod(path, 0o644)  # mkstemp creates 0600
+    path = write_text_atomic(out / "test3.json", json.dumps(report, indent=1, default=float))
     print(f"wrote {path}")
     return report

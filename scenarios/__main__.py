@@ -3,9 +3,9 @@
 from __future__ import annotations
 
 import argparse
-import os
-import tempfile
 from pathlib import Path
+
+from equilibrium.files import save_figure_atomic
 
 
 def top_view(scenario, path: Path) -> Path:
@@ -39,14 +39,7 @@ def top_view(scenario, path: Path) -> Path:
     ax.set_xlabel("x [m]")
     ax.set_ylabel("y [m]")
     ax.set_title(f"{scenario.name}: {scenario.description}", fontsize=8)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, suffix=".png")
-    os.close(fd)
-    fig.savefig(tmp, dpi=110, bbox_inches="tight")
-    plt.close(fig)
-    os.replace(tmp, path)
-    os.chmod(path, 0o644)  # mkstemp creates 0600
-    return path
+    return save_figure_atomic(fig, path, dpi=110)
 
 
 def main(argv: list[str] | None = None) -> int:
