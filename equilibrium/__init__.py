@@ -22,8 +22,9 @@ from .problem import EquilibriumProblem
 from .qf import QFTest, is_quasi_flat
 from .registry import available_methods, make_test, register_method
 from .socp import SOCPTest
+from .sv import SVTest
 
-for _cls in (LPTest, PPTest, IPTest, IPRTest, QFTest, SOCPTest):
+for _cls in (LPTest, PPTest, IPTest, IPRTest, QFTest, SOCPTest, SVTest):
     register_method(_cls.name, _cls)
 del _cls
 

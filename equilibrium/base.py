@@ -19,9 +19,9 @@ REGION_HALF_WIDTH = 100.0
 REGION_TOLERANCE = 1e-9
 
 #: Methods that implement ``robustness``; named in the NotImplementedError of the others.
-ROBUSTNESS_METHODS = ("lp", "pp", "socp")
+ROBUSTNESS_METHODS = ("lp", "pp", "socp", "sv")
 #: Methods that build a support polygon.
-POLYGON_METHODS = ("pp", "ip", "ipr", "qf")
+POLYGON_METHODS = ("pp", "ip", "ipr", "qf", "sv")
 
 
 @runtime_checkable

@@ -1,4 +1,4 @@
-"""Support polygons: exact against the reference LP, equal across pp / ip / ipr."""
+"""Support polygons: exact against the reference LP, equal across pp / ip / ipr / sv."""
 
 import numpy as np
 import pytest
@@ -30,18 +30,18 @@ CASES = [(i, m, e) for i in range(0, 24, 3) for m in (4, 8) for e in (0.0, 8.0)]
 
 
 @pytest.mark.parametrize("index, m, e", CASES)
-def test_pp_ip_ipr_polygons_are_the_section(index, m, e):
+def test_pp_ip_ipr_sv_polygons_are_the_section(index, m, e):
     _, case = battery(2, 12)[index]
     polys = {
         meth: eq.make_test(meth, case.contacts(), mass=MASS, generators=m, e_max=e).support_polygon()
-        for meth in ("pp", "ip", "ipr")
+        for meth in ("pp", "ip", "ipr", "sv")
     }
     if len(polys["pp"]) == 0:
-        assert len(polys["ip"]) == 0 and len(polys["ipr"]) == 0
+        assert len(polys["ip"]) == 0 and len(polys["ipr"]) == 0 and len(polys["sv"]) == 0
         return
     if len(polys["pp"]) >= 3:
         check_polygon_against_reference(case, m, e, polys["pp"])
-        for meth in ("ip", "ipr"):
+        for meth in ("ip", "ipr", "sv"):
             assert hausdorff(polys["pp"], polys[meth]) < 1e-6, meth
 
 
@@ -59,4 +59,5 @@ def test_pp_is_exact_where_cdd_drops_facets(m, case):
     poly = test.support_polygon()
     assert len(poly) >= 3
     check_polygon_against_reference(case, m, 0.0, poly)
-    assert hausdorff(poly, eq.make_test("ipr", case.contacts(), mass=MASS, generators=m).support_polygon()) < 1e-6
+    for meth in ("ipr", "sv"):
+        assert hausdorff(poly, eq.make_test(meth, case.contacts(), mass=MASS, generators=m).support_polygon()) < 1e-6
