@@ -2,7 +2,7 @@
 
 The functions are written with the subset of numpy that numba compiles, so the same
 source runs two ways: as plain Python (the reference, used by the tests) and compiled
-by :func:`compiled` (what the backends call). Problems here have 4 to 8 rows and at
+by :func:`compiled` (what the backends call; see ``_jit``). Problems here have 4 to 8 rows and at
 most a few hundred columns, where a generic LP solver spends its time in overhead.
 
 Tableau convention: constraint rows ``0 .. rows-1`` with the right-hand side in the
@@ -22,6 +22,8 @@ import functools
 import types
 
 import numpy as np
+
+from ._jit import jit
 
 #: Smallest tableau entry accepted as a pivot.
 PIVOT_TOLERANCE = 1e-9
@@ -112,52 +114,40 @@ def drive_out(T, basis, rows, cols):
     return pivots
 
 
-def feasible(V, W, tolerance, max_pivots):
-    """For each right-hand side ``W[i]``: does ``V x = W[i], x >= 0`` have a solution?
+def feasible(V, rel_xy, shift, tolerance, max_pivots):
+    """For each CoM: does LP (8) in span form, ``V x = w(c), x >= 0``, have a solution?
 
-    Phase 1 of the simplex method (one tableau per right-hand side, artificial sum at
-    most ``tolerance``). Returns an int8 array: 1 feasible, 0 infeasible, -1 when the
-    pivot limit was reached (the caller decides those otherwise).
+    ``w(c) = (0, 0, 1, c_y, -c_x, 0) - shift`` (scaled units) for the relative CoMs
+    ``rel_xy`` (n, 2). Phase 1 of the simplex method, one tableau per CoM, feasible
+    when the sum of artificials is at most ``tolerance``. Returns an int8 array: 1
+    feasible, 0 infeasible, -1 when the pivot limit was reached (decide those otherwise).
     """
     rows, n = V.shape
-    out = np.zeros(W.shape[0], np.int8)
+    out = np.zeros(rel_xy.shape[0], np.int8)
     T = np.empty((rows + 1, n + rows + 1))
     basis = np.empty(rows, np.int64)
-    for k in range(W.shape[0]):
+    w = np.empty(rows)
+    for k in range(rel_xy.shape[0]):
+        for i in range(rows):
+            w[i] = -shift[i]
+        w[2] += 1.0
+        w[3] += rel_xy[k, 1]
+        w[4] -= rel_xy[k, 0]
         T[:, :] = 0.0
         for i in range(rows):
-            s = -1.0 if W[k, i] < 0 else 1.0
+            s = -1.0 if w[i] < 0 else 1.0
             for c in range(n):
                 T[i, c] = s * V[i, c]
                 T[rows, c] += T[i, c]
             T[i, n + i] = 1.0
-            T[i, n + rows] = s * W[k, i]
-            T[rows, n + rows] += s * W[k, i]
+            T[i, n + rows] = s * w[i]
+            T[rows, n + rows] += s * w[i]
             basis[i] = n + i
         status = maximise(T, basis, rows, rows, n, max_pivots)
         if status == -2:
             out[k] = -1
         else:
             out[k] = 1 if T[rows, n + rows] <= tolerance else 0
-    return out
-
-
-def jit(namespace: dict, names: tuple[str, ...], compiled_helpers: dict | None = None) -> dict:
-    """numba-compiled copies of the functions ``names`` of a module namespace.
-
-    Each copy resolves the other names (and ``compiled_helpers``) to compiled versions,
-    so kernels can call each other; compiled code is cached on disk by numba.
-    """
-    try:
-        import numba
-    except ImportError as exc:  # pragma: no cover - numba is a declared dependency
-        raise ImportError("the compiled equilibrium kernels need numba: pip install numba") from exc
-    ns = dict(namespace)
-    ns.update(compiled_helpers or {})
-    out = {}
-    for name in names:
-        f = namespace[name]
-        out[name] = ns[name] = numba.njit(cache=True)(types.FunctionType(f.__code__, ns, name, f.__defaults__))
     return out
 
 

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 import numbers
 
 import numpy as np
@@ -18,7 +19,7 @@ def float_array(name: str, value, ndim: int, last: int | None = None) -> np.ndar
     if arr.ndim != ndim or (last is not None and arr.shape[-1] != last):
         want = f"({'n, ' if ndim == 2 else ''}{last})" if last is not None else f"{ndim}-D"
         raise ValueError(f"{name} must have shape {want}, got shape {arr.shape}")
-    if not np.all(np.isfinite(arr)):
+    if not (all(map(math.isfinite, arr.flat)) if arr.size <= 8 else np.isfinite(arr).all()):
         raise ValueError(f"{name} must be finite (no NaN or inf), got {value!r}")
     return arr
 

@@ -6,6 +6,7 @@ from typing import Protocol, runtime_checkable
 
 import numpy as np
 
+from . import _simplex
 from ._validate import float_array
 from .errors import SolverError
 from .polygon import EDGE_TOLERANCE, convex_hull, dedupe
@@ -18,6 +19,8 @@ REGION_HALF_WIDTH = 100.0
 #: boundary may get either verdict.
 REGION_TOLERANCE = 1e-9
 
+#: Pivot limit of one phase-1 feasibility solve (a CoM beyond it is decided by NNLS).
+_MAX_PIVOTS = 500
 #: Methods that implement ``robustness``; named in the NotImplementedError of the others.
 ROBUSTNESS_METHODS = ("lp", "pp", "socp", "sv")
 #: Methods that build a support polygon.
@@ -101,10 +104,17 @@ class BaseTest:
         return self.problem.forces(beta)
 
     def _lp_decide(self, rel_xy: np.ndarray) -> np.ndarray:
-        """Exact span-form feasibility (LP (8)) of each relative CoM, one NNLS each."""
+        """Exact span-form feasibility (LP (8)) of each relative CoM.
+
+        Phase 1 of the compiled tableau simplex (``_simplex.feasible``), one small
+        tableau per CoM; a CoM on which it hits its pivot limit is decided by NNLS.
+        """
         p = self.problem
-        W = p.wrench(rel_xy)
-        return np.array([p.solve_span(w)[1] <= FEASIBILITY_TOLERANCE for w in W], dtype=bool)
+        verdict = _simplex.compiled().feasible(p.V_w, rel_xy, p.shift_wrench, FEASIBILITY_TOLERANCE, _MAX_PIVOTS)
+        out = verdict == 1
+        for i in np.flatnonzero(verdict < 0):
+            out[i] = p.solve_span(p.wrench(rel_xy[i])[0])[1] <= FEASIBILITY_TOLERANCE
+        return out
 
     def _decide(self, rel_xy: np.ndarray) -> np.ndarray:  # pragma: no cover - abstract
         raise NotImplementedError

@@ -8,11 +8,14 @@ friction coefficient ``mu_i`` (section II-A of the paper).
 
 from __future__ import annotations
 
+import functools
+import types
 from dataclasses import dataclass, field
 
 import numpy as np
 
-from ._validate import cross, float_array, readonly
+from ._jit import jit
+from ._validate import float_array
 
 #: Normals whose norm differs from 1 by at most this are normalised; others are refused.
 NORMAL_NORM_TOLERANCE = 1e-3
@@ -21,15 +24,59 @@ TANGENT_ORTHOGONALITY_TOLERANCE = 1e-6
 
 
 def default_tangents(normals: np.ndarray) -> np.ndarray:
-    """The documented deterministic choice of ``t1`` for each normal.
+    """The documented deterministic choice of ``t1`` for each (unit) normal.
 
     ``t1`` is the world x axis projected on the contact plane and normalised, so that a
     horizontal contact (n = z) gets ``t1 = x`` and ``t2 = y``; when the normal is within
     about 45 degrees of x (|n_x| > 0.7) the world y axis is projected instead.
     """
-    axis = np.where(np.abs(normals[:, :1]) > 0.7, [[0.0, 1.0, 0.0]], [[1.0, 0.0, 0.0]])
-    t1 = axis - np.sum(axis * normals, axis=1, keepdims=True) * normals
-    return t1 / np.linalg.norm(t1, axis=1, keepdims=True)
+    normals = np.ascontiguousarray(normals, dtype=np.float64)
+    return _kernels().frames(normals, normals, False)[4]
+
+
+_OK, _BAD_NORMAL, _ZERO_TANGENT, _OBLIQUE_TANGENT = 0, 1, 2, 3
+
+
+def frames(normals, tangents, given):
+    """Kernel: unit normals and the frames ``t1``, ``t2 = n x t1`` of each contact.
+
+    ``tangents`` is used when ``given`` (normalised, checked orthogonal, re-projected),
+    else :func:`default_tangents`. Returns ``(status, index, value, n, t1, t2)``; a
+    non-zero status names the first offending row and its value.
+    """
+    k = normals.shape[0]
+    n = np.empty((k, 3))
+    t1 = np.empty((k, 3))
+    t2 = np.empty((k, 3))
+    for i in range(k):
+        norm = np.sqrt(normals[i, 0] ** 2 + normals[i, 1] ** 2 + normals[i, 2] ** 2)
+        if abs(norm - 1.0) > NORMAL_NORM_TOLERANCE:
+            return _BAD_NORMAL, i, norm, n, t1, t2
+        n0, n1, n2 = normals[i, 0] / norm, normals[i, 1] / norm, normals[i, 2] / norm
+        if given:
+            a0, a1, a2 = tangents[i, 0], tangents[i, 1], tangents[i, 2]
+            size = np.sqrt(a0 * a0 + a1 * a1 + a2 * a2)
+            if size < 1e-9:
+                return _ZERO_TANGENT, i, size, n, t1, t2
+            a0, a1, a2 = a0 / size, a1 / size, a2 / size
+            dot = a0 * n0 + a1 * n1 + a2 * n2
+            if abs(dot) > TANGENT_ORTHOGONALITY_TOLERANCE:
+                return _OBLIQUE_TANGENT, i, abs(dot), n, t1, t2
+        else:
+            a0, a1, a2 = (0.0, 1.0, 0.0) if abs(n0) > 0.7 else (1.0, 0.0, 0.0)
+            dot = a0 * n0 + a1 * n1 + a2 * n2
+        a0, a1, a2 = a0 - dot * n0, a1 - dot * n1, a2 - dot * n2
+        size = np.sqrt(a0 * a0 + a1 * a1 + a2 * a2)
+        a0, a1, a2 = a0 / size, a1 / size, a2 / size
+        n[i, 0], n[i, 1], n[i, 2] = n0, n1, n2
+        t1[i, 0], t1[i, 1], t1[i, 2] = a0, a1, a2
+        t2[i, 0], t2[i, 1], t2[i, 2] = n1 * a2 - n2 * a1, n2 * a0 - n0 * a2, n0 * a1 - n1 * a0
+    return _OK, -1, 0.0, n, t1, t2
+
+
+@functools.lru_cache(maxsize=1)
+def _kernels() -> types.SimpleNamespace:
+    return types.SimpleNamespace(**jit(globals(), ("frames",)))
 
 
 @dataclass(frozen=True, eq=False)
@@ -63,15 +110,6 @@ class ContactSet:
         normals = float_array("normals", self.normals, 2, 3)
         if normals.shape[0] != k:
             raise ValueError(f"normals must have shape ({k}, 3) like points, got {normals.shape}")
-        norms = np.linalg.norm(normals, axis=1)
-        bad = np.abs(norms - 1.0) > NORMAL_NORM_TOLERANCE
-        if np.any(bad):
-            i = int(np.argmax(bad))
-            raise ValueError(
-                f"normals must be unit vectors (norm within {NORMAL_NORM_TOLERANCE} of 1); "
-                f"normals[{i}] has norm {norms[i]:.6g}"
-            )
-        normals = normals / norms[:, None]
         mu = self.mu
         if isinstance(mu, (bool, str, bytes)) or mu is None:
             raise TypeError(f"mu must be a number or an array of numbers, got {type(mu).__name__}")
@@ -83,33 +121,32 @@ class ContactSet:
             mu_arr = np.full(k, float(mu_arr))
         if mu_arr.shape != (k,):
             raise ValueError(f"mu must be a scalar or have shape ({k},), got shape {mu_arr.shape}")
-        if not np.all(np.isfinite(mu_arr)) or np.any(mu_arr <= 0.0):
+        if not (np.isfinite(mu_arr).all() and (mu_arr > 0.0).all()):
             raise ValueError(f"mu must be finite and > 0 for every contact, got {mu!r}")
         if self.tangents is None:
-            t1 = default_tangents(normals)
+            tangents = normals
         else:
-            t1 = float_array("tangents", self.tangents, 2, 3)
-            if t1.shape[0] != k:
-                raise ValueError(f"tangents must have shape ({k}, 3) like points, got {t1.shape}")
-            tn = np.linalg.norm(t1, axis=1)
-            if np.any(tn < 1e-9):
-                raise ValueError("tangents must be non-zero vectors")
-            t1 = t1 / tn[:, None]
-            dots = np.abs(np.sum(t1 * normals, axis=1))
-            if np.any(dots > TANGENT_ORTHOGONALITY_TOLERANCE):
-                i = int(np.argmax(dots))
-                raise ValueError(
-                    f"tangents must be orthogonal to their normal (|t1.n| <= "
-                    f"{TANGENT_ORTHOGONALITY_TOLERANCE}); tangents[{i}] has |t1.n| = {dots[i]:.3g}"
-                )
-            t1 = t1 - np.sum(t1 * normals, axis=1, keepdims=True) * normals
-            t1 /= np.linalg.norm(t1, axis=1, keepdims=True)
-        t2 = cross(normals, t1)
-        for name, value in (("points", points), ("normals", normals), ("mu", mu_arr)):
-            object.__setattr__(self, name, readonly(value))
-        object.__setattr__(self, "tangents", readonly(t1) if self.tangents is not None else None)
-        object.__setattr__(self, "t1", readonly(t1))
-        object.__setattr__(self, "t2", readonly(t2))
+            tangents = float_array("tangents", self.tangents, 2, 3)
+            if tangents.shape[0] != k:
+                raise ValueError(f"tangents must have shape ({k}, 3) like points, got {tangents.shape}")
+        status, i, value, normals, t1, t2 = _kernels().frames(normals, tangents, self.tangents is not None)
+        if status == _BAD_NORMAL:
+            raise ValueError(
+                f"normals must be unit vectors (norm within {NORMAL_NORM_TOLERANCE} of 1); "
+                f"normals[{i}] has norm {value:.6g}"
+            )
+        if status == _ZERO_TANGENT:
+            raise ValueError(f"tangents must be non-zero vectors; tangents[{i}] has norm {value:.3g}")
+        if status == _OBLIQUE_TANGENT:
+            raise ValueError(
+                f"tangents must be orthogonal to their normal (|t1.n| <= "
+                f"{TANGENT_ORTHOGONALITY_TOLERANCE}); tangents[{i}] has |t1.n| = {value:.3g}"
+            )
+        # every array here is a fresh copy: freezing it in place is enough
+        for name, value in (("points", points), ("normals", normals), ("mu", mu_arr), ("t1", t1), ("t2", t2)):
+            value.flags.writeable = False
+            object.__setattr__(self, name, value)
+        object.__setattr__(self, "tangents", t1 if self.tangents is not None else None)
 
     def __len__(self) -> int:
         return self.points.shape[0]

@@ -2,8 +2,9 @@
 
 The LP ``find f: B f <= B l, A f = D c + d`` is solved in span form, ``f = V_f beta + l``,
 ``beta >= 0``: the CoM is stable iff ``V_w beta = w0(c) - A l`` has a non-negative
-solution, which non-negative least squares (Lawson-Hanson active set) decides exactly
-in finitely many pivots (residual <= ``FEASIBILITY_TOLERANCE``).
+solution. Phase 1 of a small compiled tableau simplex (6 rows, ``_simplex``) decides it
+exactly in finitely many pivots (sum of artificials <= ``FEASIBILITY_TOLERANCE``); the
+forces come from non-negative least squares (Lawson-Hanson).
 """
 
 from __future__ import annotations

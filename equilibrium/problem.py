@@ -15,12 +15,14 @@ equilibrium wrench of a CoM ``c`` (relative to ``origin``) is
 from __future__ import annotations
 
 import functools
+import types
 from dataclasses import dataclass, field
 
 import numpy as np
 from scipy.optimize import nnls
 
-from ._validate import cross, float_array, positive_float, readonly
+from ._jit import jit
+from ._validate import float_array, positive_float, readonly
 from .contacts import ContactSet
 
 #: Default gravity, m/s^2, world frame (z up).
@@ -39,6 +41,71 @@ def cone_angles(generators: int) -> tuple[np.ndarray, np.ndarray]:
     """
     theta = np.pi / 4 + 2 * np.pi * np.arange(generators) / generators
     return readonly(theta), readonly(theta + np.pi / generators)
+
+
+@functools.lru_cache(maxsize=64)
+def _cone_constants(generators: int) -> tuple[np.ndarray, np.ndarray, float, float, bool]:
+    """(sin, cos) of the generator angles, ``cos(pi/m)``, the largest face L1 norm
+    ``max_j |sin phi_j| + |cos phi_j|`` and whether all faces share it."""
+    theta, phi = cone_angles(generators)
+    l1 = np.abs(np.sin(phi)) + np.abs(np.cos(phi))
+    sin, cos = readonly(np.sin(theta)), readonly(np.cos(theta))
+    return sin, cos, float(np.cos(np.pi / generators)), float(l1.max()), bool(np.ptp(l1) < 1e-12)
+
+
+def span(points, normals, t1, t2, mu, sin, cos, cos_m, l1_max):
+    """Kernel: the span form of the linearised cones about the contacts' centroid.
+
+    Returns ``(gens, V_w, kappa, origin, unit_shift_wrench)``: (k, m, 3) unit generators
+    ``(n + mu (sin t1 + cos t2)) / sqrt(1 + mu^2)``, the (6, k m) scaled wrench matrix
+    (forces; torques about ``origin``), the (k,) shift factors
+    ``kappa = (l1_max + mu cos(pi/m)) / (mu cos(pi/m))`` (``||R b_j||_1`` is
+    ``|sin phi_j| + |cos phi_j| + mu cos(pi/m)`` in the contact frame), the centroid and
+    the wrench of the unit apex shifts ``kappa_i n_i``.
+    """
+    k = points.shape[0]
+    m = sin.shape[0]
+    origin = np.zeros(3)
+    for i in range(k):
+        for d in range(3):
+            origin[d] += points[i, d] / k
+    gens = np.empty((k, m, 3))
+    V_w = np.empty((6, k * m))
+    kappa = np.empty(k)
+    usw = np.zeros(6)
+    for i in range(k):
+        r0, r1, r2 = points[i, 0] - origin[0], points[i, 1] - origin[1], points[i, 2] - origin[2]
+        scale = 1.0 / np.sqrt(1.0 + mu[i] * mu[i])
+        for j in range(m):
+            g0 = (normals[i, 0] + mu[i] * (sin[j] * t1[i, 0] + cos[j] * t2[i, 0])) * scale
+            g1 = (normals[i, 1] + mu[i] * (sin[j] * t1[i, 1] + cos[j] * t2[i, 1])) * scale
+            g2 = (normals[i, 2] + mu[i] * (sin[j] * t1[i, 2] + cos[j] * t2[i, 2])) * scale
+            gens[i, j, 0], gens[i, j, 1], gens[i, j, 2] = g0, g1, g2
+            col = i * m + j
+            V_w[0, col], V_w[1, col], V_w[2, col] = g0, g1, g2
+            V_w[3, col] = r1 * g2 - r2 * g1
+            V_w[4, col] = r2 * g0 - r0 * g2
+            V_w[5, col] = r0 * g1 - r1 * g0
+        kappa[i] = (l1_max + mu[i] * cos_m) / (mu[i] * cos_m)
+        s0, s1, s2 = kappa[i] * normals[i, 0], kappa[i] * normals[i, 1], kappa[i] * normals[i, 2]
+        usw[0] += s0
+        usw[1] += s1
+        usw[2] += s2
+        usw[3] += r1 * s2 - r2 * s1
+        usw[4] += r2 * s0 - r0 * s2
+        usw[5] += r0 * s1 - r1 * s0
+    return gens, V_w, kappa, origin, usw
+
+
+@functools.lru_cache(maxsize=1)
+def _kernels() -> types.SimpleNamespace:
+    return types.SimpleNamespace(**jit(globals(), ("span",)))
+
+
+def _freeze(arr: np.ndarray) -> np.ndarray:
+    """Mark a freshly computed array read-only (no copy: nothing else refers to it)."""
+    arr.flags.writeable = False
+    return arr
 
 
 @dataclass(frozen=True, eq=False)
@@ -80,11 +147,11 @@ class EquilibriumProblem:
     origin: np.ndarray = field(init=False, repr=False)
     weight: float = field(init=False, repr=False)
     generator_dirs: np.ndarray = field(init=False, repr=False)
-    faces: np.ndarray = field(init=False, repr=False)
     kappa: np.ndarray = field(init=False, repr=False)
     exact_shift: bool = field(init=False, repr=False)
     V_w: np.ndarray = field(init=False, repr=False)
     unit_shift_wrench: np.ndarray = field(init=False, repr=False)
+    shift_wrench: np.ndarray = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
         if not isinstance(self.contacts, ContactSet):
@@ -101,37 +168,31 @@ class EquilibriumProblem:
             raise ValueError(f"gravity must point along -z (world frame, z up), got {tuple(gravity)}")
         c = self.contacts
         m = int(self.generators)
-        theta, phi = cone_angles(m)
-        mu = c.mu[:, None, None]
-        tang = lambda a: np.sin(a)[None, :, None] * c.t1[:, None, :] + np.cos(a)[None, :, None] * c.t2[:, None, :]  # noqa: E731
-        gens = c.normals[:, None, :] + mu * tang(theta)
-        gens /= np.linalg.norm(gens, axis=2, keepdims=True)
-        cos_m = np.cos(np.pi / m)
-        faces = tang(phi) - mu * cos_m * c.normals[:, None, :]
-        # ||R b_j||_1 in the contact frame: |sin phi| + |cos phi| + mu cos(pi/m).
-        l1 = (np.abs(np.sin(phi)) + np.abs(np.cos(phi)))[None, :] + c.mu[:, None] * cos_m
-        kappa = l1.max(axis=1) / (c.mu * cos_m)
-        origin = c.points.mean(axis=0)
-        rel = c.points - origin
-        k = len(c)
-        gens_flat = gens.reshape(k * m, 3)
-        torques = cross(np.repeat(rel, m, axis=0), gens_flat)
-        V_w = np.vstack([gens_flat.T, torques.T])
+        sin, cos, cos_m, l1_max, exact = _cone_constants(m)
+        gens, V_w, kappa, origin, unit_shift_wrench = _kernels().span(
+            c.points, c.normals, c.t1, c.t2, c.mu, sin, cos, cos_m, l1_max
+        )
         weight = mass * g0
-        unit_shift = kappa[:, None] * c.normals
-        unit_shift_wrench = np.concatenate([unit_shift.sum(0), cross(rel, unit_shift).sum(0)])
         object.__setattr__(self, "mass", mass)
         object.__setattr__(self, "generators", m)
         object.__setattr__(self, "e_max", e_max)
         object.__setattr__(self, "gravity", tuple(float(x) for x in gravity))
-        object.__setattr__(self, "origin", readonly(origin))
+        object.__setattr__(self, "origin", _freeze(origin))
         object.__setattr__(self, "weight", weight)
-        object.__setattr__(self, "generator_dirs", readonly(gens))
-        object.__setattr__(self, "faces", readonly(faces))
-        object.__setattr__(self, "kappa", readonly(kappa))
-        object.__setattr__(self, "exact_shift", bool(np.ptp(l1, axis=1).max() < 1e-12))
-        object.__setattr__(self, "V_w", readonly(V_w))
-        object.__setattr__(self, "unit_shift_wrench", readonly(unit_shift_wrench))
+        object.__setattr__(self, "generator_dirs", _freeze(gens))
+        object.__setattr__(self, "kappa", _freeze(kappa))
+        object.__setattr__(self, "exact_shift", exact)
+        object.__setattr__(self, "V_w", _freeze(V_w))
+        object.__setattr__(self, "unit_shift_wrench", _freeze(unit_shift_wrench))
+        object.__setattr__(self, "shift_wrench", _freeze(unit_shift_wrench * (e_max / weight)))
+
+    @functools.cached_property
+    def faces(self) -> np.ndarray:
+        """(k, m, 3) face normals ``sin(phi_j) t1 + cos(phi_j) t2 - mu cos(pi/m) n`` (world)."""
+        c = self.contacts
+        _, phi = cone_angles(self.generators)
+        tang = np.sin(phi)[None, :, None] * c.t1[:, None, :] + np.cos(phi)[None, :, None] * c.t2[:, None, :]
+        return _freeze(tang - (c.mu * np.cos(np.pi / self.generators))[:, None, None] * c.normals[:, None, :])
 
     # -- conversions -----------------------------------------------------------------
     def robust_shift(self, e_max: float | None = None) -> np.ndarray:

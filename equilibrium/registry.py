@@ -11,6 +11,7 @@ from .problem import GRAVITY, EquilibriumProblem
 
 Factory = Callable[[EquilibriumProblem], EquilibriumTest]
 _REGISTRY: dict[str, Factory] = {}
+_CONFORMING: set[type] = set()
 
 
 def register_method(name: str, factory: Factory, *, replace: bool = False) -> None:
@@ -59,6 +60,8 @@ def make_test(
         raise UnknownMethodError(f"unknown method {method!r}; available: {', '.join(available_methods())}")
     problem = EquilibriumProblem(contacts, mass=mass, generators=generators, e_max=e_max, gravity=gravity)
     test = _REGISTRY[method](problem)
-    if not isinstance(test, EquilibriumTest):
-        raise TypeError(f"factory of method {method!r} returned {type(test).__name__}, not an EquilibriumTest")
+    if type(test) not in _CONFORMING:  # a Protocol isinstance check is slow: once per type
+        if not isinstance(test, EquilibriumTest):
+            raise TypeError(f"factory of method {method!r} returned {type(test).__name__}, not an EquilibriumTest")
+        _CONFORMING.add(type(test))
     return test

@@ -53,47 +53,56 @@ GRADIENT_TOLERANCE = 1e-12
 _TWO_PI = 2.0 * np.pi
 #: Trace outcomes.
 TRACE_OK, TRACE_EMPTY, TRACE_FAILED = 0, 1, 2
+#: Vertices this far (m) from the centroid lie on the bounding square.
+_ON_BOX = REGION_HALF_WIDTH * (1 - 1e-9)
 
 
-def _trace(E, e, M, offset, W, max_pivots):
+def _trace(V, u, W, max_pivots):
     """Phase 1, phase 2 at ``a = (1, 0)``, then the rotation of ``a`` once around.
 
     Written with the numpy subset numba compiles: ``_trace`` itself is the pure-numpy
     reference, :func:`compiled_trace` its compiled twin (same source, same pivots).
 
-    Args: ``E`` (4, n), ``e`` (4,), ``M`` (2, n), ``offset`` (2,) of
-    ``Y = {M beta + offset : beta >= 0, E beta = e}``; ``W`` the half width of the
-    bounding square; ``max_pivots`` the cycling guard.
+    Args: the scaled wrench matrix ``V`` (6, n) and apex-shift wrench ``u`` (6,) of
+    ``V beta = (0, 0, 1, c_y, -c_x, 0) - u``, so that ``E = V[[0, 1, 2, 5]]``,
+    ``e = (0, 0, 1, 0) - u[[0, 1, 2, 5]]``, ``M = (-V[4], V[3])`` and
+    ``offset = (-u[4], u[3])``; ``W`` the half width of the bounding square;
+    ``max_pivots`` the cycling guard.
 
     Returns ``(status, vertices (v, 2), angles (v,), pivots)``: the vertex after each
     pivot of the rotation and the direction angle at which it became optimal.
     """
-    n = E.shape[1]
+    n = V.shape[1]
     R = 8  # constraint rows: 4 equalities, 4 box rows
     N = n + 8  # columns: beta, box slacks, artificials (rhs at index N)
     cols = n + 4  # columns allowed to enter (artificials never re-enter)
     T = np.zeros((R + 3, N + 1))
     basis = np.empty(R, np.int64)
+    offset = np.array([-u[4], u[3]])
     for i in range(4):
-        s = -1.0 if e[i] < 0 else 1.0
-        T[i, :n] = s * E[i]
-        T[i, N] = s * e[i]
+        row = i if i < 3 else 5
+        rhs = (1.0 if i == 2 else 0.0) - u[row]
+        s = -1.0 if rhs < 0 else 1.0
+        for c in range(n):
+            T[i, c] = s * V[row, c]
+            T[R, c] += T[i, c]  # phase-1 reduced costs of max -sum(artificials)
+        T[i, N] = s * rhs
+        T[R, N] += s * rhs
         T[i, n + 4 + i] = 1.0
         basis[i] = n + 4 + i
         T[4 + i, n + i] = 1.0
         basis[4 + i] = n + i
-        T[R, :n] += T[i, :n]  # phase-1 reduced costs of max -sum(artificials)
-        T[R, N] += T[i, N]
-    T[4, :n] = M[0]
-    T[5, :n] = -M[0]
-    T[6, :n] = M[1]
-    T[7, :n] = -M[1]
+    for c in range(n):
+        T[4, c] = -V[4, c]
+        T[5, c] = V[4, c]
+        T[6, c] = V[3, c]
+        T[7, c] = -V[3, c]
+        T[R + 1, c] = -V[4, c]  # reduced costs g_x, g_y of the 2-D objective
+        T[R + 2, c] = V[3, c]
     T[4, N] = W - offset[0]
     T[5, N] = W + offset[0]
     T[6, N] = W - offset[1]
     T[7, N] = W + offset[1]
-    T[R + 1, :n] = M[0]  # reduced costs g_x, g_y of the 2-D objective
-    T[R + 2, :n] = M[1]
     verts = np.empty((max_pivots + 1, 2))
     angles = np.empty(max_pivots + 1)
     pivots = maximise(T, basis, R, R, cols, max_pivots)  # phase 1: max -sum(artificials)
@@ -176,26 +185,20 @@ def trace(problem: EquilibriumProblem, compiled: bool = True) -> tuple[bool, np.
     edge dropped), consecutive ones closer than ``MERGE_TOLERANCE`` merged.
     ``compiled=False`` runs the pure-numpy reference.
     """
-    V = problem.V_w
-    u = (problem.e_max / problem.weight) * problem.unit_shift_wrench
-    E = np.ascontiguousarray(V[[0, 1, 2, 5]])
-    e = np.array([-u[0], -u[1], 1.0 - u[2], -u[5]])
-    M = np.ascontiguousarray(np.vstack([-V[4], V[3]]))
-    offset = np.array([-u[4], u[3]])
     run = compiled_trace() if compiled else _trace
-    max_pivots = 20 * (V.shape[1] + 16)
-    status, verts, angles, pivots = run(E, e, M, offset, float(REGION_HALF_WIDTH), max_pivots)
+    max_pivots = 20 * (problem.V_w.shape[1] + 16)
+    status, verts, angles, pivots = run(problem.V_w, problem.shift_wrench, float(REGION_HALF_WIDTH), max_pivots)
     if status == TRACE_FAILED:
         raise SolverError(f"sv: the shadow-vertex trace failed after {pivots} pivots (degenerate section?)")
     if status == TRACE_EMPTY:
         return True, np.zeros((0, 2)), pivots
-    width = np.diff(np.r_[angles, _TWO_PI + angles[0]])
-    verts = verts[width > ANGLE_TOLERANCE] if np.any(width > ANGLE_TOLERANCE) else verts[:1]
-    keep = np.r_[True, np.any(np.abs(np.diff(verts, axis=0)) > MERGE_TOLERANCE, axis=1)]
-    verts = verts[keep]
-    if len(verts) > 1 and np.all(np.abs(verts[-1] - verts[0]) <= MERGE_TOLERANCE):
-        verts = verts[:-1]
-    return False, verts, pivots
+    # a vertex optimal for a zero-length arc of directions lies inside an edge
+    width = np.diff(angles, append=_TWO_PI + angles[0])
+    wide = width > ANGLE_TOLERANCE
+    verts = verts[wide] if wide.any() else verts[:1]
+    step = np.abs(np.diff(verts, axis=0, append=verts[:1]))
+    keep = (step > MERGE_TOLERANCE).any(axis=1)
+    return False, verts[keep] if keep.any() else verts[:1], pivots
 
 
 class SVTest(BaseTest):
@@ -215,14 +218,23 @@ class SVTest(BaseTest):
     def __init__(self, problem: EquilibriumProblem) -> None:
         super().__init__(problem)
         _, self._poly, self.pivots = trace(problem)
-        self.unbounded, self.rays = _rays(self._poly)
-        if len(self._poly) >= 3:
+        if len(self._poly) >= 3:  # outward edge normals A and offsets b (A x <= b)
             e = np.roll(self._poly, -1, axis=0) - self._poly
-            normals = np.stack([e[:, 1], -e[:, 0]], axis=1)
-            normals /= np.linalg.norm(normals, axis=1, keepdims=True)
-            self._A, self._b = normals, np.sum(normals * self._poly, axis=1) + REGION_TOLERANCE
+            A = e[:, ::-1] * np.array([1.0, -1.0])
+            A /= np.sqrt(np.sum(A * A, axis=1))[:, None]
+            self._A, self._b = A, np.sum(A * self._poly, axis=1) + REGION_TOLERANCE
         else:
             self._A = None
+
+    @property
+    def unbounded(self) -> bool:
+        """True when the section reaches the bounding square (it is then clipped)."""
+        return bool(len(self._poly)) and bool(np.any(np.max(np.abs(self._poly), axis=1) >= _ON_BOX))
+
+    @property
+    def rays(self) -> np.ndarray:
+        """(r, 2) unit directions of the section's edges that run into the bounding square."""
+        return _rays(self._poly)
 
     def _decide(self, rel_xy: np.ndarray) -> np.ndarray:
         if self._A is not None:
@@ -247,13 +259,11 @@ class SVTest(BaseTest):
         return lp_robustness(self.problem, float_array("com", com, 1, 3))
 
 
-def _rays(poly: np.ndarray) -> tuple[bool, np.ndarray]:
-    """Whether the clipped polygon touches the bounding square, and its boundary rays."""
+def _rays(poly: np.ndarray) -> np.ndarray:
+    """Unit directions of the clipped polygon's edges that run into (or out of) the square."""
     if len(poly) == 0:
-        return False, np.zeros((0, 2))
-    on_box = np.max(np.abs(poly), axis=1) >= REGION_HALF_WIDTH * (1 - 1e-9)
-    if not np.any(on_box):
-        return False, np.zeros((0, 2))
+        return np.zeros((0, 2))
+    on_box = np.max(np.abs(poly), axis=1) >= _ON_BOX
     rays = []
     n = len(poly)
     for i in range(n):
@@ -265,4 +275,4 @@ def _rays(poly: np.ndarray) -> tuple[bool, np.ndarray]:
     rays = np.array(rays).reshape(-1, 2)
     if len(rays):
         rays /= np.linalg.norm(rays, axis=1, keepdims=True)
-    return True, rays
+    return rays
