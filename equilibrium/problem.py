@@ -15,6 +15,7 @@ equilibrium wrench of a CoM ``c`` (relative to ``origin``) is
 from __future__ import annotations
 
 import functools
+import math
 import types
 from dataclasses import dataclass, field
 
@@ -102,6 +103,17 @@ def _kernels() -> types.SimpleNamespace:
     return types.SimpleNamespace(**jit(globals(), ("span",)))
 
 
+def _gravity(value) -> tuple[tuple[float, float, float], float]:
+    """``value`` as a float 3-tuple and its norm (the default is not re-validated)."""
+    if value is GRAVITY:
+        return GRAVITY, _G0
+    g = float_array("gravity", value, 1, 3)
+    return tuple(float(x) for x in g), float(np.linalg.norm(g))
+
+
+_G0 = float(np.linalg.norm(GRAVITY))
+
+
 def _freeze(arr: np.ndarray) -> np.ndarray:
     """Mark a freshly computed array read-only (no copy: nothing else refers to it)."""
     arr.flags.writeable = False
@@ -162,9 +174,8 @@ class EquilibriumProblem:
         if self.generators < 3:
             raise ValueError(f"generators must be an integer >= 3, got {self.generators}")
         e_max = positive_float("e_max", self.e_max, allow_zero=True)
-        gravity = float_array("gravity", self.gravity, 1, 3)
-        g0 = float(np.linalg.norm(gravity))
-        if g0 <= 0.0 or np.linalg.norm(gravity[:2]) > 1e-12 * g0 or gravity[2] >= 0:
+        gravity, g0 = _gravity(self.gravity)
+        if g0 <= 0.0 or math.hypot(gravity[0], gravity[1]) > 1e-12 * g0 or gravity[2] >= 0:
             raise ValueError(f"gravity must point along -z (world frame, z up), got {tuple(gravity)}")
         c = self.contacts
         m = int(self.generators)
@@ -176,7 +187,7 @@ class EquilibriumProblem:
         object.__setattr__(self, "mass", mass)
         object.__setattr__(self, "generators", m)
         object.__setattr__(self, "e_max", e_max)
-        object.__setattr__(self, "gravity", tuple(float(x) for x in gravity))
+        object.__setattr__(self, "gravity", gravity)
         object.__setattr__(self, "origin", _freeze(origin))
         object.__setattr__(self, "weight", weight)
         object.__setattr__(self, "generator_dirs", _freeze(gens))
