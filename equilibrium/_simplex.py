@@ -119,14 +119,16 @@ def feasible(V, rel_xy, shift, tolerance, max_pivots):
 
     ``w(c) = (0, 0, 1, c_y, -c_x, 0) - shift`` (scaled units) for the relative CoMs
     ``rel_xy`` (n, 2). Phase 1 of the simplex method, one tableau per CoM, feasible
-    when the sum of artificials is at most ``tolerance``. Returns an int8 array: 1
-    feasible, 0 infeasible, -1 when the pivot limit was reached (decide those otherwise).
+    when the sum of artificials is at most ``tolerance``. Returns an int8 array (1
+    feasible, 0 infeasible, -1 when the pivot limit was reached: decide those otherwise)
+    and the number of -1 entries.
     """
     rows, n = V.shape
     out = np.zeros(rel_xy.shape[0], np.int8)
     T = np.empty((rows + 1, n + rows + 1))
     basis = np.empty(rows, np.int64)
     w = np.empty(rows)
+    undecided = 0
     for k in range(rel_xy.shape[0]):
         for i in range(rows):
             w[i] = -shift[i]
@@ -146,9 +148,10 @@ def feasible(V, rel_xy, shift, tolerance, max_pivots):
         status = maximise(T, basis, rows, rows, n, max_pivots)
         if status == -2:
             out[k] = -1
+            undecided += 1
         else:
             out[k] = 1 if T[rows, n + rows] <= tolerance else 0
-    return out
+    return out, undecided
 
 
 KERNELS = ("pivot", "ratio_row", "maximise", "drive_out", "feasible")

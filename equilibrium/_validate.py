@@ -8,8 +8,11 @@ import numbers
 import numpy as np
 
 
-def float_array(name: str, value, ndim: int, last: int | None = None) -> np.ndarray:
-    """``value`` as a finite float64 array with ``ndim`` dimensions (and last axis ``last``)."""
+def float_array(name: str, value, ndim: int, last: int | None = None, finite: bool = True) -> np.ndarray:
+    """``value`` as a float64 array with ``ndim`` dimensions (and last axis ``last``).
+
+    Finite unless ``finite=False`` (for callers that check finiteness themselves).
+    """
     if isinstance(value, (str, bytes)) or value is None:
         raise TypeError(f"{name} must be an array of numbers, got {type(value).__name__}")
     try:
@@ -19,13 +22,15 @@ def float_array(name: str, value, ndim: int, last: int | None = None) -> np.ndar
     if arr.ndim != ndim or (last is not None and arr.shape[-1] != last):
         want = f"({'n, ' if ndim == 2 else ''}{last})" if last is not None else f"{ndim}-D"
         raise ValueError(f"{name} must have shape {want}, got shape {arr.shape}")
-    if not (all(map(math.isfinite, arr.flat)) if arr.size <= 8 else np.isfinite(arr).all()):
+    if finite and not (all(map(math.isfinite, arr.flat)) if arr.size <= 8 else np.isfinite(arr).all()):
         raise ValueError(f"{name} must be finite (no NaN or inf), got {value!r}")
     return arr
 
 
 def positive_float(name: str, value, allow_zero: bool = False) -> float:
     """``value`` as a finite float that is > 0 (or >= 0 when ``allow_zero``)."""
+    if type(value) is float and value < math.inf and (value > 0.0 or (allow_zero and value == 0.0)):
+        return value  # the common case, without the ABC check
     if isinstance(value, bool) or not isinstance(value, numbers.Real):
         raise TypeError(f"{name} must be a real number, got {type(value).__name__}")
     out = float(value)

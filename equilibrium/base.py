@@ -110,7 +110,11 @@ class BaseTest:
         tableau per CoM; a CoM on which it hits its pivot limit is decided by NNLS.
         """
         p = self.problem
-        verdict = _simplex.compiled().feasible(p.V_w, rel_xy, p.shift_wrench, FEASIBILITY_TOLERANCE, _MAX_PIVOTS)
+        verdict, undecided = _simplex.compiled().feasible(
+            p.V_w, rel_xy, p.shift_wrench, FEASIBILITY_TOLERANCE, _MAX_PIVOTS
+        )
+        if not undecided:
+            return verdict.view(np.bool_)  # 0 / 1 bytes
         out = verdict == 1
         for i in np.flatnonzero(verdict < 0):
             out[i] = p.solve_span(p.wrench(rel_xy[i])[0])[1] <= FEASIBILITY_TOLERANCE

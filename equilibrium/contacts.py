@@ -31,24 +31,35 @@ def default_tangents(normals: np.ndarray) -> np.ndarray:
     about 45 degrees of x (|n_x| > 0.7) the world y axis is projected instead.
     """
     normals = np.ascontiguousarray(normals, dtype=np.float64)
-    return _kernels().frames(normals, normals, False)[4]
+    return _kernels().frames(normals, normals, normals, False, np.ones(len(normals)))[4]
 
 
-_OK, _BAD_NORMAL, _ZERO_TANGENT, _OBLIQUE_TANGENT = 0, 1, 2, 3
+_OK, _BAD_NORMAL, _ZERO_TANGENT, _OBLIQUE_TANGENT, _NOT_FINITE, _BAD_MU = 0, 1, 2, 3, 4, 5
+_NAMES = ("points", "normals", "tangents")
 
 
-def frames(normals, tangents, given):
-    """Kernel: unit normals and the frames ``t1``, ``t2 = n x t1`` of each contact.
+def frames(points, normals, tangents, given, mu):
+    """Kernel: checks, unit normals and the frames ``t1``, ``t2 = n x t1`` of each contact.
 
     ``tangents`` is used when ``given`` (normalised, checked orthogonal, re-projected),
     else :func:`default_tangents`. Returns ``(status, index, value, n, t1, t2)``; a
-    non-zero status names the first offending row and its value.
+    non-zero status names the first offending row and its value (for a non-finite
+    entry, ``value`` is 0, 1 or 2 for points, normals, tangents).
     """
     k = normals.shape[0]
     n = np.empty((k, 3))
     t1 = np.empty((k, 3))
     t2 = np.empty((k, 3))
     for i in range(k):
+        for d in range(3):
+            if not np.isfinite(points[i, d]):
+                return _NOT_FINITE, i, 0.0, n, t1, t2
+            if not np.isfinite(normals[i, d]):
+                return _NOT_FINITE, i, 1.0, n, t1, t2
+            if given and not np.isfinite(tangents[i, d]):
+                return _NOT_FINITE, i, 2.0, n, t1, t2
+        if not (mu[i] > 0.0 and np.isfinite(mu[i])):
+            return _BAD_MU, i, mu[i], n, t1, t2
         norm = np.sqrt(normals[i, 0] ** 2 + normals[i, 1] ** 2 + normals[i, 2] ** 2)
         if abs(norm - 1.0) > NORMAL_NORM_TOLERANCE:
             return _BAD_NORMAL, i, norm, n, t1, t2
@@ -103,11 +114,11 @@ class ContactSet:
     t2: np.ndarray = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
-        points = float_array("points", self.points, 2, 3)
+        points = float_array("points", self.points, 2, 3, finite=False)  # finiteness: in the kernel
         k = points.shape[0]
         if k == 0:
             raise ValueError("points must hold at least one contact point, got an empty (0, 3) array")
-        normals = float_array("normals", self.normals, 2, 3)
+        normals = float_array("normals", self.normals, 2, 3, finite=False)
         if normals.shape[0] != k:
             raise ValueError(f"normals must have shape ({k}, 3) like points, got {normals.shape}")
         mu = self.mu
@@ -121,15 +132,20 @@ class ContactSet:
             mu_arr = np.full(k, float(mu_arr))
         if mu_arr.shape != (k,):
             raise ValueError(f"mu must be a scalar or have shape ({k},), got shape {mu_arr.shape}")
-        if not (np.isfinite(mu_arr).all() and (mu_arr > 0.0).all()):
-            raise ValueError(f"mu must be finite and > 0 for every contact, got {mu!r}")
         if self.tangents is None:
             tangents = normals
         else:
-            tangents = float_array("tangents", self.tangents, 2, 3)
+            tangents = float_array("tangents", self.tangents, 2, 3, finite=False)
             if tangents.shape[0] != k:
                 raise ValueError(f"tangents must have shape ({k}, 3) like points, got {tangents.shape}")
-        status, i, value, normals, t1, t2 = _kernels().frames(normals, tangents, self.tangents is not None)
+        status, i, value, normals, t1, t2 = _kernels().frames(
+            points, normals, tangents, self.tangents is not None, mu_arr
+        )
+        if status == _NOT_FINITE:
+            name = _NAMES[int(value)]
+            raise ValueError(f"{name} must be finite (no NaN or inf); {name}[{i}] is not")
+        if status == _BAD_MU:
+            raise ValueError(f"mu must be finite and > 0 for every contact; mu[{i}] = {value!r}")
         if status == _BAD_NORMAL:
             raise ValueError(
                 f"normals must be unit vectors (norm within {NORMAL_NORM_TOLERANCE} of 1); "

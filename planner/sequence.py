@@ -276,7 +276,7 @@ class Planner:
         if nxt is None:
             return True
         t0 = time.perf_counter()
-        poly = self.stability.support_polygon({k: c for k, c in contacts.items() if k != nxt}, method="pp")
+        poly = self.stability.support_polygon({k: c for k, c in contacts.items() if k != nxt})
         self.timers.add("equilibrium", t0)
         return len(poly) >= 3
 

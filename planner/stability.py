@@ -7,24 +7,26 @@ import time
 import numpy as np
 
 import equilibrium as eq
-from equilibrium.base import POLYGON_METHODS
 
 from .plan import Contact
+
+#: The method that builds support sections for the planner (exact and the fastest).
+REGION_METHOD = "sv"
 
 
 class Stability:
     """Equilibrium tests of contact states with one registered method, counted and timed.
 
     ``robustness`` is always recomputed with ``lp`` (independently of the method), and the
-    CoM-to-border distance uses the method's support polygon when it builds one, else
-    ``pp``'s.
+    support sections (CoM-to-border distance, CoM targets) are the exact ones of ``sv``
+    (shadow vertex), with ``pp`` as the fallback should its trace fail.
     """
 
     def __init__(self, method: str, e_max: float, generators: int, mass: float) -> None:
         if method not in eq.available_methods():
             raise eq.UnknownMethodError(f"unknown method {method!r}; available: {', '.join(eq.available_methods())}")
         self.method, self.e_max, self.generators, self.mass = method, float(e_max), int(generators), float(mass)
-        self.region_method = method if method in POLYGON_METHODS else "pp"
+        self.region_method = REGION_METHOD
         self.tests = 0
         self.configurations = 0
         self.region_fallbacks = 0

@@ -10,8 +10,9 @@ from equilibrium.problem import EquilibriumProblem, _cone_constants
 def test_frames_and_span_kernels_match_their_python_source():
     for _, case in battery(5, 4):
         c = case.contacts()
-        fast = contacts._kernels().frames(np.asarray(case.normals), np.asarray(case.t1), True)
-        slow = contacts.frames(np.asarray(case.normals), np.asarray(case.t1), True)
+        args = (np.asarray(case.points), np.asarray(case.normals), np.asarray(case.t1), True, c.mu)
+        fast = contacts._kernels().frames(*args)
+        slow = contacts.frames(*args)
         for a, b in zip(fast[3:], slow[3:], strict=True):
             np.testing.assert_allclose(a, b, rtol=0, atol=1e-15)
         args = (c.points, c.normals, c.t1, c.t2, c.mu, *_cone_constants(8)[:4])
@@ -25,6 +26,7 @@ def test_feasibility_kernel_matches_its_python_source_and_nnls():
         rel = p.relative_xy(case.coms)
         fast = _simplex.compiled().feasible(p.V_w, rel, p.shift_wrench, 1e-9, 500)
         slow = _simplex.feasible(p.V_w, rel, p.shift_wrench, 1e-9, 500)
-        np.testing.assert_array_equal(fast, slow)
+        np.testing.assert_array_equal(fast[0], slow[0])
+        assert fast[1] == slow[1] == 0
         nnls = np.array([p.solve_span(w)[1] <= 1e-9 for w in p.wrench(rel)])
-        np.testing.assert_array_equal(fast == 1, nnls)
+        np.testing.assert_array_equal(fast[0] == 1, nnls)

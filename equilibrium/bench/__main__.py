@@ -15,7 +15,7 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="python -m equilibrium.bench", description=__doc__)
     sub = parser.add_subparsers(dest="command", required=True)
     for name, what, configs in (
-        ("test1", "Table I and Fig. 4: quasi-flat biped configurations on a 1 cm CoM grid", 200),
+        ("test1", "Table I and Fig. 4: quasi-flat biped configurations on a 1 cm CoM grid", 1000),
         ("test2", "Fig. 5 and Fig. 6: new contacts + 1-100 CoM tests, against hpp-centroidal-dynamics", 100),
     ):
         p = sub.add_parser(name, help=what, description=what)
