@@ -122,16 +122,19 @@ class ContactSet:
         if normals.shape[0] != k:
             raise ValueError(f"normals must have shape ({k}, 3) like points, got {normals.shape}")
         mu = self.mu
-        if isinstance(mu, (bool, str, bytes)) or mu is None:
+        if type(mu) is float:  # the common case: one coefficient for every contact
+            mu_arr = np.full(k, mu)
+        elif isinstance(mu, (bool, str, bytes)) or mu is None:
             raise TypeError(f"mu must be a number or an array of numbers, got {type(mu).__name__}")
-        try:
-            mu_arr = np.array(mu, dtype=np.float64)
-        except (TypeError, ValueError):
-            raise TypeError(f"mu must be a number or an array of numbers, got {mu!r}") from None
-        if mu_arr.ndim == 0:
-            mu_arr = np.full(k, float(mu_arr))
-        if mu_arr.shape != (k,):
-            raise ValueError(f"mu must be a scalar or have shape ({k},), got shape {mu_arr.shape}")
+        else:
+            try:
+                mu_arr = np.array(mu, dtype=np.float64)
+            except (TypeError, ValueError):
+                raise TypeError(f"mu must be a number or an array of numbers, got {mu!r}") from None
+            if mu_arr.ndim == 0:
+                mu_arr = np.full(k, float(mu_arr))
+            if mu_arr.shape != (k,):
+                raise ValueError(f"mu must be a scalar or have shape ({k},), got shape {mu_arr.shape}")
         if self.tangents is None:
             tangents = normals
         else:

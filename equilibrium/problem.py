@@ -112,6 +112,7 @@ def _gravity(value) -> tuple[tuple[float, float, float], float]:
 
 
 _G0 = float(np.linalg.norm(GRAVITY))
+_ZERO_WRENCH = readonly(np.zeros(6))
 
 
 def _freeze(arr: np.ndarray) -> np.ndarray:
@@ -169,7 +170,9 @@ class EquilibriumProblem:
         if not isinstance(self.contacts, ContactSet):
             raise TypeError(f"contacts must be an equilibrium.ContactSet, got {type(self.contacts).__name__}")
         mass = positive_float("mass", self.mass)
-        if isinstance(self.generators, bool) or not isinstance(self.generators, (int, np.integer)):
+        if type(self.generators) is not int and (
+            isinstance(self.generators, bool) or not isinstance(self.generators, (int, np.integer))
+        ):
             raise TypeError(f"generators must be an integer >= 3, got {self.generators!r}")
         if self.generators < 3:
             raise ValueError(f"generators must be an integer >= 3, got {self.generators}")
@@ -195,7 +198,8 @@ class EquilibriumProblem:
         object.__setattr__(self, "exact_shift", exact)
         object.__setattr__(self, "V_w", _freeze(V_w))
         object.__setattr__(self, "unit_shift_wrench", _freeze(unit_shift_wrench))
-        object.__setattr__(self, "shift_wrench", _freeze(unit_shift_wrench * (e_max / weight)))
+        shift = _ZERO_WRENCH if e_max == 0.0 else _freeze(unit_shift_wrench * (e_max / weight))
+        object.__setattr__(self, "shift_wrench", shift)
 
     @functools.cached_property
     def faces(self) -> np.ndarray:
