@@ -132,6 +132,22 @@ def signed_distance(vertices: np.ndarray, points: np.ndarray) -> np.ndarray:
     return worst
 
 
+def centroid(vertices: np.ndarray) -> np.ndarray:
+    """Area centroid of a ccw convex polygon (the vertex mean for a segment or a point).
+
+    Unlike the vertex mean it does not depend on how densely the border is sampled.
+    """
+    if len(vertices) < 3:
+        return vertices.mean(axis=0)
+    x, y = vertices[:, 0], vertices[:, 1]
+    xn, yn = np.roll(x, -1), np.roll(y, -1)
+    cross = x * yn - xn * y
+    area = cross.sum() / 2.0
+    if abs(area) < 1e-15:
+        return vertices.mean(axis=0)
+    return np.array([((x + xn) * cross).sum(), ((y + yn) * cross).sum()]) / (6.0 * area)
+
+
 def contains(vertices: np.ndarray, points: np.ndarray, tol: float) -> np.ndarray:
     """Vectorised point-in-convex-set test with tolerance ``tol`` (m)."""
     return signed_distance(vertices, points) <= tol

@@ -27,7 +27,9 @@ Tolerances (scaled units): pivots need ``|T_rj| > PIVOT_TOLERANCE``; a reduced c
 ``a . g_j <= COST_TOLERANCE`` counts as optimal; phase 1 declares the section empty
 when the artificial sum exceeds ``FEASIBILITY_TOLERANCE``. Degenerate pivots (ties,
 coincident points, zero-length edges) are allowed: vertices closer than
-``MERGE_TOLERANCE`` are merged, and ties go to the lowest column index (Bland).
+``VERTEX_TOLERANCE`` are merged (the trace splits some corners into vertices a few
+1e-10 m apart), and ties go to the lowest column index (Bland). The CoM test uses only
+edges longer than ``EDGE_TOLERANCE`` (their normals are reliable).
 """
 
 from __future__ import annotations
@@ -42,11 +44,13 @@ from ._validate import float_array
 from .base import REGION_HALF_WIDTH, REGION_TOLERANCE, BaseTest, outside_region_box
 from .errors import SolverError
 from .lp import lp_robustness
-from .polygon import MERGE_TOLERANCE, signed_distance
+from .polygon import EDGE_TOLERANCE, dedupe, signed_distance
 from .problem import FEASIBILITY_TOLERANCE, EquilibriumProblem
 
 #: Vertices optimal for a shorter arc of directions (rad) lie inside an edge: dropped.
 ANGLE_TOLERANCE = 1e-12
+#: Consecutive vertices closer than this (m, per coordinate) are one vertex.
+VERTEX_TOLERANCE = 1e-9
 #: Reduced-cost vectors shorter than this never enter the basis (they move no vertex).
 GRADIENT_TOLERANCE = 1e-12
 
@@ -182,7 +186,7 @@ def trace(problem: EquilibriumProblem, compiled: bool = True) -> tuple[bool, np.
 
     Returns ``(empty, vertices, pivots)``: vertices (v, 2) counter-clockwise, each
     optimal for an arc of directions longer than ``ANGLE_TOLERANCE`` (points inside an
-    edge dropped), consecutive ones closer than ``MERGE_TOLERANCE`` merged.
+    edge dropped), consecutive ones closer than ``VERTEX_TOLERANCE`` merged.
     ``compiled=False`` runs the pure-numpy reference.
     """
     run = compiled_trace() if compiled else _trace
@@ -197,7 +201,7 @@ def trace(problem: EquilibriumProblem, compiled: bool = True) -> tuple[bool, np.
     wide = width > ANGLE_TOLERANCE
     verts = verts[wide] if wide.any() else verts[:1]
     step = np.abs(np.diff(verts, axis=0, append=verts[:1]))
-    keep = (step > MERGE_TOLERANCE).any(axis=1)
+    keep = (step > VERTEX_TOLERANCE).any(axis=1)
     return False, verts[keep] if keep.any() else verts[:1], pivots
 
 
@@ -218,11 +222,12 @@ class SVTest(BaseTest):
     def __init__(self, problem: EquilibriumProblem) -> None:
         super().__init__(problem)
         _, self._poly, self.pivots = trace(problem)
-        if len(self._poly) >= 3:  # outward edge normals A and offsets b (A x <= b)
-            e = np.roll(self._poly, -1, axis=0) - self._poly
+        poly = dedupe(self._poly, EDGE_TOLERANCE)  # short edges have unreliable normals
+        if len(poly) >= 3:  # outward edge normals A and offsets b (A x <= b)
+            e = np.roll(poly, -1, axis=0) - poly
             A = e[:, ::-1] * np.array([1.0, -1.0])
             A /= np.sqrt(np.sum(A * A, axis=1))[:, None]
-            self._A, self._b = A, np.sum(A * self._poly, axis=1) + REGION_TOLERANCE
+            self._A, self._b = A, np.sum(A * poly, axis=1) + REGION_TOLERANCE
         else:
             self._A = None
 

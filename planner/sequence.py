@@ -21,6 +21,7 @@ from collections import defaultdict
 import numpy as np
 import pinocchio as pin
 
+import equilibrium as eq
 from robots import CollisionChecker, Humanoid, IKOptions, Target, solve_ik
 from scenarios import Scenario
 
@@ -117,7 +118,7 @@ class Planner:
         self.timers.add("equilibrium", t0)
         if len(poly) == 0:
             return None
-        centre = poly.mean(axis=0)
+        centre = eq.polygon.centroid(poly)
         old = contacts[limb]
         h = self.options.lift_height
         feet = [c.position for k, c in remaining.items() if self.robot.limbs[k].kind == "foot"]
@@ -252,7 +253,7 @@ class Planner:
         self.timers.add("equilibrium", t0)
         if len(poly) == 0:
             return None
-        r = self._solve(q, {}, list(contacts), poly.mean(axis=0))
+        r = self._solve(q, {}, list(contacts), eq.polygon.centroid(poly))
         if r.success and self._collision_free(r.q, contacts) and self._stable(contacts, self.robot.com(r.q)):
             self.counts["recentred"] += 1
             return r.q

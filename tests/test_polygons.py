@@ -61,3 +61,14 @@ def test_pp_is_exact_where_cdd_drops_facets(m, case):
     check_polygon_against_reference(case, m, 0.0, poly)
     for meth in ("ipr", "sv"):
         assert hausdorff(poly, eq.make_test(meth, case.contacts(), mass=MASS, generators=m).support_polygon()) < 1e-6
+
+
+def test_centroid_is_the_area_centroid():
+    square = np.array([[0.0, 0.0], [2.0, 0.0], [2.0, 1.0], [0.0, 1.0]])
+    np.testing.assert_allclose(eq.polygon.centroid(square), [1.0, 0.5])
+    # densely sampled edge: the vertex mean moves, the area centroid does not
+    dense = np.array([[0.0, 0.0], [0.5, 0.0], [1.0, 0.0], [1.5, 0.0], [2.0, 0.0], [2.0, 1.0], [0.0, 1.0]])
+    np.testing.assert_allclose(eq.polygon.centroid(dense), [1.0, 0.5])
+    triangle = np.array([[0.0, 0.0], [3.0, 0.0], [0.0, 3.0]])
+    np.testing.assert_allclose(eq.polygon.centroid(triangle), [1.0, 1.0])
+    np.testing.assert_allclose(eq.polygon.centroid(np.array([[0.0, 0.0], [2.0, 2.0]])), [1.0, 1.0])

@@ -150,3 +150,54 @@ def test_tilted_feet_robust_sections_are_nested():
     assert areas[0] > areas[1] > areas[2] > 0
     for inner, outer in zip(polys[1:], polys[:-1], strict=True):
         assert np.all(eq.polygon.signed_distance(outer, inner) <= 1e-9)
+
+
+SOLE = np.array([[0.12, 0.07, 0.0], [-0.12, 0.07, 0.0], [-0.12, -0.07, 0.0], [0.12, -0.07, 0.0]])
+
+
+def structured_cases():
+    """Axis-aligned flat soles (the planner's states): symmetric cones, corners split by round-off."""
+    out = []
+    for yaw in (0.0, np.pi / 4, np.pi / 2):
+        R = rotation(np.array([0.0, 0.0, 1.0]), yaw)
+        one = SOLE @ R.T + [2.031, 0.089, 0.0557]  # a planner state: one foot on a block
+        two = np.vstack([one, SOLE + [2.2, -0.25, 0.1]])
+        for pts in (one, two):
+            for m in (4, 8):
+                for e in (0.0, 12.0):
+                    out.append((pts, m, e))
+    return out
+
+
+@pytest.mark.parametrize("points, m, e", structured_cases())
+def test_structured_flat_soles_agree_with_lp(points, m, e):
+    contacts = eq.ContactSet(points, np.tile([0.0, 0.0, 1.0], (len(points), 1)), 0.5)
+    test = sv(contacts, m, e)
+    lp = eq.make_test("lp", contacts, mass=MASS, generators=m, e_max=e)
+    rng = np.random.default_rng(0)
+    centre = points[:, :2].mean(axis=0)
+    coms = np.column_stack([centre + rng.uniform(-0.3, 0.3, size=(300, 2)), np.full(300, 0.8)])
+    poly = test.support_polygon()
+    clear = np.abs(eq.polygon.signed_distance(poly, coms[:, :2])) > 1e-6
+    assert clear.sum() > 250
+    np.testing.assert_array_equal(test.are_stable(coms)[clear], lp.are_stable(coms)[clear])
+    assert test.are_stable(coms).any()
+
+
+def test_planner_state_whose_corners_the_trace_splits():
+    """Regression: a Test 3 state (one sole, 8 generators, e_max 12 N) where the trace gave
+    each corner twice, 2e-10 m apart; the zero-length edges' normals rejected every CoM."""
+    points = [
+        [2.1509990753752715, 0.15910342530422167, 0.05573980825307405],
+        [1.9109990753752715, 0.1591034253412258, 0.055739806588618615],
+        [1.9109990753536858, 0.01910342534122579, 0.05573980636952135],
+        [2.1509990753536856, 0.019103425304221697, 0.05573980803397678],
+    ]
+    normal = [-6.935230931981461e-09, -1.5649804785411452e-09, 1.0]
+    t1 = [1.0, -1.5418372134590176e-10, 6.935230931740166e-09]
+    contacts = eq.ContactSet(points, np.tile(normal, (4, 1)), 0.5, tangents=np.tile(t1, (4, 1)))
+    test = eq.make_test("sv", contacts, mass=58.05, generators=8, e_max=12.0)
+    assert len(test.support_polygon()) == 4
+    com = [2.0309990435858922, 0.08910342072036911, 0.719146605854494]
+    assert test.is_stable(com)
+    assert eq.make_test("lp", contacts, mass=58.05, generators=8, e_max=12.0).is_stable(com)

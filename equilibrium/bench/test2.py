@@ -114,9 +114,9 @@ def run(options: Test2Options) -> dict:
         for n, m in GROUPS:
             group = f"{n}/{m}"
             for meth in methods:  # one method at a time over all configurations: its steady state
-                for cfg in configs[n]:
-                    tangents = library_tangents(cfg.normals)
-                    for k in K_VALUES:
+                for k in K_VALUES:  # consecutive runs on different configurations (library warm start)
+                    for cfg in configs[n]:
+                        tangents = library_tangents(cfg.normals)
                         if meth in LIBRARY:
                             elapsed, v = _time_library(libs[m], meth, cfg, k)
                         else:
