@@ -44,7 +44,7 @@ from ._validate import float_array
 from .base import REGION_HALF_WIDTH, REGION_TOLERANCE, BaseTest, outside_region_box
 from .errors import SolverError
 from .lp import lp_robustness
-from .polygon import EDGE_TOLERANCE, dedupe, signed_distance
+from .polygon import EDGE_TOLERANCE, signed_distance
 from .problem import FEASIBILITY_TOLERANCE, EquilibriumProblem
 
 #: Vertices optimal for a shorter arc of directions (rad) lie inside an edge: dropped.
@@ -222,7 +222,10 @@ class SVTest(BaseTest):
     def __init__(self, problem: EquilibriumProblem) -> None:
         super().__init__(problem)
         _, self._poly, self.pivots = trace(problem)
-        poly = dedupe(self._poly, EDGE_TOLERANCE)  # short edges have unreliable normals
+        poly = self._poly  # edges shorter than EDGE_TOLERANCE have unreliable normals: skipped
+        if len(poly) >= 3:
+            long = np.any(np.abs(np.roll(poly, -1, axis=0) - poly) > EDGE_TOLERANCE, axis=1)
+            poly = poly[long] if long.any() else poly[:1]
         if len(poly) >= 3:  # outward edge normals A and offsets b (A x <= b)
             e = np.roll(poly, -1, axis=0) - poly
             A = e[:, ::-1] * np.array([1.0, -1.0])

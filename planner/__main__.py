@@ -33,12 +33,16 @@ def _summary(plan, scenario) -> str:
     return "\n".join(lines)
 
 
+#: The planner's default test: exact (same verdicts as ipr, pp, lp) and the fastest.
+DEFAULT_METHOD = "sv"
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="python -m planner", description="reachability-based contact planner")
     sub = parser.add_subparsers(dest="command", required=True)
     p = sub.add_parser("plan", help="plan a scenario (built-in name or scenario file)")
     p.add_argument("scenario")
-    p.add_argument("--method", default="ipr", help="equilibrium method (default ipr)")
+    p.add_argument("--method", default=DEFAULT_METHOD, help=f"equilibrium method (default {DEFAULT_METHOD})")
     p.add_argument("--e-max", type=float, default=None, help="robust force-error bound, N (default: the scenario's)")
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("-o", "--output", type=Path, default=None, help="plan file (default out/<scenario>_plan.json)")
@@ -47,7 +51,7 @@ def main(argv: list[str] | None = None) -> int:
     c.add_argument("plan", type=Path)
     t = sub.add_parser("test3", help="Test 3: robust vs non-robust over seeds")
     t.add_argument("--seeds", type=int, default=5)
-    t.add_argument("--method", default="ipr")
+    t.add_argument("--method", default=DEFAULT_METHOD, help=f"equilibrium method (default {DEFAULT_METHOD})")
     t.add_argument("--jobs", type=int, default=2)
     t.add_argument("--out", type=Path, default=Path("out/test3"))
     args = parser.parse_args(argv)

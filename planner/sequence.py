@@ -442,7 +442,7 @@ def plan(
     scenario: Scenario,
     robot: Humanoid,
     *,
-    method: str = "ipr",
+    method: str = "sv",
     e_max: float = 0.0,
     seed: int = 0,
     options: PlannerOptions | None = None,
