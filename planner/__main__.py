@@ -46,9 +46,15 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--e-max", type=float, default=None, help="robust force-error bound, N (default: the scenario's)")
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("-o", "--output", type=Path, default=None, help="plan file (default out/<scenario>_plan.json)")
-    p.add_argument("--view", action="store_true", help="open the result in the viewer (not available yet)")
+    p.add_argument("--view", action="store_true", help="open the result in the meshcat viewer")
     c = sub.add_parser("check", help="re-validate a plan file independently")
     c.add_argument("plan", type=Path)
+    v = sub.add_parser("view", help="review a plan in meshcat (live, as a static page, or as a PNG)")
+    v.add_argument("plan", type=Path)
+    v.add_argument("--compare", type=Path, default=None, help="a second plan, drawn beside the first")
+    v.add_argument("--html", type=Path, default=None, help="write a self-contained page instead of serving")
+    v.add_argument("--png", type=Path, default=None, help="render a picture in headless Chromium")
+    v.add_argument("--state", type=int, default=0, help="state shown by --png (default 0)")
     t = sub.add_parser("test3", help="Test 3: robust vs non-robust over seeds")
     t.add_argument("--seeds", type=int, default=5)
     t.add_argument("--method", default=DEFAULT_METHOD, help=f"equilibrium method (default {DEFAULT_METHOD})")
@@ -72,7 +78,9 @@ def main(argv: list[str] | None = None) -> int:
         print(_summary(result, scenario))
         print(f"wrote {out}")
         if args.view:
-            print("the meshcat viewer is not available yet (see the open viewer issue)", file=sys.stderr)
+            from . import view
+
+            view.serve([result], robot, progress=_stderr)
         return 0 if result.success else 1
     if args.command == "check":
         from .check import check_plan
@@ -84,12 +92,44 @@ def main(argv: list[str] | None = None) -> int:
             print(problem)
         print(f"{args.plan}: {report.states} states, {'valid' if report.ok else f'{len(report.problems)} problem(s)'}")
         return 0 if report.ok else 1
+    if args.command == "view":
+        return _view(args, load_humanoid)
     if args.command == "test3":
         from .test3 import run_test3
 
         run_test3(args.seeds, args.method, args.out, jobs=args.jobs)
         return 0
     return 2
+
+
+def _stderr(msg: str) -> None:
+    print(msg, file=sys.stderr, flush=True)
+
+
+def _view(args, load_humanoid) -> int:
+    import tempfile
+
+    from . import browser, view
+    from .plan import Plan
+
+    _stderr("loading the robot and the plan(s) ...")
+    robot = load_humanoid()
+    plans = [Plan.load(p, nq=robot.model.nq) for p in [args.plan, args.compare] if p is not None]
+    n = len(plans[0].states)
+    if not 0 <= args.state < n:
+        raise SystemExit(f"--state must be in [0, {n - 1}] for {args.plan} ({n} states), got {args.state}")
+    if args.html is None and args.png is None:
+        view.serve(plans, robot, progress=_stderr)
+        return 0
+    if args.html is not None:
+        page = view.write_page(plans, robot, args.html, progress=_stderr)
+        print(f"wrote {page}")
+    if args.png is not None:
+        with tempfile.TemporaryDirectory() as tmp:
+            page = args.html or view.write_page(plans, robot, Path(tmp) / "review.html", progress=_stderr)
+            png, times = browser.screenshot(page, args.png, view.state_time(args.state))
+        print(f"wrote {png} (state {args.state}; " + ", ".join(f"{k} {v:.1f} s" for k, v in times.items()) + ")")
+    return 0
 
 
 if __name__ == "__main__":

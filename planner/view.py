@@ -1,0 +1,342 @@
+"""Posture review in meshcat: a plan (or two, compared) as an animated scene.
+
+What is drawn (world frame, z up, metres; forces in newtons):
+
+- the scenario's surfaces as boxes in their colours (rubble: green / blue / red by
+  inclination; stairs; handrail);
+- the robot (its visual meshes, pinocchio placements) at every state, with
+  ``frames_per_state`` interpolated frames between states (``pin.interpolate``);
+- for the current state: contact points (black), linearised friction cones (pyramids
+  with the plan's generator count, height ``cone_height``), the contact forces of the
+  ``lp`` test at the plan's ``e_max`` (arrows, ``force_scale`` m/N), the support
+  sections of ``sv`` (robust: orange, nominal: grey) at ground level and at CoM height,
+  the CoM (green when the state is robust, red otherwise) with its vertical projection,
+  and a yellow marker on the limb that moves next.
+
+Each state's overlay is a group whose visibility is animated, so a static page (meshcat's
+``static_html``) replays the whole plan without Python. Node layout:
+``/plans/<tag>/{surfaces,robot,states/<i>}`` with tag ``a`` (and ``b`` for the compared
+plan, shifted by ``compare_offset`` along y). The animation time of state ``i`` is
+``i * frames_per_state / fps`` seconds (:func:`state_time`).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+import equilibrium as eq
+
+from .plan import Plan, State
+
+ROBUST_COLOR = 0x2CA02C
+NOT_ROBUST_COLOR = 0xD62728
+ROBUST_REGION_COLOR = 0xFF7F0E
+NOMINAL_REGION_COLOR = 0x7F7F7F
+FORCE_COLOR = 0x1F77B4
+CONE_COLOR = 0x17BECF
+NEXT_LIMB_COLOR = 0xFFD700
+
+
+@dataclass(frozen=True)
+class ViewOptions:
+    """Drawing and animation settings.
+
+    Attributes:
+        fps: animation frame rate (frames per second), default 20.
+        frames_per_state: animation frames from one state to the next (interpolated), 8.
+        force_scale: arrow length per newton of contact force (m/N), 0.002.
+        cone_height: height of the friction-cone pyramids (m), 0.06.
+        compare_offset: shift along world y of the compared plan (m), 2.5.
+    """
+
+    fps: int = 20
+    frames_per_state: int = 8
+    force_scale: float = 0.002
+    cone_height: float = 0.06
+    compare_offset: float = 2.5
+
+    def __post_init__(self) -> None:
+        for name in ("fps", "frames_per_state"):
+            v = getattr(self, name)
+            if isinstance(v, bool) or not isinstance(v, int) or v < 1:
+                raise ValueError(f"{name} must be an integer >= 1, got {v!r}")
+        for name in ("force_scale", "cone_height", "compare_offset"):
+            v = getattr(self, name)
+            if not isinstance(v, (int, float)) or not np.isfinite(v) or v < 0:
+                raise ValueError(f"{name} must be a finite number >= 0, got {v!r}")
+
+
+def state_time(index: int, options: ViewOptions = ViewOptions()) -> float:
+    """Animation time (s) at which state ``index`` is shown."""
+    return index * options.frames_per_state / options.fps
+
+
+def _meshcat():
+    try:
+        import meshcat
+        import meshcat.geometry as g
+        import meshcat.transformations as tf
+        from meshcat.animation import Animation
+    except ImportError as exc:  # pragma: no cover - meshcat is a dependency
+        raise ImportError("the viewer needs meshcat: pip install meshcat") from exc
+    return meshcat, g, tf, Animation
+
+
+def _material(g, color: int, opacity: float = 1.0):
+    return g.MeshLambertMaterial(color=color, opacity=opacity, transparent=opacity < 1.0)
+
+
+def _align_y(direction: np.ndarray) -> np.ndarray:
+    """Rotation taking the y axis (meshcat's cylinder axis) to ``direction``."""
+    d = direction / np.linalg.norm(direction)
+    y = np.array([0.0, 1.0, 0.0])
+    v, c = np.cross(y, d), float(y @ d)
+    if np.linalg.norm(v) < 1e-9:
+        return np.eye(3) if c > 0 else np.diag([1.0, -1.0, -1.0])
+    K = np.array([[0, -v[2], v[1]], [v[2], 0, -v[0]], [-v[1], v[0], 0]])
+    return np.eye(3) + K + K @ K / (1 + c)
+
+
+def _segment(g, node, a: np.ndarray, b: np.ndarray, radius: float, color: int, opacity: float = 1.0) -> None:
+    """A cylinder from ``a`` to ``b``."""
+    d = b - a
+    length = float(np.linalg.norm(d))
+    if length < 1e-6:
+        return
+    node.set_object(g.Cylinder(length, radius), _material(g, color, opacity))
+    T = np.eye(4)
+    T[:3, :3] = _align_y(d)
+    T[:3, 3] = 0.5 * (a + b)
+    node.set_transform(T)
+
+
+def _polygon(g, node, xy: np.ndarray, z: float, color: int, opacity: float) -> None:
+    """A filled convex polygon at height ``z`` (a triangle fan, both faces)."""
+    if len(xy) < 3:
+        return
+    v = np.column_stack([xy, np.full(len(xy), z)])
+    faces = [[0, i, i + 1] for i in range(1, len(xy) - 1)]
+    faces += [[0, i + 1, i] for i in range(1, len(xy) - 1)]
+    node.set_object(g.TriangularMeshGeometry(v, np.array(faces)), _material(g, color, opacity))
+
+
+def _cone(g, node, apex: np.ndarray, generators: np.ndarray, height: float, color: int) -> None:
+    """A pyramid with apex ``apex`` along the unit ``generators`` (m, 3), ``height`` along their mean."""
+    axis = generators.mean(axis=0)
+    axis /= np.linalg.norm(axis)
+    base = apex + generators * (height / (generators @ axis))[:, None]
+    v = np.vstack([apex, base])
+    m = len(generators)
+    faces = np.array([[0, 1 + j, 1 + (j + 1) % m] for j in range(m)])
+    node.set_object(g.TriangularMeshGeometry(v, faces), _material(g, color, 0.35))
+
+
+class PlanScene:
+    """One plan drawn under ``/plans/<tag>``; :meth:`animate` adds its frames."""
+
+    def __init__(self, vis, plan: Plan, robot, tag: str, offset: np.ndarray, options: ViewOptions) -> None:
+        import pinocchio as pin
+        from pinocchio.visualize import MeshcatVisualizer
+
+        import scenarios
+
+        self.meshcat, self.g, self.tf, _ = _meshcat()
+        self.vis, self.plan, self.robot, self.tag, self.options = vis, plan, robot, tag, options
+        self.root = vis[f"plans/{tag}"]
+        self.offset = np.asarray(offset, dtype=float)
+        self.root.set_transform(self.tf.translation_matrix(self.offset))
+        self.scenario = scenarios.from_dict(plan.scenario)
+        self.generators = int(plan.settings.get("generators", 4))
+        self.e_max = float(plan.settings.get("e_max", 0.0))
+        self._draw_surfaces()
+        self.viz = MeshcatVisualizer(robot.model, robot.collision_model, robot.visual_model)
+        self.viz.initViewer(viewer=vis)
+        self.viz.loadViewerModel(rootNodeName=f"plans/{tag}/robot")
+        self.viz.displayCollisions(False)
+        self.pin = pin
+        self.data = robot.model.createData()
+        self.gdata = pin.GeometryData(robot.visual_model)
+        for i, state in enumerate(plan.states):
+            nxt = plan.states[i + 1].moving if i + 1 < len(plan.states) else None
+            self._draw_state(i, state, nxt)
+        self.show_state(0)
+
+    # -- static parts ------------------------------------------------------------------
+    def _draw_surfaces(self) -> None:
+        g = self.g
+        for s in self.scenario.visual_description():
+            color = int(255 * s["color"][0]) << 16 | int(255 * s["color"][1]) << 8 | int(255 * s["color"][2])
+            node = self.root["surfaces"][s["name"]]
+            node.set_object(g.Box(s["size"]), _material(g, color))
+            node.set_transform(np.asarray(s["transform"], dtype=float))
+
+    def _draw_state(self, i: int, state: State, next_limb: str | None) -> None:
+        g, node = self.g, self.root["states"][str(i)]
+        node.set_property("visible", False)
+        if state.contacts:
+            cs = eq.ContactSet(
+                np.vstack([c.points for c in state.contacts.values()]),
+                np.vstack([np.tile(c.normal, (len(c.points), 1)) for c in state.contacts.values()]),
+                np.concatenate([np.full(len(c.points), c.mu) for c in state.contacts.values()]),
+                tangents=np.vstack([np.tile(c.rotation[:, 0], (len(c.points), 1)) for c in state.contacts.values()]),
+            )
+            kwargs = dict(mass=self.robot.mass, generators=self.generators)
+            robust = eq.make_test("sv", cs, e_max=self.e_max, **kwargs)
+            nominal = eq.make_test("sv", cs, **kwargs)
+            forces = eq.make_test("lp", cs, e_max=self.e_max, **kwargs).forces(state.com)
+            if forces is None:
+                forces = eq.make_test("lp", cs, **kwargs).forces(state.com)
+            ground = float(cs.points[:, 2].min()) + 0.003
+            for name, test, color, opacity in (
+                ("nominal", nominal, NOMINAL_REGION_COLOR, 0.35),
+                ("robust", robust, ROBUST_REGION_COLOR, 0.6),
+            ):
+                poly = test.support_polygon()
+                dz = 0.002 if name == "robust" else 0.0
+                _polygon(g, node["region"][name]["ground"], poly, ground + dz, color, opacity)
+                _polygon(g, node["region"][name]["com"], poly, float(state.com[2]) + dz, color, opacity * 0.6)
+            dirs = robust.problem.generator_dirs
+            for j, p in enumerate(cs.points):
+                node["points"][str(j)].set_object(g.Sphere(0.012), _material(g, 0x000000))
+                node["points"][str(j)].set_transform(self.tf.translation_matrix(p))
+                _cone(g, node["cones"][str(j)], p, dirs[j], self.options.cone_height, CONE_COLOR)
+                if forces is not None and np.linalg.norm(forces[j]) > 1e-3:
+                    tip = p + self.options.force_scale * forces[j]
+                    _segment(g, node["forces"][str(j)], p, tip, 0.007, FORCE_COLOR)
+        color = ROBUST_COLOR if state.robust else NOT_ROBUST_COLOR
+        node["com"].set_object(g.Sphere(0.035), _material(g, color))
+        node["com"].set_transform(self.tf.translation_matrix(state.com))
+        floor = min((c.points[:, 2].min() for c in state.contacts.values()), default=0.0)
+        _segment(g, node["com_line"], state.com, np.array([*state.com[:2], floor]), 0.004, color)
+        node["com_ground"].set_object(g.Sphere(0.025), _material(g, color))
+        node["com_ground"].set_transform(self.tf.translation_matrix([*state.com[:2], floor + 0.01]))
+        if next_limb is not None and next_limb in self.robot.limbs:
+            M = self.robot.frame_placement(next_limb, state.q)
+            node["next_limb"].set_object(g.Sphere(0.06), _material(g, NEXT_LIMB_COLOR, 0.5))
+            node["next_limb"].set_transform(self.tf.translation_matrix(M.translation))
+
+    # -- robot placements ----------------------------------------------------------------
+    def placements(self, q: np.ndarray) -> list[tuple[str, np.ndarray]]:
+        """(viewer node, 4x4 transform) of every visual geometry at ``q`` (meshScale applied)."""
+        pin, model, vmodel = self.pin, self.robot.model, self.robot.visual_model
+        pin.forwardKinematics(model, self.data, q)
+        pin.updateGeometryPlacements(model, self.data, vmodel, self.gdata)
+        out = []
+        for k, geom in enumerate(vmodel.geometryObjects):
+            T = self.gdata.oMg[k].homogeneous @ np.diag([*geom.meshScale, 1.0])
+            out.append((self.viz.getViewerNodeName(geom, pin.GeometryType.VISUAL), T))
+        return out
+
+    def show_state(self, i: int) -> None:
+        """Pose the robot at state ``i`` and show only its overlay (live viewer)."""
+        for name, T in self.placements(self.plan.states[i].q):
+            self.vis[name].set_transform(T)
+        for j in range(len(self.plan.states)):
+            self.root["states"][str(j)].set_property("visible", j == i)
+
+    def configuration(self, f: int) -> tuple[int, np.ndarray]:
+        """State index and (interpolated) configuration at animation frame ``f``."""
+        F, states = self.options.frames_per_state, self.plan.states
+        i = min(f // F, len(states) - 1)
+        t = (f - i * F) / F if i + 1 < len(states) else 0.0
+        q = states[i].q if t == 0.0 else self.pin.interpolate(self.robot.model, states[i].q, states[i + 1].q, t)
+        return i, q
+
+    def animate(self, animation, n_frames: int, follow: bool = False) -> None:
+        """Add this plan's frames (robot placements, overlay visibility) to ``animation``;
+        with ``follow`` the whole scene moves so that this robot's root stays centred."""
+        F, states = self.options.frames_per_state, self.plan.states
+        for f in range(n_frames + 1):
+            i, q = self.configuration(f)
+            with animation.at_frame(self.vis, f) as frame:
+                if follow:
+                    frame["plans"].set_transform(self.tf.translation_matrix([-q[0], -q[1], -0.5]))
+                for name, T in self.placements(q):
+                    frame[name].set_transform(T)
+                if f % F == 0 or f == n_frames:  # visibility keys at state boundaries
+                    for j in range(len(states)):
+                        frame[f"plans/{self.tag}/states/{j}"].set_property("visible", "boolean", j == i)
+
+
+def build(vis, plans: list[Plan], robot, options: ViewOptions = ViewOptions(), progress=None) -> list[PlanScene]:
+    """Draw one or two plans (the second shifted along y) and set the animation."""
+    _, _, tf, Animation = _meshcat()
+    if not 1 <= len(plans) <= 2:
+        raise ValueError(f"plans must hold one or two plans, got {len(plans)}")
+    vis.delete()
+    vis["/Grid"].set_property("visible", False)
+    vis["/Axes"].set_property("visible", False)
+    scenes = []
+    for k, plan in enumerate(plans):
+        if not isinstance(plan, Plan):
+            raise TypeError(f"plans[{k}] must be a planner.Plan, got {type(plan).__name__}")
+        if not plan.states:
+            raise ValueError(f"plans[{k}] has no states to show")
+        if progress:
+            progress(f"drawing plan {k + 1}/{len(plans)} ({len(plan.states)} states) ...")
+        scenes.append(PlanScene(vis, plan, robot, "ab"[k], np.array([0.0, k * options.compare_offset, 0.0]), options))
+    n_frames = (max(len(p.states) for p in plans) - 1) * options.frames_per_state
+    animation = Animation(default_framerate=options.fps)
+    if progress:
+        progress(f"animating {n_frames + 1} frames ...")
+    for k, scene in enumerate(scenes):
+        scene.animate(animation, n_frames, follow=k == 0)
+    _camera(vis, tf, scenes[0], len(plans), options)
+    vis.set_animation(animation, play=False)
+    return scenes
+
+
+def _camera(vis, tf, scene: PlanScene, n_plans: int, options: ViewOptions) -> None:
+    """The orbit camera looks at the origin: the first robot's root is kept there (the scene
+    follows it, see :meth:`PlanScene.animate`); the camera stands to the side (-y), above."""
+    q = scene.plan.states[0].q
+    vis["plans"].set_transform(tf.translation_matrix([-q[0], -q[1], -0.5]))
+    d = 2.6 + 0.8 * (n_plans - 1) * options.compare_offset
+    # camera node "rotated" is y-up: (a, b, c) there is (a, -c, b) in the world
+    vis["/Cameras/default/rotated/<object>"].set_property("position", [0.35 * d, 0.75 * d, 0.85 * d])
+
+
+# -- pages and the live session ----------------------------------------------------------------
+def static_page(plans: list[Plan], robot, options: ViewOptions = ViewOptions(), progress=None) -> str:
+    """A self-contained HTML page of the plans (meshcat static page with its animation),
+    instrumented for :mod:`planner.browser`; drawn through a short-lived loopback server."""
+    from .browser import instrument
+    from .meshcat_server import LocalServer
+
+    with LocalServer() as server:
+        vis = server.visualizer(quiet=True)
+        build(vis, plans, robot, options, progress)
+        html = vis.static_html()
+    return instrument(html)[0]
+
+
+def write_page(plans: list[Plan], robot, path, options: ViewOptions = ViewOptions(), progress=None):
+    """Write :func:`static_page` to ``path`` atomically; the path."""
+    from equilibrium.files import write_text_atomic
+
+    return write_text_atomic(path, static_page(plans, robot, options, progress))
+
+
+def serve(plans: list[Plan], robot, options: ViewOptions = ViewOptions(), progress=None, wait=None) -> str:
+    """Live review: start a loopback meshcat server, draw, print its URL, keep it until
+    ``wait()`` returns (default: until Ctrl-C), then stop the server. Returns the URL."""
+    import time
+
+    from .meshcat_server import LocalServer
+
+    with LocalServer() as server:
+        vis = server.visualizer()
+        build(vis, plans, robot, options, progress)
+        url = server.web_url
+        print(f"meshcat viewer: {url}  (animation controls top right; Ctrl-C to stop)", flush=True)
+        try:
+            if wait is None:
+                while True:
+                    time.sleep(3600)
+            else:
+                wait()
+        except KeyboardInterrupt:
+            pass
+    return url

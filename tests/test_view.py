@@ -1,0 +1,165 @@
+"""The meshcat review: loopback-only server, static pages, and what a person would see in a
+real (headless Chromium) browser."""
+
+import io
+import os
+import socket
+
+import numpy as np
+import pytest
+
+import planner
+import planner.__main__
+import scenarios as sc
+from planner import browser, view
+from planner.meshcat_server import LocalServer
+from planner.plan import Plan
+from robots import load_humanoid
+
+#: set by .ci/run: the browser tests must run there, never skip
+REQUIRE_BROWSER = os.environ.get("REQUIRE_BROWSER") == "1"
+
+
+def _browser_available() -> bool:
+    if browser.chromium_path() is None:
+        return False
+    try:
+        import playwright.sync_api  # noqa: F401
+    except ImportError:
+        return False
+    return True
+
+
+needs_browser = pytest.mark.skipif(
+    not REQUIRE_BROWSER and not _browser_available(), reason=f"no Chromium/Playwright ({browser.INSTALL_HINT})"
+)
+
+
+def _listening(port: int) -> list[str]:
+    """Local addresses of the LISTEN sockets on ``port`` (from /proc/net/tcp and tcp6)."""
+    out = []
+    for name in ("/proc/net/tcp", "/proc/net/tcp6"):
+        try:
+            lines = open(name).read().splitlines()[1:]
+        except FileNotFoundError:
+            continue
+        for line in lines:
+            fields = line.split()
+            addr, port_hex = fields[1].rsplit(":", 1)
+            if int(port_hex, 16) == port and fields[3] == "0A":  # 0A: LISTEN
+                out.append(addr)
+    return out
+
+
+def test_server_listens_on_loopback_only_and_stops():
+    with LocalServer() as server:
+        web_port = int(server.web_url.split(":")[2].split("/")[0])
+        zmq_port = int(server.zmq_url.rsplit(":", 1)[1])
+        for port in (web_port, zmq_port):
+            addrs = _listening(port)
+            assert addrs, f"nothing listens on {port}"
+            assert all(a == "0100007F" for a in addrs), f"port {port} listens on {addrs} (not only 127.0.0.1)"
+        with socket.create_connection(("127.0.0.1", web_port), timeout=5):
+            pass
+        process = server.process
+    assert process.poll() is not None, "the server outlived its session"
+    assert not _listening(web_port)
+
+
+def test_view_options_are_validated():
+    with pytest.raises(ValueError, match="frames_per_state"):
+        view.ViewOptions(frames_per_state=0)
+    with pytest.raises(ValueError, match="force_scale"):
+        view.ViewOptions(force_scale=-1.0)
+    assert view.state_time(3, view.ViewOptions(fps=10, frames_per_state=5)) == 1.5
+
+
+@pytest.fixture(scope="module")
+def robot():
+    return load_humanoid()
+
+
+@pytest.fixture(scope="module")
+def plans(robot):
+    """Robust and non-robust rubble plans of one seed, cut to their first 24 states."""
+    out = []
+    for e_max in (12.0, 0.0):
+        p = planner.plan(sc.rubble(0), robot, method="sv", e_max=e_max, seed=0)
+        assert p.success, p.reason
+        out.append(Plan(p.status, p.reason, p.states[:24], p.scenario, p.settings, p.stats))
+    return out
+
+
+def test_build_rejects_bad_input(robot, plans):
+    with pytest.raises(ValueError, match="one or two"):
+        view.build(None, plans * 2, robot)
+    with pytest.raises(TypeError, match="planner.Plan"):
+        with LocalServer() as server:
+            view.build(server.visualizer(quiet=True), ["plan.json"], robot)
+
+
+@pytest.fixture(scope="module")
+def page(tmp_path_factory, robot, plans):
+    path = tmp_path_factory.mktemp("review") / "review.html"
+    view.write_page(plans[:1], robot, path)
+    return path
+
+
+def test_static_page_is_self_contained_and_animated(page):
+    html = page.read_text()
+    assert html.count("window.__handle(new Uint8Array(buffer))") > 100
+    assert "http://" not in html.split("<script>", 2)[2][:2000]  # commands are inline data, no server
+    assert page.stat().st_size > 1_000_000  # meshes and animation are embedded
+
+
+def _png(data: bytes) -> np.ndarray:
+    import matplotlib.image
+
+    return matplotlib.image.imread(io.BytesIO(data), format="png")[:, :, :3]
+
+
+def _changed(a: np.ndarray, b: np.ndarray) -> float:
+    """Fraction of pixels that differ noticeably between two pictures."""
+    return float(np.mean(np.abs(a - b).max(axis=2) > 0.1))
+
+
+def _near(img: np.ndarray, rgb) -> int:
+    return int(np.sum(np.abs(img - np.asarray(rgb)).max(axis=2) < 0.12))
+
+
+@needs_browser
+def test_what_a_person_sees(page, plans):
+    with browser.Browser() as b:
+        tab = b.open(page)
+        state = 10
+        b.seek(tab, view.state_time(state))
+        shot = _png(b.capture(tab))
+        # the rubble blocks, in their colours (green 0 deg, blue 15 deg, red 20 deg)
+        scenario = sc.from_dict(plans[0].scenario)
+        colours = {tuple(round(c, 2) for c in s.color) for s in scenario.surfaces if s.kind == "block"}
+        assert len(colours) == 3
+        for rgb in colours:
+            assert _near(shot, rgb) > 300, f"block colour {rgb} not on the picture"
+        # the robot is drawn: hiding it changes a good part of the picture
+        b.set_visible(tab, "/plans/a/robot", False)
+        assert _changed(shot, _png(b.capture(tab))) > 0.005  # about 1.5 % of the pixels here
+        b.set_visible(tab, "/plans/a/robot", True)
+        # the force arrows and the support regions of the state are drawn
+        for part in ("forces", "region"):
+            b.set_visible(tab, f"/plans/a/states/{state}/{part}", False)
+            assert _changed(shot, _png(b.capture(tab))) > 1e-4, part
+            b.set_visible(tab, f"/plans/a/states/{state}/{part}", True)
+        # seeking the animation to another state gives another picture
+        b.seek(tab, view.state_time(20))
+        assert _changed(shot, _png(b.capture(tab))) > 0.01
+
+
+@needs_browser
+def test_png_command_and_compare_page(tmp_path, plans, robot):
+    a, b = tmp_path / "robust.json", tmp_path / "nominal.json"
+    plans[0].save(a)
+    plans[1].save(b)
+    png = tmp_path / "shot.png"
+    assert planner.__main__.main(["view", str(a), "--compare", str(b), "--png", str(png), "--state", "5"]) == 0
+    img = _png(png.read_bytes())
+    assert img.shape[0] >= 600 and img.std() > 0.05  # a real picture, not a blank page
