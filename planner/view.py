@@ -122,15 +122,27 @@ def _polygon(g, node, xy: np.ndarray, z: float, color: int, opacity: float) -> N
     node.set_object(g.TriangularMeshGeometry(v, np.array(faces)), _material(g, color, opacity))
 
 
-def _cone(g, node, apex: np.ndarray, generators: np.ndarray, height: float, color: int) -> None:
-    """A pyramid with apex ``apex`` along the unit ``generators`` (m, 3), ``height`` along their mean."""
-    axis = generators.mean(axis=0)
-    axis /= np.linalg.norm(axis)
-    base = apex + generators * (height / (generators @ axis))[:, None]
-    v = np.vstack([apex, base])
-    m = len(generators)
-    faces = np.array([[0, 1 + j, 1 + (j + 1) % m] for j in range(m)])
-    node.set_object(g.TriangularMeshGeometry(v, faces), _material(g, color, 0.35))
+def _cones(g, node, apexes: np.ndarray, generators: np.ndarray, height: float, color: int) -> None:
+    """One mesh of pyramids: apex ``apexes[i]``, edges along the unit ``generators[i]`` (m, 3),
+    ``height`` along their mean (one object per state keeps the live page fast)."""
+    verts, faces = [], []
+    for apex, gens in zip(apexes, generators, strict=True):
+        axis = gens.mean(axis=0)
+        axis /= np.linalg.norm(axis)
+        base = apex + gens * (height / (gens @ axis))[:, None]
+        k, m = sum(len(v) for v in verts), len(gens)
+        verts.append(np.vstack([apex, base]))
+        faces += [[k, k + 1 + j, k + 1 + (j + 1) % m] for j in range(m)]
+    node.set_object(g.TriangularMeshGeometry(np.vstack(verts), np.array(faces)), _material(g, color, 0.35))
+
+
+def _points(g, node, points: np.ndarray, size: float, color: int) -> None:
+    """One mesh of small octahedra at ``points``."""
+    d = size * np.array([[1, 0, 0], [-1, 0, 0], [0, 1, 0], [0, -1, 0], [0, 0, 1], [0, 0, -1.0]])
+    octa = [[0, 2, 4], [2, 1, 4], [1, 3, 4], [3, 0, 4], [2, 0, 5], [1, 2, 5], [3, 1, 5], [0, 3, 5]]
+    verts = np.vstack([p + d for p in points])
+    faces = np.array([[6 * i + a for a in f] for i in range(len(points)) for f in octa])
+    node.set_object(g.TriangularMeshGeometry(verts, faces), _material(g, color))
 
 
 class PlanScene:
@@ -197,11 +209,9 @@ class PlanScene:
                 dz = 0.002 if name == "robust" else 0.0
                 _polygon(g, node["region"][name]["ground"], poly, ground + dz, color, opacity)
                 _polygon(g, node["region"][name]["com"], poly, float(state.com[2]) + dz, color, opacity * 0.6)
-            dirs = robust.problem.generator_dirs
+            _points(g, node["points"], cs.points, 0.014, 0x000000)
+            _cones(g, node["cones"], cs.points, robust.problem.generator_dirs, self.options.cone_height, CONE_COLOR)
             for j, p in enumerate(cs.points):
-                node["points"][str(j)].set_object(g.Sphere(0.012), _material(g, 0x000000))
-                node["points"][str(j)].set_transform(self.tf.translation_matrix(p))
-                _cone(g, node["cones"][str(j)], p, dirs[j], self.options.cone_height, CONE_COLOR)
                 if forces is not None and np.linalg.norm(forces[j]) > 1e-3:
                     tip = p + self.options.force_scale * forces[j]
                     _segment(g, node["forces"][str(j)], p, tip, 0.007, FORCE_COLOR)
@@ -266,6 +276,7 @@ def build(vis, plans: list[Plan], robot, options: ViewOptions = ViewOptions(), p
     if not 1 <= len(plans) <= 2:
         raise ValueError(f"plans must hold one or two plans, got {len(plans)}")
     vis.delete()
+    vis["plans"].set_property("visible", False)  # a live page renders each message: hide until all arrived
     vis["/Grid"].set_property("visible", False)
     vis["/Axes"].set_property("visible", False)
     scenes = []
@@ -285,6 +296,7 @@ def build(vis, plans: list[Plan], robot, options: ViewOptions = ViewOptions(), p
         scene.animate(animation, n_frames, follow=k == 0)
     _camera(vis, tf, scenes[0], len(plans), options)
     vis.set_animation(animation, play=False)
+    vis["plans"].set_property("visible", True)
     return scenes
 
 

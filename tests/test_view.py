@@ -163,3 +163,19 @@ def test_png_command_and_compare_page(tmp_path, plans, robot):
     assert planner.__main__.main(["view", str(a), "--compare", str(b), "--png", str(png), "--state", "5"]) == 0
     img = _png(png.read_bytes())
     assert img.shape[0] >= 600 and img.std() > 0.05  # a real picture, not a blank page
+
+
+def test_live_session_serves_on_loopback_and_stops(robot, plans):
+    import contextlib
+
+    out, seen = io.StringIO(), {}
+    with contextlib.redirect_stdout(out):  # wait() stands for the user's Ctrl-C
+        url = view.serve(plans[:1], robot, wait=lambda: seen.setdefault("listening", _listening(_port(out))))
+    assert url.startswith("http://127.0.0.1:")
+    assert seen["listening"] and all(a == "0100007F" for a in seen["listening"])
+    assert not _listening(_port(out))  # stopped
+
+
+def _port(out) -> int:
+    line = next(x for x in out.getvalue().splitlines() if x.startswith("meshcat viewer: "))
+    return int(line.split("http://127.0.0.1:")[1].split("/")[0])
