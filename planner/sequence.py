@@ -36,6 +36,9 @@ from .stability import Stability
 _AHEAD = 0.10
 #: projected targets closer than this (m) count as the same candidate
 _DISTINCT = 0.03
+#: alternatives yielded for backtracking differ by at least this (m): a branch that failed
+#: would fail again a centimetre away
+_ALTERNATIVE = 0.08
 _NOMINAL_LATERAL = {"left_leg": 0.085, "right_leg": -0.085, "left_arm": 0.25, "right_arm": -0.25}
 
 
@@ -151,6 +154,15 @@ class Planner:
             return None
         return r.q, remaining
 
+    @staticmethod
+    def _new_alternative(yielded: list, contact: Contact) -> bool:
+        """True (and remembered) unless a placement within ``_ALTERNATIVE`` on the same
+        surface was already offered at this key pose."""
+        if any(s == contact.surface and np.linalg.norm(p - contact.position) < _ALTERNATIVE for s, p in yielded):
+            return False
+        yielded.append((contact.surface, contact.position))
+        return True
+
     def _placements(self, limb, q, remaining, pose, yaw, old: Contact | None):
         """New contacts of ``limb`` that pass every check, best candidates first (a generator).
 
@@ -188,7 +200,7 @@ class Planner:
         order = [j for j in np.argsort(-score, kind="stable") if np.isfinite(score[j])]
         self.timers.add("candidates", t0)
         com_xy = self.robot.com(q)[:2]
-        fallback, second = [], []
+        fallback, second, yielded = [], [], []
         tried: list[np.ndarray] = []
         attempts = 0
         for j in order:
@@ -229,7 +241,8 @@ class Planner:
                 if not self._supportable(contacts, limb, pose, yaw):
                     self.counts["place_dead_end"] += 1
                 elif self._liftable(q_ok, contacts, limb, pose, yaw):
-                    yield q_ok, contacts, True
+                    if self._new_alternative(yielded, contacts[limb]):
+                        yield q_ok, contacts, True
                 else:  # kept for later: the next move may be another limb's
                     second.append((q_ok, contacts))
                 continue
@@ -238,10 +251,12 @@ class Planner:
             if rob >= 0:
                 fallback.append((rob, r.q, contacts))
         for q_s, contacts_s in second:
-            yield q_s, contacts_s, True
+            if self._new_alternative(yielded, contacts_s[limb]):
+                yield q_s, contacts_s, True
         for _, q_f, contacts_f in sorted(fallback, key=lambda t: -t[0]):
             if self._supportable(contacts_f, limb, pose, yaw):
-                yield q_f, contacts_f, False
+                if self._new_alternative(yielded, contacts_f[limb]):
+                    yield q_f, contacts_f, False
             else:
                 self.counts["place_dead_end"] += 1
 
