@@ -114,27 +114,27 @@ def drive_out(T, basis, rows, cols):
     return pivots
 
 
-def feasible(V, rel_xy, shift, tolerance, max_pivots):
+def feasible(V, coms, origin, shift, tolerance, max_pivots):
     """For each CoM: does LP (8) in span form, ``V x = w(c), x >= 0``, have a solution?
 
     ``w(c) = (0, 0, 1, c_y, -c_x, 0) - shift`` (scaled units) for the relative CoMs
-    ``rel_xy`` (n, 2). Phase 1 of the simplex method, one tableau per CoM, feasible
-    when the sum of artificials is at most ``tolerance``. Returns an int8 array (1
-    feasible, 0 infeasible, -1 when the pivot limit was reached: decide those otherwise)
-    and the number of -1 entries.
+    ``rel_xy = coms[:, :2] - origin[:2]`` (``coms`` (n, 2) or (n, 3)). Phase 1 of the
+    simplex method, one tableau per CoM, feasible when the sum of artificials is at most
+    ``tolerance``. Returns an int8 array (1 feasible, 0 infeasible, -1 when the pivot
+    limit was reached: decide those otherwise) and the number of -1 entries.
     """
     rows, n = V.shape
-    out = np.zeros(rel_xy.shape[0], np.int8)
+    out = np.zeros(coms.shape[0], np.int8)
     T = np.empty((rows + 1, n + rows + 1))
     basis = np.empty(rows, np.int64)
     w = np.empty(rows)
     undecided = 0
-    for k in range(rel_xy.shape[0]):
+    for k in range(coms.shape[0]):
         for i in range(rows):
             w[i] = -shift[i]
         w[2] += 1.0
-        w[3] += rel_xy[k, 1]
-        w[4] -= rel_xy[k, 0]
+        w[3] += coms[k, 1] - origin[1]
+        w[4] -= coms[k, 0] - origin[0]
         T[:, :] = 0.0
         for i in range(rows):
             s = -1.0 if w[i] < 0 else 1.0

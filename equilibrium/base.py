@@ -21,6 +21,8 @@ REGION_TOLERANCE = 1e-9
 
 #: Pivot limit of one phase-1 feasibility solve (a CoM beyond it is decided by NNLS).
 _MAX_PIVOTS = 500
+_NO_SHIFT = np.zeros(3)
+_NO_SHIFT.flags.writeable = False
 #: Methods that implement ``robustness``; named in the NotImplementedError of the others.
 ROBUSTNESS_METHODS = ("lp", "pp", "socp", "sv")
 #: Methods that build a support polygon.
@@ -103,21 +105,22 @@ class BaseTest:
         beta, _ = self.problem.solve_span(self.problem.wrench(rel_xy[None])[0])
         return self.problem.forces(beta)
 
-    def _lp_decide(self, rel_xy: np.ndarray) -> np.ndarray:
-        """Exact span-form feasibility (LP (8)) of each relative CoM.
+    def _lp_decide(self, rel_xy: np.ndarray, origin: np.ndarray = _NO_SHIFT) -> np.ndarray:
+        """Exact span-form feasibility (LP (8)) of each CoM ``rel_xy - origin`` (relative).
 
         Phase 1 of the compiled tableau simplex (``_simplex.feasible``), one small
         tableau per CoM; a CoM on which it hits its pivot limit is decided by NNLS.
         """
         p = self.problem
         verdict, undecided = _simplex.compiled().feasible(
-            p.V_w, rel_xy, p.shift_wrench, FEASIBILITY_TOLERANCE, _MAX_PIVOTS
+            p.V_w, rel_xy, origin, p.shift_wrench, FEASIBILITY_TOLERANCE, _MAX_PIVOTS
         )
         if not undecided:
             return verdict.view(np.bool_)  # 0 / 1 bytes
         out = verdict == 1
         for i in np.flatnonzero(verdict < 0):
-            out[i] = p.solve_span(p.wrench(rel_xy[i])[0])[1] <= FEASIBILITY_TOLERANCE
+            rel = rel_xy[i, :2] - origin[:2]
+            out[i] = p.solve_span(p.wrench(rel)[0])[1] <= FEASIBILITY_TOLERANCE
         return out
 
     def _decide(self, rel_xy: np.ndarray) -> np.ndarray:  # pragma: no cover - abstract

@@ -24,6 +24,11 @@ class LPTest(BaseTest):
     def _decide(self, rel_xy: np.ndarray) -> np.ndarray:
         return self._lp_decide(rel_xy)
 
+    def are_stable(self, coms) -> np.ndarray:
+        """(n,) bool verdicts for the (n, 3) CoMs ``coms`` (the kernel takes world CoMs)."""
+        c = float_array("coms", coms, 2, 3)
+        return self._lp_decide(c, self.problem.origin) if len(c) else np.zeros(0, dtype=bool)
+
     def robustness(self, com) -> float:
         """Largest ``e`` (N) with ``V_w beta = w0(c) - e A l_1``, ``beta >= 0`` feasible.
 

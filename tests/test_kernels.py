@@ -24,8 +24,10 @@ def test_feasibility_kernel_matches_its_python_source_and_nnls():
     for _, case in battery(6, 6):
         p = EquilibriumProblem(case.contacts(), mass=MASS, generators=4, e_max=3.0)
         rel = p.relative_xy(case.coms)
-        fast = _simplex.compiled().feasible(p.V_w, rel, p.shift_wrench, 1e-9, 500)
-        slow = _simplex.feasible(p.V_w, rel, p.shift_wrench, 1e-9, 500)
+        fast = _simplex.compiled().feasible(p.V_w, rel, np.zeros(3), p.shift_wrench, 1e-9, 500)
+        slow = _simplex.feasible(p.V_w, rel, np.zeros(3), p.shift_wrench, 1e-9, 500)
+        world = _simplex.compiled().feasible(p.V_w, case.coms, p.origin, p.shift_wrench, 1e-9, 500)
+        np.testing.assert_array_equal(fast[0], world[0])
         np.testing.assert_array_equal(fast[0], slow[0])
         assert fast[1] == slow[1] == 0
         nnls = np.array([p.solve_span(w)[1] <= 1e-9 for w in p.wrench(rel)])
