@@ -11,8 +11,8 @@ from __future__ import annotations
 import types
 
 
-def jit(namespace: dict, names: tuple[str, ...], compiled_helpers: dict | None = None) -> dict:
-    """numba-compiled copies of the functions ``names`` of a module namespace."""
+def jit(namespace: dict, names: tuple[str, ...], compiled_helpers: dict | None = None) -> types.SimpleNamespace:
+    """numba-compiled copies of the functions ``names`` of a module namespace, as attributes."""
     try:
         import numba
     except ImportError as exc:  # pragma: no cover - numba is a declared dependency
@@ -23,4 +23,4 @@ def jit(namespace: dict, names: tuple[str, ...], compiled_helpers: dict | None =
     for name in names:
         f = namespace[name]
         out[name] = ns[name] = numba.njit(cache=True)(types.FunctionType(f.__code__, ns, name, f.__defaults__))
-    return out
+    return types.SimpleNamespace(**out)

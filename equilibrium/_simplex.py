@@ -160,4 +160,4 @@ KERNELS = ("pivot", "ratio_row", "maximise", "drive_out", "feasible")
 @functools.lru_cache(maxsize=1)
 def compiled() -> types.SimpleNamespace:
     """The compiled kernels of this module (the first call compiles or loads them)."""
-    return types.SimpleNamespace(**jit(globals(), KERNELS))
+    return jit(globals(), KERNELS)

@@ -41,6 +41,12 @@ def positive_float(name: str, value, allow_zero: bool = False) -> float:
     return out
 
 
+def freeze(arr: np.ndarray) -> np.ndarray:
+    """Mark a freshly computed array read-only in place (no copy: nothing else refers to it)."""
+    arr.flags.writeable = False
+    return arr
+
+
 def readonly(arr: np.ndarray) -> np.ndarray:
     """A read-only copy of ``arr`` (values stored in frozen dataclasses stay frozen)."""
     out = np.array(arr, dtype=np.float64, copy=True)

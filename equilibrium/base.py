@@ -7,7 +7,7 @@ from typing import Protocol, runtime_checkable
 import numpy as np
 
 from . import _simplex
-from ._validate import float_array
+from ._validate import float_array, readonly
 from .errors import SolverError
 from .polygon import EDGE_TOLERANCE, convex_hull, dedupe
 from .problem import FEASIBILITY_TOLERANCE, EquilibriumProblem
@@ -21,8 +21,7 @@ REGION_TOLERANCE = 1e-9
 
 #: Pivot limit of one phase-1 feasibility solve (a CoM beyond it is decided by NNLS).
 _MAX_PIVOTS = 500
-_NO_SHIFT = np.zeros(3)
-_NO_SHIFT.flags.writeable = False
+_NO_SHIFT = readonly(np.zeros(3))
 #: Methods that implement ``robustness``; named in the NotImplementedError of the others.
 ROBUSTNESS_METHODS = ("lp", "pp", "socp", "sv")
 #: Methods that build a support polygon.

@@ -15,7 +15,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ._jit import jit
-from ._validate import float_array
+from ._validate import float_array, freeze
 
 #: Normals whose norm differs from 1 by at most this are normalised; others are refused.
 NORMAL_NORM_TOLERANCE = 1e-3
@@ -87,7 +87,7 @@ def frames(points, normals, tangents, given, mu):
 
 @functools.lru_cache(maxsize=1)
 def _kernels() -> types.SimpleNamespace:
-    return types.SimpleNamespace(**jit(globals(), ("frames",)))
+    return jit(globals(), ("frames",))
 
 
 @dataclass(frozen=True, eq=False)
@@ -163,8 +163,7 @@ class ContactSet:
             )
         # every array here is a fresh copy: freezing it in place is enough
         for name, value in (("points", points), ("normals", normals), ("mu", mu_arr), ("t1", t1), ("t2", t2)):
-            value.flags.writeable = False
-            object.__setattr__(self, name, value)
+            object.__setattr__(self, name, freeze(value))
         object.__setattr__(self, "tangents", t1 if self.tangents is not None else None)
 
     def __len__(self) -> int:

@@ -6,6 +6,7 @@ renamed over the target, so a reader never sees a half-written file.
 
 from __future__ import annotations
 
+import json
 import os
 import tempfile
 from collections.abc import Callable
@@ -26,6 +27,17 @@ def write_atomic(path: str | os.PathLike, write: Callable[[str], None]) -> Path:
         Path(tmp).unlink(missing_ok=True)
         raise
     return path
+
+
+def read_json(path: str | os.PathLike, error: type[Exception]):
+    """The JSON document in ``path``; ``error("<path>: ...")`` when missing or not JSON."""
+    path = Path(path)
+    try:
+        return json.loads(path.read_text())
+    except FileNotFoundError:
+        raise error(f"{path}: no such file") from None
+    except json.JSONDecodeError as exc:
+        raise error(f"{path}: not valid JSON ({exc})") from None
 
 
 def write_text_atomic(path: str | os.PathLike, text: str) -> Path:

@@ -23,7 +23,7 @@ import numpy as np
 from scipy.optimize import nnls
 
 from ._jit import jit
-from ._validate import float_array, positive_float, readonly
+from ._validate import float_array, freeze, positive_float, readonly
 from .contacts import ContactSet
 
 #: Default gravity, m/s^2, world frame (z up).
@@ -100,7 +100,7 @@ def span(points, normals, t1, t2, mu, sin, cos, cos_m, l1_max):
 
 @functools.lru_cache(maxsize=1)
 def _kernels() -> types.SimpleNamespace:
-    return types.SimpleNamespace(**jit(globals(), ("span",)))
+    return jit(globals(), ("span",))
 
 
 def _gravity(value) -> tuple[tuple[float, float, float], float]:
@@ -113,12 +113,6 @@ def _gravity(value) -> tuple[tuple[float, float, float], float]:
 
 _G0 = float(np.linalg.norm(GRAVITY))
 _ZERO_WRENCH = readonly(np.zeros(6))
-
-
-def _freeze(arr: np.ndarray) -> np.ndarray:
-    """Mark a freshly computed array read-only (no copy: nothing else refers to it)."""
-    arr.flags.writeable = False
-    return arr
 
 
 @dataclass(frozen=True, eq=False)
@@ -191,14 +185,14 @@ class EquilibriumProblem:
         object.__setattr__(self, "generators", m)
         object.__setattr__(self, "e_max", e_max)
         object.__setattr__(self, "gravity", gravity)
-        object.__setattr__(self, "origin", _freeze(origin))
+        object.__setattr__(self, "origin", freeze(origin))
         object.__setattr__(self, "weight", weight)
-        object.__setattr__(self, "generator_dirs", _freeze(gens))
-        object.__setattr__(self, "kappa", _freeze(kappa))
+        object.__setattr__(self, "generator_dirs", freeze(gens))
+        object.__setattr__(self, "kappa", freeze(kappa))
         object.__setattr__(self, "exact_shift", exact)
-        object.__setattr__(self, "V_w", _freeze(V_w))
-        object.__setattr__(self, "unit_shift_wrench", _freeze(unit_shift_wrench))
-        shift = _ZERO_WRENCH if e_max == 0.0 else _freeze(unit_shift_wrench * (e_max / weight))
+        object.__setattr__(self, "V_w", freeze(V_w))
+        object.__setattr__(self, "unit_shift_wrench", freeze(unit_shift_wrench))
+        shift = _ZERO_WRENCH if e_max == 0.0 else freeze(unit_shift_wrench * (e_max / weight))
         object.__setattr__(self, "shift_wrench", shift)
 
     @functools.cached_property
@@ -207,7 +201,7 @@ class EquilibriumProblem:
         c = self.contacts
         _, phi = cone_angles(self.generators)
         tang = np.sin(phi)[None, :, None] * c.t1[:, None, :] + np.cos(phi)[None, :, None] * c.t2[:, None, :]
-        return _freeze(tang - (c.mu * np.cos(np.pi / self.generators))[:, None, None] * c.normals[:, None, :])
+        return freeze(tang - (c.mu * np.cos(np.pi / self.generators))[:, None, None] * c.normals[:, None, :])
 
     # -- conversions -----------------------------------------------------------------
     def robust_shift(self, e_max: float | None = None) -> np.ndarray:

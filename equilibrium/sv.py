@@ -39,12 +39,13 @@ import functools
 import numpy as np
 
 from . import _simplex
+from ._jit import jit
 from ._simplex import drive_out, maximise, pivot, ratio_row
 from ._validate import float_array
 from .base import REGION_HALF_WIDTH, REGION_TOLERANCE, BaseTest, outside_region_box
 from .errors import SolverError
 from .lp import lp_robustness
-from .polygon import EDGE_TOLERANCE, signed_distance
+from .polygon import EDGE_TOLERANCE, edge_halfplanes, signed_distance
 from .problem import FEASIBILITY_TOLERANCE, EquilibriumProblem
 
 #: Vertices optimal for a shorter arc of directions (rad) lie inside an edge: dropped.
@@ -178,7 +179,7 @@ def _trace(V, u, W, max_pivots):
 @functools.lru_cache(maxsize=1)
 def compiled_trace():
     """:func:`_trace` compiled by numba (cached on disk; the first call compiles it)."""
-    return _simplex.jit(globals(), ("_trace",), vars(_simplex.compiled()))["_trace"]
+    return jit(globals(), ("_trace",), vars(_simplex.compiled()))._trace
 
 
 def trace(problem: EquilibriumProblem, compiled: bool = True) -> tuple[bool, np.ndarray, int]:
@@ -200,9 +201,14 @@ def trace(problem: EquilibriumProblem, compiled: bool = True) -> tuple[bool, np.
     width = np.diff(angles, append=_TWO_PI + angles[0])
     wide = width > ANGLE_TOLERANCE
     verts = verts[wide] if wide.any() else verts[:1]
-    step = np.abs(np.diff(verts, axis=0, append=verts[:1]))
-    keep = (step > VERTEX_TOLERANCE).any(axis=1)
-    return False, verts[keep] if keep.any() else verts[:1], pivots
+    return False, _merge_close(verts, VERTEX_TOLERANCE), pivots
+
+
+def _merge_close(verts: np.ndarray, tol: float) -> np.ndarray:
+    """Drop each vertex whose (cyclic) successor is within ``tol`` per coordinate."""
+    step = np.abs(np.roll(verts, -1, axis=0) - verts)
+    keep = (step > tol).any(axis=1)
+    return verts[keep] if keep.any() else verts[:1]
 
 
 class SVTest(BaseTest):
@@ -222,15 +228,11 @@ class SVTest(BaseTest):
     def __init__(self, problem: EquilibriumProblem) -> None:
         super().__init__(problem)
         _, self._poly, self.pivots = trace(problem)
-        poly = self._poly  # edges shorter than EDGE_TOLERANCE have unreliable normals: skipped
-        if len(poly) >= 3:
-            long = np.any(np.abs(np.roll(poly, -1, axis=0) - poly) > EDGE_TOLERANCE, axis=1)
-            poly = poly[long] if long.any() else poly[:1]
+        # edges shorter than EDGE_TOLERANCE have unreliable normals: skipped
+        poly = _merge_close(self._poly, EDGE_TOLERANCE) if len(self._poly) >= 3 else self._poly
         if len(poly) >= 3:  # outward edge normals A and offsets b (A x <= b)
-            e = np.roll(poly, -1, axis=0) - poly
-            A = e[:, ::-1] * np.array([1.0, -1.0])
-            A /= np.sqrt(np.sum(A * A, axis=1))[:, None]
-            self._A, self._b = A, np.sum(A * poly, axis=1) + REGION_TOLERANCE
+            self._A, b = edge_halfplanes(poly)
+            self._b = b + REGION_TOLERANCE
         else:
             self._A = None
 

@@ -52,6 +52,11 @@ def instrument(html: str) -> tuple[str, int]:
     return html.replace(_VIEWER, counter, 1).replace(_HOOK, "window.__handle(new Uint8Array(buffer))"), n
 
 
+def _render(page) -> None:
+    """Wait two animation frames, so the page has drawn its last change."""
+    page.evaluate("new Promise(r => requestAnimationFrame(() => requestAnimationFrame(r)))")
+
+
 class Browser:
     """``with Browser() as b: b.screenshot(page, png, time=...)``; one Chromium for many pictures."""
 
@@ -96,14 +101,14 @@ class Browser:
             "viewer.animator.play(); viewer.animator.pause();"
             f" viewer.animator.seek({float(seconds)}); viewer.set_dirty();"
         )
-        page.evaluate("new Promise(r => requestAnimationFrame(() => requestAnimationFrame(r)))")
+        _render(page)
 
     @staticmethod
     def set_visible(page, path: str, visible: bool) -> None:
         """Show or hide a scene node (meshcat path, e.g. ``/plans/a/robot``)."""
         cmd = {"type": "set_property", "path": "/meshcat" + path, "property": "visible", "value": bool(visible)}
         page.evaluate(f"viewer.handle_command({json.dumps(cmd)}); viewer.set_dirty();")
-        page.evaluate("new Promise(r => requestAnimationFrame(() => requestAnimationFrame(r)))")
+        _render(page)
 
     @staticmethod
     def capture(page) -> bytes:

@@ -24,7 +24,7 @@ from pathlib import Path
 
 import numpy as np
 
-from equilibrium.files import write_text_atomic
+from equilibrium.files import read_json, write_text_atomic
 
 from .errors import PlanFileError
 
@@ -134,14 +134,7 @@ class Plan:
     @staticmethod
     def load(path: str | os.PathLike, nq: int | None = None) -> Plan:
         """Read and validate a plan file; ``nq`` (if given) must match the robot's."""
-        path = Path(path)
-        try:
-            doc = json.loads(path.read_text())
-        except FileNotFoundError:
-            raise PlanFileError(f"{path}: no such file") from None
-        except json.JSONDecodeError as exc:
-            raise PlanFileError(f"{path}: not valid JSON ({exc})") from None
-        return from_dict(doc, str(path), nq)
+        return from_dict(read_json(path, PlanFileError), str(path), nq)
 
 
 def _fail(src: str, where: str, what: str):

@@ -29,6 +29,7 @@ import numpy as np
 import equilibrium as eq
 
 from .plan import Plan, State
+from .stability import Stability
 
 ROBUST_COLOR = 0x2CA02C
 NOT_ROBUST_COLOR = 0xD62728
@@ -188,12 +189,7 @@ class PlanScene:
         g, node = self.g, self.root["states"][str(i)]
         node.set_property("visible", False)
         if state.contacts:
-            cs = eq.ContactSet(
-                np.vstack([c.points for c in state.contacts.values()]),
-                np.vstack([np.tile(c.normal, (len(c.points), 1)) for c in state.contacts.values()]),
-                np.concatenate([np.full(len(c.points), c.mu) for c in state.contacts.values()]),
-                tangents=np.vstack([np.tile(c.rotation[:, 0], (len(c.points), 1)) for c in state.contacts.values()]),
-            )
+            cs = Stability.contact_set(state.contacts)
             kwargs = dict(mass=self.robot.mass, generators=self.generators)
             robust = eq.make_test("sv", cs, e_max=self.e_max, **kwargs)
             nominal = eq.make_test("sv", cs, **kwargs)

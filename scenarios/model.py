@@ -31,7 +31,7 @@ from typing import Any
 
 import numpy as np
 
-from equilibrium.files import write_text_atomic
+from equilibrium.files import read_json, write_text_atomic
 
 from .errors import ScenarioError
 
@@ -250,14 +250,7 @@ class Scenario:
     @staticmethod
     def load(path: str | os.PathLike) -> Scenario:
         """Read and validate a scenario file (``ScenarioError`` names file, field, expectation)."""
-        path = Path(path)
-        try:
-            data = json.loads(path.read_text())
-        except FileNotFoundError:
-            raise ScenarioError(f"{path}: no such file") from None
-        except json.JSONDecodeError as exc:
-            raise ScenarioError(f"{path}: not valid JSON ({exc})") from None
-        return from_dict(data, source=str(path))
+        return from_dict(read_json(path, ScenarioError), source=str(path))
 
 
 # -- validation ------------------------------------------------------------------------------

@@ -65,32 +65,31 @@ def sample(rng: np.random.Generator, n_feet: int) -> Configuration:
     raise RuntimeError("could not draw a configuration with a non-empty section")  # pragma: no cover
 
 
-def _time_ours(method: str, cfg: Configuration, tangents: np.ndarray, m: int, k: int, per_com: bool):
+def _timed(work):
+    """``(seconds, work())``, one run with the garbage collector paused."""
     gc.disable()
     try:
         t0 = time.perf_counter()
-        test = make_test(
-            method, ContactSet(cfg.points, cfg.normals, cfg.mu, tangents=tangents), mass=MASS, generators=m
-        )
-        if per_com:
-            verdicts = np.array([test.is_stable(c) for c in cfg.coms[:k]])
-        else:
-            verdicts = test.are_stable(cfg.coms[:k])
-        elapsed = time.perf_counter() - t0
+        result = work()
+        return time.perf_counter() - t0, result
     finally:
         gc.enable()
+
+
+def _time_ours(method: str, cfg: Configuration, tangents: np.ndarray, m: int, k: int, per_com: bool):
+    def work():
+        contacts = ContactSet(cfg.points, cfg.normals, cfg.mu, tangents=tangents)
+        test = make_test(method, contacts, mass=MASS, generators=m)
+        if per_com:
+            return test, np.array([test.is_stable(c) for c in cfg.coms[:k]])
+        return test, test.are_stable(cfg.coms[:k])
+
+    elapsed, (test, verdicts) = _timed(work)
     return elapsed, test, verdicts
 
 
 def _time_library(lib: Library, algorithm: str, cfg: Configuration, k: int):
-    gc.disable()
-    try:
-        t0 = time.perf_counter()
-        verdicts = lib.run(algorithm, cfg.points, cfg.normals, cfg.mu, cfg.coms[:k])
-        elapsed = time.perf_counter() - t0
-    finally:
-        gc.enable()
-    return elapsed, verdicts
+    return _timed(lambda: lib.run(algorithm, cfg.points, cfg.normals, cfg.mu, cfg.coms[:k]))
 
 
 def run(options: Test2Options) -> dict:
@@ -145,7 +144,7 @@ def run(options: Test2Options) -> dict:
 def summarise(result: dict) -> dict:
     """Means / medians per cell, speed ratios, LP counts, false negatives, agreement."""
     times, out = result["times"], {}
-    ours = [m for m in OURS]
+    ours = list(OURS)
     lib = [m for m in LIBRARY if m in next(iter(times.values()))]
     cells = {}
     for group, t in times.items():
