@@ -29,8 +29,18 @@ from ._jit import jit
 PIVOT_TOLERANCE = 1e-9
 #: Reduced costs up to this count as non-improving (optimal).
 COST_TOLERANCE = 1e-10
-#: Ratios within this (relative) of the minimum are ties, broken by Bland's rule.
+#: Pivot entries within this (relative) of each other are ties, broken by Bland's rule.
 RATIO_TIE = 1e-12
+#: Harris's ratio test lets a basic variable go this far below zero (scaled units) to
+#: pick a larger pivot among nearly tied rows.
+HARRIS_SLACK = 1e-11
+#: A basic solution is feasible when its residual on the original equations is at most
+#: this (scaled units: fractions of the weight, metres); a Farkas plane must keep every
+#: column on its side to this.
+CERTIFICATE_TOLERANCE = 1e-9
+#: A Farkas plane (normalised to a largest coefficient of 1) certifies infeasibility
+#: when the wrench lies beyond it by more than this.
+FARKAS_MARGIN = 1e-9
 #: Consecutive degenerate pivots after which Dantzig's rule gives way to Bland's.
 BLAND_AFTER = 8
 
@@ -50,17 +60,30 @@ def pivot(T, basis, r, j):
 
 
 def ratio_row(T, basis, rows, j):
-    """Leaving row of the ratio test for entering column ``j`` (-1: unbounded column)."""
+    """Leaving row of the ratio test for entering column ``j`` (-1: unbounded column).
+
+    Harris's two-pass test: pass 1 finds the smallest step allowed when every basic
+    variable may go ``HARRIS_SLACK`` below zero; pass 2 takes, among the rows whose
+    exact ratio is within that step, the one with the largest pivot entry (ties: the
+    lowest basic index). On degenerate vertices, where many rows tie at ratio 0, this
+    never pivots on an entry that is small only by round-off of the input (a normal
+    tilted by 1e-9 makes tableau entries of that size, and pivoting on them multiplies
+    the round-off of every other entry by their inverse).
+    """
     rhs = T.shape[1] - 1
-    r = -1
-    best = np.inf
+    bound = np.inf
     for i in range(rows):
         if T[i, j] > PIVOT_TOLERANCE:
-            q = T[i, rhs] / T[i, j]
-            if r < 0 or q < best - RATIO_TIE * (1.0 + abs(best)):
-                r, best = i, q
-            elif q <= best + RATIO_TIE * (1.0 + abs(best)) and basis[i] < basis[r]:
-                r, best = i, min(q, best)
+            q = (max(T[i, rhs], 0.0) + HARRIS_SLACK) / T[i, j]
+            if q < bound:
+                bound = q
+    r = -1
+    size = 0.0
+    for i in range(rows):
+        a = T[i, j]
+        if a > PIVOT_TOLERANCE and max(T[i, rhs], 0.0) / a <= bound:
+            if r < 0 or a > size * (1.0 + RATIO_TIE) or (a >= size * (1.0 - RATIO_TIE) and basis[i] < basis[r]):
+                r, size = i, a
     return r
 
 
@@ -114,20 +137,70 @@ def drive_out(T, basis, rows, cols):
     return pivots
 
 
+def certify(V, T, basis, w, signs, tolerance):
+    """Check the phase-1 verdict of one tableau on the original data ``V x = w, x >= 0``.
+
+    Feasible (returns 1) when the basic solution ``x`` (negative entries clipped to 0)
+    satisfies ``max |V x - w| <= CERTIFICATE_TOLERANCE``. Infeasible (returns 0) when
+    the phase-1 duals give a Farkas certificate ``y`` (``y_i = s_i (1 + T[rows, n+i])``,
+    normalised to ``max |y_i| = 1``): ``V^T y <= CERTIFICATE_TOLERANCE`` and
+    ``y . w > FARKAS_MARGIN``, i.e. a plane that separates ``w`` from the cone. Neither:
+    -1 (the tableau lost precision; the caller decides another way). ``tolerance`` is
+    the phase-1 threshold on the sum of artificials.
+    """
+    rows, n = V.shape
+    rhs = T.shape[1] - 1
+    if T[rows, rhs] <= tolerance:
+        x = np.zeros(n)
+        for i in range(rows):
+            if basis[i] < n:
+                x[basis[i]] = max(T[i, rhs], 0.0)
+        worst = 0.0
+        for i in range(rows):
+            r = -w[i]
+            for c in range(n):
+                r += V[i, c] * x[c]
+            worst = max(worst, abs(r))
+        return 1 if worst <= CERTIFICATE_TOLERANCE else -1
+    y = np.empty(rows)
+    size = 0.0
+    for i in range(rows):
+        y[i] = signs[i] * (1.0 + T[rows, n + i])
+        size = max(size, abs(y[i]))
+    if size == 0.0:
+        return -1
+    gap = 0.0
+    for i in range(rows):
+        y[i] /= size
+        gap += y[i] * w[i]
+    if gap <= FARKAS_MARGIN:
+        return -1
+    for c in range(n):
+        d = 0.0
+        for i in range(rows):
+            d += y[i] * V[i, c]
+        if d > CERTIFICATE_TOLERANCE:
+            return -1
+    return 0
+
+
 def feasible(V, coms, origin, shift, tolerance, max_pivots):
     """For each CoM: does LP (8) in span form, ``V x = w(c), x >= 0``, have a solution?
 
     ``w(c) = (0, 0, 1, c_y, -c_x, 0) - shift`` (scaled units) for the relative CoMs
     ``rel_xy = coms[:, :2] - origin[:2]`` (``coms`` (n, 2) or (n, 3)). Phase 1 of the
     simplex method, one tableau per CoM, feasible when the sum of artificials is at most
-    ``tolerance``. Returns an int8 array (1 feasible, 0 infeasible, -1 when the pivot
-    limit was reached: decide those otherwise) and the number of -1 entries.
+    ``tolerance``; every verdict is then checked on the original data by
+    :func:`certify` (a feasible point or a separating plane). Returns an int8 array
+    (1 feasible, 0 infeasible, -1 when the pivot limit was reached or the verdict could
+    not be certified: decide those otherwise) and the number of -1 entries.
     """
     rows, n = V.shape
     out = np.zeros(coms.shape[0], np.int8)
     T = np.empty((rows + 1, n + rows + 1))
     basis = np.empty(rows, np.int64)
     w = np.empty(rows)
+    signs = np.empty(rows)
     undecided = 0
     for k in range(coms.shape[0]):
         for i in range(rows):
@@ -138,6 +211,7 @@ def feasible(V, coms, origin, shift, tolerance, max_pivots):
         T[:, :] = 0.0
         for i in range(rows):
             s = -1.0 if w[i] < 0 else 1.0
+            signs[i] = s
             for c in range(n):
                 T[i, c] = s * V[i, c]
                 T[rows, c] += T[i, c]
@@ -146,15 +220,14 @@ def feasible(V, coms, origin, shift, tolerance, max_pivots):
             T[rows, n + rows] += s * w[i]
             basis[i] = n + i
         status = maximise(T, basis, rows, rows, n, max_pivots)
-        if status == -2:
-            out[k] = -1
+        verdict = -1 if status == -2 else certify(V, T, basis, w, signs, tolerance)
+        out[k] = verdict
+        if verdict < 0:
             undecided += 1
-        else:
-            out[k] = 1 if T[rows, n + rows] <= tolerance else 0
     return out, undecided
 
 
-KERNELS = ("pivot", "ratio_row", "maximise", "drive_out", "feasible")
+KERNELS = ("pivot", "ratio_row", "maximise", "drive_out", "certify", "feasible")
 
 
 @functools.lru_cache(maxsize=1)
