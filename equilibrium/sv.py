@@ -40,7 +40,8 @@ import numpy as np
 
 from . import _simplex
 from ._jit import jit
-from ._simplex import drive_out, maximise, pivot, ratio_row
+from ._lp import INFEASIBLE, OPTIMAL, solve_lp
+from ._simplex import CERTIFICATE_TOLERANCE, FARKAS_MARGIN, drive_out, maximise, pivot, ratio_row
 from ._validate import float_array
 from .base import REGION_HALF_WIDTH, REGION_TOLERANCE, BaseTest, outside_region_box
 from .errors import SolverError
@@ -52,6 +53,13 @@ from .problem import FEASIBILITY_TOLERANCE, EquilibriumProblem
 ANGLE_TOLERANCE = 1e-12
 #: Consecutive vertices closer than this (m, per coordinate) are one vertex.
 VERTEX_TOLERANCE = 1e-9
+#: A support value is certified when its lower and upper bounds are this close (m).
+SUPPORT_TOLERANCE = 1e-9
+#: HiGHS's support points are feasible to its own tolerance (1e-7): edges of the slow
+#: path are accepted to this (m).
+HIGHS_TOLERANCE = 1e-7
+#: The hull's collinearity slack, relative to the points' scale (max(1, |coordinate|) m).
+HULL_SLACK = 1e-11
 #: Reduced-cost vectors shorter than this never enter the basis (they move no vertex).
 GRADIENT_TOLERANCE = 1e-12
 
@@ -62,25 +70,16 @@ TRACE_OK, TRACE_EMPTY, TRACE_FAILED = 0, 1, 2
 _ON_BOX = REGION_HALF_WIDTH * (1 - 1e-9)
 
 
-def _trace(V, u, W, max_pivots):
-    """Phase 1, phase 2 at ``a = (1, 0)``, then the rotation of ``a`` once around.
+def _tableau(V, u, W):
+    """The initial tableau of the support LPs (layout in the module docstring).
 
-    Written with the numpy subset numba compiles: ``_trace`` itself is the pure-numpy
-    reference, :func:`compiled_trace` its compiled twin (same source, same pivots).
-
-    Args: the scaled wrench matrix ``V`` (6, n) and apex-shift wrench ``u`` (6,) of
-    ``V beta = (0, 0, 1, c_y, -c_x, 0) - u``, so that ``E = V[[0, 1, 2, 5]]``,
-    ``e = (0, 0, 1, 0) - u[[0, 1, 2, 5]]``, ``M = (-V[4], V[3])`` and
-    ``offset = (-u[4], u[3])``; ``W`` the half width of the bounding square;
-    ``max_pivots`` the cycling guard.
-
-    Returns ``(status, vertices (v, 2), angles (v,), pivots)``: the vertex after each
-    pivot of the rotation and the direction angle at which it became optimal.
+    Returns ``(T, basis, offset)``; the columns are ``beta`` (n), the four box slacks,
+    then the four artificials of the equality rows (their right-hand sides made
+    non-negative by a sign per row), and the right-hand side.
     """
     n = V.shape[1]
     R = 8  # constraint rows: 4 equalities, 4 box rows
     N = n + 8  # columns: beta, box slacks, artificials (rhs at index N)
-    cols = n + 4  # columns allowed to enter (artificials never re-enter)
     T = np.zeros((R + 3, N + 1))
     basis = np.empty(R, np.int64)
     offset = np.array([-u[4], u[3]])
@@ -108,23 +107,52 @@ def _trace(V, u, W, max_pivots):
     T[5, N] = W + offset[0]
     T[6, N] = W - offset[1]
     T[7, N] = W + offset[1]
+    return T, basis, offset
+
+
+def _trace(V, u, W, max_pivots):
+    """Phase 1, phase 2 at ``a = (1, 0)``, then the rotation of ``a`` once around.
+
+    Written with the numpy subset numba compiles: ``_trace`` itself is the pure-numpy
+    reference, :func:`compiled_trace` its compiled twin (same source, same pivots).
+
+    Args: the scaled wrench matrix ``V`` (6, n) and apex-shift wrench ``u`` (6,) of
+    ``V beta = (0, 0, 1, c_y, -c_x, 0) - u``, so that ``E = V[[0, 1, 2, 5]]``,
+    ``e = (0, 0, 1, 0) - u[[0, 1, 2, 5]]``, ``M = (-V[4], V[3])`` and
+    ``offset = (-u[4], u[3])``; ``W`` the half width of the bounding square;
+    ``max_pivots`` the cycling guard.
+
+    Returns ``(status, vertices (v, 2), angles (v,), points (v, 2), good (v,), pivots)``:
+    the vertex after each pivot of the rotation (read off the tableau), the direction
+    angle at which it became optimal, and the same vertex recomputed from its basic
+    solution on the original data with ``good`` telling whether that solution satisfies
+    the constraints (:func:`_basic_point`).
+    """
+    n = V.shape[1]
+    R, N, cols = 8, n + 8, n + 4
+    T, basis, offset = _tableau(V, u, W)
     verts = np.empty((max_pivots + 1, 2))
     angles = np.empty(max_pivots + 1)
+    points = np.empty((max_pivots + 1, 2))
+    good = np.zeros(max_pivots + 1, np.bool_)
+    A, b = _rows(V, u, W)
+    beta = np.empty(n)
     pivots = maximise(T, basis, R, R, cols, max_pivots)  # phase 1: max -sum(artificials)
     if pivots < 0:
-        return TRACE_FAILED, verts[:0], angles[:0], 0
+        return TRACE_FAILED, verts[:0], angles[:0], points[:0], good[:0], 0
     if T[R, N] > FEASIBILITY_TOLERANCE:
-        return TRACE_EMPTY, verts[:0], angles[:0], pivots
+        return TRACE_EMPTY, verts[:0], angles[:0], points[:0], good[:0], pivots
     pivots += drive_out(T, basis, 4, cols)
     more = maximise(T, basis, R, R + 1, cols, max_pivots)  # phase 2 for a = (1, 0)
     if more < 0:
-        return TRACE_FAILED, verts[:0], angles[:0], pivots
+        return TRACE_FAILED, verts[:0], angles[:0], points[:0], good[:0], pivots
     pivots += more
     is_basic = np.zeros(N, np.bool_)
     for i in range(R):
         is_basic[basis[i]] = True
     verts[0, 0] = offset[0] - T[R + 1, N]
     verts[0, 1] = offset[1] - T[R + 2, N]
+    good[0] = _basic_point(V, offset, A, b, T, basis, beta, points[0])
     angles[0] = 0.0
     nv = 1
     t = 0.0
@@ -162,24 +190,333 @@ def _trace(V, u, W, max_pivots):
         t += step
         r = ratio_row(T, basis, R, j)
         if r < 0:  # every LP is bounded by the box rows: only numerical trouble gets here
-            return TRACE_FAILED, verts[:nv], angles[:nv], pivots
+            return TRACE_FAILED, verts[:nv], angles[:nv], points[:nv], good[:nv], pivots
         is_basic[basis[r]] = False
         is_basic[j] = True
         pivot(T, basis, r, j)
         pivots += 1
         if pivots >= max_pivots:
-            return TRACE_FAILED, verts[:nv], angles[:nv], pivots
+            return TRACE_FAILED, verts[:nv], angles[:nv], points[:nv], good[:nv], pivots
         verts[nv, 0] = offset[0] - T[R + 1, N]
         verts[nv, 1] = offset[1] - T[R + 2, N]
+        good[nv] = _basic_point(V, offset, A, b, T, basis, beta, points[nv])
         angles[nv] = t
         nv += 1
-    return TRACE_OK, verts[:nv], angles[:nv], pivots
+    return TRACE_OK, verts[:nv], angles[:nv], points[:nv], good[:nv], pivots
+
+
+def _rows(V, u, W):
+    """The constraint rows on ``beta`` of the support LPs, as the tableau holds them.
+
+    ``A beta = b`` for rows 0-3 (force balance and vertical torque, each signed so that
+    ``b >= 0``), ``A beta <= b`` for rows 4-7 (the bounding square).
+    """
+    n = V.shape[1]
+    A = np.empty((8, n))
+    b = np.empty(8)
+    for i in range(4):
+        row = i if i < 3 else 5
+        rhs = (1.0 if i == 2 else 0.0) - u[row]
+        s = -1.0 if rhs < 0 else 1.0
+        for c in range(n):
+            A[i, c] = s * V[row, c]
+        b[i] = s * rhs
+    for c in range(n):
+        A[4, c], A[5, c], A[6, c], A[7, c] = -V[4, c], V[4, c], V[3, c], -V[3, c]
+    b[4], b[5], b[6], b[7] = W + u[4], W - u[4], W - u[3], W + u[3]
+    return A, b
+
+
+def _basic_point(V, offset, A, b, T, basis, beta, out):
+    """The basic solution of tableau ``T`` checked on the original rows ``A``, ``b``.
+
+    Writes its CoM ``M beta + offset`` into ``out`` and returns True when every row
+    holds to ``CERTIFICATE_TOLERANCE`` (then ``out`` is a point of the section).
+    """
+    n = beta.shape[0]
+    rhs = T.shape[1] - 1
+    beta[:] = 0.0
+    for i in range(basis.shape[0]):
+        if basis[i] < n:
+            beta[basis[i]] = max(T[i, rhs], 0.0)
+    worst = 0.0
+    for i in range(8):
+        r = -b[i]
+        for c in range(n):
+            r += A[i, c] * beta[c]
+        worst = max(worst, abs(r) if i < 4 else r)
+    out[0], out[1] = offset[0], offset[1]
+    for c in range(n):
+        out[0] -= V[4, c] * beta[c]
+        out[1] += V[3, c] * beta[c]
+    return worst <= CERTIFICATE_TOLERANCE
+
+
+def _dual_bound(V, offset, A, b, T, cost_row, a0, a1):
+    """Weak-duality bound on ``max a . c`` from the duals of the cost row, or ``+inf``.
+
+    The duals ``pi_i`` are minus the reduced costs of each row's initial basic column
+    (artificials for rows 0-3, slacks for rows 4-7); the bound ``pi . b + a . offset``
+    holds when every reduced cost ``a . M_j - pi . A_j`` recomputed on the original data
+    is at most ``CERTIFICATE_TOLERANCE`` and the square's duals are non-negative.
+    """
+    n = A.shape[1]
+    y = np.empty(8)
+    for i in range(8):
+        y[i] = -T[cost_row, n + 4 + i if i < 4 else n + i - 4]
+        if i >= 4 and y[i] < -CERTIFICATE_TOLERANCE:
+            return np.inf
+    for c in range(n):
+        d = -a0 * V[4, c] + a1 * V[3, c]
+        for i in range(8):
+            d -= y[i] * A[i, c]
+        if d > CERTIFICATE_TOLERANCE:
+            return np.inf
+    bound = a0 * offset[0] + a1 * offset[1]
+    for i in range(8):
+        bound += y[i] * b[i]
+    return bound
+
+
+def _phase1(V, u, W, max_pivots):
+    """Phase 1 of the support LPs, with its verdict certified on the data.
+
+    Returns ``(status, T, basis, A, b, offset)``: status 0 (a feasible basis, artificials
+    driven out), 1 (empty, with a Farkas certificate ``y . A_j <= 0``, square duals
+    ``<= 0``, ``y . b > 0`` checked on the original rows) or 2 (phase 1 failed, or
+    emptiness could not be certified).
+    """
+    n = V.shape[1]
+    R, N, cols = 8, n + 8, n + 4
+    T, basis, offset = _tableau(V, u, W)
+    A, b = _rows(V, u, W)
+    if maximise(T, basis, R, R, cols, max_pivots) < 0:
+        return 2, T, basis, A, b, offset
+    if T[R, N] <= FEASIBILITY_TOLERANCE:
+        drive_out(T, basis, 4, cols)
+        return 0, T, basis, A, b, offset
+    y = np.empty(R)
+    size = 0.0
+    for i in range(R):  # y = 1 - pi on the equalities, -pi on the square (pi: phase-1 duals)
+        y[i] = (1.0 if i < 4 else 0.0) + T[R, n + 4 + i if i < 4 else n + i - 4]
+        size = max(size, abs(y[i]))
+    gap = 0.0
+    for i in range(R):
+        y[i] /= size
+        gap += y[i] * b[i]
+    if gap <= FARKAS_MARGIN:
+        return 2, T, basis, A, b, offset
+    for i in range(4, R):
+        if y[i] > CERTIFICATE_TOLERANCE:
+            return 2, T, basis, A, b, offset
+    for c in range(n):
+        d = 0.0
+        for i in range(R):
+            d += y[i] * A[i, c]
+        if d > CERTIFICATE_TOLERANCE:
+            return 2, T, basis, A, b, offset
+    return 1, T, basis, A, b, offset
+
+
+def _hull(points, tol):
+    """Counter-clockwise convex hull of (k, 2) points.
+
+    Andrew's monotone chain on the points snapped to a grid of ``HULL_SLACK`` times
+    their scale (``max(1, max |coordinate|)``), with three-point tests that tolerate
+    round-off: a turn smaller than the slack (relative to the chord) counts as
+    collinear, and of collinear points the outermost are kept whatever order the
+    sort put them in (points whose x differ by round-off only are sorted by that
+    round-off, not along the line they lie on). Then, while one exists, a vertex within
+    ``tol`` (m) of the segment joining its neighbours is dropped (merging
+    near-duplicates and near-collinear vertices; the hull moves by at most ``tol``).
+    """
+    k = points.shape[0]
+    if k == 0:
+        return points[:0].copy()
+    scale = 1.0
+    for i in range(k):
+        scale = max(scale, abs(points[i, 0]), abs(points[i, 1]))
+    slack = HULL_SLACK * scale
+    grid = 0.1 * slack
+    points = np.floor(points / grid + 0.5) * grid
+    # sort by x, then y (a stable sort on y, then on x)
+    order = np.argsort(points[:, 1], kind="mergesort")
+    order = order[np.argsort(points[order, 0], kind="mergesort")]
+    hull = np.empty((2 * k + 1, 2))
+    h = 0
+    for rep in range(2):
+        start = h
+        for q in range(k):
+            p = points[order[q] if rep == 0 else order[k - 1 - q]]
+            skip = h > start and hull[h - 1, 0] == p[0] and hull[h - 1, 1] == p[1]
+            while not skip and h >= start + 2:
+                ux, uy = hull[h - 1, 0] - hull[h - 2, 0], hull[h - 1, 1] - hull[h - 2, 1]
+                vx, vy = p[0] - hull[h - 2, 0], p[1] - hull[h - 2, 1]
+                turn = ux * vy - uy * vx
+                chord = np.sqrt(vx * vx + vy * vy)
+                if turn > slack * chord:  # a left turn: keep the last point
+                    break
+                if turn >= -slack * chord and ux * vx + uy * vy > vx * vx + vy * vy:
+                    skip = True  # collinear, the last point beyond p: p is the inner one
+                    break
+                h -= 1
+            if not skip:
+                hull[h, 0], hull[h, 1] = p[0], p[1]
+                h += 1
+        h -= 1  # the last point of each chain starts the other one
+    h = max(h, 1)
+    changed = True
+    while changed and h >= 2:
+        changed = False
+        for i in range(h):
+            a, c = (i - 1) % h, (i + 1) % h
+            ux, uy = hull[c, 0] - hull[a, 0], hull[c, 1] - hull[a, 1]
+            vx, vy = hull[i, 0] - hull[a, 0], hull[i, 1] - hull[a, 1]
+            size = ux * ux + uy * uy
+            t = min(max((ux * vx + uy * vy) / size, 0.0), 1.0) if size > 0.0 else 0.0
+            dx, dy = vx - t * ux, vy - t * uy
+            if dx * dx + dy * dy <= tol * tol or (
+                size > 0.0 and abs(ux * vy - uy * vx) <= slack * np.sqrt(size) and 0.0 <= (ux * vx + uy * vy) <= size
+            ):
+                hull[i : h - 1] = hull[i + 1 : h].copy()
+                h -= 1
+                changed = True
+                break
+    return hull[:h].copy()
+
+
+def _probe(hull):
+    """Unit directions whose support values certify ``hull``, and the hull's values there.
+
+    Edges' outward normals (3 vertices or more); both normals and both ends of a
+    segment; four axes at a point; eight directions (values ``-inf``) when empty.
+    """
+    v = hull.shape[0]
+    if v >= 3:
+        dirs = np.empty((v, 2))
+        values = np.empty(v)
+        for i in range(v):
+            j = (i + 1) % v
+            ex, ey = hull[j, 0] - hull[i, 0], hull[j, 1] - hull[i, 1]
+            size = np.sqrt(ex * ex + ey * ey)
+            dirs[i, 0], dirs[i, 1] = ey / size, -ex / size
+            values[i] = max(
+                dirs[i, 0] * hull[i, 0] + dirs[i, 1] * hull[i, 1], dirs[i, 0] * hull[j, 0] + dirs[i, 1] * hull[j, 1]
+            )
+        return dirs, values
+    if v == 2:
+        ex, ey = hull[1, 0] - hull[0, 0], hull[1, 1] - hull[0, 1]
+        size = np.sqrt(ex * ex + ey * ey)
+        ex, ey = ex / size, ey / size
+        dirs = np.array([[-ey, ex], [ey, -ex], [ex, ey], [-ex, -ey]])
+    else:
+        dirs = np.array(
+            [[1.0, 0.0], [0.0, 1.0], [-1.0, 0.0], [0.0, -1.0], [0.6, 0.8], [-0.8, 0.6], [-0.6, -0.8], [0.8, -0.6]]
+        )
+    values = np.full(dirs.shape[0], -np.inf)
+    for i in range(dirs.shape[0]):
+        for q in range(v):
+            values[i] = max(values[i], dirs[i, 0] * hull[q, 0] + dirs[i, 1] * hull[q, 1])
+    return dirs, values
+
+
+def _supports(V, u, W, dirs, max_pivots):
+    """Certified support values of the section (inside the bounding square) in ``dirs``.
+
+    Phase 1 once (:func:`_phase1`), then for each unit direction ``a`` (rows of
+    ``dirs``) phase 2 of ``max a . c`` from the phase-1 basis, with both certificates
+    checked on the original data, never on the tableau (whose entries carry the
+    round-off of the pivots): the basic solution must satisfy the rows
+    (:func:`_basic_point`: a point ``p`` of the section, ``a . p`` a lower bound) and
+    the duals must be feasible (:func:`_dual_bound`: an upper bound).
+
+    Returns ``(status, low, up, points, certified)``: the status of :func:`_phase1`;
+    per direction the bounds, the point and whether ``up - low <= SUPPORT_TOLERANCE / 4``
+    (so that a point found beyond an edge by the tolerance is a real step outwards).
+    """
+    n = V.shape[1]
+    R, cols = 8, n + 4
+    k = dirs.shape[0]
+    low = np.full(k, -np.inf)
+    up = np.full(k, np.inf)
+    points = np.zeros((k, 2))
+    certified = np.zeros(k, np.bool_)
+    status, T, basis, A, b, offset = _phase1(V, u, W, max_pivots)
+    if status != 0:
+        return status, low, up, points, certified
+    beta = np.empty(n)
+    for q in range(k):
+        # warm start: the optimal basis of the previous direction (the probes turn
+        # around the hull, so that is usually one or two pivots away); row R, the
+        # phase-1 cost row, now holds a . (g_x, g_y), which the pivots keep reduced
+        a0, a1 = dirs[q, 0], dirs[q, 1]
+        T[R, :] = a0 * T[R + 1, :] + a1 * T[R + 2, :]
+        if maximise(T, basis, R, R, cols, max_pivots) < 0:
+            return 2, low, up, points, certified
+        if _basic_point(V, offset, A, b, T, basis, beta, points[q]):
+            low[q] = a0 * points[q, 0] + a1 * points[q, 1]
+        up[q] = _dual_bound(V, offset, A, b, T, R, a0, a1)
+        certified[q] = up[q] - low[q] <= 0.25 * SUPPORT_TOLERANCE  # beyond an edge: by 0.75 tol at least
+    return 0, low, up, points, certified
+
+
+def _certify(V, u, W, seeds, max_pivots, max_rounds):
+    """Bretl and Lall's refinement from ``seeds`` (points of the section), certified.
+
+    Each round: the hull of the points, the certified support value in each of its
+    edges' outward normals (:func:`_supports`), and the support points beyond an edge
+    by more than ``SUPPORT_TOLERANCE`` join the points. Returns ``(status, hull)``:
+    0 when every edge bounds the section, 1 when the section is empty (certified),
+    2 when a support value could not be certified or the rounds ran out (the caller
+    then decides with another solver).
+    """
+    pts = seeds.copy()
+    for _ in range(max_rounds):
+        hull = _hull(pts, 0.0)
+        dirs, values = _probe(hull)
+        status, low, up, points, certified = _supports(V, u, W, dirs, max_pivots)
+        if status != 0:
+            return status, hull[:0]
+        more = 0
+        for q in range(dirs.shape[0]):
+            if not certified[q]:
+                return 2, hull
+            if up[q] > values[q] + SUPPORT_TOLERANCE:
+                more += 1
+        if more == 0:
+            return 0, hull
+        grown = np.empty((pts.shape[0] + more, 2))
+        grown[: pts.shape[0]] = pts
+        i = pts.shape[0]
+        for q in range(dirs.shape[0]):
+            if up[q] > values[q] + SUPPORT_TOLERANCE:
+                grown[i] = points[q]
+                i += 1
+        pts = grown
+    return 2, _hull(pts, 0.0)
 
 
 @functools.lru_cache(maxsize=1)
+def _compiled():
+    """:func:`_trace` and :func:`_supports` compiled by numba (cached on disk)."""
+    names = (
+        "_tableau",
+        "_rows",
+        "_basic_point",
+        "_dual_bound",
+        "_phase1",
+        "_hull",
+        "_probe",
+        "_supports",
+        "_certify",
+        "_trace",
+    )
+    return jit(globals(), names, vars(_simplex.compiled()))
+
+
 def compiled_trace():
     """:func:`_trace` compiled by numba (cached on disk; the first call compiles it)."""
-    return jit(globals(), ("_trace",), vars(_simplex.compiled()))._trace
+    return _compiled()._trace
 
 
 def trace(problem: EquilibriumProblem, compiled: bool = True) -> tuple[bool, np.ndarray, int]:
@@ -192,7 +529,7 @@ def trace(problem: EquilibriumProblem, compiled: bool = True) -> tuple[bool, np.
     """
     run = compiled_trace() if compiled else _trace
     max_pivots = 20 * (problem.V_w.shape[1] + 16)
-    status, verts, angles, pivots = run(problem.V_w, problem.shift_wrench, float(REGION_HALF_WIDTH), max_pivots)
+    status, verts, angles, _, _, pivots = run(problem.V_w, problem.shift_wrench, float(REGION_HALF_WIDTH), max_pivots)
     if status == TRACE_FAILED:
         raise SolverError(f"sv: the shadow-vertex trace failed after {pivots} pivots (degenerate section?)")
     if status == TRACE_EMPTY:
@@ -202,6 +539,80 @@ def trace(problem: EquilibriumProblem, compiled: bool = True) -> tuple[bool, np.
     wide = width > ANGLE_TOLERANCE
     verts = verts[wide] if wide.any() else verts[:1]
     return False, _merge_close(verts, VERTEX_TOLERANCE), pivots
+
+
+#: Certification rounds of :func:`section` (each adds the support points beyond an edge).
+MAX_ROUNDS = 64
+
+
+def section(problem: EquilibriumProblem) -> tuple[np.ndarray, int]:
+    """The certified section of ``problem`` (relative to its centroid) and the trace's pivots.
+
+    The shadow-vertex trace proposes the vertices; then every claim is checked on the
+    original data, so that round-off in the trace's pivots (normals tilted by 1e-9,
+    tangents turned by 1e-10 to 1e-6 rad from the axes: degenerate vertices whose
+    tableau entries are round-off) can never change the answer:
+
+    - a proposed vertex counts only when its basic solution satisfies the constraints
+      (:func:`_basic_point`), and then as the point that solution gives;
+    - each edge of their hull must bound the section: its outward normal gets a
+      certified support value (:func:`_supports`: a primal point and a dual bound,
+      both checked on the data), and support points beyond an edge join the hull,
+      which is checked again (:func:`_certify`, Bretl and Lall's refinement seeded
+      with the trace);
+    - emptiness needs a Farkas certificate.
+
+    Where the compiled certificates do not close (rare: seen on no test family), the
+    same refinement runs with HiGHS as the support oracle. Returns the (v, 2)
+    counter-clockwise hull (1 vertex: a point, 2: a segment, 0: empty) and the pivots.
+    """
+    kernels = _compiled()
+    V, u, W = problem.V_w, problem.shift_wrench, float(REGION_HALF_WIDTH)
+    max_pivots = 20 * (V.shape[1] + 16)
+    status, _, _, points, good, pivots = kernels._trace(V, u, W, max_pivots)
+    seeds = np.ascontiguousarray(points[good]) if status != TRACE_FAILED else np.zeros((0, 2))
+    status, hull = kernels._certify(V, u, W, seeds, max_pivots, MAX_ROUNDS)
+    if status == 1:
+        return np.zeros((0, 2)), pivots
+    if status == 2:
+        hull = _highs_section(problem, hull)
+    # vertices within VERTEX_TOLERANCE of each other or of their neighbours' line merged
+    return kernels._hull(hull, VERTEX_TOLERANCE), pivots
+
+
+def _highs_section(problem: EquilibriumProblem, seeds: np.ndarray) -> np.ndarray:
+    """The refinement of :func:`_certify` with HiGHS's support points (the slow path)."""
+    kernels = _compiled()
+    pts = seeds
+    for _ in range(MAX_ROUNDS):
+        hull = kernels._hull(np.ascontiguousarray(pts, dtype=float).reshape(-1, 2), 0.0)
+        dirs, values = kernels._probe(hull)
+        found = [_highs_support(problem, a) for a in dirs]
+        if any(f is None for f in found):
+            return np.zeros((0, 2))
+        found = np.array(found)
+        beyond = np.einsum("ij,ij->i", found, dirs) > values + HIGHS_TOLERANCE
+        if not beyond.any():
+            return hull
+        pts = np.vstack([pts.reshape(-1, 2), found[beyond]])
+    raise SolverError(f"sv: the section was not certified after {MAX_ROUNDS} rounds")
+
+
+def _highs_support(problem: EquilibriumProblem, a: np.ndarray) -> np.ndarray | None:
+    """HiGHS's optimal point of ``max a . c`` over the section in the square, or None if empty."""
+    V = problem.V_w
+    n = V.shape[1]
+    A = np.zeros((6, n + 2))  # unknowns beta, c_x, c_y: V beta - (0, 0, 0, c_y, -c_x, 0) = w(0)
+    A[:, :n] = V
+    A[4, n] = 1.0
+    A[3, n + 1] = -1.0
+    bounds = [(0, None)] * n + [(-REGION_HALF_WIDTH, REGION_HALF_WIDTH)] * 2
+    status, x, _ = solve_lp(np.r_[np.zeros(n), -a], A_eq=A, b_eq=problem.wrench(np.zeros((1, 2)))[0], bounds=bounds)
+    if status == OPTIMAL:
+        return x[n:]
+    if status == INFEASIBLE:
+        return None
+    raise SolverError(f"sv: the support LP is {status} inside the bounding square")
 
 
 def _merge_close(verts: np.ndarray, tol: float) -> np.ndarray:
@@ -227,7 +638,7 @@ class SVTest(BaseTest):
 
     def __init__(self, problem: EquilibriumProblem) -> None:
         super().__init__(problem)
-        _, self._poly, self.pivots = trace(problem)
+        self._poly, self.pivots = section(problem)
         # edges shorter than EDGE_TOLERANCE have unreliable normals: skipped
         poly = _merge_close(self._poly, EDGE_TOLERANCE) if len(self._poly) >= 3 else self._poly
         if len(poly) >= 3:  # outward edge normals A and offsets b (A x <= b)
