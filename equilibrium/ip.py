@@ -13,15 +13,15 @@ from __future__ import annotations
 
 import numpy as np
 
-from ._lp import INFEASIBLE, OPTIMAL, solve_lp
 from .base import REGION_HALF_WIDTH, REGION_TOLERANCE, IncrementalTest
 from .errors import SolverError
 from .polygon import box, contains, convex_hull, from_halfplanes, nearest_point
 from .problem import EquilibriumProblem
+from .sv import support_point
 
-#: ``support_polygon`` stops when every outer vertex is this close (m) to the inner set;
-#: above the accuracy of the LP optima (HiGHS' feasibility tolerance is 1e-7).
-POLYGON_TOLERANCE = 1e-6
+#: ``support_polygon`` stops when every outer vertex is this close (m) to the inner set
+#: (above the 1e-9 m accuracy of the certified LP optima).
+POLYGON_TOLERANCE = 1e-7
 _INITIAL_ANGLES = np.deg2rad([90.0, 210.0, 330.0])
 
 
@@ -45,21 +45,19 @@ class IPTest(IncrementalTest):
             self.solver_failed = True
 
     def _cut(self, a: np.ndarray) -> bool:
-        """One LP (10) in direction ``a``; False when the section is empty."""
-        p = self.problem
-        n = p.V_w.shape[1]
-        D = np.zeros((6, 2))
-        D[4, 0], D[3, 1] = -1.0, 1.0
-        cost = np.concatenate([np.zeros(n), -a])
-        bounds = [(0, None)] * n + [(-REGION_HALF_WIDTH, REGION_HALF_WIDTH)] * 2
-        status, x, _ = solve_lp(cost, A_eq=np.hstack([p.V_w, -D]), b_eq=self._d, bounds=bounds)
+        """One LP (10) in direction ``a``; False when the section is empty.
+
+        The LP is solved by the small compiled simplex of ``sv`` with its optimum
+        certified on the data (primal point and dual bound; HiGHS where they do not
+        close), so the inner points are points of the section and the outer half-planes
+        bound it to 1e-9 m: with HiGHS's 1e-7 optima the two approximations could stall
+        a few 1e-7 m apart on degenerate sections and never meet.
+        """
+        c = support_point(self.problem, a)
         self.lp_count += 1
-        if status == INFEASIBLE:
+        if c is None:
             self.empty = True
             return False
-        if status != OPTIMAL:
-            raise SolverError("ip: the bounded LP (10) reported unboundedness")
-        c = x[n:]
         self._points.append(c)
         self._A.append(a)
         self._b.append(float(a @ c))

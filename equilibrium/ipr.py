@@ -188,8 +188,37 @@ class IPRTest(IncrementalTest):
         return True
 
     def _converged_polygon(self) -> np.ndarray | None:
+        if not self.empty and len(self._v) <= 2:
+            return self._degenerate_polygon()
         done = len(self._v) >= 3 and np.all(self._tangent) and np.all(self._confirmed)
         return self._v if done else None
+
+    def _degenerate_polygon(self) -> np.ndarray | None:
+        """The section when the outer polygon has collapsed to a point or a segment.
+
+        The outer polygon contains the (non-empty) section, so a point is exact; a
+        segment is exact once the support values along it reach both ends (the one
+        point of the segment with the largest ``u . c`` is then in the section). An end
+        that the support does not reach is cut off, and None asks for another round.
+        """
+        v = self._v
+        if len(v) == 1:
+            return v
+        u = (v[1] - v[0]) / np.linalg.norm(v[1] - v[0])
+        try:
+            for a, end in ((u, v[1]), (-u, v[0])):
+                sigma = self._support(a)
+                if sigma is None:
+                    self.empty = True
+                    return None
+                if a @ end - sigma > REGION_TOLERANCE:
+                    self._cut(a)
+                    return None
+        except _Unbounded:
+            self.boxed = True
+            self._reset()
+            return None
+        return v
 
     def _refine_polygon(self) -> bool:
         todo = np.flatnonzero(~self._confirmed)

@@ -134,18 +134,40 @@ class PPTest(BaseTest):
         return self._poly + self.problem.origin[:2]
 
     def robustness(self, com) -> float:
-        """Largest e (N) with ``H D c <= -H (d - e A l_1)``, closed form over the rows.
+        """Largest e (N) with ``H D c <= -H (d - e A l_1)``, closed form over the rows, certified.
 
-        Same definition as :meth:`LPTest.robustness`; CoMs outside the certified square
-        are handed to the LP.
+        Same definition as :meth:`LPTest.robustness`. The rows of ``H`` are certified
+        complete only at the test's own ``e_max`` (where the polygon was checked); at
+        another ``e`` a facet that cdd dropped can be missing, and the closed form then
+        over-estimates. So the answer ``e*`` is checked by the exact feasibility test at
+        ``e*``; where it fails, the separating plane (NNLS residual) joins the rows and
+        the closed form is evaluated again. CoMs outside the certified square, and
+        answers that are not finite, go to the LP.
         """
         c = float_array("com", com, 1, 3)
-        rel = self.problem.relative_xy(c[None])
+        p = self.problem
+        rel = p.relative_xy(c[None])
         if outside_region_box(rel)[0]:
-            return lp_robustness(self.problem, c)
-        slack = self._b0 - self._A @ rel[0]  # >= e * (-bU) must hold
+            return lp_robustness(p, c)
+        for _ in range(_MAX_CERTIFY_ROUNDS):
+            e = self._closed_form_robustness(rel[0])
+            if not np.isfinite(e):
+                return lp_robustness(p, c)
+            w = p.wrench(rel, e_max=e)[0]
+            beta, res = p.solve_span(w)
+            if res <= CERTIFY_TOLERANCE:
+                return e
+            self._add_row(w - p.V_w @ beta)
+        raise SolverError(f"pp: robustness not certified after {_MAX_CERTIFY_ROUNDS} rounds")
+
+    def _closed_form_robustness(self, rel: np.ndarray) -> float:
+        """max e with ``a_i . c <= b0_i + e bU_i`` for every row (+-inf when unbounded / none)."""
+        slack = self._b0 - self._A @ rel  # >= e * (-bU) must hold
         rate = -self._bU
-        pos = rate > 1e-12
-        if np.any(slack[~pos] < -1e-12):
+        pos, neg = rate > 1e-12, rate < -1e-12
+        flat = ~pos & ~neg
+        if np.any(slack[flat] < -1e-12):
             return float("-inf")
-        return float(np.min(slack[pos] / rate[pos])) if np.any(pos) else float("inf")
+        upper = float(np.min(slack[pos] / rate[pos])) if np.any(pos) else float("inf")
+        lower = float(np.max(slack[neg] / rate[neg])) if np.any(neg) else float("-inf")
+        return upper if upper >= lower else float("-inf")

@@ -10,7 +10,10 @@ shifted cone ``C_i + l_i`` iff ``lambda_i >= lambda_min_i = e_max kappa_i mu_i
 cos(pi/m) / min_j(-b_ij . z)``. Writing ``lambda = lambda_min + nu`` with ``nu >= 0``,
 ``sum nu = m g - Lambda`` (``Lambda = sum lambda_min``), the robust region is the hull
 scaled by ``s = 1 - Lambda / (m g)`` about ``q = sum lambda_min p_i^xy / (m g)``:
-``q + s Hull``; empty when ``Lambda > m g``.
+``q + s Hull``; empty when ``Lambda > m g``, and when some margin ``min_j(-b_ij . z)``
+is not positive (the vertical on a face or generator of a cone: ``lambda_min`` is
+infinite; taking a round-off negative margin at face value made it hugely negative and
+the hull 1e15 m wide).
 """
 
 from __future__ import annotations
@@ -56,8 +59,15 @@ class QFTest(BaseTest):
         rel = p.contacts.points[:, :2] - p.origin[:2]
         mu = p.contacts.mu
         cos_m = np.cos(np.pi / p.generators)
-        with np.errstate(divide="ignore"):
-            need = p.e_max * p.kappa * mu * cos_m / margins if p.e_max > 0 else np.zeros(len(mu))
+        if p.e_max > 0:
+            # a vertical force reaches the shifted cone only when the vertical is strictly
+            # inside the cone: a margin of zero, or a round-off negative one accepted by
+            # the quasi-flat tolerance, needs an infinite force (empty robust region),
+            # never a negative one
+            with np.errstate(divide="ignore"):
+                need = p.e_max * p.kappa * mu * cos_m / np.maximum(margins, 0.0)
+        else:
+            need = np.zeros(len(mu))
         self._lambda_min = need  # newtons
         total = float(need.sum())
         scale = 1.0 - total / p.weight

@@ -580,6 +580,25 @@ def section(problem: EquilibriumProblem) -> tuple[np.ndarray, int]:
     return kernels._hull(hull, VERTEX_TOLERANCE), pivots
 
 
+def support_point(problem: EquilibriumProblem, a: np.ndarray) -> np.ndarray | None:
+    """A maximiser of ``a . c`` over the section in the bounding square (LP (10)), or None.
+
+    Relative to the contacts' centroid (m). Solved by the compiled simplex of this
+    module (:func:`_supports`) with its primal and dual certificates checked on the
+    data; HiGHS where they do not close. None: the section is empty.
+    """
+    V = problem.V_w
+    dirs = np.ascontiguousarray(np.asarray(a, dtype=float).reshape(1, 2))
+    status, _, _, points, certified = _compiled()._supports(
+        V, problem.shift_wrench, float(REGION_HALF_WIDTH), dirs, 20 * (V.shape[1] + 16)
+    )
+    if status == 1:
+        return None
+    if status == 0 and certified[0]:
+        return points[0].copy()
+    return _highs_support(problem, dirs[0])
+
+
 def _highs_section(problem: EquilibriumProblem, seeds: np.ndarray) -> np.ndarray:
     """The refinement of :func:`_certify` with HiGHS's support points (the slow path)."""
     kernels = _compiled()

@@ -143,14 +143,15 @@ def test_planner_double_support_regression(method):
 
 @pytest.mark.parametrize("method", ["ip", "ipr"])
 def test_lp_solver_failure_falls_back_to_the_exact_lp(method, monkeypatch):
-    """HiGHS can return "solve error" on degenerate sets: the verdicts are then the LP's."""
+    """The LP (10) / (12) solver can fail on degenerate sets: the verdicts are then the LP's (8)."""
     import equilibrium.ip
     import equilibrium.ipr
 
     def broken(*args, **kwargs):
         raise eq.SolverError("LP solver failed: (HiGHS Status 4: Solve error)")
 
-    monkeypatch.setattr(getattr(equilibrium, method), "solve_lp", broken)
+    # ip solves LP (10) by sv's certified simplex, ipr LP (12) by HiGHS
+    monkeypatch.setattr(getattr(equilibrium, method), {"ip": "support_point", "ipr": "solve_lp"}[method], broken)
     feet = [[0.1, 0.05, 0], [0.1, -0.05, 0], [-0.1, 0.05, 0], [-0.1, -0.05, 0]]
     test = eq.make_test(method, flat(feet, 0.5), mass=MASS)
     coms = np.array([[0.0, 0.0, 1.0], [0.3, 0.0, 1.0], [0.09, 0.04, 1.0]])
