@@ -19,6 +19,11 @@ from ._validate import float_array, freeze
 
 #: Normals whose norm differs from 1 by at most this are normalised; others are refused.
 NORMAL_NORM_TOLERANCE = 1e-3
+#: Largest friction coefficient accepted. Beyond it the generators' normal component
+#: (``1 / sqrt(1 + mu^2)``) falls to the solvers' tolerances and the cones degenerate
+#: into half-spaces numerically (at mu = 1e12 every method said "not stable" where the
+#: LP with robustness +71 N says stable); no contact has a friction coefficient near it.
+MAX_FRICTION = 1e6
 #: Tangents must be orthogonal to their normal to this (|t1 . n| after normalisation).
 TANGENT_ORTHOGONALITY_TOLERANCE = 1e-6
 
@@ -58,7 +63,7 @@ def frames(points, normals, tangents, given, mu):
                 return _NOT_FINITE, i, 1.0, n, t1, t2
             if given and not np.isfinite(tangents[i, d]):
                 return _NOT_FINITE, i, 2.0, n, t1, t2
-        if not (mu[i] > 0.0 and np.isfinite(mu[i])):
+        if not (mu[i] > 0.0 and mu[i] <= MAX_FRICTION):
             return _BAD_MU, i, mu[i], n, t1, t2
         norm = np.sqrt(normals[i, 0] ** 2 + normals[i, 1] ** 2 + normals[i, 2] ** 2)
         if abs(norm - 1.0) > NORMAL_NORM_TOLERANCE:
@@ -98,7 +103,7 @@ class ContactSet:
         points: (k, 3) contact positions, metres, world frame.
         normals: (k, 3) unit normals (norms within ``NORMAL_NORM_TOLERANCE`` of 1 are
             normalised, others raise ``ValueError``).
-        mu: friction coefficient, a scalar or (k,) array, every value > 0.
+        mu: friction coefficient, a scalar or (k,) array, every value in (0, ``MAX_FRICTION``].
         tangents: optional (k, 3) first tangent ``t1`` per point, orthogonal to the
             normal; ``t2 = n x t1``. When omitted, :func:`default_tangents`.
 
@@ -148,7 +153,7 @@ class ContactSet:
             name = _NAMES[int(value)]
             raise ValueError(f"{name} must be finite (no NaN or inf); {name}[{i}] is not")
         if status == _BAD_MU:
-            raise ValueError(f"mu must be finite and > 0 for every contact; mu[{i}] = {value!r}")
+            raise ValueError(f"mu must be > 0 and <= {MAX_FRICTION:g} for every contact; mu[{i}] = {value!r}")
         if status == _BAD_NORMAL:
             raise ValueError(
                 f"normals must be unit vectors (norm within {NORMAL_NORM_TOLERANCE} of 1); "

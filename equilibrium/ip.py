@@ -20,8 +20,8 @@ from .problem import EquilibriumProblem
 from .sv import support_point
 
 #: ``support_polygon`` stops when every outer vertex is this close (m) to the inner set
-#: (above the 1e-9 m accuracy of the certified LP optima).
-POLYGON_TOLERANCE = 1e-7
+#: (above the accuracy of the LP optima: 1e-9 m certified, 1e-7 m where HiGHS decides).
+POLYGON_TOLERANCE = 1e-6
 _INITIAL_ANGLES = np.deg2rad([90.0, 210.0, 330.0])
 
 

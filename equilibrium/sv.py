@@ -252,19 +252,48 @@ def _basic_point(V, offset, A, b, T, basis, beta, out):
     return worst <= CERTIFICATE_TOLERANCE
 
 
-def _dual_bound(V, offset, A, b, T, cost_row, a0, a1):
-    """Weak-duality bound on ``max a . c`` from the duals of the cost row, or ``+inf``.
+def _dual_bound(V, offset, A, b, T, basis, cost_row, a0, a1):
+    """Weak-duality bound on ``max a . c`` at the optimal basis, or ``+inf``.
 
-    The duals ``pi_i`` are minus the reduced costs of each row's initial basic column
-    (artificials for rows 0-3, slacks for rows 4-7); the bound ``pi . b + a . offset``
-    holds when every reduced cost ``a . M_j - pi . A_j`` recomputed on the original data
-    is at most ``CERTIFICATE_TOLERANCE`` and the square's duals are non-negative.
+    The duals ``pi`` are read off the cost row (minus the reduced costs of each row's
+    initial basic column: artificials for rows 0-3, slacks for rows 4-7); where they
+    fail the check below (the tableau's round-off), they are recomputed from the
+    original data by solving ``B^T pi = c_B`` for the basis ``B``. The bound
+    ``pi . b + a . offset`` holds when every reduced cost ``a . M_j - pi . A_j`` on the
+    original data is at most ``CERTIFICATE_TOLERANCE`` and the square's duals are
+    non-negative.
     """
     n = A.shape[1]
     y = np.empty(8)
     for i in range(8):
         y[i] = -T[cost_row, n + 4 + i if i < 4 else n + i - 4]
-        if i >= 4 and y[i] < -CERTIFICATE_TOLERANCE:
+    bound = _checked_bound(V, offset, A, b, y, a0, a1)
+    if bound < np.inf:
+        return bound
+    Bt = np.zeros((8, 8))  # rows: the basic columns of [A | I_square | I_equalities]
+    cB = np.zeros(8)
+    for r in range(8):
+        j = basis[r]
+        if j < n:
+            for i in range(8):
+                Bt[r, i] = A[i, j]
+            cB[r] = -a0 * V[4, j] + a1 * V[3, j]
+        elif j < n + 4:
+            Bt[r, 4 + j - n] = 1.0
+        else:
+            Bt[r, j - n - 4] = 1.0
+    try:
+        y = np.linalg.solve(Bt, cB)
+    except Exception:  # a singular basis: no certificate
+        return np.inf
+    return _checked_bound(V, offset, A, b, y, a0, a1)
+
+
+def _checked_bound(V, offset, A, b, y, a0, a1):
+    """``y . b + a . offset`` when ``y`` is dual feasible on the data (tolerance), else inf."""
+    n = A.shape[1]
+    for i in range(4, 8):
+        if y[i] < -CERTIFICATE_TOLERANCE:
             return np.inf
     for c in range(n):
         d = -a0 * V[4, c] + a1 * V[3, c]
@@ -455,7 +484,7 @@ def _supports(V, u, W, dirs, max_pivots):
             return 2, low, up, points, certified
         if _basic_point(V, offset, A, b, T, basis, beta, points[q]):
             low[q] = a0 * points[q, 0] + a1 * points[q, 1]
-        up[q] = _dual_bound(V, offset, A, b, T, R, a0, a1)
+        up[q] = _dual_bound(V, offset, A, b, T, basis, R, a0, a1)
         certified[q] = up[q] - low[q] <= 0.25 * SUPPORT_TOLERANCE  # beyond an edge: by 0.75 tol at least
     return 0, low, up, points, certified
 
@@ -503,6 +532,7 @@ def _compiled():
         "_tableau",
         "_rows",
         "_basic_point",
+        "_checked_bound",
         "_dual_bound",
         "_phase1",
         "_hull",

@@ -1,6 +1,7 @@
 """Inverse kinematics: place chosen end effectors, keep others fixed, respect joint limits.
 
-Each iteration solves the QP (proxsuite, box constraints)
+Each iteration solves the QP (proxsuite, box constraints; :mod:`robots.box_qp` makes its
+answer reproducible to the bit)
 
     min_dq  1/2 ||J dq + e||^2 + 1/2 damping ||dq||^2
     s.t.    q_lower - q <= dq_joints <= q_upper - q,   |dq| <= max_step
@@ -28,8 +29,8 @@ from dataclasses import dataclass
 
 import numpy as np
 import pinocchio as pin
-import proxsuite
 
+from .box_qp import BoxQP
 from .humanoid import Humanoid
 
 #: IK gives up when the error fell by less than this fraction over the last window
@@ -227,15 +228,13 @@ def solve_ik(
     qi = cols[joint_cols] + 1  # revolute joints: idx_q = idx_v + 1 (free flyer: nq = nv + 1)
     q = q0.copy()
     n = len(cols)
-    qp = proxsuite.proxqp.dense.QP(n, 0, 0, True)
-    qp.settings.eps_abs = 1e-10
-    qp.settings.verbose = False
+    qp = BoxQP(n)  # proxsuite, answers polished to the same bits in every process
     extra = {"com_xy": com_xy, "root_rotation": root_rotation}
     e, J, pos_err, rot_err = _tasks_error(robot, q, tasks, True, **extra)
     best = (np.linalg.norm(e), q.copy(), pos_err, rot_err)
     history = [np.linalg.norm(e)]
     it = 0
-    for it in range(1, opts.max_iterations + 1):
+    for it in range(1, opts.max_iterations + 1):  # noqa: B007 (read after the loop)
         if pos_err <= opts.position_tolerance and rot_err <= opts.orientation_tolerance:
             break
         Js = J[:, cols]
@@ -246,13 +245,8 @@ def solve_ik(
         lower[joint_cols] = np.maximum(-opts.max_step, model.lowerPositionLimit[qi] - q[qi])
         upper[joint_cols] = np.minimum(opts.max_step, model.upperPositionLimit[qi] - q[qi])
         upper = np.maximum(upper, lower)
-        if it == 1:
-            qp.init(H, g, None, None, None, None, None, lower, upper)
-        else:
-            qp.update(H, g, None, None, None, None, None, lower, upper)
-        qp.solve()
         dq = np.zeros(model.nv)
-        dq[cols] = qp.results.x
+        dq[cols] = qp.solve(H, g, lower, upper)
         step = 1.0
         for _ in range(8):  # backtracking on the task error
             cand = pin.integrate(model, q, step * dq)

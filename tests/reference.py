@@ -77,3 +77,76 @@ def near_boundary(case, m, e_max, com, delta) -> bool:
         for d in delta * np.array([[0, 0, 0], [1, 0, 0], [-1, 0, 0], [0, 1, 0], [0, -1, 0]])
     ]
     return len(set(v)) > 1
+
+
+def shift_factors(normals, t1, t2, mu, m):
+    """Per contact ``max_j ||R b_j||_1 / |b_j . n|`` over its faces (the documented shift model).
+
+    Moving the apex of a cone by ``s n`` turns ``b . f <= 0`` into ``b . f <= s (b . n)``;
+    ``s = e_max`` times this factor makes every face at least as tight as the appendix's
+    ``b . f <= -e_max ||R b||_1`` (equal for every face when m = 4 or 8).
+    """
+    k = len(normals)
+    mu = np.broadcast_to(mu, (k,))
+    out = np.empty(k)
+    for i in range(k):
+        B = faces(normals[i], t1[i], t2[i], mu[i], m)
+        R = np.array([t1[i], t2[i], normals[i]])
+        out[i] = np.max(np.abs(B @ R.T).sum(axis=1) / np.abs(B @ normals[i]))
+    return out
+
+
+def _shift_lp(points, normals, t1, t2, mu, mass, m, com, e_max):
+    """Face-form LP (8) of the shift model: feasibility at ``e_max``, or ``max e`` when None."""
+    k = len(points)
+    mu = np.broadcast_to(mu, (k,))
+    kappa = shift_factors(normals, t1, t2, mu, m)
+    n_var = 3 * k + (1 if e_max is None else 0)
+    A_ub, b_ub = [], []
+    for i in range(k):
+        B = faces(normals[i], t1[i], t2[i], mu[i], m)
+        row = np.zeros((m, n_var))
+        row[:, 3 * i : 3 * i + 3] = B
+        tight = kappa[i] * (B @ normals[i])  # <= 0: b . f <= e kappa (b . n)
+        if e_max is None:
+            row[:, -1] = -tight
+            A_ub.append(row)
+            b_ub.append(np.zeros(m))
+        else:
+            A_ub.append(row)
+            b_ub.append(e_max * tight)
+    A_eq = np.zeros((6, n_var))
+    for i in range(k):
+        A_eq[:3, 3 * i : 3 * i + 3] = np.eye(3)
+        A_eq[3:, 3 * i : 3 * i + 3] = np.array([np.cross(points[i], e) for e in np.eye(3)]).T
+    g = np.array([0.0, 0.0, -G])
+    w0 = np.concatenate([-mass * g, -mass * np.cross(com, g)])
+    cost = np.zeros(n_var)
+    if e_max is None:
+        cost[-1] = -1.0
+    for method in ("highs", "highs-ds", "highs-ipm"):  # HiGHS's choice, then its two solvers
+        res = linprog(
+            cost,
+            A_ub=np.vstack(A_ub),
+            b_ub=np.concatenate(b_ub),
+            A_eq=A_eq,
+            b_eq=w0,
+            bounds=[(None, None)] * n_var,
+            method=method,
+        )
+        if res.status in (0, 2, 3):
+            return res
+    raise RuntimeError(res.message)
+
+
+def shift_model_stable(points, normals, t1, t2, mu, mass, m, e_max, com) -> bool:
+    """The documented model's verdict (the library's): the face-form LP with shifted apexes."""
+    return _shift_lp(points, normals, t1, t2, mu, mass, m, com, float(e_max)).status == 0
+
+
+def shift_model_robustness(points, normals, t1, t2, mu, mass, m, com) -> float:
+    """Largest e_max (N) at which ``com`` is stable in the documented model (+-inf when none)."""
+    res = _shift_lp(points, normals, t1, t2, mu, mass, m, com, None)
+    if res.status == 0:
+        return float(res.x[-1])
+    return float("inf") if res.status == 3 else float("-inf")
