@@ -2,10 +2,17 @@
 
 from __future__ import annotations
 
+import functools
+import types
+
 import numpy as np
+
+from ._jit import jit
 
 #: Vertices closer than this (m) are merged.
 MERGE_TOLERANCE = 1e-10
+#: The hull's collinearity slack, relative to the points' scale (max(1, |coordinate|) m).
+HULL_SLACK = 1e-11
 #: Edges shorter than this (m) are ignored by the distance tests (their direction is noise).
 EDGE_TOLERANCE = 1e-7
 
@@ -23,29 +30,86 @@ def dedupe(vertices: np.ndarray, tol: float = MERGE_TOLERANCE) -> np.ndarray:
     return vertices[keep]
 
 
+def hull(points, tol):
+    """Counter-clockwise convex hull of (k, 2) points.
+
+    Andrew's monotone chain on the points snapped to a grid of ``HULL_SLACK`` times
+    their scale (``max(1, max |coordinate|)``), with three-point tests that tolerate
+    round-off: a turn smaller than the slack (relative to the chord) counts as
+    collinear, and of collinear points the outermost are kept whatever order the
+    sort put them in (points whose x differ by round-off only are sorted by that
+    round-off, not along the line they lie on). Then, while one exists, a vertex within
+    ``tol`` (m) of the segment joining its neighbours is dropped (merging
+    near-duplicates and near-collinear vertices; the hull moves by at most ``tol``).
+    """
+    k = points.shape[0]
+    if k == 0:
+        return points[:0].copy()
+    scale = 1.0
+    for i in range(k):
+        scale = max(scale, abs(points[i, 0]), abs(points[i, 1]))
+    slack = HULL_SLACK * scale
+    grid = 0.1 * slack
+    points = np.floor(points / grid + 0.5) * grid
+    # sort by x, then y (a stable sort on y, then on x)
+    order = np.argsort(points[:, 1], kind="mergesort")
+    order = order[np.argsort(points[order, 0], kind="mergesort")]
+    hull = np.empty((2 * k + 1, 2))
+    h = 0
+    for rep in range(2):
+        start = h
+        for q in range(k):
+            p = points[order[q] if rep == 0 else order[k - 1 - q]]
+            skip = h > start and hull[h - 1, 0] == p[0] and hull[h - 1, 1] == p[1]
+            while not skip and h >= start + 2:
+                ux, uy = hull[h - 1, 0] - hull[h - 2, 0], hull[h - 1, 1] - hull[h - 2, 1]
+                vx, vy = p[0] - hull[h - 2, 0], p[1] - hull[h - 2, 1]
+                turn = ux * vy - uy * vx
+                chord = np.sqrt(vx * vx + vy * vy)
+                if turn > slack * chord:  # a left turn: keep the last point
+                    break
+                if turn >= -slack * chord and ux * vx + uy * vy > vx * vx + vy * vy:
+                    skip = True  # collinear, the last point beyond p: p is the inner one
+                    break
+                h -= 1
+            if not skip:
+                hull[h, 0], hull[h, 1] = p[0], p[1]
+                h += 1
+        h -= 1  # the last point of each chain starts the other one
+    h = max(h, 1)
+    changed = True
+    while changed and h >= 2:
+        changed = False
+        for i in range(h):
+            a, c = (i - 1) % h, (i + 1) % h
+            ux, uy = hull[c, 0] - hull[a, 0], hull[c, 1] - hull[a, 1]
+            vx, vy = hull[i, 0] - hull[a, 0], hull[i, 1] - hull[a, 1]
+            size = ux * ux + uy * uy
+            t = min(max((ux * vx + uy * vy) / size, 0.0), 1.0) if size > 0.0 else 0.0
+            dx, dy = vx - t * ux, vy - t * uy
+            if dx * dx + dy * dy <= tol * tol or (
+                size > 0.0 and abs(ux * vy - uy * vx) <= slack * np.sqrt(size) and 0.0 <= (ux * vx + uy * vy) <= size
+            ):
+                hull[i : h - 1] = hull[i + 1 : h].copy()
+                h -= 1
+                changed = True
+                break
+    return hull[:h].copy()
+
+
 def convex_hull(points: np.ndarray, tol: float = MERGE_TOLERANCE) -> np.ndarray:
-    """Counter-clockwise hull vertices (monotone chain), collinear points dropped.
+    """Counter-clockwise hull vertices (the compiled :func:`hull`), collinear points dropped.
 
     Degenerate inputs give 1 vertex (all points coincide) or 2 (all collinear).
     """
-    pts = np.unique(np.round(np.asarray(points, float).reshape(-1, 2), 12), axis=0)
-    if len(pts) <= 2:
-        return dedupe(pts, tol)
+    pts = np.ascontiguousarray(np.asarray(points, dtype=float).reshape(-1, 2))
+    return compiled().hull(pts, float(tol))
 
-    def half(seq):
-        out: list[np.ndarray] = []
-        for p in seq:
-            while len(out) >= 2:
-                u, v = out[-1] - out[-2], p - out[-2]
-                if u[0] * v[1] - u[1] * v[0] > tol * max(np.linalg.norm(u), 1.0):
-                    break
-                out.pop()
-            out.append(p)
-        return out
 
-    lower, upper = half(pts), half(pts[::-1])
-    hull = np.array(lower[:-1] + upper[:-1])
-    return dedupe(hull, tol)
+@functools.lru_cache(maxsize=1)
+def compiled() -> types.SimpleNamespace:
+    """The compiled kernels of this module (the first call compiles or loads them)."""
+    return jit(globals(), ("hull",))
 
 
 def clip(vertices: np.ndarray, a: np.ndarray, b: float, tol: float = 1e-12) -> np.ndarray:

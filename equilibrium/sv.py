@@ -38,7 +38,7 @@ import functools
 
 import numpy as np
 
-from . import _simplex
+from . import _simplex, polygon
 from ._jit import jit
 from ._lp import INFEASIBLE, OPTIMAL, solve_lp
 from ._simplex import CERTIFICATE_TOLERANCE, FARKAS_MARGIN, drive_out, maximise, pivot, ratio_row
@@ -46,7 +46,7 @@ from ._validate import float_array
 from .base import REGION_HALF_WIDTH, REGION_TOLERANCE, BaseTest, outside_region_box
 from .errors import SolverError
 from .lp import lp_robustness
-from .polygon import EDGE_TOLERANCE, edge_halfplanes, signed_distance
+from .polygon import EDGE_TOLERANCE, edge_halfplanes, hull, signed_distance
 from .problem import FEASIBILITY_TOLERANCE, EquilibriumProblem
 
 #: Vertices optimal for a shorter arc of directions (rad) lie inside an edge: dropped.
@@ -58,8 +58,6 @@ SUPPORT_TOLERANCE = 1e-9
 #: HiGHS's support points are feasible to its own tolerance (1e-7): edges of the slow
 #: path are accepted to this (m).
 HIGHS_TOLERANCE = 1e-7
-#: The hull's collinearity slack, relative to the points' scale (max(1, |coordinate|) m).
-HULL_SLACK = 1e-11
 #: Reduced-cost vectors shorter than this never enter the basis (they move no vertex).
 GRADIENT_TOLERANCE = 1e-12
 
@@ -347,73 +345,6 @@ def _phase1(V, u, W, max_pivots):
     return 1, T, basis, A, b, offset
 
 
-def _hull(points, tol):
-    """Counter-clockwise convex hull of (k, 2) points.
-
-    Andrew's monotone chain on the points snapped to a grid of ``HULL_SLACK`` times
-    their scale (``max(1, max |coordinate|)``), with three-point tests that tolerate
-    round-off: a turn smaller than the slack (relative to the chord) counts as
-    collinear, and of collinear points the outermost are kept whatever order the
-    sort put them in (points whose x differ by round-off only are sorted by that
-    round-off, not along the line they lie on). Then, while one exists, a vertex within
-    ``tol`` (m) of the segment joining its neighbours is dropped (merging
-    near-duplicates and near-collinear vertices; the hull moves by at most ``tol``).
-    """
-    k = points.shape[0]
-    if k == 0:
-        return points[:0].copy()
-    scale = 1.0
-    for i in range(k):
-        scale = max(scale, abs(points[i, 0]), abs(points[i, 1]))
-    slack = HULL_SLACK * scale
-    grid = 0.1 * slack
-    points = np.floor(points / grid + 0.5) * grid
-    # sort by x, then y (a stable sort on y, then on x)
-    order = np.argsort(points[:, 1], kind="mergesort")
-    order = order[np.argsort(points[order, 0], kind="mergesort")]
-    hull = np.empty((2 * k + 1, 2))
-    h = 0
-    for rep in range(2):
-        start = h
-        for q in range(k):
-            p = points[order[q] if rep == 0 else order[k - 1 - q]]
-            skip = h > start and hull[h - 1, 0] == p[0] and hull[h - 1, 1] == p[1]
-            while not skip and h >= start + 2:
-                ux, uy = hull[h - 1, 0] - hull[h - 2, 0], hull[h - 1, 1] - hull[h - 2, 1]
-                vx, vy = p[0] - hull[h - 2, 0], p[1] - hull[h - 2, 1]
-                turn = ux * vy - uy * vx
-                chord = np.sqrt(vx * vx + vy * vy)
-                if turn > slack * chord:  # a left turn: keep the last point
-                    break
-                if turn >= -slack * chord and ux * vx + uy * vy > vx * vx + vy * vy:
-                    skip = True  # collinear, the last point beyond p: p is the inner one
-                    break
-                h -= 1
-            if not skip:
-                hull[h, 0], hull[h, 1] = p[0], p[1]
-                h += 1
-        h -= 1  # the last point of each chain starts the other one
-    h = max(h, 1)
-    changed = True
-    while changed and h >= 2:
-        changed = False
-        for i in range(h):
-            a, c = (i - 1) % h, (i + 1) % h
-            ux, uy = hull[c, 0] - hull[a, 0], hull[c, 1] - hull[a, 1]
-            vx, vy = hull[i, 0] - hull[a, 0], hull[i, 1] - hull[a, 1]
-            size = ux * ux + uy * uy
-            t = min(max((ux * vx + uy * vy) / size, 0.0), 1.0) if size > 0.0 else 0.0
-            dx, dy = vx - t * ux, vy - t * uy
-            if dx * dx + dy * dy <= tol * tol or (
-                size > 0.0 and abs(ux * vy - uy * vx) <= slack * np.sqrt(size) and 0.0 <= (ux * vx + uy * vy) <= size
-            ):
-                hull[i : h - 1] = hull[i + 1 : h].copy()
-                h -= 1
-                changed = True
-                break
-    return hull[:h].copy()
-
-
 def _probe(hull):
     """Unit directions whose support values certify ``hull``, and the hull's values there.
 
@@ -501,19 +432,19 @@ def _certify(V, u, W, seeds, max_pivots, max_rounds):
     """
     pts = seeds.copy()
     for _ in range(max_rounds):
-        hull = _hull(pts, 0.0)
-        dirs, values = _probe(hull)
+        poly = hull(pts, 0.0)
+        dirs, values = _probe(poly)
         status, low, up, points, certified = _supports(V, u, W, dirs, max_pivots)
         if status != 0:
-            return status, hull[:0]
+            return status, poly[:0]
         more = 0
         for q in range(dirs.shape[0]):
             if not certified[q]:
-                return 2, hull
+                return 2, poly
             if up[q] > values[q] + SUPPORT_TOLERANCE:
                 more += 1
         if more == 0:
-            return 0, hull
+            return 0, poly
         grown = np.empty((pts.shape[0] + more, 2))
         grown[: pts.shape[0]] = pts
         i = pts.shape[0]
@@ -522,7 +453,7 @@ def _certify(V, u, W, seeds, max_pivots, max_rounds):
                 grown[i] = points[q]
                 i += 1
         pts = grown
-    return 2, _hull(pts, 0.0)
+    return 2, hull(pts, 0.0)
 
 
 @functools.lru_cache(maxsize=1)
@@ -535,13 +466,12 @@ def _compiled():
         "_checked_bound",
         "_dual_bound",
         "_phase1",
-        "_hull",
         "_probe",
         "_supports",
         "_certify",
         "_trace",
     )
-    return jit(globals(), names, vars(_simplex.compiled()))
+    return jit(globals(), names, {**vars(_simplex.compiled()), **vars(polygon.compiled())})
 
 
 def compiled_trace():
@@ -607,7 +537,7 @@ def section(problem: EquilibriumProblem) -> tuple[np.ndarray, int]:
     if status == 2:
         hull = _highs_section(problem, hull)
     # vertices within VERTEX_TOLERANCE of each other or of their neighbours' line merged
-    return kernels._hull(hull, VERTEX_TOLERANCE), pivots
+    return polygon.compiled().hull(hull, VERTEX_TOLERANCE), pivots
 
 
 def support_point(problem: EquilibriumProblem, a: np.ndarray) -> np.ndarray | None:
@@ -634,7 +564,7 @@ def _highs_section(problem: EquilibriumProblem, seeds: np.ndarray) -> np.ndarray
     kernels = _compiled()
     pts = seeds
     for _ in range(MAX_ROUNDS):
-        hull = kernels._hull(np.ascontiguousarray(pts, dtype=float).reshape(-1, 2), 0.0)
+        hull = polygon.compiled().hull(np.ascontiguousarray(pts, dtype=float).reshape(-1, 2), 0.0)
         dirs, values = kernels._probe(hull)
         found = [_highs_support(problem, a) for a in dirs]
         if any(f is None for f in found):
