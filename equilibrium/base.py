@@ -182,11 +182,15 @@ class IncrementalTest(BaseTest):
         """Counter-clockwise vertices (world xy, m) of the section, refined to convergence.
 
         Empty region: (0, 2). Unbounded: clipped to the square of half width
-        ``REGION_HALF_WIDTH`` (m) around the contacts' centroid.
+        ``REGION_HALF_WIDTH`` (m) around the contacts' centroid. When the LP solver
+        failed (``solver_failed``), the section is ``sv``'s certified one, as the verdicts
+        are then the exact LP's.
         """
         for _ in range(5 * self.MAX_ITERATIONS):
-            if self.solver_failed:
-                break
+            if self.solver_failed:  # HiGHS could not solve an LP: the certified section instead
+                from .sv import section  # (sv builds on this module)
+
+                return section(self.problem)[0] + self.problem.origin[:2]
             if self.empty:
                 return np.zeros((0, 2))
             poly = self._converged_polygon()

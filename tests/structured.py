@@ -259,12 +259,23 @@ def with_coms(stance: Stance, rng: np.random.Generator, n: int = 8) -> Stance:
     )
 
 
-def stances(seed: int = 0, draws: int = 1) -> list[Stance]:
-    """Every family exactly, plus ``draws`` round-off variants of each stance, with CoMs."""
+#: The "cones" family's parameters in the suite's quick size (every m, every e_max once).
+QUICK_CONES = ((3, 5.0), (4, 20.0), (5, 2.0), (6, 10.0), (8, 0.0), (16, 20.0))
+
+
+def stances(seed: int = 0, draws: int = 1, quick: bool = False) -> list[Stance]:
+    """Every family exactly, plus ``draws`` round-off variants of each stance, with CoMs.
+
+    ``quick`` (the suite's size) keeps six of the "cones" family's 30 parameter sets.
+    """
     rng = np.random.default_rng(seed)
     out = []
     for build in FAMILIES.values():
         for stance in build():
+            if quick and stance.family == "cones":
+                stance = Stance(
+                    stance.family, stance.kind, stance.points, stance.normals, stance.t1, stance.mu, QUICK_CONES
+                )
             out.append(with_coms(stance, rng))
             out += [with_coms(roundoff(stance, rng), rng) for _ in range(draws)]
     return out
@@ -312,9 +323,9 @@ class Reference:
     margin 0: the point counts as a boundary case.
     """
 
-    def __init__(self, stance: Stance) -> None:
+    def __init__(self, stance: Stance, mass: float = MASS) -> None:
         c = stance.contacts()
-        self.args = (c.points, c.normals, c.t1, c.t2, c.mu, MASS)
+        self.args = (c.points, c.normals, c.t1, c.t2, c.mu, mass)
         self.cache: dict = {}
 
     @staticmethod
@@ -341,7 +352,11 @@ class Reference:
 
 
 def compare(stance: Stance, methods: tuple[str, ...], polygons: bool, tallies: dict) -> None:
-    ref = Reference(stance)
+    compare_with(stance, Reference(stance), methods, polygons, tallies)
+
+
+def compare_with(stance: Stance, ref: Reference, methods: tuple[str, ...], polygons: bool, tallies: dict) -> None:
+    """Add ``stance``'s verdicts and polygon checks for ``methods`` to ``tallies``."""
     contacts = stance.contacts()
     for m, e in stance.parameters:
         decided = [ref.stable(m, e, c) for c in stance.coms]
@@ -432,8 +447,9 @@ def check_polygon(stance: Stance, method: str, test, m: int, e: float, ref: Refe
             continue
         t.wrong_vertices += 1
         t.examples.append((stance.kind, m, e, f"{bad}: {point.round(5).tolist()} ({len(poly)} vertices)"))
-    if len(poly) == 0:  # empty: the reference must reject the contacts' centroid and the CoMs
-        for com in stance.coms[:3]:
+    if len(poly) == 0 and method != "qf":  # empty (qf, sufficient, may be): the reference must reject
+        centroid = np.append(stance.points[:, :2].mean(0), z)
+        for com in [centroid, *([] if stance.coms is None else stance.coms[:3])]:
             t.vertices += 1
             if ref.stable(m, e, com) and ref.margin(m, e, com) > POLYGON_MARGIN:
                 t.wrong_vertices += 1
