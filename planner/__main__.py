@@ -47,6 +47,7 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("-o", "--output", type=Path, default=None, help="plan file (default out/<scenario>_plan.json)")
     p.add_argument("--view", action="store_true", help="open the result in the meshcat viewer")
+    p.add_argument("--dump-tests", type=Path, default=None, help="also write every equilibrium test made (JSON)")
     c = sub.add_parser("check", help="re-validate a plan file independently")
     c.add_argument("plan", type=Path)
     v = sub.add_parser("view", help="review a plan in meshcat (live, as a static page, or as a PNG)")
@@ -72,9 +73,15 @@ def main(argv: list[str] | None = None) -> int:
         e_max = float(scenario.parameters.get("e_max", 0.0)) if args.e_max is None else args.e_max
         print("loading the robot ...", file=sys.stderr, flush=True)
         robot = load_humanoid()
-        result = plan(scenario, robot, method=args.method, e_max=e_max, seed=args.seed, progress=True)
+        tests = [] if args.dump_tests else None
+        result = plan(scenario, robot, method=args.method, e_max=e_max, seed=args.seed, progress=True, tests=tests)
         out = args.output or Path("out") / f"{scenario.name}_plan.json"
         result.save(out)
+        if args.dump_tests:
+            from .recording import dump_tests
+
+            dump_tests(args.dump_tests, tests, scenario.name, result.settings)
+            print(f"wrote {args.dump_tests} ({len(tests)} equilibrium tests)")
         print(_summary(result, scenario))
         print(f"wrote {out}")
         if args.view:

@@ -462,6 +462,7 @@ def plan(
     seed: int = 0,
     options: PlannerOptions | None = None,
     progress: bool = False,
+    tests: list | None = None,
 ) -> Plan:
     """Plan a contact sequence from the scenario's start to its goal.
 
@@ -470,6 +471,8 @@ def plan(
         method: a registered equilibrium method. e_max: robust force-error bound, N.
         seed: seeds every random choice (root path, databases): same seed, same plan.
         options: :class:`PlannerOptions`. progress: log a line per key pose to stderr.
+        tests: when a list, every equilibrium test of the search is appended to it as
+            ``(ContactSet, com, verdict)`` (for replaying them through other methods).
 
     Returns a :class:`Plan` whose ``status`` is "success" or "failure" (with a reason).
     """
@@ -480,4 +483,5 @@ def plan(
     planner = Planner(scenario, robot, method, float(e_max), int(seed), options or PlannerOptions(), progress)
     planner.key_pose_seconds = []
     planner.deepest = []
+    planner.stability.record = tests
     return planner.run()

@@ -31,6 +31,9 @@ class Stability:
         self.configurations = 0
         self.region_fallbacks = 0
         self.seconds = 0.0
+        #: when a list, every test is appended to it as ``(contact_set, com, verdict)``
+        #: (``plan(..., tests=[])``, ``planner plan --dump-tests``)
+        self.record: list | None = None
 
     @staticmethod
     def contact_set(contacts: dict[str, Contact]) -> eq.ContactSet:
@@ -56,6 +59,8 @@ class Stability:
         self.seconds += time.perf_counter() - t0
         self.tests += 1
         self.configurations += 1
+        if self.record is not None:
+            self.record.append((test.problem.contacts, np.array(com, dtype=float), bool(ok)))
         return ok
 
     def robustness(self, contacts: dict[str, Contact], com: np.ndarray) -> float:

@@ -282,7 +282,7 @@ def stances(seed: int = 0, draws: int = 1, quick: bool = False) -> list[Stance]:
 
 
 def planner_stances(path: Path) -> list[Stance]:
-    """The planner's own tests (``planner/`` ``--dump-tests``): contact sets, CoMs, settings."""
+    """The planner's own tests (``planner plan --dump-tests``): contact sets, CoMs, settings."""
     data = json.loads(Path(path).read_text())
     out = []
     for row in data["tests"]:
@@ -490,12 +490,18 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--draws", type=int, default=4, help="round-off variants of each stance (default 4)")
     parser.add_argument("--seed", type=int, default=0)
-    parser.add_argument("--planner", type=Path, help="also replay a dump of the planner's tests")
+    parser.add_argument(
+        "--planner",
+        type=Path,
+        action="append",
+        default=[],
+        help="also replay a dump of the planner's tests (repeatable)",
+    )
     parser.add_argument("--methods", default=None, help="comma-separated methods (default: all)")
     args = parser.parse_args()
     st = stances(args.seed, args.draws)
-    if args.planner:
-        st += planner_stances(args.planner)
+    for path in args.planner:
+        st += planner_stances(path)
     methods = tuple(args.methods.split(",")) if args.methods else None
     t0 = time.perf_counter()
 

@@ -26,3 +26,24 @@ def test_structured_battery(method):
     assert checked > 1000
     bad = {k: t.examples[:5] for k, t in tallies.items() if t.wrong or t.wrong_vertices or t.errors}
     assert not bad, bad
+
+
+@functools.cache
+def planner_battery():
+    """Every 4th contact set the planner tested on the built-in scenarios (``tests/data``)."""
+    from pathlib import Path
+
+    from structured import planner_stances
+
+    states = planner_stances(Path(__file__).parent / "data" / "planner_tests.json")
+    return [(s, Reference(s)) for s in states[::4]]
+
+
+@pytest.mark.parametrize("method", eq.available_methods())
+def test_planner_states_replayed(method):
+    tallies = {}
+    for stance, ref in planner_battery():
+        compare_with(stance, ref, (method,), method in eq.base.POLYGON_METHODS, tallies)
+    assert sum(t.verdicts for t in tallies.values()) > 100
+    bad = {k: t.examples[:5] for k, t in tallies.items() if t.wrong or t.wrong_vertices or t.errors}
+    assert not bad, bad
