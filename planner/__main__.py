@@ -94,7 +94,7 @@ def main(argv: list[str] | None = None) -> int:
         from .plan import Plan
 
         robot = load_humanoid()
-        report = check_plan(Plan.load(args.plan, nq=robot.model.nq), robot)
+        report = check_plan(Plan.load(args.plan, nq=robot.model.nq, limbs=tuple(robot.limbs)), robot)
         for problem in report.problems:
             print(problem)
         print(f"{args.plan}: {report.states} states, {'valid' if report.ok else f'{len(report.problems)} problem(s)'}")
@@ -121,7 +121,9 @@ def _view(args, load_humanoid) -> int:
 
     _stderr("loading the robot and the plan(s) ...")
     robot = load_humanoid()
-    plans = [Plan.load(p, nq=robot.model.nq) for p in [args.plan, args.compare] if p is not None]
+    plans = [
+        Plan.load(p, nq=robot.model.nq, limbs=tuple(robot.limbs)) for p in [args.plan, args.compare] if p is not None
+    ]
     n = len(plans[0].states)
     if not 0 <= args.state < n:
         raise SystemExit(f"--state must be in [0, {n - 1}] for {args.plan} ({n} states), got {args.state}")

@@ -1,11 +1,20 @@
 """``planner check``: re-validate a plan independently of the planner that made it.
 
-For every state: joint limits, contact frames (forward kinematics against the stored
-contacts: the IK residual), contact points on their surfaces within 1 mm and normals
-within 1 degree of the surface normal, no collision (each effector excused only against
-its own surface), the stored CoM, and static equilibrium re-tested with ``lp`` at the
-plan's e_max (states flagged non-robust: at e_max = 0). Between consecutive states at
-most the ``moving`` limb changes its contact (acyclic sequence).
+Everything is recomputed from each state's ``q`` and the plan's scenario; what the
+plan stores is only compared with it, never trusted:
+
+- the plan's status: a ``failure`` is reported as a problem (exit code 1);
+- per state: joint limits; each contact's frame and points by forward kinematics,
+  against the stored ones (``IK_TOLERANCE``); those points on their surface within 1 mm
+  and the frame's normal within 1 degree of the surface's; the stored ``mu`` and normal
+  against the surface's; no collision (each effector excused only against its own
+  surface); the stored CoM; static equilibrium re-tested with ``lp`` on the points from
+  forward kinematics, the surfaces' normals and friction, at the plan's e_max (states
+  flagged non-robust: at e_max = 0);
+- the sequence: the first state is the only "start"; every contact change is a "lift"
+  of the moving limb (it leaves its contact, nothing else changes) followed by a
+  "place" of the same limb (it gains a contact, nothing else changes);
+- a ``success`` ends with both feet at the goal (:mod:`planner.goal`: xy and height).
 """
 
 from __future__ import annotations
@@ -18,7 +27,9 @@ import equilibrium as eq
 from robots import CollisionChecker, Humanoid
 from scenarios import from_dict
 
-from .plan import Plan
+from .goal import goal_miss
+from .options import PlannerOptions
+from .plan import Contact, Plan
 from .stability import Stability
 
 POSITION_TOLERANCE = 1e-3  # m
@@ -39,62 +50,110 @@ class CheckReport:
 
 
 def check_plan(plan: Plan, robot: Humanoid) -> CheckReport:
-    """Validate every state of ``plan`` for ``robot``."""
+    """Validate ``plan`` for ``robot`` (module docstring); the report lists every problem."""
     scenario = from_dict(plan.scenario, source="plan scenario")
     cc = CollisionChecker(robot, scenario.obstacles())
-    model = robot.model
     e_max = float(plan.settings["e_max"])
     m = int(plan.settings["generators"])
     problems = []
-    prev = None
+    if not plan.success:
+        problems.append(f"plan status is {plan.status!r}: {plan.reason}")
+    if not plan.states:
+        problems.append("plan has no states")
     for i, s in enumerate(plan.states):
         tag = f"state {i} ({s.kind}{' ' + s.moving if s.moving else ''})"
-        q = s.q
-        if np.any(q[7:] < model.lowerPositionLimit[7:] - 1e-9) or np.any(q[7:] > model.upperPositionLimit[7:] + 1e-9):
-            problems.append(f"{tag}: joint limits violated")
-        if abs(np.linalg.norm(q[3:7]) - 1.0) > 1e-6:
-            problems.append(f"{tag}: root quaternion not normalised")
-        for limb, c in s.contacts.items():
-            M = robot.frame_placement(limb, q)
-            if np.linalg.norm(M.translation - c.position) > IK_TOLERANCE:
-                problems.append(
-                    f"{tag}: {limb} frame is {np.linalg.norm(M.translation - c.position):.2e} m from its contact"
-                )
-            pts = robot.limbs[limb].contact_points @ np.asarray(M.rotation).T + M.translation
-            surface = scenario.surface(c.surface)
-            for p in pts:
-                local = surface.rotation.T @ (p - surface.top_center)
-                half = np.asarray(surface.size[:2]) / 2
-                if abs(local[2]) > POSITION_TOLERANCE or np.any(np.abs(local[:2]) > half + POSITION_TOLERANCE):
-                    problems.append(f"{tag}: {limb} contact point off {c.surface} by {abs(local[2]):.2e} m (normal)")
-                    break
-            angle = np.degrees(np.arccos(np.clip(np.asarray(M.rotation)[:, 2] @ surface.normal, -1.0, 1.0)))
-            if angle > ANGLE_TOLERANCE_DEG:
-                problems.append(f"{tag}: {limb} normal {angle:.2f} deg from {c.surface}'s")
-        hits = cc.colliding_pairs(q, [(limb, c.surface) for limb, c in s.contacts.items()])
-        if hits:
-            problems.append(f"{tag}: collisions {hits[:3]}")
-        com = robot.com(q)
-        if np.linalg.norm(com - s.com) > 1e-6:
-            problems.append(
-                f"{tag}: stored CoM differs from the configuration's by {np.linalg.norm(com - s.com):.2e} m"
-            )
-        if not s.contacts:
-            problems.append(f"{tag}: no contact")
+        problems += [f"{tag}: {p}" for p in _state_problems(s, robot, scenario, cc, m, e_max)]
+        if i == 0:
+            if s.kind != "start":
+                problems.append(f"{tag}: the first state must be the start")
         else:
-            cs = Stability.contact_set(s.contacts)
-            test = eq.make_test("lp", cs, mass=robot.mass, generators=m, e_max=e_max if s.robust else 0.0)
-            if not test.is_stable(com):
-                problems.append(f"{tag}: not in {'robust ' if s.robust else ''}static equilibrium (lp)")
-        if prev is not None:
-            changed = {
-                k
-                for k in set(prev.contacts) | set(s.contacts)
-                if k not in prev.contacts
-                or k not in s.contacts
-                or np.linalg.norm(prev.contacts[k].position - s.contacts[k].position) > 1e-9
-            }
-            if changed - ({s.moving} if s.moving else set()):
-                problems.append(f"{tag}: contacts {sorted(changed)} changed, only {s.moving!r} may")
-        prev = s
+            problems += [f"{tag}: {p}" for p in _transition_problems(plan.states[i - 1], s)]
+    if plan.success and plan.states:
+        miss = goal_miss(plan.states[-1].contacts, scenario, PlannerOptions().goal_tolerance)
+        if miss:
+            problems.append(f"plan says success but its last state is not at the goal: {miss}")
     return CheckReport(tuple(problems), len(plan.states))
+
+
+def _state_problems(s, robot: Humanoid, scenario, cc, m: int, e_max: float) -> list[str]:
+    model = robot.model
+    q = s.q
+    out = []
+    if np.any(q[7:] < model.lowerPositionLimit[7:] - 1e-9) or np.any(q[7:] > model.upperPositionLimit[7:] + 1e-9):
+        out.append("joint limits violated")
+    if abs(np.linalg.norm(q[3:7]) - 1.0) > 1e-6:
+        out.append("root quaternion not normalised")
+    actual = {}  # limb -> Contact recomputed from q and the surface
+    for limb, c in s.contacts.items():
+        M = robot.frame_placement(limb, q)
+        R = np.asarray(M.rotation)
+        pts = robot.limbs[limb].contact_points @ R.T + M.translation
+        if np.linalg.norm(M.translation - c.position) > IK_TOLERANCE:
+            out.append(f"{limb} frame is {np.linalg.norm(M.translation - c.position):.2e} m from its stored contact")
+        off = float(np.max(np.linalg.norm(pts - c.points, axis=1)))
+        if off > IK_TOLERANCE:
+            out.append(f"{limb} stored contact points are {off:.2e} m from forward kinematics")
+        surface = scenario.surface(c.surface)
+        for p in pts:
+            local = surface.rotation.T @ (p - surface.top_center)
+            half = np.asarray(surface.size[:2]) / 2
+            if abs(local[2]) > POSITION_TOLERANCE or np.any(np.abs(local[:2]) > half + POSITION_TOLERANCE):
+                out.append(f"{limb} contact point off {c.surface} by {abs(local[2]):.2e} m (normal)")
+                break
+        angle = np.degrees(np.arccos(np.clip(R[:, 2] @ surface.normal, -1.0, 1.0)))
+        if angle > ANGLE_TOLERANCE_DEG:
+            out.append(f"{limb} normal {angle:.2f} deg from {c.surface}'s")
+        if abs(c.mu - surface.mu) > 1e-9:
+            out.append(f"{limb} stored mu {c.mu:g} is not {c.surface}'s {surface.mu:g}")
+        stored = np.degrees(np.arccos(np.clip(c.normal @ surface.normal, -1.0, 1.0)))
+        if stored > ANGLE_TOLERANCE_DEG:
+            out.append(f"{limb} stored normal {stored:.2f} deg from {c.surface}'s")
+        # the surface's normal with the frame's x axis as first tangent, the surface's friction
+        n = np.asarray(surface.normal, float)
+        t1 = R[:, 0] - (R[:, 0] @ n) * n
+        rot = np.column_stack([t1 / np.linalg.norm(t1), np.cross(n, t1 / np.linalg.norm(t1)), n])
+        actual[limb] = Contact(c.surface, np.asarray(M.translation), rot, float(surface.mu), pts)
+    hits = cc.colliding_pairs(q, [(limb, c.surface) for limb, c in s.contacts.items()])
+    if hits:
+        out.append(f"collisions {hits[:3]}")
+    com = robot.com(q)
+    if np.linalg.norm(com - s.com) > 1e-6:
+        out.append(f"stored CoM differs from the configuration's by {np.linalg.norm(com - s.com):.2e} m")
+    if not s.contacts:
+        out.append("no contact")
+    else:
+        cs = Stability.contact_set(actual)
+        test = eq.make_test("lp", cs, mass=robot.mass, generators=m, e_max=e_max if s.robust else 0.0)
+        if not test.is_stable(com):
+            out.append(f"not in {'robust ' if s.robust else ''}static equilibrium (lp, recomputed contacts)")
+    return out
+
+
+def _moved(a, b) -> bool:
+    return np.linalg.norm(a.position - b.position) > 1e-9 or a.surface != b.surface
+
+
+def _transition_problems(prev, s) -> list[str]:
+    """Lift-then-place: what is wrong with going from ``prev`` to ``s``."""
+    limbs = set(prev.contacts) | set(s.contacts)
+    changed = {
+        k for k in limbs if k not in prev.contacts or k not in s.contacts or _moved(prev.contacts[k], s.contacts[k])
+    }
+    if s.kind == "start":
+        return ["only the first state may be a start"]
+    if s.moving is None:
+        return [f"a {s.kind} state must name its moving limb"]
+    out = []
+    if changed - {s.moving}:
+        out.append(f"contacts {sorted(changed - {s.moving})} changed, only {s.moving!r} may")
+    if s.kind == "lift":
+        if s.moving not in prev.contacts:
+            out.append(f"{s.moving} is lifted but was not in contact")
+        if s.moving in s.contacts:
+            out.append(f"{s.moving} is lifted but still in contact")
+    elif s.kind == "place":
+        if prev.kind != "lift" or prev.moving != s.moving:
+            out.append(f"{s.moving} is placed without being lifted in the previous state")
+        if s.moving not in s.contacts:
+            out.append(f"{s.moving} is placed but has no contact")
+    return out

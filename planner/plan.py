@@ -19,6 +19,7 @@ from __future__ import annotations
 import json
 import math
 import os
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -132,9 +133,10 @@ class Plan:
         return write_text_atomic(path, json.dumps(self.to_dict()) + "\n")
 
     @staticmethod
-    def load(path: str | os.PathLike, nq: int | None = None) -> Plan:
-        """Read and validate a plan file; ``nq`` (if given) must match the robot's."""
-        return from_dict(read_json(path, PlanFileError), str(path), nq)
+    def load(path: str | os.PathLike, nq: int | None = None, limbs: Sequence[str] | None = None) -> Plan:
+        """Read and validate a plan file; ``nq`` (if given) must match the robot's, and
+        every limb named (contacts, moving) must be one of ``limbs`` (if given)."""
+        return from_dict(read_json(path, PlanFileError), str(path), nq, limbs)
 
 
 def _fail(src: str, where: str, what: str):
@@ -159,6 +161,13 @@ def _float(src, where, value) -> float:
     return float(value)
 
 
+def _positive(src, where, value) -> float:
+    x = _float(src, where, value)
+    if not (0.0 < x < math.inf):
+        _fail(src, where, f"expected a finite friction coefficient > 0, got {value!r}")
+    return x
+
+
 def _keys(src, where, obj, required: set[str]) -> dict:
     if not isinstance(obj, dict):
         _fail(src, where, "expected an object")
@@ -170,8 +179,8 @@ def _keys(src, where, obj, required: set[str]) -> dict:
     return obj
 
 
-def from_dict(doc, src: str = "<plan>", nq: int | None = None) -> Plan:
-    """Validate a parsed plan document."""
+def from_dict(doc, src: str = "<plan>", nq: int | None = None, limbs: Sequence[str] | None = None) -> Plan:
+    """Validate a parsed plan document (``nq``, ``limbs``: the robot's, when given)."""
     from scenarios import ScenarioError
     from scenarios import from_dict as scenario_from_dict
 
@@ -215,6 +224,11 @@ def from_dict(doc, src: str = "<plan>", nq: int | None = None) -> Plan:
             _fail(src, f"{w}.kind", f"expected start/lift/place, got {s['kind']!r}")
         if not isinstance(s["contacts"], dict):
             _fail(src, f"{w}.contacts", "expected an object limb -> contact")
+        if s["moving"] is not None and not isinstance(s["moving"], str):
+            _fail(src, f"{w}.moving", f"expected a limb name or null, got {s['moving']!r}")
+        for limb in [*s["contacts"], *([s["moving"]] if s["moving"] else [])]:
+            if limbs is not None and limb not in limbs:
+                _fail(src, f"{w}", f"unknown limb {limb!r}; the robot's limbs: {', '.join(limbs)}")
         contacts = {}
         for limb, c in s["contacts"].items():
             cw = f"{w}.contacts.{limb}"
@@ -231,7 +245,7 @@ def from_dict(doc, src: str = "<plan>", nq: int | None = None) -> Plan:
                 c["surface"],
                 _array(src, f"{cw}.position", c["position"], (3,)),
                 R,
-                _float(src, f"{cw}.mu", c["mu"]),
+                _positive(src, f"{cw}.mu", c["mu"]),
                 _array(src, f"{cw}.points", c["points"], (4, 3)),
             )
         if not isinstance(s["robust"], bool):

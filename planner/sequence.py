@@ -26,10 +26,11 @@ from robots import CollisionChecker, Humanoid, IKOptions, Target, solve_ik
 from scenarios import Scenario
 
 from .contacts import contact_of, on_surface, project
+from .goal import HEIGHT_TOLERANCE, goal_miss
 from .limb_db import LimbDatabase
 from .options import PlannerOptions
 from .plan import Contact, Plan, State
-from .root_path import plan_root_path
+from .root_path import RootValidity, plan_root_path
 from .stability import Stability
 
 #: preferred position of a new contact ahead of the key pose, m
@@ -330,10 +331,13 @@ class Planner:
     # -- the whole plan ------------------------------------------------------------------------------
     def run(self) -> Plan:
         t_start = time.perf_counter()
+        scenario_doc = self.scenario.to_dict()
+        unreachable = self._unreachable_goal()
+        if unreachable:
+            return Plan("failure", unreachable, (), scenario_doc, self.settings, self._stats(0, t_start))
         t0 = time.perf_counter()
         path = plan_root_path(self.scenario, self.options, self.rng)
         self.timers.add("root_path", t0)
-        scenario_doc = self.scenario.to_dict()
         if path is None:
             return Plan(
                 "failure", "no root path from start to goal", (), scenario_doc, self.settings, self._stats(0, t_start)
@@ -376,7 +380,6 @@ class Planner:
         poses = path.key_poses(self.options.step_length)
         self.schedule = poses + [poses[-1]] * self.options.max_key_pose_attempts
         self.n_poses = len(poses)
-        self.goal = np.array(self.scenario.goal.position[:2])
         self.budget = self.options.search_budget
         self.t_start = t_start
         rest = self._search(q, contacts, 0, 0)
@@ -399,11 +402,23 @@ class Planner:
 
     deepest: list = []
 
+    def _unreachable_goal(self) -> str | None:
+        """Why no plan can reach the goal whatever the search does (its height), or None."""
+        validity = RootValidity(self.scenario, self.options)
+        goal = np.asarray(self.scenario.goal.position, float)
+        floor = goal[2] - validity.root_height
+        h = validity.height(goal[:2])
+        if h is None:
+            return f"the goal {goal.round(3).tolist()} has no support surface under it"
+        if abs(h - floor) > HEIGHT_TOLERANCE:
+            return (
+                f"the goal {goal.round(3).tolist()} is {goal[2] - h:.2f} m above the surface under it; "
+                f"its root height is {validity.root_height:g} m (tolerance {HEIGHT_TOLERANCE:g} m)"
+            )
+        return None
+
     def _at_goal(self, contacts) -> bool:
-        return all(
-            leg in contacts and np.linalg.norm(contacts[leg].position[:2] - self.goal) <= self.options.goal_tolerance
-            for leg in ("left_leg", "right_leg")
-        )
+        return goal_miss(contacts, self.scenario, self.options.goal_tolerance) is None
 
     def _search(self, q, contacts, k: int, skipped: int, prefix: tuple = ()) -> list | None:
         """Depth-first over contact changes from key pose ``k``; the states after ``q``, or None."""

@@ -2,7 +2,6 @@
 
 import json
 
-import numpy as np
 import pytest
 
 import equilibrium as eq
@@ -53,12 +52,8 @@ def test_same_seed_same_plan(robot):
     a = planner.plan(flat_walk(), robot, method="lp", e_max=5.0, seed=3, options=SMALL)
     b = planner.plan(flat_walk(), robot, method="lp", e_max=5.0, seed=3, options=SMALL)
     assert a.success
-    assert len(a.states) == len(b.states)
-    # the same decisions; configurations equal up to floating-point noise of the BLAS/QP kernels
-    assert [(x.kind, x.moving, {k: c.surface for k, c in x.contacts.items()}) for x in a.states] == [
-        (y.kind, y.moving, {k: c.surface for k, c in y.contacts.items()}) for y in b.states
-    ]
-    assert max(float(np.abs(x.q - y.q).max()) for x, y in zip(a.states, b.states, strict=True)) < 1e-9
+    # bitwise: the IK's QP answers are polished to the same bits (robots/box_qp.py)
+    assert [x.to_dict() for x in a.states] == [y.to_dict() for y in b.states]
 
 
 @pytest.mark.parametrize("method", eq.available_methods())
@@ -104,7 +99,7 @@ def test_unreachable_goal_is_a_failure_result(robot):
     far = sc.Scenario("island", s.surfaces, s.start, sc.Pose((9.0, 0.0, 0.9265)), s.parameters, "goal off the ground")
     p = planner.plan(far, robot, method="lp", e_max=0.0, seed=0, options=SMALL)
     assert p.status == "failure"
-    assert "root path" in p.reason
+    assert "no support surface under it" in p.reason  # found before any search
 
 
 def test_check_detects_a_broken_plan(rubble_plan, robot):

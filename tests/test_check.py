@@ -1,0 +1,122 @@
+"""``planner check`` catches what a reviewer would: each tampering below is reported."""
+
+import copy
+import json
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+from test_planner import SMALL, flat_walk
+
+import planner
+from planner.check import check_plan
+from planner.errors import PlanFileError
+from planner.plan import from_dict
+from robots import load_humanoid
+
+
+@pytest.fixture(scope="module")
+def robot():
+    return load_humanoid()
+
+
+@pytest.fixture(scope="module")
+def valid(robot):
+    plan = planner.plan(flat_walk(), robot, method="lp", e_max=5.0, seed=3, options=SMALL)
+    assert plan.success, plan.reason
+    return plan
+
+
+def tampered(plan, change) -> planner.Plan:
+    doc = copy.deepcopy(plan.to_dict())
+    change(doc)
+    return from_dict(json.loads(json.dumps(doc)))
+
+
+def problems(plan, robot) -> str:
+    report = check_plan(plan, robot)
+    assert not report.ok
+    return "\n".join(report.problems)
+
+
+def test_the_valid_plan_passes(valid, robot):
+    report = check_plan(valid, robot)
+    assert report.ok, report.problems
+
+
+def test_stored_contact_points_off_forward_kinematics(valid, robot):
+    def shift(doc):
+        c = doc["states"][3]["contacts"]["left_leg"]
+        c["points"] = (np.array(c["points"]) + [0.05, 0.0, 0.0]).tolist()
+
+    assert "stored contact points are 5.00e-02 m from forward kinematics" in problems(tampered(valid, shift), robot)
+
+
+def test_raised_friction_is_not_trusted(valid, robot):
+    def raise_mu(doc):
+        for s in doc["states"]:
+            for c in s["contacts"].values():
+                c["mu"] = 5.0
+
+    assert "stored mu 5 is not" in problems(tampered(valid, raise_mu), robot)
+
+
+def test_success_cut_in_half(valid, robot):
+    def cut(doc):
+        doc["states"] = doc["states"][: len(doc["states"]) // 2]
+
+    assert "not at the goal" in problems(tampered(valid, cut), robot)
+
+
+def test_goal_floating_above_the_floor(valid, robot):
+    def lift_goal(doc):
+        doc["scenario"]["goal"]["position"][2] += 10.0
+
+    assert "the goal implies" in problems(tampered(valid, lift_goal), robot)
+
+
+def test_the_planner_refuses_a_floating_goal(robot):
+    s = flat_walk()
+    floating = type(s)(s.name, s.surfaces, s.start, type(s.goal)((0.6, 0.0, 10.9)), s.parameters, s.description)
+    plan = planner.plan(floating, robot, method="lp", e_max=5.0, seed=3, options=SMALL)
+    assert not plan.success and "above the surface under it" in plan.reason
+
+
+def test_a_removed_lift_state(valid, robot):
+    def drop_lift(doc):
+        i = next(i for i, s in enumerate(doc["states"]) if s["kind"] == "lift")
+        del doc["states"][i]
+
+    assert "placed without being lifted" in problems(tampered(valid, drop_lift), robot)
+
+
+def test_a_failed_plan_is_reported_and_exits_non_zero(valid, robot, tmp_path):
+    def fail(doc):
+        doc["status"], doc["reason"] = "failure", "goal not reached: search budget exhausted"
+
+    plan = tampered(valid, fail)
+    assert "plan status is 'failure'" in problems(plan, robot)
+    path = plan.save(tmp_path / "failed.json")
+    out = subprocess.run([sys.executable, "-m", "planner", "check", str(path)], capture_output=True, text=True)
+    assert out.returncode == 1 and "failure" in out.stdout
+
+
+@pytest.mark.parametrize(
+    "change, message",
+    [
+        (
+            lambda d: d["states"][0]["contacts"].update(tail=d["states"][0]["contacts"]["left_leg"]),
+            "unknown limb 'tail'",
+        ),
+        (lambda d: d["states"][0]["contacts"]["left_leg"].update(mu=-0.5), "friction coefficient > 0"),
+    ],
+    ids=["unknown-limb", "negative-friction"],
+)
+def test_plan_load_refuses(valid, robot, tmp_path, change, message):
+    doc = copy.deepcopy(valid.to_dict())
+    change(doc)
+    path = tmp_path / "bad.json"
+    path.write_text(json.dumps(doc))
+    with pytest.raises(PlanFileError, match=message):
+        planner.Plan.load(path, nq=robot.model.nq, limbs=tuple(robot.limbs))
