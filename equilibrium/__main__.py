@@ -2,18 +2,24 @@
 
 from __future__ import annotations
 
-import argparse
 from pathlib import Path
+
+from .cli import Parser, at_least, check_output, non_negative_float, run
+
+PROG = "python -m equilibrium"
 
 
 def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(prog="python -m equilibrium", description="Robust static-equilibrium tests")
+    parser = Parser(prog=PROG, description="Robust static-equilibrium tests (--debug: tracebacks)")
     sub = parser.add_subparsers(dest="command", required=True)
     demo = sub.add_parser("demo", help="every method on a built-in biped stance: verdict table and PNG")
     demo.add_argument("--out", type=Path, default=Path("out"), help="output folder (default: out)")
-    demo.add_argument("--e-max", type=float, default=10.0, help="robust force-error bound, N (default 10)")
-    demo.add_argument("--generators", type=int, default=4, help="generators per friction cone (default 4)")
+    demo.add_argument("--e-max", type=non_negative_float, default=10.0, help="robust force-error bound, N (default 10)")
+    demo.add_argument(
+        "--generators", type=at_least(3), default=4, help="generators per friction cone, >= 3 (default 4)"
+    )
     args = parser.parse_args(argv)
+    check_output(args.out, "--out", directory=True)
     if args.command == "demo":
         from .demo import run
 
@@ -23,4 +29,4 @@ def main(argv: list[str] | None = None) -> int:
 
 
 if __name__ == "__main__":
-    raise SystemExit(main())
+    raise SystemExit(run(main, None, PROG))

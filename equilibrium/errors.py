@@ -25,3 +25,7 @@ class NotQuasiFlatError(EquilibriumError, ValueError):
 
 class SolverError(EquilibriumError, RuntimeError):
     """A numerical solver returned a status the method cannot interpret."""
+
+
+class UsageError(EquilibriumError, ValueError):
+    """A command-line mistake found after parsing (an output path that cannot be written, ...)."""

@@ -30,14 +30,25 @@ def write_atomic(path: str | os.PathLike, write: Callable[[str], None]) -> Path:
 
 
 def read_json(path: str | os.PathLike, error: type[Exception]):
-    """The JSON document in ``path``; ``error("<path>: ...")`` when missing or not JSON."""
+    """The JSON document in ``path``; ``error("<path>: ...")`` when it is missing, a folder,
+    unreadable, not UTF-8, not JSON or nested too deeply."""
     path = Path(path)
     try:
-        return json.loads(path.read_text())
+        text = path.read_bytes().decode("utf-8")
     except FileNotFoundError:
         raise error(f"{path}: no such file") from None
+    except IsADirectoryError:
+        raise error(f"{path}: is a directory, expected a JSON file") from None
+    except OSError as exc:
+        raise error(f"{path}: cannot be read ({exc.strerror or exc})") from None
+    except UnicodeDecodeError:
+        raise error(f"{path}: not a text (UTF-8) file, expected JSON") from None
+    try:
+        return json.loads(text)
     except json.JSONDecodeError as exc:
         raise error(f"{path}: not valid JSON ({exc})") from None
+    except RecursionError:
+        raise error(f"{path}: JSON nested too deeply to be a plan or scenario") from None
 
 
 def write_text_atomic(path: str | os.PathLike, text: str) -> Path:

@@ -2,16 +2,20 @@
 
 from __future__ import annotations
 
-import argparse
 import sys
 from pathlib import Path
 
 import numpy as np
 
+from equilibrium.cli import Parser, at_least, check_output, non_negative_float, run, safe_file_name
+from equilibrium.errors import UsageError
+
 
 def _summary(plan, scenario) -> str:
     from .test3 import RED_DEG
 
+    if not plan.states:
+        return f"status: {plan.status} ({plan.reason})\nsettings: {plan.settings}\nstates: 0"
     place = [s for s in plan.states if s.kind == "place"]
     feet = [s.contacts[s.moving].surface for s in place if s.moving in ("left_leg", "right_leg")]
     red = [f for f in feet if scenario.surface(f).inclination_deg > RED_DEG]
@@ -37,14 +41,20 @@ def _summary(plan, scenario) -> str:
 DEFAULT_METHOD = "sv"
 
 
+PROG = "python -m planner"
+
+
 def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(prog="python -m planner", description="reachability-based contact planner")
+    """The command line (errors raise; :func:`equilibrium.cli.run` turns them into exit codes)."""
+    parser = Parser(prog=PROG, description="reachability-based contact planner (--debug: tracebacks)")
     sub = parser.add_subparsers(dest="command", required=True)
     p = sub.add_parser("plan", help="plan a scenario (built-in name or scenario file)")
     p.add_argument("scenario")
     p.add_argument("--method", default=DEFAULT_METHOD, help=f"equilibrium method (default {DEFAULT_METHOD})")
-    p.add_argument("--e-max", type=float, default=None, help="robust force-error bound, N (default: the scenario's)")
-    p.add_argument("--seed", type=int, default=0)
+    p.add_argument(
+        "--e-max", type=non_negative_float, default=None, help="robust force-error bound, N (default: the scenario's)"
+    )
+    p.add_argument("--seed", type=at_least(0), default=0, help="random seed, >= 0 (default 0)")
     p.add_argument("-o", "--output", type=Path, default=None, help="plan file (default out/<scenario>_plan.json)")
     p.add_argument("--view", action="store_true", help="open the result in the meshcat viewer")
     p.add_argument("--dump-tests", type=Path, default=None, help="also write every equilibrium test made (JSON)")
@@ -55,13 +65,25 @@ def main(argv: list[str] | None = None) -> int:
     v.add_argument("--compare", type=Path, default=None, help="a second plan, drawn beside the first")
     v.add_argument("--html", type=Path, default=None, help="write a self-contained page instead of serving")
     v.add_argument("--png", type=Path, default=None, help="render a picture in headless Chromium")
-    v.add_argument("--state", type=int, default=0, help="state shown by --png (default 0)")
+    v.add_argument("--state", type=at_least(0), default=0, help="state shown by --png (default 0)")
     t = sub.add_parser("test3", help="Test 3: robust vs non-robust over seeds")
-    t.add_argument("--seeds", type=int, default=5)
+    t.add_argument("--seeds", type=at_least(1), default=5, help="seeds 0..N-1 per scenario and mode (default 5)")
     t.add_argument("--method", default=DEFAULT_METHOD, help=f"equilibrium method (default {DEFAULT_METHOD})")
-    t.add_argument("--jobs", type=int, default=2)
+    t.add_argument("--jobs", type=at_least(1), default=2, help="worker processes (default 2)")
     t.add_argument("--out", type=Path, default=Path("out/test3"))
     args = parser.parse_args(argv)
+    if getattr(args, "method", None) is not None:
+        import equilibrium as eq
+
+        if args.method not in eq.available_methods():
+            parser.error(
+                f"argument --method: unknown method {args.method!r}; available: {', '.join(eq.available_methods())}"
+            )
+    for option, attr in (("-o", "output"), ("--dump-tests", "dump_tests"), ("--html", "html"), ("--png", "png")):
+        if getattr(args, attr, None) is not None:
+            check_output(getattr(args, attr), option)
+    if args.command == "test3":
+        check_output(args.out, "--out", directory=True)
 
     import scenarios
     from robots import load_humanoid
@@ -71,11 +93,11 @@ def main(argv: list[str] | None = None) -> int:
 
         scenario = scenarios.load(args.scenario, seed=args.seed)
         e_max = float(scenario.parameters.get("e_max", 0.0)) if args.e_max is None else args.e_max
+        out = args.output or check_output(Path("out") / f"{safe_file_name(scenario.name)}_plan.json", "-o")
         print("loading the robot ...", file=sys.stderr, flush=True)
         robot = load_humanoid()
         tests = [] if args.dump_tests else None
         result = plan(scenario, robot, method=args.method, e_max=e_max, seed=args.seed, progress=True, tests=tests)
-        out = args.output or Path("out") / f"{scenario.name}_plan.json"
         result.save(out)
         if args.dump_tests:
             from .recording import dump_tests
@@ -119,14 +141,17 @@ def _view(args, load_humanoid) -> int:
     from . import browser, view
     from .plan import Plan
 
-    _stderr("loading the robot and the plan(s) ...")
-    robot = load_humanoid()
-    plans = [
-        Plan.load(p, nq=robot.model.nq, limbs=tuple(robot.limbs)) for p in [args.plan, args.compare] if p is not None
-    ]
+    paths = [p for p in [args.plan, args.compare] if p is not None]
+    plans = [Plan.load(p) for p in paths]  # file errors before the robot loads
+    for path, p in zip(paths, plans, strict=True):
+        if not p.states:
+            raise UsageError(f"{path}: the plan has no states to show ({p.status}: {p.reason})")
     n = len(plans[0].states)
     if not 0 <= args.state < n:
-        raise SystemExit(f"--state must be in [0, {n - 1}] for {args.plan} ({n} states), got {args.state}")
+        raise UsageError(f"--state must be in [0, {n - 1}] for {args.plan} ({n} states), got {args.state}")
+    _stderr("loading the robot ...")
+    robot = load_humanoid()
+    plans = [Plan.load(p, nq=robot.model.nq, limbs=tuple(robot.limbs)) for p in paths]
     if args.html is None and args.png is None:
         view.serve(plans, robot, progress=_stderr)
         return 0
@@ -142,4 +167,4 @@ def _view(args, load_humanoid) -> int:
 
 
 if __name__ == "__main__":
-    raise SystemExit(main())
+    raise SystemExit(run(main, None, PROG))

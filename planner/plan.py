@@ -121,7 +121,7 @@ class Plan:
             "version": VERSION,
             "status": self.status,
             "reason": self.reason,
-            "robot": {"name": ROBOT_NAME, "nq": len(self.states[0].q) if self.states else 0},
+            "robot": {"name": ROBOT_NAME, "nq": len(self.states[0].q) if self.states else None},
             "scenario": self.scenario,
             "settings": self.settings,
             "states": [s.to_dict() for s in self.states],
@@ -199,7 +199,9 @@ def from_dict(doc, src: str = "<plan>", nq: int | None = None, limbs: Sequence[s
     robot = _keys(src, "robot", top["robot"], {"name", "nq"})
     if robot["name"] != ROBOT_NAME:
         _fail(src, "robot.name", f"expected {ROBOT_NAME!r}, got {robot['name']!r}")
-    if nq is not None and robot["nq"] != nq:
+    if robot["nq"] is None and top["states"]:
+        _fail(src, "robot.nq", "missing for a plan with states")
+    if nq is not None and robot["nq"] is not None and robot["nq"] != nq:
         _fail(src, "robot.nq", f"plan was made for nq = {robot['nq']}, this robot has nq = {nq}")
     try:
         scenario_from_dict(top["scenario"], source=f"{src}: scenario")

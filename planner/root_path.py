@@ -10,6 +10,8 @@ path from an RRT is then shortened by random shortcuts.
 
 from __future__ import annotations
 
+import time
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import coal
@@ -54,6 +56,7 @@ class RootValidity:
         self.options = options
         self.supports = scenario.contact_surfaces(options.min_normal_z)
         self.root_height = float(scenario.parameters.get("root_height", 0.9))
+        self._face_lo = self._face_hi = None
         self._trunk = coal.CollisionObject(coal.Box(*TRUNK_SIZE))
         self._env = [
             coal.CollisionObject(coal.Box(*s.size), coal.Transform3s(s.rotation, np.asarray(s.center)))
@@ -62,10 +65,18 @@ class RootValidity:
 
     def height(self, xy: np.ndarray) -> float | None:
         """Support height under ``xy`` (highest top face within 0.25 m horizontally), or None."""
+        if self._face_lo is None:  # xy bounds of every top face: a vectorised pre-filter
+            signs = np.array([[a, b, 0.0] for a in (-1, 1) for b in (-1, 1)])
+            corners = [
+                s.top_center + (signs * [s.size[0] / 2, s.size[1] / 2, 0.0]) @ s.rotation.T for s in self.supports
+            ]
+            self._face_lo = np.array([c[:, :2].min(0) for c in corners]).reshape(-1, 2) - _NEAR
+            self._face_hi = np.array([c[:, :2].max(0) for c in corners]).reshape(-1, 2) + _NEAR
+        near = np.flatnonzero(np.all((self._face_lo <= xy) & (xy <= self._face_hi), axis=1))
         best = None
-        for s in self.supports:
+        for s in (self.supports[k] for k in near):
             p, _ = s.closest_point(np.array([xy[0], xy[1], s.top_center[2]]))
-            if np.linalg.norm(p[:2] - xy) <= 0.25:
+            if np.linalg.norm(p[:2] - xy) <= _NEAR:
                 best = p[2] if best is None else max(best, p[2])
         return best
 
@@ -99,8 +110,19 @@ def _edge_ok(validity: RootValidity, a: np.ndarray, b: np.ndarray, resolution: f
     return all(validity.valid(a + t * d, yaw) for t in np.linspace(0.0, 1.0, n + 1))
 
 
-def plan_root_path(scenario: Scenario, options: PlannerOptions, rng: np.random.Generator) -> RootPath | None:
-    """RRT from start to goal xy (goal bias 0.2), then shortcuts; None when not found."""
+#: A surface supports a root position within this horizontal distance (m).
+_NEAR = 0.25
+#: The RRT logs a progress line this often (s) when given a log.
+_LOG_EVERY = 5.0
+
+
+def plan_root_path(
+    scenario: Scenario, options: PlannerOptions, rng: np.random.Generator, log: Callable[[str], None] | None = None
+) -> RootPath | None:
+    """RRT from start to goal xy (goal bias 0.2), then shortcuts; None when not found.
+
+    ``log``, when given, receives a line every ``_LOG_EVERY`` s of search.
+    """
     validity = RootValidity(scenario, options)
     start = np.array(scenario.start.position[:2], float)
     goal = np.array(scenario.goal.position[:2], float)
@@ -108,7 +130,11 @@ def plan_root_path(scenario: Scenario, options: PlannerOptions, rng: np.random.G
     hi = np.max([np.asarray(s.top_center[:2]) + max(s.size[:2]) / 2 for s in scenario.surfaces], axis=0)
     nodes, parent = [start], [-1]
     found = None
-    for _ in range(options.rrt_iterations):
+    t0 = last = time.monotonic()
+    for it in range(options.rrt_iterations):
+        if log is not None and time.monotonic() - last >= _LOG_EVERY:
+            last = time.monotonic()
+            log(f"  root path: {len(nodes)} nodes after {it} of {options.rrt_iterations} samples, {last - t0:.0f} s")
         sample = goal if rng.random() < 0.2 else rng.uniform(lo, hi)
         i = int(np.argmin([np.linalg.norm(n - sample) for n in nodes]))
         d = sample - nodes[i]

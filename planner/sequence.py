@@ -336,7 +336,7 @@ class Planner:
         if unreachable:
             return Plan("failure", unreachable, (), scenario_doc, self.settings, self._stats(0, t_start))
         t0 = time.perf_counter()
-        path = plan_root_path(self.scenario, self.options, self.rng)
+        path = plan_root_path(self.scenario, self.options, self.rng, log=self._log if self.progress else None)
         self.timers.add("root_path", t0)
         if path is None:
             return Plan(
@@ -449,6 +449,10 @@ class Planner:
                 if self.budget <= 0:
                     return None
                 self.counts["backtracks"] += 1
+                self._log(
+                    f"  backtrack: key pose {k + 2} had no way on; trying another move at key pose {k + 1} "
+                    f"({len(prefix)} states kept, {self.budget} changes of budget left)"
+                )
                 t_pose = time.perf_counter()
         self.key_pose_seconds.append(time.perf_counter() - t_pose)
         if skipped < 2:  # no move here: try the next key pose from the same state

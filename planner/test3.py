@@ -5,7 +5,7 @@ from __future__ import annotations
 import json
 import sys
 import time
-from concurrent.futures import ProcessPoolExecutor
+from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from pathlib import Path
 
 import numpy as np
@@ -158,6 +158,10 @@ def _plot(out: Path, name: str, runs: dict) -> Path:
     return save_figure_atomic(fig, out / f"test3_{name}.png", dpi=100)
 
 
+#: With every worker busy on a slow plan, a line says which every this many seconds.
+HEARTBEAT_SECONDS = 30.0
+
+
 def run_test3(seeds: int, method: str, out: Path, jobs: int = 2, scenario_names=("rubble", "stairs")) -> dict:
     """Plan every scenario over ``seeds`` seeds, robust and not; print tables, write PNG/JSON."""
     import scenarios
@@ -167,16 +171,33 @@ def run_test3(seeds: int, method: str, out: Path, jobs: int = 2, scenario_names=
     jobs_list = [(name, seed, method, e) for name in scenario_names for seed in range(seeds) for e in (0.0, e_of[name])]
     results = {name: {"nominal": [], "robust": []} for name in scenario_names}
     t0 = time.perf_counter()
+    docs = [None] * len(jobs_list)
     with ProcessPoolExecutor(max_workers=max(1, jobs)) as pool:
-        for done, (name, seed, e, doc, secs) in enumerate(pool.map(_run_one, jobs_list), start=1):
-            mode = "robust" if e > 0 else "nominal"
-            results[name][mode].append(plan_metrics(doc))
-            print(
-                f"[{done}/{len(jobs_list)}] {name} seed {seed} {mode}: {doc['status']} ({len(doc['states'])} states, "
-                f"{secs:.1f} s, elapsed {time.perf_counter() - t0:.0f} s)",
-                file=sys.stderr,
-                flush=True,
-            )
+        pending = {pool.submit(_run_one, job): k for k, job in enumerate(jobs_list)}
+        done = 0
+        while pending:
+            finished, _ = wait(pending, timeout=HEARTBEAT_SECONDS, return_when=FIRST_COMPLETED)
+            if not finished:  # a slow plan: say what is still running
+                running = ", ".join(f"{jobs_list[k][0]} seed {jobs_list[k][1]}" for k in sorted(pending.values())[:4])
+                print(
+                    f"[{done}/{len(jobs_list)}] still planning: {running} (elapsed {time.perf_counter() - t0:.0f} s)",
+                    file=sys.stderr,
+                    flush=True,
+                )
+            for future in finished:
+                k = pending.pop(future)
+                name, seed, e, doc, secs = future.result()
+                docs[k] = doc
+                done += 1
+                mode = "robust" if e > 0 else "nominal"
+                print(
+                    f"[{done}/{len(jobs_list)}] {name} seed {seed} {mode}: {doc['status']} ({len(doc['states'])} "
+                    f"states, {secs:.1f} s, elapsed {time.perf_counter() - t0:.0f} s)",
+                    file=sys.stderr,
+                    flush=True,
+                )
+    for (name, _, _, e), doc in zip(jobs_list, docs, strict=True):  # in job order: the same tables every run
+        results[name]["robust" if e > 0 else "nominal"].append(plan_metrics(doc))
     report = {"method": method, "seeds": seeds, "scenarios": {}}
     for name in scenario_names:
         summary = {mode: summarise(results[name][mode]) for mode in ("nominal", "robust")}

@@ -2,13 +2,15 @@
 
 from __future__ import annotations
 
-import argparse
-
 import numpy as np
+
+from equilibrium.cli import Parser, run
+
+PROG = "python -m robots"
 
 
 def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(prog="python -m robots")
+    parser = Parser(prog=PROG)
     sub = parser.add_subparsers(dest="command", required=True)
     sub.add_parser("info", help="describe the HRP-2-like humanoid")
     parser.parse_args(argv)
@@ -38,4 +40,4 @@ def main(argv: list[str] | None = None) -> int:
 
 
 if __name__ == "__main__":
-    raise SystemExit(main())
+    raise SystemExit(run(main, None, PROG))

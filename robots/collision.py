@@ -28,14 +28,21 @@ class Obstacle:
 
 
 class CollisionChecker:
-    """Self and environment collision checks for one robot and one environment."""
+    """Self and environment collision checks for one robot and one environment.
+
+    Robot-robot pairs go through Pinocchio's geometry model. Robot-environment pairs are
+    tested by coal directly, after a broad phase: only the obstacles whose world AABB
+    overlaps a robot geometry's world AABB are tested against it, so a scenario of
+    10 000 surfaces costs about what its few nearby ones do (building one collision
+    pair per robot geometry and obstacle took minutes there, and every check tested a
+    million pairs).
+    """
 
     def __init__(self, robot: Humanoid, obstacles: Sequence[Obstacle] = ()) -> None:
         self.robot = robot
         gm = pin.GeometryModel()
         for obj in robot.collision_model.geometryObjects:
             gm.addGeometryObject(obj)
-        n_robot = len(robot.collision_model.geometryObjects)
         for pair in robot.collision_model.collisionPairs:
             gm.addCollisionPair(pin.CollisionPair(pair.first, pair.second))
         names = set()
@@ -43,30 +50,28 @@ class CollisionChecker:
             if ob.name in names:
                 raise ValueError(f"obstacle names must be unique, {ob.name!r} repeats")
             names.add(ob.name)
-            obj = pin.GeometryObject(f"env:{ob.name}", 0, 0, ob.placement, ob.geometry)
-            gm.addGeometryObject(obj)
-        self._env_index = {ob.name: n_robot + i for i, ob in enumerate(obstacles)}
-        for j in self._env_index.values():
-            for i in range(n_robot):
-                gm.addCollisionPair(pin.CollisionPair(i, j))
         self.geometry_model = gm
         self.geometry_data = gm.createData()
-        self._pair_index = {(p.first, p.second): k for k, p in enumerate(gm.collisionPairs)}
+        self._obstacles = list(obstacles)
+        self._env_index = {ob.name: j for j, ob in enumerate(self._obstacles)}
+        self._env_transforms = [coal.Transform3s(ob.placement.rotation, ob.placement.translation) for ob in obstacles]
+        self._env_lo, self._env_hi = _world_aabbs([ob.geometry for ob in obstacles], [ob.placement for ob in obstacles])
         self._robot_index = {obj.name: i for i, obj in enumerate(robot.collision_model.geometryObjects)}
+        self._request = coal.CollisionRequest()
 
-    def _ignored_pairs(self, ignore: Iterable[tuple[str, str]]) -> list[int]:
-        out = []
+    def _ignored_pairs(self, ignore: Iterable[tuple[str, str]]) -> set[tuple[int, int]]:
+        out = set()
         for limb, surface in ignore:
             if limb not in self.robot.limbs:
                 raise ValueError(f"unknown limb {limb!r} in ignore; limbs: {', '.join(self.robot.limbs)}")
             if surface not in self._env_index:
                 raise ValueError(f"unknown obstacle {surface!r} in ignore")
             j = self._env_index[surface]
-            out += [self._pair_index[(self._robot_index[g], j)] for g in self.robot.limbs[limb].links]
+            out |= {(self._robot_index[g], j) for g in self.robot.limbs[limb].links}
         return out
 
     def colliding_pairs(self, q: np.ndarray, ignore: Iterable[tuple[str, str]] = ()) -> list[tuple[str, str]]:
-        """Names of every colliding geometry pair at ``q``.
+        """Names of every colliding geometry pair at ``q`` (robot-robot, then robot-environment).
 
         Args:
             q: configuration (model.nq,).
@@ -76,19 +81,51 @@ class CollisionChecker:
         model, data = self.robot.model, self.robot.data
         if q.shape != (model.nq,) or not np.all(np.isfinite(q)):
             raise ValueError(f"q must be a finite ({model.nq},) configuration")
-        gm, gd = self.geometry_model, self.geometry_data
         skipped = self._ignored_pairs(ignore)
-        for k in skipped:
-            gd.deactivateCollisionPair(k)
-        try:
-            pin.computeCollisions(model, data, gm, gd, q, False)
-            hits = [k for k, r in enumerate(gd.collisionResults) if gd.activeCollisionPairs[k] and r.isCollision()]
-        finally:
-            for k in skipped:
-                gd.activateCollisionPair(k)
+        gm, gd = self.geometry_model, self.geometry_data
+        pin.computeCollisions(model, data, gm, gd, q, False)  # also updates the geometry placements
         objs = gm.geometryObjects
-        return [(objs[gm.collisionPairs[k].first].name, objs[gm.collisionPairs[k].second].name) for k in hits]
+        hits = [
+            (objs[gm.collisionPairs[k].first].name, objs[gm.collisionPairs[k].second].name)
+            for k, r in enumerate(gd.collisionResults)
+            if r.isCollision()
+        ]
+        if not self._obstacles:
+            return hits
+        placements = [gd.oMg[i] for i in range(len(objs))]
+        lo, hi = _world_aabbs([o.geometry for o in objs], placements)
+        near = np.all(lo[:, None, :] <= self._env_hi[None], axis=2) & np.all(
+            hi[:, None, :] >= self._env_lo[None], axis=2
+        )
+        for i, j in zip(*(idx.tolist() for idx in np.nonzero(near)), strict=True):
+            if (i, j) in skipped:
+                continue
+            M = placements[i]
+            result = coal.CollisionResult()
+            tf = coal.Transform3s(M.rotation, M.translation)
+            if coal.collide(
+                objs[i].geometry, tf, self._obstacles[j].geometry, self._env_transforms[j], self._request, result
+            ):
+                hits.append((objs[i].name, f"env:{self._obstacles[j].name}"))
+        return hits
 
     def is_collision_free(self, q: np.ndarray, ignore: Iterable[tuple[str, str]] = ()) -> bool:
         """True when no active pair collides at ``q``."""
         return not self.colliding_pairs(q, ignore)
+
+
+def _world_aabbs(geometries, placements) -> tuple[np.ndarray, np.ndarray]:
+    """(n, 3) world-frame lower and upper corners bounding each geometry at its placement."""
+    lo, hi = np.zeros((len(geometries), 3)), np.zeros((len(geometries), 3))
+    for k, (g, M) in enumerate(zip(geometries, placements, strict=True)):
+        g.computeLocalAABB()
+        box_lo, box_hi = np.asarray(g.aabb_local.min_), np.asarray(g.aabb_local.max_)
+        R = np.asarray(M.rotation)
+        centre = R @ ((box_lo + box_hi) / 2) + np.asarray(M.translation)
+        half = np.abs(R) @ ((box_hi - box_lo) / 2)
+        lo[k], hi[k] = centre - half - _AABB_MARGIN, centre + half + _AABB_MARGIN
+    return lo, hi
+
+
+#: Slack (m) of the broad phase's boxes: touching objects are always tested.
+_AABB_MARGIN = 1e-6

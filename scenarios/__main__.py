@@ -2,10 +2,12 @@
 
 from __future__ import annotations
 
-import argparse
 from pathlib import Path
 
+from equilibrium.cli import Parser, at_least, check_output, run, safe_file_name
 from equilibrium.files import save_figure_atomic
+
+PROG = "python -m scenarios"
 
 
 def top_view(scenario, path: Path) -> Path:
@@ -45,18 +47,22 @@ def top_view(scenario, path: Path) -> Path:
 def main(argv: list[str] | None = None) -> int:
     from .builtin import BUILTINS, load
 
-    parser = argparse.ArgumentParser(prog="python -m scenarios")
+    parser = Parser(prog=PROG, description="built-in environments and scenario files (--debug: tracebacks)")
     sub = parser.add_subparsers(dest="command", required=True)
     sub.add_parser("list", help="the built-in scenarios")
     show = sub.add_parser("show", help="describe a scenario and write its top view")
     show.add_argument("name", help="built-in name or scenario file")
-    show.add_argument("--seed", type=int, default=None, help="layout seed (rubble)")
+    show.add_argument("--seed", type=at_least(0), default=None, help="layout seed (rubble)")
     show.add_argument("--out", type=Path, default=Path("out"))
     export = sub.add_parser("export", help="write a scenario file")
     export.add_argument("name")
-    export.add_argument("--seed", type=int, default=None)
+    export.add_argument("--seed", type=at_least(0), default=None)
     export.add_argument("-o", "--output", type=Path, required=True)
     args = parser.parse_args(argv)
+    if args.command == "export":
+        check_output(args.output, "-o")
+    if args.command == "show":
+        check_output(args.out, "--out", directory=True)
     if args.command == "list":
         for name in BUILTINS:
             s = load(name)
@@ -73,9 +79,9 @@ def main(argv: list[str] | None = None) -> int:
     for s in scenario.surfaces:
         c = s.top_center
         print(f"{s.label:13s} {s.kind:9s} {s.inclination_deg:9.2f} ({c[0]:6.2f}, {c[1]:6.2f}, {c[2]:6.3f}) {s.mu:5.2f}")
-    print(f"wrote {top_view(scenario, args.out / f'{scenario.name}_top.png')}")
+    print(f"wrote {top_view(scenario, args.out / f'{safe_file_name(scenario.name)}_top.png')}")
     return 0
 
 
 if __name__ == "__main__":
-    raise SystemExit(main())
+    raise SystemExit(run(main, None, PROG))

@@ -2,17 +2,19 @@
 
 from __future__ import annotations
 
-import argparse
 import sys
 import time
 from pathlib import Path
 
+from ..cli import Parser, at_least, check_output, run
 from .library import reexec_with_library_path
+
+PROG = "python -m equilibrium.bench"
 
 
 def main(argv: list[str] | None = None) -> int:
     argv = sys.argv[1:] if argv is None else argv
-    parser = argparse.ArgumentParser(prog="python -m equilibrium.bench", description=__doc__)
+    parser = Parser(prog=PROG, description=__doc__)
     sub = parser.add_subparsers(dest="command", required=True)
     for name, what, configs in (
         ("test1", "Table I and Fig. 4: quasi-flat biped configurations on a 1 cm CoM grid", 1000),
@@ -21,11 +23,11 @@ def main(argv: list[str] | None = None) -> int:
         p = sub.add_parser(name, help=what, description=what)
         p.add_argument(
             "--configs",
-            type=int,
+            type=at_least(1),
             default=configs,
             help=f"random configurations (default {configs}" + (" per number of contacts)" if name == "test2" else ")"),
         )
-        p.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
+        p.add_argument("--seed", type=at_least(0), default=0, help="random seed (default 0)")
         p.add_argument(
             "--out", type=Path, default=Path("out/bench"), help="folder for JSON/CSV/PNG (default out/bench)"
         )
@@ -33,8 +35,7 @@ def main(argv: list[str] | None = None) -> int:
         if name == "test2":
             p.add_argument("--per-com", action="store_true", help="time our methods with one is_stable call per CoM")
     args = parser.parse_args(argv)
-    if args.configs < 1:
-        parser.error(f"--configs must be >= 1, got {args.configs}")
+    check_output(args.out, "--out", directory=True)
     reexec_with_library_path(argv)
     t0 = time.monotonic()
     if args.command == "test2":
@@ -57,4 +58,4 @@ def main(argv: list[str] | None = None) -> int:
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(run(main, None, PROG))
