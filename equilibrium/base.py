@@ -9,7 +9,7 @@ import numpy as np
 from . import _simplex
 from ._validate import float_array, readonly
 from .errors import SolverError
-from .polygon import EDGE_TOLERANCE, convex_hull, dedupe
+from .polygon import EDGE_TOLERANCE, clip, convex_hull, dedupe
 from .problem import FEASIBILITY_TOLERANCE, EquilibriumProblem
 
 #: Region methods decide CoMs within this half width (m) of the contacts' centroid;
@@ -150,6 +150,8 @@ class IncrementalTest(BaseTest):
         #: set when the LP solver failed (HiGHS "solve error" on a degenerate set): every
         #: verdict is then the exact LP's
         self.solver_failed = False
+        #: support polygons that did not converge and are sv's certified section instead
+        self.polygon_fallbacks = 0
         self._d = problem.wrench(np.zeros((1, 2)))[0]  # d - A l (scaled): w0 at c = origin
 
     def _refine(self, rel_xy: np.ndarray) -> bool:  # pragma: no cover - abstract
@@ -181,8 +183,9 @@ class IncrementalTest(BaseTest):
     def support_polygon(self) -> np.ndarray:
         """Counter-clockwise vertices (world xy, m) of the section, refined to convergence.
 
-        Empty region: (0, 2). Unbounded: clipped to the square of half width
-        ``REGION_HALF_WIDTH`` (m) around the contacts' centroid. When the LP solver
+        Empty region: (0, 2). Unbounded, or bounded but larger than the square of half
+        width ``REGION_HALF_WIDTH`` (m) around the contacts' centroid: clipped to it (as
+        every region method; CoMs beyond it are decided by the LP). When the LP solver
         failed (``solver_failed``), the section is ``sv``'s certified one, as the verdicts
         are then the exact LP's.
         """
@@ -194,11 +197,19 @@ class IncrementalTest(BaseTest):
             if self.empty:
                 return np.zeros((0, 2))
             poly = self._converged_polygon()
-            if poly is not None:  # ccw, near-coincident vertices merged
-                return dedupe(convex_hull(poly), EDGE_TOLERANCE) + self.problem.origin[:2]
+            if poly is not None:  # ccw, near-coincident vertices merged, clipped to the square
+                poly = dedupe(convex_hull(poly), EDGE_TOLERANCE)
+                for a in ((1.0, 0.0), (-1.0, 0.0), (0.0, 1.0), (0.0, -1.0)):
+                    poly = clip(poly, np.array(a), REGION_HALF_WIDTH)
+                return poly + self.problem.origin[:2]
             if not self._refine_polygon():
                 break
-        raise SolverError(f"{self.name}: support polygon did not converge (degenerate section?)")
+        # no convergence (HiGHS's inexact optima on a degenerate or thin section): the
+        # certified section, counted, rather than an exception
+        from .sv import section
+
+        self.polygon_fallbacks += 1
+        return section(self.problem)[0] + self.problem.origin[:2]
 
     def _in_inner(self, rel_xy: np.ndarray) -> np.ndarray:  # pragma: no cover - abstract
         raise NotImplementedError

@@ -106,7 +106,9 @@ class IPRTest(IncrementalTest):
         v = self._v
         s = v @ a - sigma
         tol = REGION_TOLERANCE
-        if vertex is not None and s[vertex] <= tol:
+        if vertex is not None and s[vertex] <= tol and self._lp_decide(v[vertex][None])[0]:
+            # the LP (12) value reaches the vertex; HiGHS's optimum can be off by far more
+            # than its tolerance on thin sections, so the exact LP (8) must agree
             self._confirmed[vertex] = True
         if np.all(s <= tol):
             on = np.abs(s) <= tol

@@ -12,7 +12,7 @@ from ._jit import jit
 #: Vertices closer than this (m) are merged.
 MERGE_TOLERANCE = 1e-10
 #: The hull's collinearity slack, relative to the points' scale (max(1, |coordinate|) m).
-HULL_SLACK = 1e-11
+HULL_SLACK = 1e-10
 #: Edges shorter than this (m) are ignored by the distance tests (their direction is noise).
 EDGE_TOLERANCE = 1e-7
 
@@ -31,16 +31,17 @@ def dedupe(vertices: np.ndarray, tol: float = MERGE_TOLERANCE) -> np.ndarray:
 
 
 def hull(points, tol):
-    """Counter-clockwise convex hull of (k, 2) points.
+    """Counter-clockwise convex hull of (k, 2) points (compiled kernel).
 
-    Andrew's monotone chain on the points snapped to a grid of ``HULL_SLACK`` times
-    their scale (``max(1, max |coordinate|)``), with three-point tests that tolerate
-    round-off: a turn smaller than the slack (relative to the chord) counts as
-    collinear, and of collinear points the outermost are kept whatever order the
-    sort put them in (points whose x differ by round-off only are sorted by that
-    round-off, not along the line they lie on). Then, while one exists, a vertex within
-    ``tol`` (m) of the segment joining its neighbours is dropped (merging
-    near-duplicates and near-collinear vertices; the hull moves by at most ``tol``).
+    Gift wrapping on the points snapped to a grid of a tenth of ``HULL_SLACK`` times their
+    scale (``max(1, max |coordinate|)``): from the lowest-leftmost point, the next vertex is
+    the point no other lies to the right of by more than the slack; of points collinear
+    within the slack, the farthest. Unlike a sort-based chain, this never depends on the
+    order of points whose coordinates differ by round-off only (a sort by x put the
+    points of a near-vertical edge in a round-off order, and the chain dropped a real
+    vertex 5 cm out). Then, while one exists, a vertex within ``tol`` (m) of the segment
+    joining its neighbours is dropped (near-duplicates, near-collinear vertices: the hull
+    moves by at most ``tol``); ``tol = 0`` keeps every vertex the wrapping found.
     """
     k = points.shape[0]
     if k == 0:
@@ -51,50 +52,51 @@ def hull(points, tol):
     slack = HULL_SLACK * scale
     grid = 0.1 * slack
     points = np.floor(points / grid + 0.5) * grid
-    # sort by x, then y (a stable sort on y, then on x)
-    order = np.argsort(points[:, 1], kind="mergesort")
-    order = order[np.argsort(points[order, 0], kind="mergesort")]
-    hull = np.empty((2 * k + 1, 2))
+    start = 0
+    for i in range(1, k):
+        if points[i, 0] < points[start, 0] or (points[i, 0] == points[start, 0] and points[i, 1] < points[start, 1]):
+            start = i
+    out = np.empty((k, 2))
+    used = np.zeros(k, np.bool_)
     h = 0
-    for rep in range(2):
-        start = h
-        for q in range(k):
-            p = points[order[q] if rep == 0 else order[k - 1 - q]]
-            skip = h > start and hull[h - 1, 0] == p[0] and hull[h - 1, 1] == p[1]
-            while not skip and h >= start + 2:
-                ux, uy = hull[h - 1, 0] - hull[h - 2, 0], hull[h - 1, 1] - hull[h - 2, 1]
-                vx, vy = p[0] - hull[h - 2, 0], p[1] - hull[h - 2, 1]
-                turn = ux * vy - uy * vx
-                chord = np.sqrt(vx * vx + vy * vy)
-                if turn > slack * chord:  # a left turn: keep the last point
-                    break
-                if turn >= -slack * chord and ux * vx + uy * vy > vx * vx + vy * vy:
-                    skip = True  # collinear, the last point beyond p: p is the inner one
-                    break
-                h -= 1
-            if not skip:
-                hull[h, 0], hull[h, 1] = p[0], p[1]
-                h += 1
-        h -= 1  # the last point of each chain starts the other one
-    h = max(h, 1)
+    cur = start
+    for _ in range(k):
+        out[h, 0], out[h, 1] = points[cur, 0], points[cur, 1]
+        used[cur] = True
+        h += 1
+        cand = -1
+        for j in range(k):
+            dx, dy = points[j, 0] - points[cur, 0], points[j, 1] - points[cur, 1]
+            dj = np.sqrt(dx * dx + dy * dy)
+            if dj <= slack:  # the current point itself, or one within the slack of it
+                continue
+            if cand < 0:
+                cand = j
+                continue
+            cx, cy = points[cand, 0] - points[cur, 0], points[cand, 1] - points[cur, 1]
+            dc = np.sqrt(cx * cx + cy * cy)
+            turn = cx * dy - cy * dx  # < 0: j is to the right of cur -> cand
+            if turn < -slack * max(dc, dj) or (turn <= slack * max(dc, dj) and dj > dc):
+                cand = j
+        if cand < 0 or cand == start or used[cand]:
+            break
+        cur = cand
     changed = True
     while changed and h >= 2:
         changed = False
         for i in range(h):
             a, c = (i - 1) % h, (i + 1) % h
-            ux, uy = hull[c, 0] - hull[a, 0], hull[c, 1] - hull[a, 1]
-            vx, vy = hull[i, 0] - hull[a, 0], hull[i, 1] - hull[a, 1]
+            ux, uy = out[c, 0] - out[a, 0], out[c, 1] - out[a, 1]
+            vx, vy = out[i, 0] - out[a, 0], out[i, 1] - out[a, 1]
             size = ux * ux + uy * uy
             t = min(max((ux * vx + uy * vy) / size, 0.0), 1.0) if size > 0.0 else 0.0
             dx, dy = vx - t * ux, vy - t * uy
-            if dx * dx + dy * dy <= tol * tol or (
-                size > 0.0 and abs(ux * vy - uy * vx) <= slack * np.sqrt(size) and 0.0 <= (ux * vx + uy * vy) <= size
-            ):
-                hull[i : h - 1] = hull[i + 1 : h].copy()
+            if dx * dx + dy * dy <= max(tol, slack) ** 2 and h > 2 or (h == 2 and dx * dx + dy * dy <= tol * tol):
+                out[i : h - 1] = out[i + 1 : h].copy()
                 h -= 1
                 changed = True
                 break
-    return hull[:h].copy()
+    return out[:h].copy()
 
 
 def convex_hull(points: np.ndarray, tol: float = MERGE_TOLERANCE) -> np.ndarray:

@@ -18,8 +18,14 @@ from scipy import sparse
 
 from ._validate import float_array
 from .base import BaseTest
+from .contacts import ContactSet
 from .errors import SolverError
 from .problem import EquilibriumProblem
+
+#: Clarabel statuses that decide a CoM.
+_SETTLED = ("Solved", "AlmostSolved", "PrimalInfeasible", "AlmostPrimalInfeasible")
+#: Generators of the pyramids that decide the CoMs Clarabel cannot.
+_BRACKET = 64
 
 _SIGNS = np.array([[1.0, 1.0], [1.0, -1.0], [-1.0, 1.0], [-1.0, -1.0]])
 
@@ -73,7 +79,7 @@ class SOCPTest(BaseTest):
                 h.append(rhs)
         return np.vstack(G), np.concatenate(h), len(G)
 
-    def _solve(self, rel_xy: np.ndarray, maximise_e: bool):
+    def _solve(self, rel_xy: np.ndarray, maximise_e: bool, equilibrate: bool = True):
         cl = _clarabel()
         p = self.problem
         E = None if maximise_e else p.e_max / p.weight
@@ -93,6 +99,7 @@ class SOCPTest(BaseTest):
             q[-1] = -1.0
         settings = cl.DefaultSettings()
         settings.verbose = False
+        settings.equilibrate_enable = equilibrate
         solver = cl.DefaultSolver(sparse.csc_matrix((nvar, nvar)), q, sparse.csc_matrix(A), b, cones, settings)
         return solver.solve()
 
@@ -104,11 +111,34 @@ class SOCPTest(BaseTest):
         out = np.zeros(len(rel_xy), dtype=bool)
         for i, c in enumerate(rel_xy):
             status = self._status(self._solve(c, maximise_e=False))
+            if status not in _SETTLED:  # degenerate (e.g. the vertical on a cone's surface)
+                status = self._status(self._solve(c, maximise_e=False, equilibrate=False))
             if status in ("Solved", "AlmostSolved"):
                 out[i] = True
             elif status not in ("PrimalInfeasible", "AlmostPrimalInfeasible"):
-                raise SolverError(f"socp: Clarabel returned {status}")
+                out[i] = self._bracket(c, status)
         return out
+
+    def _bracket(self, rel_xy: np.ndarray, status: str) -> bool:
+        """Decide a CoM Clarabel could not settle by the 64-sided pyramids around the cones.
+
+        The inscribed pyramid (its robust shift is sufficient) being stable proves the
+        exact cones stable; at e_max = 0 the circumscribed one being unstable proves
+        them unstable. Between the two (a band of 0.12 % of the friction): SolverError.
+        """
+        p, c = self.problem, self.problem.contacts
+        com = np.array([[rel_xy[0] + p.origin[0], rel_xy[1] + p.origin[1], 0.0]])
+        rel = com[:, :2] - p.origin[:2]
+        for mu, sufficient in ((c.mu, True), (c.mu / np.cos(np.pi / _BRACKET), False)):
+            if not sufficient and p.e_max > 0:
+                break
+            cs = ContactSet(c.points, c.normals, mu, tangents=c.t1)
+            verdict = BaseTest(EquilibriumProblem(cs, p.mass, _BRACKET, p.e_max, p.gravity))._lp_decide(rel)[0]
+            if sufficient and verdict:
+                return True
+            if not sufficient and not verdict:
+                return False
+        raise SolverError(f"socp: Clarabel returned {status} and the 64-sided pyramids do not decide the CoM")
 
     def forces(self, com) -> np.ndarray | None:
         """(k, 3) forces (N) inside the true (robust) cones, or None."""

@@ -229,7 +229,9 @@ def _basic_point(V, offset, A, b, T, basis, beta, out):
     """The basic solution of tableau ``T`` checked on the original rows ``A``, ``b``.
 
     Writes its CoM ``M beta + offset`` into ``out`` and returns True when every row
-    holds to ``CERTIFICATE_TOLERANCE`` (then ``out`` is a point of the section).
+    holds to ``CERTIFICATE_TOLERANCE`` (then ``out`` is a point of the section). Where
+    the tableau's right-hand side fails (its round-off), the basic values are
+    recomputed from the original data by solving ``B x_B = b`` and checked again.
     """
     n = beta.shape[0]
     rhs = T.shape[1] - 1
@@ -237,17 +239,46 @@ def _basic_point(V, offset, A, b, T, basis, beta, out):
     for i in range(basis.shape[0]):
         if basis[i] < n:
             beta[basis[i]] = max(T[i, rhs], 0.0)
-    worst = 0.0
-    for i in range(8):
-        r = -b[i]
-        for c in range(n):
-            r += A[i, c] * beta[c]
-        worst = max(worst, abs(r) if i < 4 else r)
+    if not _holds(A, b, beta):
+        B = np.zeros((8, 8))  # columns: the basic columns of [A | I_square | I_equalities]
+        for r in range(8):
+            j = basis[r]
+            if j < n:
+                for i in range(8):
+                    B[i, r] = A[i, j]
+            elif j < n + 4:
+                B[4 + j - n, r] = 1.0
+            else:
+                B[j - n - 4, r] = 1.0
+        try:
+            x = np.linalg.solve(B, b)
+        except Exception:  # a singular basis: no certificate
+            return False
+        beta[:] = 0.0
+        for r in range(8):
+            if x[r] < -CERTIFICATE_TOLERANCE:
+                return False
+            if basis[r] < n:
+                beta[basis[r]] = max(x[r], 0.0)
+        if not _holds(A, b, beta):
+            return False
     out[0], out[1] = offset[0], offset[1]
     for c in range(n):
         out[0] -= V[4, c] * beta[c]
         out[1] += V[3, c] * beta[c]
-    return worst <= CERTIFICATE_TOLERANCE
+    return True
+
+
+def _holds(A, b, beta):
+    """``A beta = b`` (rows 0-3) and ``A beta <= b`` (rows 4-7) to ``CERTIFICATE_TOLERANCE``."""
+    n = beta.shape[0]
+    for i in range(8):
+        r = -b[i]
+        for c in range(n):
+            r += A[i, c] * beta[c]
+        if (abs(r) if i < 4 else r) > CERTIFICATE_TOLERANCE:
+            return False
+    return True
 
 
 def _dual_bound(V, offset, A, b, T, basis, cost_row, a0, a1):
@@ -462,6 +493,7 @@ def _compiled():
     names = (
         "_tableau",
         "_rows",
+        "_holds",
         "_basic_point",
         "_checked_bound",
         "_dual_bound",
@@ -522,8 +554,10 @@ def section(problem: EquilibriumProblem) -> tuple[np.ndarray, int]:
       with the trace);
     - emptiness needs a Farkas certificate.
 
-    Where the compiled certificates do not close (rare: seen on no test family), the
-    same refinement runs with HiGHS as the support oracle. Returns the (v, 2)
+    Where the compiled certificates do not close (rare), the same refinement runs with
+    HiGHS as the support oracle; where HiGHS fails too (one structured case: the
+    vertical exactly on a pyramid generator, with round-off), ``pp``'s certified face
+    form gives the section. Returns the (v, 2)
     counter-clockwise hull (1 vertex: a point, 2: a segment, 0: empty) and the pivots.
     """
     kernels = _compiled()
@@ -535,7 +569,12 @@ def section(problem: EquilibriumProblem) -> tuple[np.ndarray, int]:
     if status == 1:
         return np.zeros((0, 2)), pivots
     if status == 2:
-        hull = _highs_section(problem, hull)
+        try:
+            hull = _highs_section(problem, hull)
+        except SolverError:  # HiGHS cannot settle it either (forces all on cone edges):
+            from .pp import PPTest  # the face form, every vertex certified by NNLS
+
+            hull = PPTest(problem)._poly
     # vertices within VERTEX_TOLERANCE of each other or of their neighbours' line merged
     return polygon.compiled().hull(hull, VERTEX_TOLERANCE), pivots
 
