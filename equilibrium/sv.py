@@ -71,9 +71,10 @@ _ON_BOX = REGION_HALF_WIDTH * (1 - 1e-9)
 def _tableau(V, u, W):
     """The initial tableau of the support LPs (layout in the module docstring).
 
-    Returns ``(T, basis, offset)``; the columns are ``beta`` (n), the four box slacks,
-    then the four artificials of the equality rows (their right-hand sides made
-    non-negative by a sign per row), and the right-hand side.
+    Returns ``(T, basis, offset, A, b)``; the columns are ``beta`` (n), the four box
+    slacks, then the four artificials of the equality rows (their right-hand sides made
+    non-negative by a sign per row), and the right-hand side; ``A``, ``b`` are the
+    original rows (:func:`_rows`), kept for the certificates.
     """
     n = V.shape[1]
     R = 8  # constraint rows: 4 equalities, 4 box rows
@@ -81,31 +82,23 @@ def _tableau(V, u, W):
     T = np.zeros((R + 3, N + 1))
     basis = np.empty(R, np.int64)
     offset = np.array([-u[4], u[3]])
-    for i in range(4):
-        row = i if i < 3 else 5
-        rhs = (1.0 if i == 2 else 0.0) - u[row]
-        s = -1.0 if rhs < 0 else 1.0
+    A, b = _rows(V, u, W)
+    for i in range(R):
         for c in range(n):
-            T[i, c] = s * V[row, c]
+            T[i, c] = A[i, c]
+        T[i, N] = b[i]
+    for i in range(4):
+        for c in range(n):
             T[R, c] += T[i, c]  # phase-1 reduced costs of max -sum(artificials)
-        T[i, N] = s * rhs
-        T[R, N] += s * rhs
+        T[R, N] += T[i, N]
         T[i, n + 4 + i] = 1.0
         basis[i] = n + 4 + i
         T[4 + i, n + i] = 1.0
         basis[4 + i] = n + i
     for c in range(n):
-        T[4, c] = -V[4, c]
-        T[5, c] = V[4, c]
-        T[6, c] = V[3, c]
-        T[7, c] = -V[3, c]
         T[R + 1, c] = -V[4, c]  # reduced costs g_x, g_y of the 2-D objective
         T[R + 2, c] = V[3, c]
-    T[4, N] = W - offset[0]
-    T[5, N] = W + offset[0]
-    T[6, N] = W - offset[1]
-    T[7, N] = W + offset[1]
-    return T, basis, offset
+    return T, basis, offset, A, b
 
 
 def _trace(V, u, W, max_pivots):
@@ -128,12 +121,11 @@ def _trace(V, u, W, max_pivots):
     """
     n = V.shape[1]
     R, N, cols = 8, n + 8, n + 4
-    T, basis, offset = _tableau(V, u, W)
+    T, basis, offset, A, b = _tableau(V, u, W)
     verts = np.empty((max_pivots + 1, 2))
     angles = np.empty(max_pivots + 1)
     points = np.empty((max_pivots + 1, 2))
     good = np.zeros(max_pivots + 1, np.bool_)
-    A, b = _rows(V, u, W)
     beta = np.empty(n)
     pivots = maximise(T, basis, R, R, cols, max_pivots)  # phase 1: max -sum(artificials)
     if pivots < 0:
@@ -346,8 +338,7 @@ def _phase1(V, u, W, max_pivots):
     """
     n = V.shape[1]
     R, N, cols = 8, n + 8, n + 4
-    T, basis, offset = _tableau(V, u, W)
-    A, b = _rows(V, u, W)
+    T, basis, offset, A, b = _tableau(V, u, W)
     if maximise(T, basis, R, R, cols, max_pivots) < 0:
         return 2, T, basis, A, b, offset
     if T[R, N] <= FEASIBILITY_TOLERANCE:
