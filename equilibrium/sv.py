@@ -41,7 +41,7 @@ import numpy as np
 from . import _simplex, polygon
 from ._jit import jit
 from ._lp import INFEASIBLE, OPTIMAL, solve_lp
-from ._simplex import CERTIFICATE_TOLERANCE, FARKAS_MARGIN, drive_out, maximise, pivot, ratio_row
+from ._simplex import CERTIFICATE_TOLERANCE, FARKAS_MARGIN, drive_out, feasible, maximise, pivot, ratio_row
 from ._validate import float_array
 from .base import REGION_HALF_WIDTH, REGION_TOLERANCE, BaseTest, outside_region_box
 from .errors import SolverError
@@ -217,13 +217,14 @@ def _rows(V, u, W):
     return A, b
 
 
-def _basic_point(V, offset, A, b, T, basis, beta, out):
+def _basic_point(V, offset, A, b, T, basis, beta, out, solve=False):
     """The basic solution of tableau ``T`` checked on the original rows ``A``, ``b``.
 
-    Writes its CoM ``M beta + offset`` into ``out`` and returns True when every row
-    holds to ``CERTIFICATE_TOLERANCE`` (then ``out`` is a point of the section). Where
+    Writes its CoM ``M beta + offset`` into ``out`` (always) and returns True when every
+    row holds to ``CERTIFICATE_TOLERANCE`` (then ``out`` is a point of the section). Where
     the tableau's right-hand side fails (its round-off), the basic values are
-    recomputed from the original data by solving ``B x_B = b`` and checked again.
+    recomputed from the original data by solving ``B x_B = b`` and checked again
+    (``solve``: always).
     """
     n = beta.shape[0]
     rhs = T.shape[1] - 1
@@ -231,7 +232,11 @@ def _basic_point(V, offset, A, b, T, basis, beta, out):
     for i in range(basis.shape[0]):
         if basis[i] < n:
             beta[basis[i]] = max(T[i, rhs], 0.0)
-    if not _holds(A, b, beta):
+    out[0], out[1] = offset[0], offset[1]
+    for c in range(n):
+        out[0] -= V[4, c] * beta[c]
+        out[1] += V[3, c] * beta[c]
+    if solve or not _holds(A, b, beta):
         B = np.zeros((8, 8))  # columns: the basic columns of [A | I_square | I_equalities]
         for r in range(8):
             j = basis[r]
@@ -273,7 +278,7 @@ def _holds(A, b, beta):
     return True
 
 
-def _dual_bound(V, offset, A, b, T, basis, cost_row, a0, a1):
+def _dual_bound(V, offset, A, b, T, basis, cost_row, a0, a1, solve=False):
     """Weak-duality bound on ``max a . c`` at the optimal basis, or ``+inf``.
 
     The duals ``pi`` are read off the cost row (minus the reduced costs of each row's
@@ -282,15 +287,17 @@ def _dual_bound(V, offset, A, b, T, basis, cost_row, a0, a1):
     original data by solving ``B^T pi = c_B`` for the basis ``B``. The bound
     ``pi . b + a . offset`` holds when every reduced cost ``a . M_j - pi . A_j`` on the
     original data is at most ``CERTIFICATE_TOLERANCE`` and the square's duals are
-    non-negative.
+    non-negative. ``solve``: always from the basis (then primal and dual values of the
+    same basis agree to round-off).
     """
     n = A.shape[1]
     y = np.empty(8)
-    for i in range(8):
-        y[i] = -T[cost_row, n + 4 + i if i < 4 else n + i - 4]
-    bound = _checked_bound(V, offset, A, b, y, a0, a1)
-    if bound < np.inf:
-        return bound
+    if not solve:
+        for i in range(8):
+            y[i] = -T[cost_row, n + 4 + i if i < 4 else n + i - 4]
+        bound = _checked_bound(V, offset, A, b, y, a0, a1)
+        if bound < np.inf:
+            return bound
     Bt = np.zeros((8, 8))  # rows: the basic columns of [A | I_square | I_equalities]
     cB = np.zeros(8)
     for r in range(8):
@@ -413,8 +420,7 @@ def _supports(V, u, W, dirs, max_pivots):
     the duals must be feasible (:func:`_dual_bound`: an upper bound).
 
     Returns ``(status, low, up, points, certified)``: the status of :func:`_phase1`;
-    per direction the bounds, the point and whether ``up - low <= SUPPORT_TOLERANCE / 4``
-    (so that a point found beyond an edge by the tolerance is a real step outwards).
+    per direction the bounds, the point and whether ``up - low <= SUPPORT_TOLERANCE``.
     """
     n = V.shape[1]
     R, cols = 8, n + 4
@@ -427,6 +433,8 @@ def _supports(V, u, W, dirs, max_pivots):
     if status != 0:
         return status, low, up, points, certified
     beta = np.empty(n)
+    T1, basis1 = T.copy(), basis.copy()  # the phase-1 basis, for cold restarts
+    Tc, basis_c = np.empty_like(T), np.empty_like(basis)
     for q in range(k):
         # warm start: the optimal basis of the previous direction (the probes turn
         # around the hull, so that is usually one or two pivots away); row R, the
@@ -435,19 +443,56 @@ def _supports(V, u, W, dirs, max_pivots):
         T[R, :] = a0 * T[R + 1, :] + a1 * T[R + 2, :]
         if maximise(T, basis, R, R, cols, max_pivots) < 0:
             return 2, low, up, points, certified
-        if _basic_point(V, offset, A, b, T, basis, beta, points[q]):
-            low[q] = a0 * points[q, 0] + a1 * points[q, 1]
-        up[q] = _dual_bound(V, offset, A, b, T, basis, R, a0, a1)
-        certified[q] = up[q] - low[q] <= 0.25 * SUPPORT_TOLERANCE  # beyond an edge: by 0.75 tol at least
+        low[q], up[q] = _bounds(V, u, offset, A, b, T, basis, beta, points[q], a0, a1, max_pivots)
+        if not up[q] - low[q] <= SUPPORT_TOLERANCE:  # the warm chain's round-off: solve cold
+            Tc[:, :] = T1
+            basis_c[:] = basis1
+            Tc[R, :] = a0 * Tc[R + 1, :] + a1 * Tc[R + 2, :]
+            if maximise(Tc, basis_c, R, R, cols, max_pivots) >= 0:
+                keep = points[q].copy()
+                lc, uc = _bounds(V, u, offset, A, b, Tc, basis_c, beta, points[q], a0, a1, max_pivots)
+                if lc < low[q]:  # the warm point was the better one
+                    points[q] = keep
+                low[q], up[q] = max(low[q], lc), min(up[q], uc)
+        certified[q] = up[q] - low[q] <= SUPPORT_TOLERANCE
     return 0, low, up, points, certified
+
+
+def _bounds(V, u, offset, A, b, T, basis, beta, point, a0, a1, max_pivots):
+    """Lower and upper bounds of ``max a . c`` at an optimal tableau, and the point.
+
+    The lower bound is ``a . point`` for a certified point of the section: the basic
+    solution read off the tableau, else solved from the basis, else the tableau's point
+    accepted by the certified feasibility LP (8) of ``_simplex`` (``-inf`` when none).
+    The upper bound is the dual one (:func:`_dual_bound`), from the basis where the
+    tableau's is looser than ``SUPPORT_TOLERANCE``.
+    """
+    low = -np.inf
+    if _basic_point(V, offset, A, b, T, basis, beta, point):
+        low = a0 * point[0] + a1 * point[1]
+    up = _dual_bound(V, offset, A, b, T, basis, 8, a0, a1)
+    if up - low <= SUPPORT_TOLERANCE:
+        return low, up
+    up = min(up, _dual_bound(V, offset, A, b, T, basis, 8, a0, a1, True))
+    if low == -np.inf:
+        tableau_point = point.copy()
+        if _basic_point(V, offset, A, b, T, basis, beta, point, True):
+            low = a0 * point[0] + a1 * point[1]
+        else:
+            point[:] = tableau_point
+            verdict, _ = feasible(V, point.reshape(1, 2), np.zeros(3), u, FEASIBILITY_TOLERANCE, max_pivots)
+            if verdict[0] == 1:
+                low = a0 * point[0] + a1 * point[1]
+    return low, up
 
 
 def _certify(V, u, W, seeds, max_pivots, max_rounds):
     """Bretl and Lall's refinement from ``seeds`` (points of the section), certified.
 
-    Each round: the hull of the points, the certified support value in each of its
-    edges' outward normals (:func:`_supports`), and the support points beyond an edge
-    by more than ``SUPPORT_TOLERANCE`` join the points. Returns ``(status, hull)``:
+    Each round: the hull of the points and, in each of its edges' outward normals, the
+    support LP's bounds (:func:`_supports`). An edge holds when the dual bound is within
+    ``SUPPORT_TOLERANCE`` of it; otherwise the primal point must lie beyond it by half
+    that, and joins the points. Returns ``(status, hull)``:
     0 when every edge bounds the section, 1 when the section is empty (certified),
     2 when a support value could not be certified or the rounds ran out (the caller
     then decides with another solver).
@@ -461,10 +506,11 @@ def _certify(V, u, W, seeds, max_pivots, max_rounds):
             return status, poly[:0]
         more = 0
         for q in range(dirs.shape[0]):
-            if not certified[q]:
-                return 2, poly
-            if up[q] > values[q] + SUPPORT_TOLERANCE:
-                more += 1
+            if up[q] <= values[q] + SUPPORT_TOLERANCE:
+                continue  # the dual bound proves the edge: no point of the section beyond it
+            if not low[q] > values[q] + 0.5 * SUPPORT_TOLERANCE:
+                return 2, poly  # neither a proof nor a point clearly beyond
+            more += 1
         if more == 0:
             return 0, poly
         grown = np.empty((pts.shape[0] + more, 2))
@@ -490,6 +536,7 @@ def _compiled():
         "_dual_bound",
         "_phase1",
         "_probe",
+        "_bounds",
         "_supports",
         "_certify",
         "_trace",
@@ -590,20 +637,33 @@ def support_point(problem: EquilibriumProblem, a: np.ndarray) -> np.ndarray | No
 
 
 def _highs_section(problem: EquilibriumProblem, seeds: np.ndarray) -> np.ndarray:
-    """The refinement of :func:`_certify` with HiGHS's support points (the slow path)."""
+    """The refinement of :func:`_certify` where HiGHS settles the directions the compiled
+    certificates do not (the slow path: HiGHS only for those, about 1 ms each)."""
     kernels = _compiled()
+    V, u, W = problem.V_w, problem.shift_wrench, float(REGION_HALF_WIDTH)
+    max_pivots = 20 * (V.shape[1] + 16)
     pts = seeds
     for _ in range(MAX_ROUNDS):
         hull = polygon.compiled().hull(np.ascontiguousarray(pts, dtype=float).reshape(-1, 2), 0.0)
         dirs, values = kernels._probe(hull)
-        found = [_highs_support(problem, a) for a in dirs]
-        if any(f is None for f in found):
+        status, low, up, points, _ = kernels._supports(V, u, W, dirs, max_pivots)
+        if status == 1:
             return np.zeros((0, 2))
-        found = np.array(found)
-        beyond = np.einsum("ij,ij->i", found, dirs) > values + HIGHS_TOLERANCE
+        if status == 2:
+            low, up = np.full(len(dirs), -np.inf), np.full(len(dirs), np.inf)
+        holds = up <= values + SUPPORT_TOLERANCE
+        beyond = ~holds & (low > values + 0.5 * SUPPORT_TOLERANCE)
+        for q in np.flatnonzero(~holds & ~beyond):  # undecided by the compiled certificates
+            found = _highs_support(problem, dirs[q])
+            if found is None:
+                return np.zeros((0, 2))
+            if dirs[q] @ found <= values[q] + HIGHS_TOLERANCE:
+                holds[q] = True
+            else:
+                points[q], beyond[q] = found, True
         if not beyond.any():
             return hull
-        pts = np.vstack([pts.reshape(-1, 2), found[beyond]])
+        pts = np.vstack([pts.reshape(-1, 2), points[beyond]])
     raise SolverError(f"sv: the section was not certified after {MAX_ROUNDS} rounds")
 
 

@@ -180,7 +180,8 @@ def run_test3(seeds: int, method: str, out: Path, jobs: int = 2, scenario_names=
             if not finished:  # a slow plan: say what is still running
                 running = ", ".join(f"{jobs_list[k][0]} seed {jobs_list[k][1]}" for k in sorted(pending.values())[:4])
                 print(
-                    f"[{done}/{len(jobs_list)}] still planning: {running} (elapsed {time.perf_counter() - t0:.0f} s)",
+                    f"[{done}/{len(jobs_list)}] waiting for: {running} (running or queued; "
+                    f"elapsed {time.perf_counter() - t0:.0f} s)",
                     file=sys.stderr,
                     flush=True,
                 )
