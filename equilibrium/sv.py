@@ -30,6 +30,15 @@ coincident points, zero-length edges) are allowed: vertices closer than
 ``VERTEX_TOLERANCE`` are merged (the trace splits some corners into vertices a few
 1e-10 m apart), and ties go to the lowest column index (Bland). The CoM test uses only
 edges longer than ``EDGE_TOLERANCE`` (their normals are reliable).
+
+Certification (:func:`section`). On structured geometry (identical normals at different
+heights, tangents along the axes, round-off of 1e-9) the trace's vertices are highly
+degenerate and its tableau accumulates round-off; the traced polygon is therefore only a
+proposal. The answer is the hull of points whose basic solutions satisfy the original
+rows, each edge of which is proven by a weak-duality bound of the support LP in its
+normal (points beyond an edge are added until every edge holds), or HiGHS / ``pp`` where
+the compiled certificates do not close. Every claim is checked on the data, never on
+the tableau.
 """
 
 from __future__ import annotations
