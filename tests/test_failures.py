@@ -129,3 +129,25 @@ def test_stairs_state_with_the_hand_lp_matches_the_reference():
             wrong += 1
     assert wrong == 0
     assert 0 < got.sum() < len(coms)
+
+
+@pytest.mark.parametrize("method", eq.available_methods())
+@pytest.mark.parametrize("mu, e_max", [(1e6, 0.0), (1e6, 1e6), (0.5, 1e6)])
+def test_extreme_friction_and_error_bounds_get_the_reference_answer(method, mu, e_max):
+    sole = np.array([[0.12, 0.07, 0], [-0.12, 0.07, 0], [-0.12, -0.07, 0], [0.12, -0.07, 0]])
+    points = np.vstack([sole + [0, 0.12, 0], sole + [0.1, -0.12, 0.05]])
+    cs = eq.ContactSet(points, np.tile([0.0, 0.0, 1.0], (8, 1)), mu)
+    coms = np.array([[0.05, 0.0, 0.8], [0.6, 0.0, 0.8], [0.0, 3.0, 0.8]])
+    expected = np.array([shift_model_stable(*reference_args(cs, 58.0), 4, e_max, c) for c in coms])
+    got = eq.make_test(method, cs, mass=58.0, generators=4, e_max=e_max).are_stable(coms)
+    if method == "qf":  # sufficient: never accepts what the reference rejects
+        assert not np.any(got & ~expected)
+    elif method == "socp":  # exact cones: accepts what the inscribed pyramid accepts
+        assert not np.any(expected & ~got)
+    else:
+        assert got.tolist() == expected.tolist()
+
+
+def test_friction_beyond_the_limit_is_refused():
+    with pytest.raises(ValueError, match="mu must be > 0 and <= 1e"):
+        eq.ContactSet([[0.0, 0.0, 0.0]], [[0.0, 0.0, 1.0]], 1e12)
