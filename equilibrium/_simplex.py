@@ -12,8 +12,11 @@ and ``-c_B x_B`` in the last column; a pivot updates every row.
 Tolerances (the problems are scaled: forces in fractions of the weight, metres):
 ``PIVOT_TOLERANCE`` for an entry to be a pivot, ``COST_TOLERANCE`` for a reduced cost
 to count as improving. Anti-cycling: Dantzig's rule, switching to Bland's rule after
-``BLAND_AFTER`` consecutive degenerate pivots; ratio-test ties go to the lowest basic
-index.
+``BLAND_AFTER`` consecutive degenerate pivots. The ratio test is Harris's two-pass one
+(:func:`ratio_row`: the largest pivot among rows tied within ``HARRIS_SLACK``, then the
+lowest basic index), so that entries made only by round-off of the input are not
+pivoted on. A tableau's answer is never trusted as such: :func:`certify` checks each
+phase-1 verdict on the original data (a feasible point or a Farkas plane).
 """
 
 from __future__ import annotations
