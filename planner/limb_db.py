@@ -53,6 +53,17 @@ class LimbDatabase:
             rot[i] = M.rotation
         self.position = pos
         self.rotation = rot
+        self._boxes: tuple = (None, None)  # (surfaces, (lo, hi)) of the last query
+
+    def _face_boxes(self, surfaces) -> tuple[np.ndarray, np.ndarray]:
+        """(n, 3) world boxes of the surfaces' top faces, kept for the same surfaces."""
+        if self._boxes[0] is not surfaces:
+            signs = np.array([[a, b, 0.0] for a in (-1, 1) for b in (-1, 1)])
+            corners = np.array(
+                [s.top_center + (signs * [s.size[0] / 2, s.size[1] / 2, 0.0]) @ s.rotation.T for s in surfaces]
+            ).reshape(-1, 4, 3)
+            self._boxes = (surfaces, (corners.min(axis=1), corners.max(axis=1)))
+        return self._boxes[1]
 
     def query(
         self, root_R: np.ndarray, root_p: np.ndarray, surfaces, distance: float, min_alignment: float
@@ -63,7 +74,12 @@ class LimbDatabase:
         Z = np.einsum("ij,njk->nik", root_R, self.rotation)[:, :, 2]
         best_d = np.full(len(P), np.inf)
         best_s = np.full(len(P), -1)
-        for k, s in enumerate(surfaces):
+        # broad phase: a surface whose top face's box is farther than ``distance`` from the
+        # samples' box cannot be the nearest within ``distance`` of any sample (same result)
+        lo, hi = self._face_boxes(surfaces)
+        near = np.all((lo <= P.max(axis=0) + distance) & (hi >= P.min(axis=0) - distance), axis=1)
+        for k in np.flatnonzero(near).tolist():
+            s = surfaces[k]
             R = s.rotation
             local = (P - s.top_center) @ R
             half = np.asarray(s.size[:2]) / 2

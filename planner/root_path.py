@@ -56,7 +56,16 @@ class RootValidity:
         self.options = options
         self.supports = scenario.contact_surfaces(options.min_normal_z)
         self.root_height = float(scenario.parameters.get("root_height", 0.9))
-        self._face_lo = self._face_hi = None
+        signs = np.array([[a, b, c] for a in (-1, 1) for b in (-1, 1) for c in (-1, 1)], float)
+        faces = [
+            s.top_center + (signs[::2] * [s.size[0] / 2, s.size[1] / 2, 0.0]) @ s.rotation.T for s in self.supports
+        ]
+        boxes = [np.asarray(s.center) + (signs * np.asarray(s.size) / 2) @ s.rotation.T for s in scenario.surfaces]
+        # world boxes of the support faces and of the surfaces: broad phases of the queries
+        self._face_lo = np.array([f.min(0) for f in faces]).reshape(-1, 3)
+        self._face_hi = np.array([f.max(0) for f in faces]).reshape(-1, 3)
+        self._env_lo = np.array([b.min(0) for b in boxes]).reshape(-1, 3)
+        self._env_hi = np.array([b.max(0) for b in boxes]).reshape(-1, 3)
         self._trunk = coal.CollisionObject(coal.Box(*TRUNK_SIZE))
         self._env = [
             coal.CollisionObject(coal.Box(*s.size), coal.Transform3s(s.rotation, np.asarray(s.center)))
@@ -65,14 +74,9 @@ class RootValidity:
 
     def height(self, xy: np.ndarray) -> float | None:
         """Support height under ``xy`` (highest top face within 0.25 m horizontally), or None."""
-        if self._face_lo is None:  # xy bounds of every top face: a vectorised pre-filter
-            signs = np.array([[a, b, 0.0] for a in (-1, 1) for b in (-1, 1)])
-            corners = [
-                s.top_center + (signs * [s.size[0] / 2, s.size[1] / 2, 0.0]) @ s.rotation.T for s in self.supports
-            ]
-            self._face_lo = np.array([c[:, :2].min(0) for c in corners]).reshape(-1, 2) - _NEAR
-            self._face_hi = np.array([c[:, :2].max(0) for c in corners]).reshape(-1, 2) + _NEAR
-        near = np.flatnonzero(np.all((self._face_lo <= xy) & (xy <= self._face_hi), axis=1))
+        near = np.flatnonzero(
+            np.all((self._face_lo[:, :2] - _NEAR <= xy) & (xy <= self._face_hi[:, :2] + _NEAR), axis=1)
+        )
         best = None
         for s in (self.supports[k] for k in near):
             p, _ = s.closest_point(np.array([xy[0], xy[1], s.top_center[2]]))
@@ -90,15 +94,19 @@ class RootValidity:
             return False
         c, s = np.cos(yaw), np.sin(yaw)
         R = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
-        self._trunk.setTransform(coal.Transform3s(R, root + [0.0, 0.0, TRUNK_OFFSET]))
+        centre = root + [0.0, 0.0, TRUNK_OFFSET]
+        self._trunk.setTransform(coal.Transform3s(R, centre))
+        half = np.abs(R) @ (np.array(TRUNK_SIZE) / 2) + 1e-6
         req = coal.CollisionRequest()
-        for env in self._env:
+        touching = np.all((self._env_lo <= centre + half) & (self._env_hi >= centre - half), axis=1)
+        for k in np.flatnonzero(touching).tolist():
             res = coal.CollisionResult()
-            if coal.collide(self._trunk, env, req, res):
+            if coal.collide(self._trunk, self._env[k], req, res):
                 return False
         for side in (1.0, -1.0):
             hip = root + R @ (np.array(HIP_OFFSET) * [1.0, side, 1.0])
-            if not any(sf.distance(hip) <= LEG_REACH for sf in self.supports):
+            reach = np.all((self._face_lo - LEG_REACH <= hip) & (hip <= self._face_hi + LEG_REACH), axis=1)
+            if not any(self.supports[k].distance(hip) <= LEG_REACH for k in np.flatnonzero(reach).tolist()):
                 return False
         return True
 
