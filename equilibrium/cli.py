@@ -30,7 +30,7 @@ USER_ERRORS = (ValueError, OSError)
 class Parser(argparse.ArgumentParser):
     """``argparse`` whose errors are one line (no usage block) and exit 2."""
 
-    def error(self, message: str):  # noqa: D102 - argparse's hook
+    def error(self, message: str):  # argparse calls this on a usage mistake
         self.exit(2, f"{self.prog}: error: {message}\n")
 
 
