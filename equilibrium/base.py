@@ -191,9 +191,7 @@ class IncrementalTest(BaseTest):
         """
         for _ in range(5 * self.MAX_ITERATIONS):
             if self.solver_failed:  # HiGHS could not solve an LP: the certified section instead
-                from .sv import section  # (sv builds on this module)
-
-                return section(self.problem)[0] + self.problem.origin[:2]
+                return self._certified_section()
             if self.empty:
                 return np.zeros((0, 2))
             poly = self._converged_polygon()
@@ -206,9 +204,13 @@ class IncrementalTest(BaseTest):
                 break
         # no convergence (HiGHS's inexact optima on a degenerate or thin section): the
         # certified section, counted, rather than an exception
-        from .sv import section
-
         self.polygon_fallbacks += 1
+        return self._certified_section()
+
+    def _certified_section(self) -> np.ndarray:
+        """``sv``'s certified section (world xy), the fallback of ``support_polygon``."""
+        from .sv import section  # (sv builds on this module)
+
         return section(self.problem)[0] + self.problem.origin[:2]
 
     def _in_inner(self, rel_xy: np.ndarray) -> np.ndarray:  # pragma: no cover - abstract

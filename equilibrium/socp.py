@@ -127,8 +127,7 @@ class SOCPTest(BaseTest):
         them unstable. Between the two (a band of 0.12 % of the friction): SolverError.
         """
         p, c = self.problem, self.problem.contacts
-        com = np.array([[rel_xy[0] + p.origin[0], rel_xy[1] + p.origin[1], 0.0]])
-        rel = com[:, :2] - p.origin[:2]
+        rel = np.asarray(rel_xy, float).reshape(1, 2)
         for mu, sufficient in ((c.mu, True), (c.mu / np.cos(np.pi / _BRACKET), False)):
             if not sufficient and p.e_max > 0:
                 break

@@ -241,23 +241,10 @@ def _basic_point(V, offset, A, b, T, basis, beta, out, solve=False):
     for i in range(basis.shape[0]):
         if basis[i] < n:
             beta[basis[i]] = max(T[i, rhs], 0.0)
-    out[0], out[1] = offset[0], offset[1]
-    for c in range(n):
-        out[0] -= V[4, c] * beta[c]
-        out[1] += V[3, c] * beta[c]
+    _com(V, offset, beta, out)
     if solve or not _holds(A, b, beta):
-        B = np.zeros((8, 8))  # columns: the basic columns of [A | I_square | I_equalities]
-        for r in range(8):
-            j = basis[r]
-            if j < n:
-                for i in range(8):
-                    B[i, r] = A[i, j]
-            elif j < n + 4:
-                B[4 + j - n, r] = 1.0
-            else:
-                B[j - n - 4, r] = 1.0
         try:
-            x = np.linalg.solve(B, b)
+            x = np.linalg.solve(_basis_matrix(A, basis), b)
         except Exception:  # a singular basis: no certificate
             return False
         beta[:] = 0.0
@@ -268,11 +255,32 @@ def _basic_point(V, offset, A, b, T, basis, beta, out, solve=False):
                 beta[basis[r]] = max(x[r], 0.0)
         if not _holds(A, b, beta):
             return False
+        _com(V, offset, beta, out)
+    return True
+
+
+def _com(V, offset, beta, out):
+    """Write the CoM ``M beta + offset`` of generator weights ``beta`` into ``out``."""
     out[0], out[1] = offset[0], offset[1]
-    for c in range(n):
+    for c in range(beta.shape[0]):
         out[0] -= V[4, c] * beta[c]
         out[1] += V[3, c] * beta[c]
-    return True
+
+
+def _basis_matrix(A, basis):
+    """(8, 8) basic columns of ``[A | I_square | I_equalities]`` (the tableau's columns)."""
+    n = A.shape[1]
+    B = np.zeros((8, 8))
+    for r in range(8):
+        j = basis[r]
+        if j < n:
+            for i in range(8):
+                B[i, r] = A[i, j]
+        elif j < n + 4:
+            B[4 + j - n, r] = 1.0
+        else:
+            B[j - n - 4, r] = 1.0
+    return B
 
 
 def _holds(A, b, beta):
@@ -307,20 +315,12 @@ def _dual_bound(V, offset, A, b, T, basis, cost_row, a0, a1, solve=False):
         bound = _checked_bound(V, offset, A, b, y, a0, a1)
         if bound < np.inf:
             return bound
-    Bt = np.zeros((8, 8))  # rows: the basic columns of [A | I_square | I_equalities]
-    cB = np.zeros(8)
+    cB = np.zeros(8)  # objective of the basic columns (slacks and artificials: 0)
     for r in range(8):
-        j = basis[r]
-        if j < n:
-            for i in range(8):
-                Bt[r, i] = A[i, j]
-            cB[r] = -a0 * V[4, j] + a1 * V[3, j]
-        elif j < n + 4:
-            Bt[r, 4 + j - n] = 1.0
-        else:
-            Bt[r, j - n - 4] = 1.0
+        if basis[r] < n:
+            cB[r] = -a0 * V[4, basis[r]] + a1 * V[3, basis[r]]
     try:
-        y = np.linalg.solve(Bt, cB)
+        y = np.linalg.solve(np.ascontiguousarray(_basis_matrix(A, basis).T), cB)
     except Exception:  # a singular basis: no certificate
         return np.inf
     return _checked_bound(V, offset, A, b, y, a0, a1)
@@ -540,6 +540,8 @@ def _compiled():
         "_tableau",
         "_rows",
         "_holds",
+        "_com",
+        "_basis_matrix",
         "_basic_point",
         "_checked_bound",
         "_dual_bound",

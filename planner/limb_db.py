@@ -58,10 +58,7 @@ class LimbDatabase:
     def _face_boxes(self, surfaces) -> tuple[np.ndarray, np.ndarray]:
         """(n, 3) world boxes of the surfaces' top faces, kept for the same surfaces."""
         if self._boxes[0] is not surfaces:
-            signs = np.array([[a, b, 0.0] for a in (-1, 1) for b in (-1, 1)])
-            corners = np.array(
-                [s.top_center + (signs * [s.size[0] / 2, s.size[1] / 2, 0.0]) @ s.rotation.T for s in surfaces]
-            ).reshape(-1, 4, 3)
+            corners = np.array([s.top_corners for s in surfaces]).reshape(-1, 4, 3)
             self._boxes = (surfaces, (corners.min(axis=1), corners.max(axis=1)))
         return self._boxes[1]
 

@@ -56,16 +56,11 @@ class RootValidity:
         self.options = options
         self.supports = scenario.contact_surfaces(options.min_normal_z)
         self.root_height = float(scenario.parameters.get("root_height", 0.9))
-        signs = np.array([[a, b, c] for a in (-1, 1) for b in (-1, 1) for c in (-1, 1)], float)
-        faces = [
-            s.top_center + (signs[::2] * [s.size[0] / 2, s.size[1] / 2, 0.0]) @ s.rotation.T for s in self.supports
-        ]
-        boxes = [np.asarray(s.center) + (signs * np.asarray(s.size) / 2) @ s.rotation.T for s in scenario.surfaces]
         # world boxes of the support faces and of the surfaces: broad phases of the queries
-        self._face_lo = np.array([f.min(0) for f in faces]).reshape(-1, 3)
-        self._face_hi = np.array([f.max(0) for f in faces]).reshape(-1, 3)
-        self._env_lo = np.array([b.min(0) for b in boxes]).reshape(-1, 3)
-        self._env_hi = np.array([b.max(0) for b in boxes]).reshape(-1, 3)
+        faces = np.array([s.top_corners for s in self.supports]).reshape(-1, 4, 3)
+        boxes = np.array([s.corners for s in scenario.surfaces]).reshape(-1, 8, 3)
+        self._face_lo, self._face_hi = faces.min(axis=1), faces.max(axis=1)
+        self._env_lo, self._env_hi = boxes.min(axis=1), boxes.max(axis=1)
         self._trunk = coal.CollisionObject(coal.Box(*TRUNK_SIZE))
         self._env = [
             coal.CollisionObject(coal.Box(*s.size), coal.Transform3s(s.rotation, np.asarray(s.center)))

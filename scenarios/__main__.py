@@ -16,15 +16,11 @@ def top_view(scenario, path: Path) -> Path:
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-    import numpy as np
     from matplotlib.patches import Polygon
 
     fig, ax = plt.subplots(figsize=(9, 5))
     for s in sorted(scenario.surfaces, key=lambda s: s.top_center[2]):
-        R = s.rotation
-        hx, hy = s.size[0] / 2, s.size[1] / 2
-        corners = np.array([[hx, hy, 0], [-hx, hy, 0], [-hx, -hy, 0], [hx, -hy, 0]]) @ R.T + s.top_center
-        ax.add_patch(Polygon(corners[:, :2], closed=True, facecolor=s.color, edgecolor="k", lw=0.6, alpha=0.9))
+        ax.add_patch(Polygon(s.top_corners[:, :2], closed=True, facecolor=s.color, edgecolor="k", lw=0.6, alpha=0.9))
         if s.kind in ("block", "step", "landing", "handrail"):
             ax.annotate(
                 f"{s.inclination_deg:.0f}°\nz={s.top_center[2]:.2f}",

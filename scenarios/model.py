@@ -113,6 +113,19 @@ class Surface:
     def top_center(self) -> np.ndarray:
         return np.asarray(self.center) + self.rotation @ np.array([0.0, 0.0, self.size[2] / 2])
 
+    @property
+    def top_corners(self) -> np.ndarray:
+        """(4, 3) corners of the top face (world, m), counter-clockwise about its normal."""
+        hx, hy = self.size[0] / 2, self.size[1] / 2
+        local = np.array([[hx, hy, 0.0], [-hx, hy, 0.0], [-hx, -hy, 0.0], [hx, -hy, 0.0]])
+        return local @ self.rotation.T + self.top_center
+
+    @property
+    def corners(self) -> np.ndarray:
+        """(8, 3) corners of the whole box (world, m)."""
+        signs = np.array([[a, b, c] for a in (-1, 1) for b in (-1, 1) for c in (-1, 1)], float)
+        return (signs * np.asarray(self.size) / 2) @ self.rotation.T + np.asarray(self.center)
+
     def closest_point(self, point) -> tuple[np.ndarray, np.ndarray]:
         """Closest point of the top face to ``point`` (m, world) and the face normal."""
         R = self.rotation
