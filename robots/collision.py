@@ -55,7 +55,10 @@ class CollisionChecker:
         self._obstacles = list(obstacles)
         self._env_index = {ob.name: j for j, ob in enumerate(self._obstacles)}
         self._env_transforms = [coal.Transform3s(ob.placement.rotation, ob.placement.translation) for ob in obstacles]
-        self._env_lo, self._env_hi = _world_aabbs([ob.geometry for ob in obstacles], [ob.placement for ob in obstacles])
+        self._env_lo, self._env_hi = _world_aabbs(
+            _local_boxes([ob.geometry for ob in obstacles]), [ob.placement for ob in obstacles]
+        )
+        self._robot_boxes = _local_boxes([obj.geometry for obj in gm.geometryObjects])
         self._robot_index = {obj.name: i for i, obj in enumerate(robot.collision_model.geometryObjects)}
         self._request = coal.CollisionRequest()
 
@@ -93,7 +96,7 @@ class CollisionChecker:
         if not self._obstacles:
             return hits
         placements = [gd.oMg[i] for i in range(len(objs))]
-        lo, hi = _world_aabbs([o.geometry for o in objs], placements)
+        lo, hi = _world_aabbs(self._robot_boxes, placements)
         near = np.all(lo[:, None, :] <= self._env_hi[None], axis=2) & np.all(
             hi[:, None, :] >= self._env_lo[None], axis=2
         )
@@ -114,15 +117,24 @@ class CollisionChecker:
         return not self.colliding_pairs(q, ignore)
 
 
-def _world_aabbs(geometries, placements) -> tuple[np.ndarray, np.ndarray]:
-    """(n, 3) world-frame lower and upper corners bounding each geometry at its placement."""
-    lo, hi = np.zeros((len(geometries), 3)), np.zeros((len(geometries), 3))
-    for k, (g, M) in enumerate(zip(geometries, placements, strict=True)):
+def _local_boxes(geometries) -> tuple[np.ndarray, np.ndarray]:
+    """(n, 3) centres and half extents of each geometry's box in its own frame (computed once)."""
+    centres, halves = np.zeros((len(geometries), 3)), np.zeros((len(geometries), 3))
+    for k, g in enumerate(geometries):
         g.computeLocalAABB()
         box_lo, box_hi = np.asarray(g.aabb_local.min_), np.asarray(g.aabb_local.max_)
+        centres[k], halves[k] = (box_lo + box_hi) / 2, (box_hi - box_lo) / 2
+    return centres, halves
+
+
+def _world_aabbs(boxes: tuple[np.ndarray, np.ndarray], placements) -> tuple[np.ndarray, np.ndarray]:
+    """(n, 3) world-frame lower and upper corners bounding local ``boxes`` at their placements."""
+    centres, halves = boxes
+    lo, hi = np.zeros_like(centres), np.zeros_like(centres)
+    for k, M in enumerate(placements):
         R = np.asarray(M.rotation)
-        centre = R @ ((box_lo + box_hi) / 2) + np.asarray(M.translation)
-        half = np.abs(R) @ ((box_hi - box_lo) / 2)
+        centre = R @ centres[k] + np.asarray(M.translation)
+        half = np.abs(R) @ halves[k]
         lo[k], hi[k] = centre - half - _AABB_MARGIN, centre + half + _AABB_MARGIN
     return lo, hi
 
