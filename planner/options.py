@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
+
+from .ranking import HAND_POLICIES, RankingWeights
 
 
 @dataclass(frozen=True)
@@ -27,7 +29,25 @@ class PlannerOptions:
         max_foot_distance: largest horizontal distance between two feet contacts, m (0.45).
         search_budget: contact changes explored (depth-first with backtracking) before the
             search gives up (default 80).
+        time_budget: wall-clock seconds of contact search before it gives up and reports
+            why (default 25: a failure is explained within 30 s).
         limbs: the limbs the planner may move.
+        hand_policy: when the hands make contacts: "never"; "needed" (default: a free hand
+            grasps only when no foot can step at a key pose. Under the paper's per-point
+            error model each added contact point must carry at least e_max kappa, so a hand
+            lowers the robustness of a stance (stairs, 4 generators: both soles 17.4 N,
+            both soles and the hand 8.4 N); it is worth its cost only where the feet alone
+            have no stance); or "reachable" (a free hand grasps whenever a surface is in
+            reach and the stance passes, as the original planner maintains contacts).
+            A held hand is regrasped forward when it falls behind, released as a last resort.
+        accept_non_robust: when no placement passes the test at e_max, accept the most
+            robust nominally stable one (default False: strict, a robust plan has only
+            states that pass at e_max; a plan that used it says so in its reason).
+        min_replace_distance: a limb is never placed again within this of where it was
+            lifted from on the same surface, m (0.02: no null moves).
+        max_turn_deg: largest change of heading between consecutive key poses, degrees (15);
+            sharper turns of the root path get key poses that turn in place.
+        weights: :class:`~planner.ranking.RankingWeights` of the candidate and limb order.
     """
 
     step_length: float = 0.15
@@ -43,7 +63,13 @@ class PlannerOptions:
     goal_tolerance: float = 0.35
     max_foot_distance: float = 0.45
     search_budget: int = 80
+    time_budget: float = 25.0
     limbs: tuple[str, ...] = ("left_leg", "right_leg", "left_arm", "right_arm")
+    hand_policy: str = "needed"
+    accept_non_robust: bool = False
+    min_replace_distance: float = 0.02
+    max_turn_deg: float = 15.0
+    weights: RankingWeights = field(default_factory=RankingWeights)
 
     def __post_init__(self) -> None:
         for name in (
@@ -53,6 +79,9 @@ class PlannerOptions:
             "lift_height",
             "goal_tolerance",
             "max_foot_distance",
+            "time_budget",
+            "min_replace_distance",
+            "max_turn_deg",
         ):
             v = getattr(self, name)
             if not (isinstance(v, (int, float)) and v > 0):
@@ -70,5 +99,13 @@ class PlannerOptions:
                 raise ValueError(f"{name} must be an integer >= 1, got {v!r}")
         if not -1.0 <= self.min_normal_z <= 1.0:
             raise ValueError(f"min_normal_z must be in [-1, 1], got {self.min_normal_z!r}")
-        if not self.limbs or len(set(self.limbs)) != len(self.limbs):
+        if not isinstance(self.limbs, tuple) or not self.limbs or len(set(self.limbs)) != len(self.limbs):
             raise ValueError(f"limbs must be a non-empty tuple of distinct names, got {self.limbs!r}")
+        if self.hand_policy not in HAND_POLICIES:
+            raise ValueError(f"hand_policy must be one of {', '.join(HAND_POLICIES)}, got {self.hand_policy!r}")
+        if not isinstance(self.accept_non_robust, bool):
+            raise TypeError(f"accept_non_robust must be a bool, got {self.accept_non_robust!r}")
+        if not isinstance(self.weights, RankingWeights):
+            raise TypeError(f"weights must be a RankingWeights, got {type(self.weights).__name__}")
+        if self.max_turn_deg > 90:
+            raise ValueError(f"max_turn_deg must be in (0, 90] degrees, got {self.max_turn_deg!r}")

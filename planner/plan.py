@@ -5,7 +5,8 @@ File (``format = "robust-equilibrium-plan"``, ``version = 1``)::
     {"format": ..., "version": 1,
      "status": "success" | "failure", "reason": "...",
      "scenario": {<the scenario document>}, "robot": {"name": ..., "nq": 39},
-     "settings": {"method": "ipr", "e_max": 12.0, "generators": 8, "seed": 0},
+     "settings": {"method": "ipr", "e_max": 12.0, "generators": 8, "seed": 0,
+                  "hand_policy": "needed", "accept_non_robust": false},  (the last two optional)
      "states": [{"kind": "start" | "lift" | "place", "moving": limb or null,
                  "q": [...nq], "com": [x, y, z],
                  "contacts": {limb: {"surface": label, "position": [..], "normal": [..],
@@ -28,6 +29,7 @@ import numpy as np
 from equilibrium.files import read_json, write_text_atomic
 
 from .errors import PlanFileError
+from .ranking import HAND_POLICIES
 
 FORMAT = "robust-equilibrium-plan"
 VERSION = 1
@@ -168,10 +170,10 @@ def _positive(src, where, value) -> float:
     return x
 
 
-def _keys(src, where, obj, required: set[str]) -> dict:
+def _keys(src, where, obj, required: set[str], optional: set[str] = frozenset()) -> dict:
     if not isinstance(obj, dict):
         _fail(src, where, "expected an object")
-    missing, unknown = required - obj.keys(), obj.keys() - required
+    missing, unknown = required - obj.keys(), obj.keys() - required - optional
     if missing:
         _fail(src, where, f"missing field(s) {sorted(missing)}")
     if unknown:
@@ -208,7 +210,13 @@ def from_dict(doc, src: str = "<plan>", nq: int | None = None, limbs: Sequence[s
     except ScenarioError as exc:
         raise PlanFileError(str(exc)) from None
     labels = {s["label"] for s in top["scenario"]["surfaces"]}
-    settings = _keys(src, "settings", top["settings"], {"method", "e_max", "generators", "seed"})
+    settings = _keys(
+        src, "settings", top["settings"], {"method", "e_max", "generators", "seed"}, {"hand_policy", "accept_non_robust"}
+    )
+    if settings.get("hand_policy", "needed") not in HAND_POLICIES:
+        _fail(src, "settings.hand_policy", f"expected one of {HAND_POLICIES}, got {settings['hand_policy']!r}")
+    if not isinstance(settings.get("accept_non_robust", False), bool):
+        _fail(src, "settings.accept_non_robust", f"expected true or false, got {settings['accept_non_robust']!r}")
     if not isinstance(settings["method"], str):
         _fail(src, "settings.method", "expected a method name")
     if _float(src, "settings.e_max", settings["e_max"]) < 0:

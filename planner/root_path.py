@@ -48,6 +48,32 @@ class RootPath:
         return out
 
 
+def wrap_angle(a: float) -> float:
+    """``a`` (rad) wrapped to [-pi, pi)."""
+    return float((a + np.pi) % (2 * np.pi) - np.pi)
+
+
+def with_turns(
+    poses: list[tuple[np.ndarray, float]], start: np.ndarray, start_yaw: float, max_turn: float
+) -> list[tuple[np.ndarray, float]]:
+    """Key poses whose heading changes by at most ``max_turn`` (rad) from one to the next.
+
+    Where the heading of ``poses`` (starting from ``start_yaw`` at ``start``) turns by more,
+    key poses are inserted at the previous position, turning in place by equal steps (a
+    goal behind the start: the robot turns round first, then walks).
+    """
+    out: list[tuple[np.ndarray, float]] = []
+    prev_p, prev_yaw = np.asarray(start, float), float(start_yaw)
+    for p, yaw in poses:
+        d = wrap_angle(yaw - prev_yaw)
+        n = int(np.ceil(abs(d) / max_turn - 1e-9))
+        for i in range(1, n):
+            out.append((prev_p.copy(), wrap_angle(prev_yaw + d * i / n)))
+        out.append((p, yaw))
+        prev_p, prev_yaw = p, yaw
+    return out
+
+
 class RootValidity:
     """The reachability condition for root positions in one scenario."""
 
@@ -120,13 +146,18 @@ _LOG_EVERY = 5.0
 
 
 def plan_root_path(
-    scenario: Scenario, options: PlannerOptions, rng: np.random.Generator, log: Callable[[str], None] | None = None
+    scenario: Scenario,
+    options: PlannerOptions,
+    rng: np.random.Generator,
+    log: Callable[[str], None] | None = None,
+    validity: RootValidity | None = None,
 ) -> RootPath | None:
     """RRT from start to goal xy (goal bias 0.2), then shortcuts; None when not found.
 
-    ``log``, when given, receives a line every ``_LOG_EVERY`` s of search.
+    ``log``, when given, receives a line every ``_LOG_EVERY`` s of search. ``validity``:
+    the scenario's reachability condition when the caller has built it already.
     """
-    validity = RootValidity(scenario, options)
+    validity = validity or RootValidity(scenario, options)
     start = np.array(scenario.start.position[:2], float)
     goal = np.array(scenario.goal.position[:2], float)
     lo = np.min([np.asarray(s.top_center[:2]) - max(s.size[:2]) / 2 for s in scenario.surfaces], axis=0)

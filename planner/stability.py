@@ -1,25 +1,32 @@
-"""The pluggable (robust) equilibrium filter of the planner and the measures it reports."""
+"""The pluggable (robust) equilibrium filter of the planner and the measures it reports.
+
+:class:`Stability` holds one :class:`~planner.stance.Stance` per distinct contact set met
+in a plan (built once, reused by every test, section and measure of that set) and counts
+the tests made. The verdicts come from the plan's method at its e_max; the robustness
+written into the plan is always ``lp``'s (independent of the method); the sections
+(CoM targets, CoM-to-border distances) are the exact ones of ``sv``, ``pp`` standing in
+when ``sv`` refuses a set.
+"""
 
 from __future__ import annotations
-
-import time
 
 import numpy as np
 
 import equilibrium as eq
 
 from .plan import Contact
+from .stance import REGION_METHOD, Stance, contact_set, stance_key
 
-#: The method that builds support sections for the planner (exact and the fastest).
-REGION_METHOD = "sv"
+__all__ = ["REGION_METHOD", "Stability"]
 
 
 class Stability:
-    """Equilibrium tests of contact states with one registered method, counted and timed.
+    """Equilibrium facts of contact states with one registered method, counted.
 
-    ``robustness`` is always recomputed with ``lp`` (independently of the method), and the
-    support sections (CoM-to-border distance, CoM targets) are the exact ones of ``sv``
-    (shadow vertex), with ``pp`` as the fallback should its trace fail.
+    Attributes:
+        tests: verdicts asked for. stances: distinct contact sets built.
+        record: when a list, every verdict is appended to it as ``(contact_set, com,
+            verdict)`` (``plan(..., tests=[])``, ``planner plan --dump-tests``).
     """
 
     def __init__(self, method: str, e_max: float, generators: int, mass: float) -> None:
@@ -28,60 +35,46 @@ class Stability:
         self.method, self.e_max, self.generators, self.mass = method, float(e_max), int(generators), float(mass)
         self.region_method = REGION_METHOD
         self.tests = 0
-        self.configurations = 0
-        self.region_fallbacks = 0
-        self.seconds = 0.0
-        #: when a list, every test is appended to it as ``(contact_set, com, verdict)``
-        #: (``plan(..., tests=[])``, ``planner plan --dump-tests``)
         self.record: list | None = None
+        self._stances: dict[bytes, Stance] = {}
 
-    @staticmethod
-    def contact_set(contacts: dict[str, Contact]) -> eq.ContactSet:
-        pts = np.vstack([c.points for c in contacts.values()])
-        normals = np.vstack([np.tile(c.normal, (len(c.points), 1)) for c in contacts.values()])
-        tangents = np.vstack([np.tile(c.rotation[:, 0], (len(c.points), 1)) for c in contacts.values()])
-        mu = np.concatenate([np.full(len(c.points), c.mu) for c in contacts.values()])
-        return eq.ContactSet(pts, normals, mu, tangents=tangents)
+    contact_set = staticmethod(contact_set)
+
+    @property
+    def stances(self) -> int:
+        return len(self._stances)
+
+    @property
+    def region_fallbacks(self) -> int:
+        return sum(s.section_fallback for s in self._stances.values())
+
+    def stance(self, contacts: dict[str, Contact]) -> Stance:
+        """The (cached) stance of ``contacts``."""
+        key = stance_key(contacts)
+        s = self._stances.get(key)
+        if s is None:
+            s = self._stances[key] = Stance(contacts, self.method, self.e_max, self.generators, self.mass)
+        return s
 
     def is_stable(self, contacts: dict[str, Contact], com: np.ndarray) -> bool:
         """The method's verdict at the plan's e_max (False for an empty contact set)."""
         if not contacts:
             return False
-        t0 = time.perf_counter()
-        try:
-            test = eq.make_test(
-                self.method, self.contact_set(contacts), mass=self.mass, generators=self.generators, e_max=self.e_max
-            )
-        except eq.NotQuasiFlatError:
-            self.seconds += time.perf_counter() - t0
-            return False
-        ok = test.is_stable(com)
-        self.seconds += time.perf_counter() - t0
+        st = self.stance(contacts)
+        ok = st.is_stable(com)
         self.tests += 1
-        self.configurations += 1
         if self.record is not None:
-            self.record.append((test.problem.contacts, np.array(com, dtype=float), bool(ok)))
+            self.record.append((st.set, np.array(com, dtype=float), bool(ok)))
         return ok
 
     def robustness(self, contacts: dict[str, Contact], com: np.ndarray) -> float:
         """``lp`` robustness (N) of the state."""
-        test = eq.make_test("lp", self.contact_set(contacts), mass=self.mass, generators=self.generators)
-        return test.robustness(com)
+        return self.stance(contacts).robustness(com)
 
-    def support_polygon(self, contacts: dict[str, Contact], method: str | None = None) -> np.ndarray:
-        """The (robust) support section of ``contacts`` (world xy, ccw), by ``method`` or the
-        region method."""
-        cs = self.contact_set(contacts)
-        kwargs = dict(mass=self.mass, generators=self.generators, e_max=self.e_max)
-        try:
-            return eq.make_test(method or self.region_method, cs, **kwargs).support_polygon()
-        except (eq.NotQuasiFlatError, eq.SolverError):  # qf refuses the set / ip, ipr did not converge
-            self.region_fallbacks += 1
-            return eq.make_test("pp", cs, **kwargs).support_polygon()
+    def support_polygon(self, contacts: dict[str, Contact]) -> np.ndarray:
+        """The (robust) support section of ``contacts`` (world xy, ccw)."""
+        return self.stance(contacts).section()
 
     def border_distance(self, contacts: dict[str, Contact], com: np.ndarray) -> float:
         """Signed distance (m) of the CoM's xy to the border of the robust section, > 0 inside."""
-        poly = self.support_polygon(contacts)
-        if len(poly) == 0:
-            return float("-inf")
-        return float(-eq.polygon.signed_distance(poly, com[None, :2])[0])
+        return self.stance(contacts).border_distance(com)

@@ -184,6 +184,7 @@ def solve_ik(
     fixed: Sequence[str] = (),
     options: IKOptions | None = None,
     com_xy: np.ndarray | None = None,
+    root_rotation: np.ndarray | None = None,
 ) -> IKResult:
     """Move the limbs in ``targets`` to their targets from ``q0``, keeping ``fixed`` limbs' placements.
 
@@ -195,6 +196,9 @@ def solve_ik(
         options: :class:`IKOptions` (defaults when None).
         com_xy: optional (2,) target of the CoM's horizontal position, m (world); it needs
             ``options.move_root`` or enough moving joints.
+        root_rotation: (3, 3) world orientation the root must reach when
+            ``options.move_root`` (default: its orientation at ``q0``: the trunk keeps its
+            attitude); the planner turns the trunk with it.
     """
     opts = options or IKOptions()
     model = robot.model
@@ -210,7 +214,15 @@ def solve_ik(
         com_xy = np.asarray(com_xy, float)
         if com_xy.shape != (2,) or not np.all(np.isfinite(com_xy)):
             raise ValueError(f"com_xy must be a finite (2,) array, got {com_xy!r}")
-    root_rotation = pin.Quaternion(q0[3:7]).normalized().toRotationMatrix() if opts.move_root else None
+    if root_rotation is not None:
+        if not opts.move_root:
+            raise ValueError("root_rotation needs options.move_root")
+        R = np.asarray(root_rotation, float)
+        if R.shape != (3, 3) or not np.allclose(R.T @ R, np.eye(3), atol=1e-6) or np.linalg.det(R) < 0:
+            raise ValueError("root_rotation must be a (3, 3) rotation matrix")
+        root_rotation = R
+    elif opts.move_root:
+        root_rotation = pin.Quaternion(q0[3:7]).normalized().toRotationMatrix()
     if set(targets) & set(fixed):
         raise ValueError(f"limbs both targeted and fixed: {sorted(set(targets) & set(fixed))}")
     tasks = [(model.getFrameId(robot.limbs[n].frame), t) for n, t in targets.items()]

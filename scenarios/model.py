@@ -22,6 +22,7 @@ required except ``description`` and ``parameters``; unknown keys are errors.
 
 from __future__ import annotations
 
+import functools
 import json
 import math
 import os
@@ -95,9 +96,12 @@ class Surface:
             raise ScenarioError(f"surface {self.label}: mu must be > 0, got {self.mu!r}")
         object.__setattr__(self, "mu", mu)
 
-    @property
+    @functools.cached_property
     def rotation(self) -> np.ndarray:
-        return rotation_rpy_deg(self.rpy_deg)
+        """World orientation of the box (read-only, computed once)."""
+        R = rotation_rpy_deg(self.rpy_deg)
+        R.setflags(write=False)
+        return R
 
     @property
     def normal(self) -> np.ndarray:

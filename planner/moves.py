@@ -1,0 +1,399 @@
+"""The moves of the contact search, each returning states: lift, place, grasp, release, recentre.
+
+A move changes one limb's contact at a key pose. A held limb is first *lifted* (a "lift"
+state: the limb ``lift_height`` off its surface, the CoM moved over the support section
+of the other contacts), then *placed* (a "place" state: its new contact). A free hand
+*grasps* (a "place" state only); a held hand is *released* (a "lift" state only).
+Candidates for a new contact come from the limb's database placed at the key pose,
+nearest supporting surfaces; each is projected on its surface, made exact by IK (the
+other contacts fixed, the root free, the trunk upright and turned to the feet's mean
+heading), checked for collisions (each effector excluded against its own surface) and
+tested for (robust) equilibrium, with a static and a kinematic look-ahead (the next
+foot can still be lifted). Failures are counted by reason in ``counts``.
+
+Strict robust mode: a placement whose stance fails the test at e_max is rejected (its
+``lp`` robustness is remembered in the key pose's :class:`Rejections`: a failure names
+it); with
+``PlannerOptions.accept_non_robust`` the most robust nominally stable ones are offered
+last, flagged ``robust = False``.
+"""
+
+from __future__ import annotations
+
+import time
+from collections import Counter
+from collections.abc import Iterator
+
+import numpy as np
+import pinocchio as pin
+
+import equilibrium as eq
+from robots import CollisionChecker, Humanoid, IKOptions, Target, solve_ik
+
+from .contacts import contact_of, on_surface, project
+from .limb_db import LimbDatabase
+from .options import PlannerOptions
+from .plan import Contact, State
+from .ranking import candidate_order, candidate_scores
+from .stability import Stability
+from .stance import stance_key
+from .timing import Timers
+
+#: projected targets closer than this (m) count as the same candidate
+DISTINCT = 0.03
+#: alternatives offered for backtracking differ by at least this (m): a branch that failed
+#: would fail again a centimetre away
+ALTERNATIVE = 0.08
+
+
+def yaw_rotation(yaw: float) -> np.ndarray:
+    """Rotation by ``yaw`` (rad) about the world z axis."""
+    c, s = np.cos(yaw), np.sin(yaw)
+    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+
+
+def frame_yaw(R: np.ndarray) -> float:
+    """Heading (rad) of a frame's x axis projected on the horizontal plane."""
+    return float(np.arctan2(R[1, 0], R[0, 0]))
+
+
+def mean_yaw(yaws: list[float]) -> float:
+    """Circular mean of headings (rad)."""
+    return float(np.arctan2(np.mean(np.sin(yaws)), np.mean(np.cos(yaws))))
+
+
+class Deadline:
+    """The search's budgets: contact changes left and a wall-clock deadline (s)."""
+
+    def __init__(self, changes: int, seconds: float) -> None:
+        self.changes = changes
+        self.seconds = seconds
+        self.start = time.monotonic()
+
+    def spend(self) -> None:
+        self.changes -= 1
+
+    @property
+    def out_of_time(self) -> bool:
+        return time.monotonic() - self.start > self.seconds
+
+    @property
+    def exhausted(self) -> bool:
+        return self.changes <= 0 or self.out_of_time
+
+
+class Rejections(Counter):
+    """Why candidates were rejected at one key pose (reason -> count), and ``best``: the
+    largest ``lp`` robustness (N) of a nominally stable stance that failed at e_max."""
+
+    best: float | None = None
+
+    def note_robustness(self, value: float) -> None:
+        self.best = value if self.best is None else max(self.best, value)
+
+
+class Moves:
+    """Lift, place, grasp, release and recentre for one plan (robot, world, databases)."""
+
+    def __init__(
+        self,
+        robot: Humanoid,
+        stability: Stability,
+        collisions: CollisionChecker,
+        supports,
+        dbs: dict[str, LimbDatabase],
+        options: PlannerOptions,
+        timers: Timers,
+        deadline: Deadline,
+    ) -> None:
+        self.robot, self.stability, self.collisions = robot, stability, collisions
+        self.supports, self.dbs, self.options, self.timers = supports, dbs, options, timers
+        self.deadline = deadline
+        self.ik = IKOptions(move_root=True, max_iterations=60)
+        self.counts: Counter = Counter()
+        self._lifts: dict[bytes, tuple | None] = {}
+        q = robot.q_ref
+        R0 = pin.Quaternion(q[3:7]).normalized().toRotationMatrix()
+        #: each limb's lateral offset from the root at the reference posture (m, root frame)
+        self.lateral = {
+            limb: float((R0.T @ (robot.frame_placement(limb, q).translation - q[:3]))[1]) for limb in robot.limbs
+        }
+
+    def kind(self, limb: str) -> str:
+        return self.robot.limbs[limb].kind
+
+    def reject(self, reason: str, sink: Rejections) -> None:
+        self.counts[reason] += 1
+        sink[reason] += 1
+
+    # -- checks ----------------------------------------------------------------------------------
+    def collision_free(self, q: np.ndarray, contacts: dict[str, Contact]) -> bool:
+        with self.timers("collision"):
+            return self.collisions.is_collision_free(q, [(limb, c.surface) for limb, c in contacts.items()])
+
+    def solve(self, q, targets, fixed, com_xy, root_rotation=None):
+        with self.timers("ik"):
+            self.counts["ik"] += 1
+            return solve_ik(
+                self.robot, q, targets, fixed=fixed, options=self.ik, com_xy=com_xy, root_rotation=root_rotation
+            )
+
+    def stable(self, contacts: dict[str, Contact], com: np.ndarray) -> bool:
+        with self.timers("equilibrium"):
+            return self.stability.is_stable(contacts, com)
+
+    def section(self, contacts: dict[str, Contact]) -> np.ndarray:
+        with self.timers("equilibrium"):
+            return self.stability.support_polygon(contacts)
+
+    def state(self, kind: str, moving: str | None, q: np.ndarray, contacts: dict[str, Contact], robust: bool) -> State:
+        """A state with its measures (``lp`` robustness, CoM-border distance)."""
+        com = self.robot.com(q)
+        with self.timers("measures"):
+            rob = self.stability.robustness(contacts, com)
+            border = self.stability.border_distance(contacts, com)
+        return State(kind, moving, q.copy(), com, dict(contacts), rob, border, robust)
+
+    def root_rotation(self, contacts: dict[str, Contact]) -> np.ndarray | None:
+        """The trunk's orientation for ``contacts``: upright, at the feet's mean heading
+        (None without feet: the trunk keeps its orientation)."""
+        yaws = [frame_yaw(c.rotation) for k, c in contacts.items() if self.kind(k) == "foot"]
+        return yaw_rotation(mean_yaw(yaws)) if yaws else None
+
+    # -- lift and release -------------------------------------------------------------------------
+    def lift(self, limb: str, q: np.ndarray, contacts: dict[str, Contact]) -> tuple[np.ndarray, dict] | None:
+        """``limb`` off its surface: (q, remaining contacts), or None (remembered: the same
+        lift asked again, e.g. by the look-ahead and then the move, is computed once)."""
+        key = limb.encode() + q.tobytes() + stance_key(contacts)
+        if key in self._lifts:
+            self.counts["lift_reused"] += 1
+            return self._lifts[key]
+        out = self._lifts[key] = self._compute_lift(limb, q, contacts)
+        return out
+
+    def _compute_lift(self, limb, q, contacts):
+        remaining = {k: c for k, c in contacts.items() if k != limb}
+        if not remaining:
+            return None
+        poly = self.section(remaining)
+        if len(poly) == 0:
+            self.counts["lift_no_section"] += 1
+            return None
+        centre = eq.polygon.centroid(poly)
+        old = contacts[limb]
+        h = self.options.lift_height
+        foot = self.kind(limb) == "foot"
+        feet = [c.position for k, c in remaining.items() if self.kind(k) == "foot"]
+        spots = [old.position + h * old.normal]  # straight up, then tucked towards the stance
+        if feet and foot:
+            stance = np.mean(feet, axis=0)
+            mid = 0.5 * (old.position + stance)
+            mid[2] = max(old.position[2], stance[2]) + h
+            spots.append(mid)
+        reason = "lift_ik_failed"
+        for up in spots:
+            target = Target(position=up, rotation=old.rotation) if foot else Target(position=up, normal=old.normal)
+            r = self.solve(q, {limb: target}, sorted(remaining), centre)
+            if not r.success:
+                reason = "lift_ik_failed"
+                continue
+            if not self.collision_free(r.q, remaining):
+                reason = "lift_collision"
+                continue
+            if not self.stable(remaining, self.robot.com(r.q)):
+                reason = "lift_unstable"
+                continue
+            return r.q, remaining
+        self.counts[reason] += 1
+        return None
+
+    def release(self, limb: str, q: np.ndarray, contacts: dict[str, Contact]) -> list[State] | None:
+        """A held hand lets go: one "lift" state, or None."""
+        lifted = self.lift(limb, q, contacts)
+        if lifted is None:
+            return None
+        return [self.state("lift", limb, lifted[0], lifted[1], True)]
+
+    # -- place -----------------------------------------------------------------------------------
+    def recentre(self, q: np.ndarray, contacts: dict[str, Contact]) -> np.ndarray | None:
+        """The CoM moved to the centre of the (robust) section of ``contacts``, contacts kept;
+        the new configuration when it is collision-free and passes the test, else None."""
+        poly = self.section(contacts)
+        if len(poly) == 0:
+            return None
+        r = self.solve(q, {}, sorted(contacts), eq.polygon.centroid(poly), self.root_rotation(contacts))
+        if r.success and self.collision_free(r.q, contacts) and self.stable(contacts, self.robot.com(r.q)):
+            self.counts["recentred"] += 1
+            return r.q
+        return None
+
+    def next_foot(self, contacts: dict[str, Contact], placed: str, pose: np.ndarray, yaw: float) -> str | None:
+        """The foot that moves after ``placed``: the one most behind along the heading."""
+        h = np.array([np.cos(yaw), np.sin(yaw), 0.0])
+        feet = sorted(x for x in contacts if x != placed and self.kind(x) == "foot")
+        return min(feet, key=lambda x: (contacts[x].position - pose) @ h) if feet else None
+
+    def liftable(self, q, contacts, placed, pose, yaw) -> bool:
+        """Kinematic look-ahead: the next foot can be lifted from ``q``."""
+        nxt = self.next_foot(contacts, placed, pose, yaw)
+        return nxt is None or self.lift(nxt, q, contacts) is not None
+
+    def supportable(self, contacts, placed, pose, yaw) -> bool:
+        """Static look-ahead: without the next foot, the contacts keep a (robust) section."""
+        nxt = self.next_foot(contacts, placed, pose, yaw)
+        if nxt is None:
+            return True
+        return len(self.section({k: c for k, c in contacts.items() if k != nxt})) >= 3
+
+    def placements(
+        self,
+        limb: str,
+        q: np.ndarray,
+        remaining: dict[str, Contact],
+        pose,
+        yaw,
+        old: Contact | None,
+        sink: Rejections,
+    ) -> Iterator[tuple[np.ndarray, dict[str, Contact], bool]]:
+        """New contacts of ``limb`` that pass every check, best first: ``(q, contacts, robust)``.
+
+        Candidates whose projected target lies within ``DISTINCT`` of one tried, or within
+        ``options.min_replace_distance`` of the contact ``old`` being replaced (a null move),
+        are skipped, so that the IK budget (``options.candidates``) buys distinct contacts.
+        """
+        opts = self.options
+        foot = self.kind(limb) == "foot"
+        with self.timers("candidates"):
+            cands = self.dbs[limb].query(
+                yaw_rotation(yaw), pose, self.supports, opts.contact_distance, 0.8 if foot else 0.5
+            )
+            feet = [c.position for k, c in remaining.items() if self.kind(k) == "foot"]
+            scores = candidate_scores(
+                cands.position,
+                cands.distance,
+                cands.surface,
+                pose,
+                yaw,
+                foot=foot,
+                lateral=self.lateral[limb],
+                old_position=None if old is None else old.position,
+                feet=feet,
+                max_foot_distance=opts.max_foot_distance,
+                weights=opts.weights,
+            )
+            order = candidate_order(scores)
+        com_xy = self.robot.com(q)[:2]
+        second, fallback, offered, tried = [], [], [], []
+        attempts = 0
+        for j in order:
+            if attempts >= opts.candidates or self.deadline.out_of_time:
+                break
+            surface = cands.surface[j]
+            target, _ = project(self.robot, limb, surface, cands.position[j], yaw)
+            if any(np.linalg.norm(target.position - t) < DISTINCT for t in tried):
+                continue
+            if old is not None and old.surface == surface.label:
+                if np.linalg.norm(target.position - old.position) < opts.min_replace_distance:
+                    self.reject("place_null_move", sink)
+                    continue
+            if foot and any(np.linalg.norm((target.position - f)[:2]) > opts.max_foot_distance for f in feet):
+                self.reject("place_too_far", sink)
+                continue
+            tried.append(target.position)
+            attempts += 1
+            self.counts["candidates"] += 1
+            found = self._place_one(limb, q, remaining, surface, target, cands.index[j], com_xy, pose, yaw, sink)
+            if found is None:
+                continue
+            status, q_new, contacts = found
+            if status == "ok":
+                if self._new(offered, contacts[limb]):
+                    yield q_new, contacts, True
+            elif status == "second":
+                second.append((q_new, contacts))
+            elif status == "not_robust":
+                fallback.append((self.stability.robustness(contacts, self.robot.com(q_new)), q_new, contacts))
+        for q_s, contacts_s in second:
+            if self._new(offered, contacts_s[limb]):
+                yield q_s, contacts_s, True
+        if not opts.accept_non_robust:
+            return
+        for _, q_f, contacts_f in sorted(fallback, key=lambda t: -t[0]):  # stable sort: ties keep the order tried
+            if not self.supportable(contacts_f, limb, pose, yaw):
+                self.reject("place_dead_end", sink)
+            elif self._new(offered, contacts_f[limb]):
+                yield q_f, contacts_f, False
+
+    def _place_one(self, limb, q, remaining, surface, target, sample, com_xy, pose, yaw, sink):
+        """One candidate made exact and checked: ("ok" | "second" | "not_robust", q, contacts)
+        or None (rejected, counted)."""
+        L = self.robot.limbs[limb]
+        q0 = q.copy()
+        q0[list(L.idx_q)] = self.dbs[limb].joints[sample]
+        fixed = sorted(remaining)
+        feet_after = {k: c for k, c in remaining.items() if self.kind(k) == "foot"}
+        if L.kind == "foot":
+            feet_after[limb] = Contact(surface.label, target.position, target.rotation, surface.mu, L.contact_points)
+        root = self.root_rotation(feet_after)
+        r = self.solve(q0, {limb: target}, fixed, com_xy, root)
+        if not r.success:  # the CoM may have to move once the new contact is made
+            r = self.solve(q0, {limb: target}, fixed, None, root)
+        if not r.success:
+            self.reject("place_ik_failed", sink)
+            return None
+        contact = contact_of(self.robot, limb, r.q, surface)
+        if not on_surface(contact, surface):
+            self.reject("place_off_surface", sink)
+            return None
+        contacts = dict(remaining)
+        contacts[limb] = contact
+        if not self.collision_free(r.q, contacts):
+            self.reject("place_collision", sink)
+            return None
+        com = self.robot.com(r.q)
+        q_ok = r.q if self.stable(contacts, com) else self.recentre(r.q, contacts)
+        if q_ok is None:
+            self.reject("place_not_robust" if self.stability.e_max > 0 else "place_unstable", sink)
+            rob = self.stability.robustness(contacts, com)
+            if rob >= 0:
+                sink.note_robustness(rob)
+                return "not_robust", r.q, contacts
+            return None
+        if not self.supportable(contacts, limb, pose, yaw):
+            self.reject("place_dead_end", sink)
+            return None
+        if self.liftable(q_ok, contacts, limb, pose, yaw):
+            return "ok", q_ok, contacts
+        return "second", q_ok, contacts  # kept for later: the next move may be another limb's
+
+    @staticmethod
+    def _new(offered: list, contact: Contact) -> bool:
+        """True (and remembered) unless a placement within ``ALTERNATIVE`` on the same
+        surface was already offered at this key pose."""
+        if any(s == contact.surface and np.linalg.norm(p - contact.position) < ALTERNATIVE for s, p in offered):
+            return False
+        offered.append((contact.surface, contact.position))
+        return True
+
+    # -- a whole move ------------------------------------------------------------------------------
+    def steps(self, limb: str, kind: str, q: np.ndarray, contacts: dict[str, Contact], pose, yaw, sink: Rejections):
+        """The ways to make move ``kind`` of ``limb`` at this key pose: lists of new states."""
+        if kind == "release":
+            states = self.release(limb, q, contacts)
+            if states is None:
+                sink["release_failed"] += 1
+            else:
+                yield states
+            return
+        head: list[State] = []
+        if kind == "step":
+            lifted = self.lift(limb, q, contacts)
+            if lifted is None:
+                sink["lift_failed"] += 1
+                return
+            q, remaining = lifted
+            head.append(self.state("lift", limb, q, remaining, True))
+        else:
+            remaining = dict(contacts)
+        for q_new, new_contacts, robust in self.placements(limb, q, remaining, pose, yaw, contacts.get(limb), sink):
+            yield head + [self.state("place", limb, q_new, new_contacts, robust)]

@@ -1,0 +1,178 @@
+"""Ranking, as pure functions: which limb moves first, which contact candidates come first.
+
+No IK, no equilibrium here: scores from positions, so that the order is cheap, testable
+on its own and reproducible. Every order has an explicit tie-break (candidates: the
+database index; limbs: the order of ``PlannerOptions.limbs``), never the sort's whim.
+Frames: world, z up; a key pose is a root position and a heading ``yaw`` (rad, about z);
+"ahead" and "lateral" are coordinates along the heading and to its left.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+#: Hand policies (``PlannerOptions.hand_policy``).
+HAND_POLICIES = ("never", "needed", "reachable")
+
+
+@dataclass(frozen=True)
+class RankingWeights:
+    """Weights of the candidate score (higher is better; a score is a sum of penalties).
+
+    Attributes:
+        ahead: preferred position of a new foot contact ahead of the key pose, m (0.10).
+        hand_ahead: the same for a hand, m (0.25: a hand far ahead on a rail is regrasped
+            less often).
+        ahead_weight: penalty per m of distance from the preferred ahead position (2.0).
+        lateral_weight: penalty per m of distance from the limb's nominal lateral offset (1.0).
+        surface_weight: penalty per m between the database sample and its surface (3.0).
+        forward_step: a limb re-placed less than this ahead of where it was, m (0.05) ...
+        backward_penalty: ... loses this much (10.0: forward steps first).
+        narrow_depth: a surface shallower than this along the heading is a narrow tread, m
+            (0.36, a foot and a half) ...
+        narrow_weight: ... where a foot loses this much per half-depth off the tread's
+            middle (0.3: a foot at the riser puts the knee into the next step).
+        reach_slack: slack on ``max_foot_distance`` of the pre-filter on unprojected
+            database positions, m (0.10).
+        behind: a held foot whose contact is less than this ahead of the key pose moves
+            first, m (0.05).
+        hand_behind: a held hand less than this ahead of the key pose is regrasped, m (-0.05).
+    """
+
+    ahead: float = 0.10
+    hand_ahead: float = 0.25
+    ahead_weight: float = 2.0
+    lateral_weight: float = 1.0
+    surface_weight: float = 3.0
+    forward_step: float = 0.05
+    backward_penalty: float = 10.0
+    narrow_depth: float = 0.36
+    narrow_weight: float = 0.3
+    reach_slack: float = 0.10
+    behind: float = 0.05
+    hand_behind: float = -0.05
+
+
+def heading(yaw: float) -> tuple[np.ndarray, np.ndarray]:
+    """Unit vectors (3,) along the heading and to its left."""
+    h = np.array([np.cos(yaw), np.sin(yaw), 0.0])
+    return h, np.array([-h[1], h[0], 0.0])
+
+
+def candidate_scores(
+    positions: np.ndarray,
+    distances: np.ndarray,
+    surfaces: Sequence,
+    pose: np.ndarray,
+    yaw: float,
+    *,
+    foot: bool,
+    lateral: float,
+    old_position: np.ndarray | None,
+    feet: Sequence[np.ndarray],
+    max_foot_distance: float,
+    weights: RankingWeights,
+) -> np.ndarray:
+    """Scores (n,) of contact candidates of one limb at the key pose ``(pose, yaw)``.
+
+    Args:
+        positions: (n, 3) candidate effector positions, m. distances: (n,) to their surface, m.
+        surfaces: the candidates' surfaces (``top_center``, ``rotation``, ``size``).
+        foot: whether the limb is a foot. lateral: its nominal lateral offset, m.
+        old_position: where the limb was before (a re-placement), or None (a new contact).
+        feet: positions of the other feet in contact (a foot may not land farther than
+            ``max_foot_distance`` + ``weights.reach_slack`` from any of them: -inf).
+    """
+    w = weights
+    h, side = heading(yaw)
+    rel = positions - pose
+    ahead, lat = rel @ h, rel @ side
+    pref = w.ahead if foot else w.hand_ahead
+    score = -w.ahead_weight * np.abs(ahead - pref) - w.lateral_weight * np.abs(lat - lateral)
+    score -= w.surface_weight * distances
+    if old_position is not None:
+        score[(positions - old_position) @ h < w.forward_step] -= w.backward_penalty
+    if foot and len(positions):
+        unique = {id(s): s for s in surfaces}  # each surface's geometry once, not per candidate
+        geometry = {}
+        for key, s in unique.items():
+            R = s.rotation
+            geometry[key] = (s.top_center, max(abs(R[:, 0] @ h) * s.size[0], abs(R[:, 1] @ h) * s.size[1]))
+        centres = np.array([geometry[id(s)][0] for s in surfaces]).reshape(-1, 3)
+        depth = np.array([geometry[id(s)][1] for s in surfaces])
+        narrow = depth < w.narrow_depth
+        off = np.abs((positions[narrow] - centres[narrow]) @ h)
+        score[narrow] -= w.narrow_weight * off / (depth[narrow] / 2)
+        if len(feet):
+            gap = np.max([np.linalg.norm((positions - f)[:, :2], axis=1) for f in feet], axis=0)
+            score[gap > max_foot_distance + w.reach_slack] = -np.inf
+    return score
+
+
+def candidate_order(scores: np.ndarray) -> list[int]:
+    """Indices of the finite scores, best first; ties by index (the database order)."""
+    scores = np.asarray(scores, float)
+    order = np.lexsort((np.arange(len(scores)), -scores))
+    return [int(j) for j in order if np.isfinite(scores[j])]
+
+
+@dataclass(frozen=True)
+class Move:
+    """One way to change the contacts at a key pose.
+
+    Attributes:
+        limb: the limb. kind: "step" (a held limb is lifted and placed again: a foot step
+            or a hand's regrasp), "grasp" (a free hand makes a contact) or "release"
+            (a held hand lets go).
+    """
+
+    limb: str
+    kind: str
+
+
+def move_order(
+    limbs: Sequence[str],
+    kinds: dict[str, str],
+    held: dict[str, np.ndarray],
+    pose: np.ndarray,
+    yaw: float,
+    *,
+    last: str | None,
+    hand_policy: str,
+    weights: RankingWeights,
+) -> list[Move]:
+    """The moves to try at a key pose, in order.
+
+    Held feet that are behind the key pose (most behind first), then held hands behind
+    (regrasped forward), then the other held limbs (feet first); the limb that moved
+    last goes after the other held ones (it rarely needs to move twice). Free hands grasp
+    first under the "reachable" policy, after every step under "needed", never under
+    "never". A held hand is released as the last resort (its arm may be what keeps a
+    foot from moving).
+
+    Args:
+        limbs: the limbs the planner may move (ties keep this order). kinds: limb -> "foot"
+            or "hand". held: limb -> contact position (m) of the limbs in contact.
+    """
+    if hand_policy not in HAND_POLICIES:
+        raise ValueError(f"hand_policy must be one of {HAND_POLICIES}, got {hand_policy!r}")
+    h, _ = heading(yaw)
+    rank = {x: i for i, x in enumerate(limbs)}
+    ahead = {x: float((held[x] - pose) @ h) for x in limbs if x in held}
+    by_ahead = sorted(ahead, key=lambda x: (ahead[x], rank[x]))
+    feet_behind = [x for x in by_ahead if kinds[x] == "foot" and ahead[x] < weights.behind]
+    hands_behind = [x for x in by_ahead if kinds[x] == "hand" and ahead[x] < weights.hand_behind]
+    others = [x for x in by_ahead if kinds[x] == "foot" and x not in feet_behind]
+    others += [x for x in by_ahead if kinds[x] == "hand" and x not in hands_behind]
+    steps = feet_behind + hands_behind + others
+    if last in steps:
+        steps.remove(last)
+        steps.append(last)
+    free_hands = [x for x in limbs if x not in held and kinds[x] == "hand"]
+    grasps = [Move(x, "grasp") for x in free_hands] if hand_policy != "never" else []
+    moves = [Move(x, "step") for x in steps if hand_policy != "never" or kinds[x] == "foot"]
+    releases = [Move(x, "release") for x in by_ahead if kinds[x] == "hand"]
+    return (grasps + moves if hand_policy == "reachable" else moves + grasps) + releases

@@ -1,0 +1,139 @@
+"""The contact search: depth-first over moves along the key poses, with budgets.
+
+At key pose ``k`` the moves of :func:`~planner.ranking.move_order` are tried in order;
+the first that yields new states is followed to key pose ``k + 1`` (a hand's grasp,
+regrasp or release keeps the key pose, so that the feet still step there, each hand
+moving at most once per key pose). When nothing below a move succeeds, the next
+alternative is tried (backtracking). A key pose where no move is found may be skipped
+twice in a row. The search stops at the goal, or when a budget is spent: contact
+changes (``search_budget``) or wall-clock time (``time_budget``). It keeps the deepest
+branch and, per key pose, why candidates were rejected, so that a failure is explained.
+"""
+
+from __future__ import annotations
+
+import logging
+import time
+from collections.abc import Callable
+
+import numpy as np
+
+from .moves import Deadline, Moves, Rejections
+from .options import PlannerOptions
+from .plan import State
+from .ranking import move_order
+
+log = logging.getLogger("planner")
+
+#: a hand move (grasp, regrasp, release) offers this many alternatives for backtracking:
+#: a hand elsewhere on the same rail rarely changes what the feet can do
+HAND_ALTERNATIVES = 1
+
+
+class Search:
+    """One depth-first contact search (its budgets, deepest branch and rejections)."""
+
+    def __init__(
+        self,
+        moves: Moves,
+        schedule: list[tuple[np.ndarray, float]],
+        n_poses: int,
+        at_goal: Callable[[dict], bool],
+        deadline: Deadline,
+        options: PlannerOptions,
+    ) -> None:
+        self.moves, self.schedule, self.n_poses = moves, schedule, n_poses
+        self.at_goal, self.deadline, self.options = at_goal, deadline, options
+        self.kinds = {x: moves.kind(x) for x in options.limbs if x in moves.robot.limbs}
+        self.limbs = tuple(self.kinds)
+        #: the longest branch of states met, and the key pose of its last move
+        self.deepest: list[State] = []
+        self.deepest_pose = -1
+        #: key pose index -> why candidates were rejected there (summed over visits)
+        self.rejections: dict[int, Rejections] = {}
+        self.key_pose_seconds: list[float] = []
+        self.backtracks = 0
+        self.key_poses = 0
+        self._t0 = time.monotonic()
+
+    def run(self, q: np.ndarray, contacts: dict) -> list[State] | None:
+        """The states after the start state up to the goal, or None."""
+        return self._search(q, contacts, 0, 0, (), frozenset())
+
+    def _record(self, k: int) -> Rejections:
+        return self.rejections.setdefault(k, Rejections())
+
+    def _search(self, q, contacts, k: int, skipped: int, prefix: tuple, hands_moved: frozenset) -> list | None:
+        if k >= self.n_poses - 1 and self.at_goal(contacts):
+            return []
+        if k >= len(self.schedule) or self.deadline.exhausted:
+            return None
+        pose, yaw = self.schedule[k]
+        t_pose = time.perf_counter()
+        self.key_poses += 1
+        sink = self._record(k)
+        held = {x: c.position for x, c in contacts.items()}
+        last = prefix[-1].moving if prefix else None
+        order = move_order(
+            self.limbs,
+            self.kinds,
+            held,
+            pose,
+            yaw,
+            last=last,
+            hand_policy=self.options.hand_policy,
+            weights=self.options.weights,
+        )
+        for move in order:
+            hand = self.kinds[move.limb] == "hand"
+            if hand and move.limb in hands_moved:
+                continue
+            alternatives = 0
+            for new_states in self.moves.steps(move.limb, move.kind, q, contacts, pose, yaw, sink):
+                self.deadline.spend()
+                alternatives += 1
+                self.key_pose_seconds.append(time.perf_counter() - t_pose)
+                branch = prefix + tuple(new_states)
+                if len(branch) > len(self.deepest):
+                    self.deepest, self.deepest_pose = list(branch), k
+                end = new_states[-1]
+                where = end.contacts[move.limb].surface if move.limb in end.contacts else "(free)"
+                log.info(
+                    "key pose %d/%d: %s %s -> %s%s  [%d states, %.1f s]",
+                    k + 1,
+                    len(self.schedule),
+                    move.kind,
+                    move.limb,
+                    where,
+                    "" if end.robust else " (not robust)",
+                    len(branch),
+                    time.monotonic() - self._t0,
+                )
+                if hand:
+                    rest = self._search(end.q, end.contacts, k, skipped, branch, hands_moved | {move.limb})
+                else:
+                    rest = self._search(end.q, end.contacts, k + 1, 0, branch, frozenset())
+                if rest is not None:
+                    return new_states + rest
+                if self.deadline.exhausted:
+                    return None
+                self.backtracks += 1
+                log.info(
+                    "  backtrack: no way on after this move at key pose %d (%d states kept, %d changes and "
+                    "%.0f s of budget left)",
+                    k + 1,
+                    len(prefix),
+                    self.deadline.changes,
+                    self.deadline.seconds - (time.monotonic() - self.deadline.start),
+                )
+                t_pose = time.perf_counter()
+                if hand and alternatives >= HAND_ALTERNATIVES:
+                    break
+        self.key_pose_seconds.append(time.perf_counter() - t_pose)
+        if skipped < 2 and not hands_moved:  # no move here: try the next key pose from the same state
+            return self._search(q, contacts, k + 1, skipped + 1, prefix, frozenset())
+        return None
+
+    def blocking_pose(self) -> int:
+        """The key pose after the deepest branch's last move (where the search stalled)."""
+        return min(self.deepest_pose + 1, len(self.schedule) - 1)
