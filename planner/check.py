@@ -12,8 +12,10 @@ plan stores is only compared with it, never trusted:
   forward kinematics, the surfaces' normals and friction, at the plan's e_max (states
   flagged non-robust: at e_max = 0);
 - the sequence: the first state is the only "start"; every contact change is a "lift"
-  of the moving limb (it leaves its contact, nothing else changes) followed by a
-  "place" of the same limb (it gains a contact, nothing else changes);
+  of the moving limb (it leaves its contact, nothing else changes) or a "place" of a
+  limb that was not in contact in the previous state (it gains a contact, nothing else
+  changes): a step or a regrasp is a lift then a place of the same limb, a free hand's
+  grasp a place alone, a hand's release a lift alone;
 - a ``success`` ends with both feet at the goal (:mod:`planner.goal`: xy and height).
 """
 
@@ -152,8 +154,8 @@ def _transition_problems(prev, s) -> list[str]:
         if s.moving in s.contacts:
             out.append(f"{s.moving} is lifted but still in contact")
     elif s.kind == "place":
-        if prev.kind != "lift" or prev.moving != s.moving:
-            out.append(f"{s.moving} is placed without being lifted in the previous state")
+        if s.moving in prev.contacts:
+            out.append(f"{s.moving} is placed but was in contact in the previous state (not lifted)")
         if s.moving not in s.contacts:
             out.append(f"{s.moving} is placed but has no contact")
     return out

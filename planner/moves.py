@@ -44,6 +44,8 @@ DISTINCT = 0.03
 #: alternatives offered for backtracking differ by at least this (m): a branch that failed
 #: would fail again a centimetre away
 ALTERNATIVE = 0.08
+#: a lift's second CoM target must be this far inside the section (m)
+LIFT_MARGIN = 0.02
 
 
 def yaw_rotation(yaw: float) -> np.ndarray:
@@ -180,9 +182,13 @@ class Moves:
             self.counts["lift_no_section"] += 1
             return None
         centre = eq.polygon.centroid(poly)
+        # CoM targets: the section's centre, then halfway there from the CoM (a shorter
+        # shift, for when a held hand limits how far the trunk can go), when inside
+        half = 0.5 * (self.robot.com(q)[:2] + centre)
+        coms = [centre] + ([half] if eq.polygon.signed_distance(poly, half[None])[0] < -LIFT_MARGIN else [])
         old = contacts[limb]
-        h = self.options.lift_height
         foot = self.kind(limb) == "foot"
+        h = self.options.lift_height if foot else self.options.hand_lift_height
         feet = [c.position for k, c in remaining.items() if self.kind(k) == "foot"]
         spots = [old.position + h * old.normal]  # straight up, then tucked towards the stance
         if feet and foot:
@@ -191,9 +197,9 @@ class Moves:
             mid[2] = max(old.position[2], stance[2]) + h
             spots.append(mid)
         reason = "lift_ik_failed"
-        for up in spots:
+        for up, com in ((u, c) for c in coms for u in spots):
             target = Target(position=up, rotation=old.rotation) if foot else Target(position=up, normal=old.normal)
-            r = self.solve(q, {limb: target}, sorted(remaining), centre)
+            r = self.solve(q, {limb: target}, sorted(remaining), com)
             if not r.success:
                 reason = "lift_ik_failed"
                 continue

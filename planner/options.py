@@ -23,7 +23,9 @@ class PlannerOptions:
         contact_distance: a database sample is a candidate when its effector is within
             this of a surface, m (default 0.10).
         candidates: candidates tried (IK, collision, equilibrium) per contact search (default 25).
-        lift_height: how far a limb is lifted from its surface in the "lift" state, m (0.05).
+        lift_height: how far a foot is lifted from its surface in the "lift" state, m (0.05).
+        hand_lift_height: the same for a hand, m (0.10: the fingertips reach 6-7 cm below
+            the hand's contact frame).
         max_key_pose_attempts: contact changes tried at the final pose to reach the goal (6).
         goal_tolerance: the plan succeeds when both feet are within this of the goal's xy, m (0.35).
         max_foot_distance: largest horizontal distance between two feet contacts, m (0.45).
@@ -59,6 +61,7 @@ class PlannerOptions:
     contact_distance: float = 0.10
     candidates: int = 25
     lift_height: float = 0.05
+    hand_lift_height: float = 0.10
     max_key_pose_attempts: int = 6
     goal_tolerance: float = 0.35
     max_foot_distance: float = 0.45
@@ -77,6 +80,7 @@ class PlannerOptions:
             "rrt_step",
             "contact_distance",
             "lift_height",
+            "hand_lift_height",
             "goal_tolerance",
             "max_foot_distance",
             "time_budget",
@@ -109,3 +113,15 @@ class PlannerOptions:
             raise TypeError(f"weights must be a RankingWeights, got {type(self.weights).__name__}")
         if self.max_turn_deg > 90:
             raise ValueError(f"max_turn_deg must be in (0, 90] degrees, got {self.max_turn_deg!r}")
+
+
+def suggested_options(scenario, base: PlannerOptions | None = None, **overrides) -> PlannerOptions:
+    """``base`` (default options) with the scenario's suggested ``hand_policy`` (its
+    ``parameters``), then ``overrides`` (field name -> value) on top."""
+    import dataclasses
+
+    fields = {}
+    if "hand_policy" in scenario.parameters:
+        fields["hand_policy"] = scenario.parameters["hand_policy"]
+    fields.update(overrides)
+    return dataclasses.replace(base or PlannerOptions(), **fields)

@@ -211,7 +211,11 @@ def from_dict(doc, src: str = "<plan>", nq: int | None = None, limbs: Sequence[s
         raise PlanFileError(str(exc)) from None
     labels = {s["label"] for s in top["scenario"]["surfaces"]}
     settings = _keys(
-        src, "settings", top["settings"], {"method", "e_max", "generators", "seed"}, {"hand_policy", "accept_non_robust"}
+        src,
+        "settings",
+        top["settings"],
+        {"method", "e_max", "generators", "seed"},
+        {"hand_policy", "accept_non_robust"},
     )
     if settings.get("hand_policy", "needed") not in HAND_POLICIES:
         _fail(src, "settings.hand_policy", f"expected one of {HAND_POLICIES}, got {settings['hand_policy']!r}")

@@ -14,8 +14,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-#: Hand policies (``PlannerOptions.hand_policy``).
-HAND_POLICIES = ("never", "needed", "reachable")
+from scenarios.model import HAND_POLICIES  # the policies a scenario may suggest
+
+__all__ = ["HAND_POLICIES", "Move", "RankingWeights", "candidate_order", "candidate_scores", "move_order"]
 
 
 @dataclass(frozen=True)
@@ -39,7 +40,7 @@ class RankingWeights:
             database positions, m (0.10).
         behind: a held foot whose contact is less than this ahead of the key pose moves
             first, m (0.05).
-        hand_behind: a held hand less than this ahead of the key pose is regrasped, m (-0.05).
+        hand_behind: a held hand less than this ahead of the key pose is regrasped, m (0.10).
     """
 
     ahead: float = 0.10
@@ -53,7 +54,7 @@ class RankingWeights:
     narrow_weight: float = 0.3
     reach_slack: float = 0.10
     behind: float = 0.05
-    hand_behind: float = -0.05
+    hand_behind: float = 0.10
 
 
 def heading(yaw: float) -> tuple[np.ndarray, np.ndarray]:
@@ -146,8 +147,9 @@ def move_order(
 ) -> list[Move]:
     """The moves to try at a key pose, in order.
 
-    Held feet that are behind the key pose (most behind first), then held hands behind
-    (regrasped forward), then the other held limbs (feet first); the limb that moved
+    Held hands that fell behind the key pose (regrasped forward first: a hand held far
+    behind keeps the feet from moving), held feet that are behind (most behind first),
+    then the other held limbs (feet first); the limb that moved
     last goes after the other held ones (it rarely needs to move twice). Free hands grasp
     first under the "reachable" policy, after every step under "needed", never under
     "never". A held hand is released as the last resort (its arm may be what keeps a
@@ -167,7 +169,7 @@ def move_order(
     hands_behind = [x for x in by_ahead if kinds[x] == "hand" and ahead[x] < weights.hand_behind]
     others = [x for x in by_ahead if kinds[x] == "foot" and x not in feet_behind]
     others += [x for x in by_ahead if kinds[x] == "hand" and x not in hands_behind]
-    steps = feet_behind + hands_behind + others
+    steps = hands_behind + feet_behind + others
     if last in steps:
         steps.remove(last)
         steps.append(last)

@@ -64,7 +64,7 @@ class Search:
         return self.rejections.setdefault(k, Rejections())
 
     def _search(self, q, contacts, k: int, skipped: int, prefix: tuple, hands_moved: frozenset) -> list | None:
-        if k >= self.n_poses - 1 and self.at_goal(contacts):
+        if k >= self.n_poses and self.at_goal(contacts):
             return []
         if k >= len(self.schedule) or self.deadline.exhausted:
             return None

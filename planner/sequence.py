@@ -178,6 +178,7 @@ def _plan(scenario, robot, method, e_max, seed, options, tests) -> Plan:
     if not ok:
         return finish("failure", "the start state is not in (robust) equilibrium", states)
     poses = path.key_poses(options.step_length)
+    poses.append((poses[-1][0], np.deg2rad(scenario.goal.yaw_deg)))  # end facing the goal's heading
     poses = with_turns(poses, path.points[0], start_yaw, np.deg2rad(options.max_turn_deg))
     schedule = poses + [poses[-1]] * options.max_key_pose_attempts
     search = Search(

@@ -3,7 +3,7 @@
 World frame, z up, metres, degrees in files.
 """
 
-from .builtin import BUILTINS, load, rubble, stairs
+from .builtin import BUILTINS, landing_turn, load, ramp, rubble, slope, stairs, stones, turn
 from .errors import ScenarioError, UnknownScenarioError
 from .model import Pose, Scenario, Surface, from_dict
 
@@ -15,7 +15,12 @@ __all__ = [
     "Surface",
     "UnknownScenarioError",
     "from_dict",
+    "landing_turn",
     "load",
+    "ramp",
     "rubble",
+    "slope",
     "stairs",
+    "stones",
+    "turn",
 ]

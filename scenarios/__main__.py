@@ -62,7 +62,7 @@ def main(argv: list[str] | None = None) -> int:
     if args.command == "list":
         for name in BUILTINS:
             s = load(name)
-            print(f"{name:8s} {len(s.surfaces):3d} surfaces  {s.description}")
+            print(f"{name:13s} {len(s.surfaces):3d} surfaces  {s.description}")
         return 0
     scenario = load(args.name, seed=args.seed)
     if args.command == "export":

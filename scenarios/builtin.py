@@ -103,8 +103,15 @@ def rubble(seed: int = 0, *, side: float = 0.50, rows: int = 2, cols: int = 5) -
     )
 
 
-def stairs() -> Scenario:
-    """Three steps, a landing at 0.60 m and a handrail at y = -1.2 m (stair_bauzil)."""
+def stairs(*, rail_side: str = "right", down: bool = False) -> Scenario:
+    """Three steps, a landing at 0.60 m and a handrail (stair_bauzil), climbed or descended.
+
+    ``rail_side``: the handrail on the climber's "right" (y = -1.2 m, the original) or
+    "left" (the scene mirrored about y = 0). ``down``: start on the landing, goal on the
+    ground (the rail is then on the other hand's side).
+    """
+    if rail_side not in ("right", "left"):
+        raise ValueError(f"rail_side must be 'right' or 'left', got {rail_side!r}")
     mu = 0.5
     width, y_min = 1.77, -1.15
     yc = y_min + width / 2
@@ -139,27 +146,248 @@ def stairs() -> Scenario:
         surfaces.append(
             Surface(name, "post", (float(p[0]), -1.2, floor + h / 2), (0.04, 0.04, h), (0, 0, 0), mu, ORANGE)
         )
-    return Scenario(
-        name="stairs",
+    low, high = Pose((0.0, -0.7, ROOT_HEIGHT), 0.0), Pose((1.9, -0.7, 0.60 + ROOT_HEIGHT), 0.0)
+    start, goal = (Pose(high.position, 180.0), Pose(low.position, 180.0)) if down else (low, high)
+    name = "stairs" + ("_down" if down else "") + ("_left" if rail_side == "left" else "")
+    scenario = Scenario(
+        name=name,
         surfaces=tuple(surfaces),
-        start=Pose((0.0, -0.7, ROOT_HEIGHT), 0.0),
-        goal=Pose((1.9, -0.7, 0.60 + ROOT_HEIGHT), 0.0),
-        parameters={"generators": 4, "e_max": 10.0, "root_height": ROOT_HEIGHT},
-        description="three 0.15 m steps of 0.30 m tread, landing at 0.60 m, handrail inclined 27 deg at y = -1.2 m",
+        start=start,
+        goal=goal,
+        parameters={"generators": 4, "e_max": STAIRS_E_MAX, "root_height": ROOT_HEIGHT, "hand_policy": "reachable"},
+        description=(
+            f"three 0.15 m steps of 0.30 m tread, landing at 0.60 m, handrail inclined 27 deg on the "
+            f"{'left' if (rail_side == 'left') != down else 'right'} of the robot, {'down' if down else 'up'}"
+        ),
+    )
+    return mirrored(scenario) if rail_side == "left" else scenario
+
+
+def mirrored(scenario: Scenario) -> Scenario:
+    """The scenario mirrored about the plane y = 0 (boxes with roll = yaw = 0 only)."""
+    surfaces = []
+    for s in scenario.surfaces:
+        if abs(s.rpy_deg[0]) > 1e-12 or abs(s.rpy_deg[2]) > 1e-12:
+            raise ValueError(f"mirrored: surface {s.label} has a roll or yaw; only pitched boxes mirror simply")
+        c = s.center
+        surfaces.append(Surface(s.label, s.kind, (c[0], -c[1], c[2]), s.size, s.rpy_deg, s.mu, s.color))
+
+    def flip(p: Pose) -> Pose:
+        return Pose((p.position[0], -p.position[1], p.position[2]), -p.yaw_deg)
+
+    return Scenario(
+        scenario.name,
+        tuple(surfaces),
+        flip(scenario.start),
+        flip(scenario.goal),
+        dict(scenario.parameters),
+        scenario.description,
     )
 
 
-BUILTINS = {"rubble": rubble, "stairs": stairs}
+#: The stairs' e_max (N, 4 generators). Under the paper's per-point error model every
+#: contact point must carry e_max kappa: both soles reach 17.4 N, one sole about 31 N at
+#: its best CoM, one sole and the hand on the rail 9-10 N, both soles and the hand 8.4 N.
+#: At 10 N (the first choice) no stance with the hand passes, and the robust planner
+#: climbs without it; at 8 N the hand stances pass and the rail is used.
+STAIRS_E_MAX = 8.0
+SLOPE_DEG, SLOPE_MU = 12.0, 0.15
+
+
+def slope() -> Scenario:
+    """A slippery slope that feet alone cannot climb, with grab rails on both sides.
+
+    Flat ground, then a 12-degree slope with friction 0.15 (tan 12 deg = 0.21 > 0.15:
+    every force of a sole on it lies in a cone 8.5 degrees around a normal tilted 12
+    degrees, so no force on it can be vertical, and no stance with only feet on the
+    slope balances gravity, whatever the CoM), rising 0.255 m over 1.2 m, then a
+    platform. The slope is longer than a step (1.2 m against ``max_foot_distance``
+    0.45 m), so a crossing needs stances with both feet on it: only hands can hold
+    them. Two grab rails (5 cm square, friction 0.5) run beside it at y = +-0.42 m, their
+    top faces horizontal at z = 0.95 m (not parallel to the slope: a hand pressing on
+    one pushes the robot up the slope).
+    """
+    mu = 0.5
+    run = 1.2
+    rise = run * np.tan(np.deg2rad(SLOPE_DEG))
+    x0 = 0.30
+    length = run / np.cos(np.deg2rad(SLOPE_DEG))
+    thick = 0.10
+    R = rotation_rpy_deg((0.0, -SLOPE_DEG, 0.0))
+    top = np.array([x0 + run / 2, 0.0, rise / 2])
+    centre = top - R[:, 2] * thick / 2
+    surfaces = [
+        Surface("ground", "ground", (x0 - 0.8, 0.0, -0.05), (1.6, 1.6, 0.1), (0.0, 0.0, 0.0), mu, GREY),
+        Surface(
+            "slope",
+            "slope",
+            tuple(float(v) for v in centre),
+            (float(length), 0.80, thick),
+            (0.0, -SLOPE_DEG, 0.0),
+            SLOPE_MU,
+            (0.55, 0.75, 0.9),
+        ),
+        Surface(
+            "platform", "ground", (x0 + run + 0.8, 0.0, rise / 2 - 0.05), (1.6, 1.6, rise + 0.1), (0, 0, 0), mu, STONE
+        ),
+    ]
+    rail_z, rail_x0, rail_x1 = 0.95, -0.10, 1.80
+    for side, y in (("left", 0.42), ("right", -0.42)):
+        surfaces.append(
+            Surface(
+                f"rail_{side}",
+                "handrail",
+                ((rail_x0 + rail_x1) / 2, y, rail_z - 0.025),
+                (rail_x1 - rail_x0, 0.05, 0.05),
+                (0.0, 0.0, 0.0),
+                mu,
+                ORANGE,
+            )
+        )
+        for end, x, floor in (("start", rail_x0, 0.0), ("end", rail_x1, rise)):
+            h = rail_z - 0.05 - floor
+            surfaces.append(
+                Surface(f"post_{side}_{end}", "post", (x, y, floor + h / 2), (0.04, 0.04, h), (0, 0, 0), mu, ORANGE)
+            )
+    return Scenario(
+        name="slope",
+        surfaces=tuple(surfaces),
+        start=Pose((-0.3, 0.0, ROOT_HEIGHT), 0.0),
+        goal=Pose((x0 + run + 0.55, 0.0, rise + ROOT_HEIGHT), 0.0),
+        parameters={"generators": 4, "e_max": SLOPE_E_MAX, "root_height": ROOT_HEIGHT},
+        description=(
+            f"a {SLOPE_DEG:g}-degree slope with friction {SLOPE_MU:g} between two platforms, grab rails on both "
+            "sides: feet alone cannot cross it"
+        ),
+    )
+
+
+SLOPE_E_MAX = 4.0
+
+
+def ramp(angle_deg: float = 10.0, *, mu: float = 0.5) -> Scenario:
+    """A ``angle_deg`` ramp (2 m run, friction ``mu``) between flat ground and a platform."""
+    if not 0 < angle_deg < 30:
+        raise ValueError(f"angle_deg must be in (0, 30) degrees, got {angle_deg!r}")
+    run, x0, thick = 2.0, 0.30, 0.10
+    rise = run * np.tan(np.deg2rad(angle_deg))
+    R = rotation_rpy_deg((0.0, -angle_deg, 0.0))
+    centre = np.array([x0 + run / 2, 0.0, rise / 2]) - R[:, 2] * thick / 2
+    surfaces = (
+        Surface("ground", "ground", (x0 - 0.8, 0.0, -0.05), (1.6, 1.6, 0.1), (0.0, 0.0, 0.0), mu, GREY),
+        Surface(
+            "ramp",
+            "slope",
+            tuple(float(v) for v in centre),
+            (float(run / np.cos(np.deg2rad(angle_deg))), 1.2, thick),
+            (0.0, -float(angle_deg), 0.0),
+            mu,
+            BLUE,
+        ),
+        Surface(
+            "platform", "ground", (x0 + run + 0.8, 0.0, rise / 2 - 0.05), (1.6, 1.6, rise + 0.1), (0, 0, 0), mu, STONE
+        ),
+    )
+    return Scenario(
+        name="ramp",
+        surfaces=surfaces,
+        start=Pose((-0.3, 0.0, ROOT_HEIGHT), 0.0),
+        goal=Pose((x0 + run + 0.55, 0.0, rise + ROOT_HEIGHT), 0.0),
+        parameters={"generators": 4, "e_max": RAMP_E_MAX, "root_height": ROOT_HEIGHT},
+        description=f"a {angle_deg:g}-degree ramp, 2 m long, friction {mu:g}, between flat ground and a platform",
+    )
+
+
+#: Both soles on the 10-degree ramp (4 generators) reach about 12 N at their best CoM:
+#: a robust crossing exists at 8 N, not at 14 N (``tests/test_planner_search.py``).
+RAMP_E_MAX = 8.0
+
+
+def stones(seed: int = 0) -> Scenario:
+    """Stepping stones over a gap: two staggered rows of 0.30 x 0.26 m flat stones, their
+    heights (0-6 cm) and offsets (+-3 cm) drawn from ``seed``, flat ground at both ends."""
+    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)):
+        raise TypeError(f"seed must be an integer, got {seed!r}")
+    rng = np.random.default_rng(seed)
+    mu = 0.6
+    surfaces = [Surface("ground_start", "ground", (-0.45, 0.0, -0.05), (1.2, 1.4, 0.1), (0, 0, 0), mu, GREY)]
+    x = 0.35
+    for i in range(6):
+        y = 0.11 if i % 2 == 0 else -0.11
+        h = float(rng.uniform(0.0, 0.06))
+        dx, dy = rng.uniform(-0.03, 0.03, 2)
+        surfaces.append(
+            Surface(
+                f"stone_{i}",
+                "stone",
+                (float(x + dx), float(y + dy), h / 2 - 0.15),
+                (0.30, 0.26, 0.30 + h),
+                (0, 0, 0),
+                mu,
+                STONE,
+            )
+        )
+        x += 0.27
+    x_end = x - 0.27 + 0.15 + 0.06  # the goal ground begins 6 cm past the last stone
+    surfaces.append(Surface("ground_goal", "ground", (x_end + 0.6, 0.0, -0.05), (1.2, 1.4, 0.1), (0, 0, 0), mu, GREY))
+    return Scenario(
+        name="stones",
+        surfaces=tuple(surfaces),
+        start=Pose((-0.4, 0.0, ROOT_HEIGHT), 0.0),
+        goal=Pose((x_end + 0.45, 0.0, ROOT_HEIGHT), 0.0),
+        parameters={"generators": 4, "e_max": 10.0, "root_height": ROOT_HEIGHT},
+        description=f"stepping stones, seed {seed}: six 0.30 x 0.26 m stones in two staggered rows over a gap",
+    )
+
+
+def turn(angle_deg: float = 180.0) -> Scenario:
+    """Flat ground; the goal 1 m away at ``angle_deg`` from the start heading (180: behind)."""
+    a = np.deg2rad(angle_deg)
+    ground = Surface("ground", "ground", (0.0, 0.0, -0.05), (4.0, 4.0, 0.1), (0, 0, 0), 0.6, GREY)
+    return Scenario(
+        name="turn",
+        surfaces=(ground,),
+        start=Pose((0.0, 0.0, ROOT_HEIGHT), 0.0),
+        goal=Pose((float(np.cos(a)), float(np.sin(a)), ROOT_HEIGHT), float(angle_deg)),
+        parameters={"generators": 4, "e_max": 10.0, "root_height": ROOT_HEIGHT},
+        description=f"flat ground, the goal 1 m away at {angle_deg:g} degrees from the start heading",
+    )
+
+
+def landing_turn() -> Scenario:
+    """The stairs, then a 90-degree turn on the landing to a goal 0.8 m to the left."""
+    base = stairs()
+    return Scenario(
+        name="landing_turn",
+        surfaces=base.surfaces,
+        start=base.start,
+        goal=Pose((2.0, 0.15, 0.60 + ROOT_HEIGHT), 90.0),
+        parameters=dict(base.parameters),
+        description="the stairs, then a left turn on the landing (goal 0.85 m to the left of the stairs' axis)",
+    )
+
+
+#: name -> (builder, whether it takes a layout seed)
+BUILTINS = {
+    "rubble": (rubble, True),
+    "stairs": (stairs, False),
+    "stairs_left": (lambda: stairs(rail_side="left"), False),
+    "stairs_down": (lambda: stairs(down=True), False),
+    "slope": (slope, False),
+    "ramp": (ramp, False),
+    "stones": (stones, True),
+    "turn": (turn, False),
+    "landing_turn": (landing_turn, False),
+}
 
 
 def load(name_or_path: str, seed: int | None = None) -> Scenario:
-    """A built-in scenario by name (``seed`` for rubble), or a scenario file by path."""
+    """A built-in scenario by name (``seed``: the layout of the seeded ones), or a file by path."""
     from pathlib import Path
 
     if name_or_path in BUILTINS:
-        if name_or_path == "rubble":
-            return rubble(0 if seed is None else seed)
-        return BUILTINS[name_or_path]()
+        build, seeded = BUILTINS[name_or_path]
+        return build(0 if seed is None else seed) if seeded else build()
     path = Path(name_or_path)
     if path.suffix == ".json" or path.exists():
         return Scenario.load(path)

@@ -38,12 +38,15 @@ from .errors import ScenarioError
 
 FORMAT = "robust-equilibrium-scenario"
 VERSION = 1
-KINDS = ("ground", "block", "step", "landing", "handrail", "post")
-#: Parameters a scenario may suggest; values are numbers.
+KINDS = ("ground", "block", "step", "landing", "handrail", "post", "slope", "stone")
+#: When a planner's hands make contacts (the planner's ``hand_policy``).
+HAND_POLICIES = ("never", "needed", "reachable")
+#: Parameters a scenario may suggest; values are numbers, but ``hand_policy``: a string.
 PARAMETERS = {
     "generators": "generators per linearised friction cone (integer >= 3)",
     "e_max": "robust contact-force error bound, N (>= 0)",
     "root_height": "nominal root height above the support surface, m",
+    "hand_policy": f"when the hands make contacts, one of {', '.join(HAND_POLICIES)}",
 }
 
 
@@ -187,7 +190,7 @@ class Scenario:
     surfaces: tuple[Surface, ...]
     start: Pose
     goal: Pose
-    parameters: dict[str, float] = field(default_factory=dict)
+    parameters: dict[str, float | str] = field(default_factory=dict)
     description: str = ""
 
     def __post_init__(self) -> None:
@@ -195,6 +198,11 @@ class Scenario:
         for key, value in dict(self.parameters).items():
             if key not in PARAMETERS:
                 raise ScenarioError(f"parameters.{key}: unknown parameter; expected one of {sorted(PARAMETERS)}")
+            if key == "hand_policy":
+                if value not in HAND_POLICIES:
+                    raise ScenarioError(f"parameters.hand_policy: expected one of {HAND_POLICIES}, got {value!r}")
+                params[key] = value
+                continue
             v = float(value)
             if key == "generators":
                 if v != int(v) or v < 3:
@@ -332,6 +340,11 @@ def from_dict(data: Any, source: str = "<scenario>") -> Scenario:
     for key, value in params_in.items():
         if key not in PARAMETERS:
             c.fail(f"parameters.{key}", f"unknown parameter; expected one of {sorted(PARAMETERS)}")
+        if key == "hand_policy":
+            if value not in HAND_POLICIES:
+                c.fail("parameters.hand_policy", f"expected one of {HAND_POLICIES}, got {value!r}")
+            params[key] = value
+            continue
         params[key] = c.number(value, f"parameters.{key}", lo=0.0)
     poses = {}
     for key in ("start", "goal"):

@@ -88,7 +88,7 @@ def test_a_removed_lift_state(valid, robot):
         i = next(i for i, s in enumerate(doc["states"]) if s["kind"] == "lift")
         del doc["states"][i]
 
-    assert "placed without being lifted" in problems(tampered(valid, drop_lift), robot)
+    assert "was in contact in the previous state (not lifted)" in problems(tampered(valid, drop_lift), robot)
 
 
 def test_a_failed_plan_is_reported_and_exits_non_zero(valid, robot, tmp_path):
