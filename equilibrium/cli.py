@@ -50,15 +50,24 @@ def at_least(minimum: int) -> Callable[[str], int]:
     return parse
 
 
-def non_negative_float(text: str) -> float:
-    """An argparse type: a finite number ``>= 0``."""
+def _finite_float(text: str, strict: bool) -> float:
     try:
         value = float(text)
     except ValueError:
         raise argparse.ArgumentTypeError(f"expected a number, got {text!r}") from None
-    if not (0.0 <= value < float("inf")):
-        raise argparse.ArgumentTypeError(f"expected a finite number >= 0, got {text}")
+    if not ((0.0 < value if strict else 0.0 <= value) and value < float("inf")):
+        raise argparse.ArgumentTypeError(f"expected a finite number {'>' if strict else '>='} 0, got {text}")
     return value
+
+
+def non_negative_float(text: str) -> float:
+    """An argparse type: a finite number ``>= 0``."""
+    return _finite_float(text, strict=False)
+
+
+def positive_float(text: str) -> float:
+    """An argparse type: a finite number ``> 0``."""
+    return _finite_float(text, strict=True)
 
 
 def check_output(path: str | os.PathLike, option: str, directory: bool = False) -> Path:

@@ -7,18 +7,21 @@ from pathlib import Path
 
 import numpy as np
 
-from equilibrium.cli import Parser, at_least, check_output, non_negative_float, run, safe_file_name
+from equilibrium.cli import Parser, at_least, check_output, non_negative_float, positive_float, run, safe_file_name
 from equilibrium.errors import UsageError
+from scenarios.model import HAND_POLICIES
 
 
-def _summary(plan, scenario) -> str:
+def _summary(plan, scenario, robot) -> str:
     from .test3 import RED_DEG
 
     if not plan.states:
         return f"status: {plan.status} ({plan.reason})\nsettings: {plan.settings}\nstates: 0"
+    feet_limbs = {k for k, x in robot.limbs.items() if x.kind == "foot"}
     place = [s for s in plan.states if s.kind == "place"]
-    feet = [s.contacts[s.moving].surface for s in place if s.moving in ("left_leg", "right_leg")]
+    feet = [s.contacts[s.moving].surface for s in place if s.moving in feet_limbs]
     red = [f for f in feet if scenario.surface(f).inclination_deg > RED_DEG]
+    hands = sum(any(k not in feet_limbs for k in s.contacts) for s in plan.states)
     rob = np.array([s.robustness for s in plan.states])
     bor = np.array([s.border_distance for s in plan.states])
     t = plan.stats.get("timers", {})
@@ -26,13 +29,13 @@ def _summary(plan, scenario) -> str:
         f"status: {plan.status} ({plan.reason})",
         f"settings: {plan.settings}",
         f"states: {len(plan.states)}, contact changes: {len(place)}, "
-        f"key poses: {plan.stats.get('counts', {}).get('key_poses')}",
+        f"key poses: {plan.stats.get('counts', {}).get('key_poses')}, states with a hand contact: {hands}",
         f"foot contacts on 20-degree blocks: {len(red)} / {len(feet)}",
         f"robustness (lp) of the states: min {np.min(rob):.2f} N, median {np.median(rob):.2f} N; "
         f"CoM-border distance: min {np.min(bor):.4f} m, median {np.median(bor):.4f} m",
-        f"not robust states: {sum(not s.robust for s in plan.states)}",
+        f"states below e_max: {sum(not s.robust for s in plan.states)}",
         f"time {plan.stats.get('seconds', 0):.1f} s: " + ", ".join(f"{k} {v:.2f}" for k, v in sorted(t.items())),
-        f"equilibrium tests: {plan.stats.get('equilibrium_tests')}",
+        f"equilibrium tests: {plan.stats.get('equilibrium_tests')} on {plan.stats.get('contact_sets')} contact sets",
     ]
     return "\n".join(lines)
 
@@ -58,6 +61,21 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("-o", "--output", type=Path, default=None, help="plan file (default out/<scenario>_plan.json)")
     p.add_argument("--view", action="store_true", help="open the result in the meshcat viewer")
     p.add_argument("--dump-tests", type=Path, default=None, help="also write every equilibrium test made (JSON)")
+    p.add_argument(
+        "--hands",
+        choices=HAND_POLICIES,
+        default=None,
+        help="when the hands make contacts (default: the scenario's suggestion, else 'needed')",
+    )
+    p.add_argument(
+        "--accept-non-robust",
+        action="store_true",
+        help="when no stance passes at e_max, accept the most robust nominally stable one (default: strict)",
+    )
+    p.add_argument(
+        "--time-budget", type=positive_float, default=None, help="seconds of contact search before giving up (25)"
+    )
+    p.add_argument("--limbs", default=None, help="comma-separated limbs the planner may move (default: all four)")
     c = sub.add_parser("check", help="re-validate a plan file independently")
     c.add_argument("plan", type=Path)
     v = sub.add_parser("view", help="review a plan in meshcat (live, as a static page, or as a PNG)")
@@ -71,6 +89,12 @@ def main(argv: list[str] | None = None) -> int:
     t.add_argument("--method", default=DEFAULT_METHOD, help=f"equilibrium method (default {DEFAULT_METHOD})")
     t.add_argument("--jobs", type=at_least(1), default=2, help="worker processes (default 2)")
     t.add_argument("--out", type=Path, default=Path("out/test3"))
+    u = sub.add_parser("survey", help="every built-in kind of scenario over seeds, robust and not: one table")
+    u.add_argument("--seeds", type=at_least(1), default=10, help="seeds 0..N-1 per scenario and mode (default 10)")
+    u.add_argument("--method", default=DEFAULT_METHOD, help=f"equilibrium method (default {DEFAULT_METHOD})")
+    u.add_argument("--jobs", type=at_least(1), default=2, help="worker processes (default 2)")
+    u.add_argument("--only", default=None, help="comma-separated built-in names (default: every kind)")
+    u.add_argument("--out", type=Path, default=Path("out/survey"))
     args = parser.parse_args(argv)
     if getattr(args, "method", None) is not None:
         import equilibrium as eq
@@ -82,13 +106,14 @@ def main(argv: list[str] | None = None) -> int:
     for option, attr in (("-o", "output"), ("--dump-tests", "dump_tests"), ("--html", "html"), ("--png", "png")):
         if getattr(args, attr, None) is not None:
             check_output(getattr(args, attr), option)
-    if args.command == "test3":
+    if args.command in ("test3", "survey"):
         check_output(args.out, "--out", directory=True)
 
     import scenarios
     from robots import load_humanoid
 
     if args.command == "plan":
+        from .options import suggested_options
         from .sequence import plan
 
         scenario = scenarios.load(args.scenario, seed=args.seed)
@@ -97,14 +122,35 @@ def main(argv: list[str] | None = None) -> int:
         print("loading the robot ...", file=sys.stderr, flush=True)
         robot = load_humanoid()
         tests = [] if args.dump_tests else None
-        result = plan(scenario, robot, method=args.method, e_max=e_max, seed=args.seed, progress=True, tests=tests)
+        overrides = {"accept_non_robust": args.accept_non_robust}
+        if args.hands is not None:
+            overrides["hand_policy"] = args.hands
+        if args.time_budget is not None:
+            overrides["time_budget"] = args.time_budget
+        if args.limbs is not None:
+            limbs = tuple(x.strip() for x in args.limbs.split(",") if x.strip())
+            unknown = [x for x in limbs if x not in robot.limbs]
+            if unknown or not all(f in limbs for f in ("left_leg", "right_leg")):
+                raise UsageError(f"--limbs: expected both legs and any of {', '.join(robot.limbs)}, got {args.limbs!r}")
+            overrides["limbs"] = limbs
+        options = suggested_options(scenario, **overrides)
+        result = plan(
+            scenario,
+            robot,
+            method=args.method,
+            e_max=e_max,
+            seed=args.seed,
+            options=options,
+            progress=True,
+            tests=tests,
+        )
         result.save(out)
         if args.dump_tests:
             from .recording import dump_tests
 
             dump_tests(args.dump_tests, tests, scenario.name, result.settings)
             print(f"wrote {args.dump_tests} ({len(tests)} equilibrium tests)")
-        print(_summary(result, scenario))
+        print(_summary(result, scenario, robot))
         print(f"wrote {out}")
         if args.view:
             from . import view
@@ -123,6 +169,15 @@ def main(argv: list[str] | None = None) -> int:
         return 0 if report.ok else 1
     if args.command == "view":
         return _view(args, load_humanoid)
+    if args.command == "survey":
+        from .survey import KINDS, run_survey
+
+        kinds = KINDS if args.only is None else tuple(x.strip() for x in args.only.split(",") if x.strip())
+        unknown = [k for k in kinds if k not in scenarios.BUILTINS]
+        if unknown or not kinds:
+            raise UsageError(f"--only: unknown built-in(s) {unknown}; available: {', '.join(scenarios.BUILTINS)}")
+        run_survey(args.seeds, args.method, args.out, jobs=args.jobs, kinds=kinds)
+        return 0
     if args.command == "test3":
         from .test3 import run_test3
 

@@ -16,29 +16,83 @@ RED_DEG = 17.5  # blocks steeper than this are the red (20 degree) ones
 
 
 def _run_one(job):
+    """Plan one job ``(scenario name or file, seed, method, e_max)`` with the scenario's
+    suggested options; the plan document, its planning time and whether it checks."""
     scenario_name, seed, method, e_max = job
     import scenarios
     from robots import load_humanoid
 
+    from .check import check_plan
+    from .options import suggested_options
     from .sequence import plan
 
     scenario = scenarios.load(scenario_name, seed=seed)
     robot = load_humanoid()
     t0 = time.perf_counter()
-    p = plan(scenario, robot, method=method, e_max=e_max, seed=seed)
-    return scenario_name, seed, e_max, p.to_dict(), time.perf_counter() - t0
+    p = plan(scenario, robot, method=method, e_max=e_max, seed=seed, options=suggested_options(scenario))
+    secs = time.perf_counter() - t0
+    checked = check_plan(p, robot).ok if p.success else False
+    return scenario_name, seed, e_max, p.to_dict(), secs, checked
+
+
+#: With every worker busy on a slow plan, a line says which every this many seconds.
+HEARTBEAT_SECONDS = 30.0
+
+
+def run_jobs(jobs_list: list[tuple], jobs: int) -> list[tuple]:
+    """Run :func:`_run_one` over ``jobs_list`` in ``jobs`` processes, a line per finished
+    plan on stderr (and a heartbeat naming the slow ones); results in job order."""
+    t0 = time.perf_counter()
+    results = [None] * len(jobs_list)
+    with ProcessPoolExecutor(max_workers=max(1, jobs)) as pool:
+        pending = {pool.submit(_run_one, job): k for k, job in enumerate(jobs_list)}
+        done = 0
+        while pending:
+            finished, _ = wait(pending, timeout=HEARTBEAT_SECONDS, return_when=FIRST_COMPLETED)
+            if not finished:  # a slow plan: say what is still running
+                running = ", ".join(f"{jobs_list[k][0]} seed {jobs_list[k][1]}" for k in sorted(pending.values())[:4])
+                print(
+                    f"[{done}/{len(jobs_list)}] waiting for: {running} (running or queued; "
+                    f"elapsed {time.perf_counter() - t0:.0f} s)",
+                    file=sys.stderr,
+                    flush=True,
+                )
+            for future in finished:
+                k = pending.pop(future)
+                results[k] = future.result()
+                name, seed, e, doc, secs, _ = results[k]
+                done += 1
+                mode = "robust" if e > 0 else "nominal"
+                print(
+                    f"[{done}/{len(jobs_list)}] {name} seed {seed} {mode}: {doc['status']} ({len(doc['states'])} "
+                    f"states, {secs:.1f} s, elapsed {time.perf_counter() - t0:.0f} s)",
+                    file=sys.stderr,
+                    flush=True,
+                )
+    return results
+
+
+def _limbs_by_kind() -> tuple[set[str], set[str]]:
+    """(feet, hands): the robot's limb names by kind."""
+    from robots import load_humanoid
+
+    limbs = load_humanoid().limbs
+    return {k for k, x in limbs.items() if x.kind == "foot"}, {k for k, x in limbs.items() if x.kind == "hand"}
 
 
 def plan_metrics(doc: dict) -> dict:
     """Figures of one plan document (as written by ``Plan.to_dict``)."""
     import scenarios
 
+    feet_limbs, hand_limbs = _limbs_by_kind()
     scenario = scenarios.from_dict(doc["scenario"])
     states = doc["states"]
     place = [s for s in states if s["kind"] == "place"]
-    feet = [s["contacts"][s["moving"]]["surface"] for s in place if s["moving"] in ("left_leg", "right_leg")]
+    feet = [s["contacts"][s["moving"]]["surface"] for s in place if s["moving"] in feet_limbs]
     red = [f for f in feet if scenario.surface(f).inclination_deg > RED_DEG]
-    hand = [any(c["surface"] == "handrail" for k, c in s["contacts"].items() if "arm" in k) for s in states]
+    hand = [any(k in hand_limbs for k in s["contacts"]) for s in states]
+    single = [s for s in states if sum(k in feet_limbs for k in s["contacts"]) == 1]
+    single_hand = [any(k in hand_limbs for k in s["contacts"]) for s in single]
     rob = [float(s["robustness"]) for s in states]
     border = [float(s["border_distance"]) for s in states]
     stats = doc["stats"]
@@ -50,7 +104,10 @@ def plan_metrics(doc: dict) -> dict:
         "foot_contacts": len(feet),
         "red_foot_contacts": len(red),
         "uses_red": bool(red),
-        "hand_on_rail_fraction": float(np.mean(hand)) if hand else 0.0,
+        "hand_state_fraction": float(np.mean(hand)) if hand else 0.0,
+        "single_support_states": len(single),
+        "single_support_hand_states": int(sum(single_hand)),
+        "non_robust_states": sum(not s["robust"] for s in states),
         "robustness": rob,
         "border_distance": border,
         "key_pose_seconds": stats.get("key_pose_seconds", []),
@@ -84,7 +141,10 @@ def summarise(runs: list[dict]) -> dict:
         "contact_changes_median": float(np.median([r["contact_changes"] for r in runs])),
         "red_foot_contact_fraction": sum(r["red_foot_contacts"] for r in runs) / max(feet, 1),
         "plans_using_red": float(np.mean([r["uses_red"] for r in runs])),
-        "hand_on_rail_fraction": float(np.mean([r["hand_on_rail_fraction"] for r in runs])),
+        "hand_state_fraction": float(np.mean([r["hand_state_fraction"] for r in runs])),
+        "single_support_hand_fraction": sum(r["single_support_hand_states"] for r in runs)
+        / max(sum(r["single_support_states"] for r in runs), 1),
+        "non_robust_states": sum(r["non_robust_states"] for r in runs),
         "robustness_min": _q(rob, 0),
         "robustness_p10": _q(rob, 10),
         "robustness_median": _q(rob, 50),
@@ -104,7 +164,9 @@ ROWS = [
     ("contact changes (median)", "contact_changes_median", "{:.0f}"),
     ("foot contacts on red blocks", "red_foot_contact_fraction", "{:.3f}"),
     ("plans using a red block", "plans_using_red", "{:.2f}"),
-    ("states with a hand on the rail", "hand_on_rail_fraction", "{:.3f}"),
+    ("states with a hand contact", "hand_state_fraction", "{:.3f}"),
+    ("single supports with a hand", "single_support_hand_fraction", "{:.3f}"),
+    ("states below e_max (all plans)", "non_robust_states", "{:.0f}"),
     ("robustness min [N]", "robustness_min", "{:.2f}"),
     ("robustness p10 [N]", "robustness_p10", "{:.2f}"),
     ("robustness median [N]", "robustness_median", "{:.2f}"),
@@ -158,11 +220,11 @@ def _plot(out: Path, name: str, runs: dict) -> Path:
     return save_figure_atomic(fig, out / f"test3_{name}.png", dpi=100)
 
 
-#: With every worker busy on a slow plan, a line says which every this many seconds.
-HEARTBEAT_SECONDS = 30.0
+#: The scenarios of Test 3: the paper's two, and the one feet alone cannot cross.
+TEST3_SCENARIOS = ("rubble", "stairs", "slope")
 
 
-def run_test3(seeds: int, method: str, out: Path, jobs: int = 2, scenario_names=("rubble", "stairs")) -> dict:
+def run_test3(seeds: int, method: str, out: Path, jobs: int = 2, scenario_names=TEST3_SCENARIOS) -> dict:
     """Plan every scenario over ``seeds`` seeds, robust and not; print tables, write PNG/JSON."""
     import scenarios
 
@@ -170,35 +232,9 @@ def run_test3(seeds: int, method: str, out: Path, jobs: int = 2, scenario_names=
     e_of = {name: float(scenarios.load(name).parameters.get("e_max", 10.0)) for name in scenario_names}
     jobs_list = [(name, seed, method, e) for name in scenario_names for seed in range(seeds) for e in (0.0, e_of[name])]
     results = {name: {"nominal": [], "robust": []} for name in scenario_names}
-    t0 = time.perf_counter()
-    docs = [None] * len(jobs_list)
-    with ProcessPoolExecutor(max_workers=max(1, jobs)) as pool:
-        pending = {pool.submit(_run_one, job): k for k, job in enumerate(jobs_list)}
-        done = 0
-        while pending:
-            finished, _ = wait(pending, timeout=HEARTBEAT_SECONDS, return_when=FIRST_COMPLETED)
-            if not finished:  # a slow plan: say what is still running
-                running = ", ".join(f"{jobs_list[k][0]} seed {jobs_list[k][1]}" for k in sorted(pending.values())[:4])
-                print(
-                    f"[{done}/{len(jobs_list)}] waiting for: {running} (running or queued; "
-                    f"elapsed {time.perf_counter() - t0:.0f} s)",
-                    file=sys.stderr,
-                    flush=True,
-                )
-            for future in finished:
-                k = pending.pop(future)
-                name, seed, e, doc, secs = future.result()
-                docs[k] = doc
-                done += 1
-                mode = "robust" if e > 0 else "nominal"
-                print(
-                    f"[{done}/{len(jobs_list)}] {name} seed {seed} {mode}: {doc['status']} ({len(doc['states'])} "
-                    f"states, {secs:.1f} s, elapsed {time.perf_counter() - t0:.0f} s)",
-                    file=sys.stderr,
-                    flush=True,
-                )
-    for (name, _, _, e), doc in zip(jobs_list, docs, strict=True):  # in job order: the same tables every run
-        results[name]["robust" if e > 0 else "nominal"].append(plan_metrics(doc))
+    outcomes = run_jobs(jobs_list, jobs)
+    for (name, _, _, e), outcome in zip(jobs_list, outcomes, strict=True):  # in job order: the same tables
+        results[name]["robust" if e > 0 else "nominal"].append(plan_metrics(outcome[3]))
     report = {"method": method, "seeds": seeds, "scenarios": {}}
     for name in scenario_names:
         summary = {mode: summarise(results[name][mode]) for mode in ("nominal", "robust")}

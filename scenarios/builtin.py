@@ -191,7 +191,7 @@ def mirrored(scenario: Scenario) -> Scenario:
 #: At 10 N (the first choice) no stance with the hand passes, and the robust planner
 #: climbs without it; at 8 N the hand stances pass and the rail is used.
 STAIRS_E_MAX = 8.0
-SLOPE_DEG, SLOPE_MU = 12.0, 0.15
+SLOPE_DEG, SLOPE_MU, SLOPE_RUN = 12.0, 0.15, 0.60
 
 
 def slope() -> Scenario:
@@ -208,7 +208,7 @@ def slope() -> Scenario:
     one pushes the robot up the slope).
     """
     mu = 0.5
-    run = 1.2
+    run = SLOPE_RUN
     rise = run * np.tan(np.deg2rad(SLOPE_DEG))
     x0 = 0.30
     length = run / np.cos(np.deg2rad(SLOPE_DEG))
@@ -231,7 +231,7 @@ def slope() -> Scenario:
             "platform", "ground", (x0 + run + 0.8, 0.0, rise / 2 - 0.05), (1.6, 1.6, rise + 0.1), (0, 0, 0), mu, STONE
         ),
     ]
-    rail_z, rail_x0, rail_x1 = 0.95, -0.10, 1.80
+    rail_z, rail_x0, rail_x1 = 0.95, x0 - 0.40, x0 + run + 0.50
     for side, y in (("left", 0.42), ("right", -0.42)):
         surfaces.append(
             Surface(

@@ -1,0 +1,132 @@
+"""The moves stage on a flat floor, and the stance cache, timers and budgets it uses."""
+
+import time
+
+import numpy as np
+import pytest
+
+import planner
+import scenarios as sc
+from planner.contacts import contact_of
+from planner.limb_db import LimbDatabase
+from planner.moves import Deadline, Moves, Rejections, mean_yaw
+from planner.stability import Stability
+from planner.stance import stance_key
+from planner.timing import Timers
+from robots import CollisionChecker, load_humanoid
+
+FLAT = sc.Surface("ground", "ground", (0.5, 0.0, -0.05), (3.0, 2.0, 0.1), (0, 0, 0), 0.6, (0.6, 0.6, 0.6))
+OPTIONS = planner.PlannerOptions(db_samples=3000, candidates=15)
+
+
+@pytest.fixture(scope="module")
+def robot():
+    return load_humanoid()
+
+
+def make_moves(robot, options=OPTIONS, e_max=0.0, seconds=60.0):
+    stability = Stability("lp", e_max, 4, robot.mass)
+    rng = np.random.default_rng(0)
+    dbs = {limb: LimbDatabase(robot, limb, options.db_samples, rng) for limb in options.limbs}
+    obstacles = sc.Scenario("flat", (FLAT,), sc.Pose((0, 0, 0.9265)), sc.Pose((1, 0, 0.9265))).obstacles()
+    return Moves(
+        robot, stability, CollisionChecker(robot, obstacles), (FLAT,), dbs, options, Timers(), Deadline(100, seconds)
+    )
+
+
+def standing(robot):
+    q = robot.q_ref.copy()
+    return q, {leg: contact_of(robot, leg, q, FLAT) for leg in ("left_leg", "right_leg")}
+
+
+def test_a_lift_takes_the_foot_up_and_keeps_the_other_stable(robot):
+    moves = make_moves(robot)
+    q, contacts = standing(robot)
+    q_up, remaining = moves.lift("left_leg", q, contacts)
+    assert set(remaining) == {"right_leg"}
+    up = robot.frame_placement("left_leg", q_up).translation
+    assert up[2] == pytest.approx(contacts["left_leg"].position[2] + OPTIONS.lift_height, abs=1e-4)
+    assert moves.stability.is_stable(remaining, robot.com(q_up))
+    # the same lift asked again is not recomputed
+    ik_calls = moves.counts["ik"]
+    assert moves.lift("left_leg", q, contacts)[0] is q_up
+    assert moves.counts["ik"] == ik_calls and moves.counts["lift_reused"] == 1
+
+
+def test_a_step_on_the_floor_gives_a_lift_and_a_place_on_the_surface(robot):
+    moves = make_moves(robot)
+    q, contacts = standing(robot)
+    sink = Rejections()
+    step = next(moves.steps("left_leg", "step", q, contacts, np.array([0.15, 0.0, 0.9265]), 0.0, sink))
+    lift, place = step
+    assert (lift.kind, place.kind) == ("lift", "place") and lift.robust and place.robust
+    new = place.contacts["left_leg"]
+    assert all(FLAT.contains(p, 1e-3) for p in new.points)
+    assert (new.position - contacts["left_leg"].position)[0] > 0.05  # forward
+    assert np.allclose(place.contacts["right_leg"].points, contacts["right_leg"].points)
+
+
+def test_no_limb_is_placed_again_where_it_was_lifted(robot):
+    """With an absurd minimum re-placement distance every candidate on the floor is a null move."""
+    options = planner.PlannerOptions(db_samples=3000, candidates=15, min_replace_distance=5.0)
+    moves = make_moves(robot, options)
+    q, contacts = standing(robot)
+    sink = Rejections()
+    assert list(moves.steps("left_leg", "step", q, contacts, np.array([0.15, 0.0, 0.9265]), 0.0, sink)) == []
+    assert sink["place_null_move"] > 0 and moves.counts["candidates"] == 0
+
+
+def test_strict_mode_rejects_and_remembers_the_best_robustness(robot):
+    """At 25 N one sole passes (about 37 N at its centre) and two soles do not (the paper's
+    per-point model: every point must carry e_max kappa): the lift is made, every placement
+    is rejected with its robustness; accept_non_robust offers the best of them, flagged."""
+    pose = np.array([0.15, 0.0, 0.9265])
+    q, contacts = standing(robot)
+    moves = make_moves(robot, e_max=25.0)
+    sink = Rejections()
+    assert list(moves.steps("left_leg", "step", q, contacts, pose, 0.0, sink)) == []
+    assert sink["place_not_robust"] > 0 and sink["lift_failed"] == 0
+    assert 0.0 < sink.best < 25.0
+    lenient = planner.PlannerOptions(db_samples=3000, candidates=15, accept_non_robust=True)
+    moves = make_moves(robot, lenient, e_max=25.0)
+    lift, place = next(moves.steps("left_leg", "step", q, contacts, pose, 0.0, Rejections()))
+    assert lift.robust and lift.robustness >= 25.0
+    assert not place.robust and 0.0 <= place.robustness <= sink.best + 1e-9
+
+
+def test_a_spent_time_budget_stops_the_candidates(robot):
+    moves = make_moves(robot, seconds=0.0)
+    time.sleep(0.01)
+    q, contacts = standing(robot)
+    remaining = {"right_leg": contacts["right_leg"]}
+    placed = list(moves.placements("left_leg", q, remaining, np.array([0.15, 0, 0.9265]), 0.0, None, Rejections()))
+    assert placed == [] and moves.counts["candidates"] == 0
+    assert moves.deadline.out_of_time and moves.deadline.exhausted
+
+
+def test_a_stance_is_built_once_whatever_the_order_of_its_contacts(robot):
+    q, contacts = standing(robot)
+    flipped = {k: contacts[k] for k in reversed(list(contacts))}
+    assert stance_key(contacts) == stance_key(flipped)
+    st = Stability("lp", 0.0, 4, robot.mass)
+    com = robot.com(q)
+    assert st.is_stable(contacts, com) and st.is_stable(flipped, com)
+    assert st.stances == 1 and st.tests == 2
+    assert st.stance(contacts) is st.stance(flipped)
+    assert st.robustness(contacts, com) == st.robustness(flipped, com)
+
+
+def test_timers_add_up_and_count_exceptions_too():
+    timers = Timers()
+    with timers("a"):
+        time.sleep(0.01)
+    with pytest.raises(RuntimeError), timers("a"):
+        raise RuntimeError
+    with timers("b"):
+        pass
+    assert timers.seconds["a"] >= 0.01 and set(timers.seconds) == {"a", "b"}
+
+
+def test_mean_heading_wraps_round():
+    assert abs(abs(mean_yaw([np.pi - 0.1, -np.pi + 0.1])) - np.pi) < 1e-12
+    assert mean_yaw([0.2, 0.4]) == pytest.approx(0.3)
