@@ -260,12 +260,15 @@ class Moves:
         yaw,
         old: Contact | None,
         sink: Rejections,
+        must_advance: bool = False,
     ) -> Iterator[tuple[np.ndarray, dict[str, Contact], bool]]:
         """New contacts of ``limb`` that pass every check, best first: ``(q, contacts, robust)``.
 
         Candidates whose projected target lies within ``DISTINCT`` of one tried, or within
         ``options.min_replace_distance`` of the contact ``old`` being replaced (a null move),
         are skipped, so that the IK budget (``options.candidates``) buys distinct contacts.
+        With ``must_advance`` (the limb moved last), a candidate must also be at least
+        ``weights.forward_step`` ahead of ``old`` along the heading: no shuffling in place.
         """
         opts = self.options
         foot = self.kind(limb) == "foot"
@@ -289,10 +292,12 @@ class Moves:
             )
             order = candidate_order(scores)
         com_xy = self.robot.com(q)[:2]
+        ahead = np.array([np.cos(yaw), np.sin(yaw), 0.0])
         second, fallback, offered, tried = [], [], [], []
         attempts = 0
+        budget = opts.candidates if foot else opts.hand_candidates
         for j in order:
-            if attempts >= opts.candidates or self.deadline.out_of_time:
+            if attempts >= budget or self.deadline.out_of_time:
                 break
             surface = cands.surface[j]
             target, _ = project(self.robot, limb, surface, cands.position[j], yaw)
@@ -302,6 +307,9 @@ class Moves:
                 if np.linalg.norm(target.position - old.position) < opts.min_replace_distance:
                     self.reject("place_null_move", sink)
                     continue
+            if must_advance and (target.position - old.position) @ ahead < opts.weights.forward_step:
+                self.reject("place_no_progress", sink)
+                continue
             if foot and any(np.linalg.norm((target.position - f)[:2]) > opts.max_foot_distance for f in feet):
                 self.reject("place_too_far", sink)
                 continue
@@ -382,8 +390,19 @@ class Moves:
         return True
 
     # -- a whole move ------------------------------------------------------------------------------
-    def steps(self, limb: str, kind: str, q: np.ndarray, contacts: dict[str, Contact], pose, yaw, sink: Rejections):
-        """The ways to make move ``kind`` of ``limb`` at this key pose: lists of new states."""
+    def steps(
+        self,
+        limb: str,
+        kind: str,
+        q: np.ndarray,
+        contacts: dict[str, Contact],
+        pose,
+        yaw,
+        sink: Rejections,
+        again: bool = False,
+    ):
+        """The ways to make move ``kind`` of ``limb`` at this key pose: lists of new states
+        (``again``: the limb moved last, its step must advance)."""
         if kind == "release":
             states = self.release(limb, q, contacts)
             if states is None:
@@ -401,5 +420,7 @@ class Moves:
             head.append(self.state("lift", limb, q, remaining, True))
         else:
             remaining = dict(contacts)
-        for q_new, new_contacts, robust in self.placements(limb, q, remaining, pose, yaw, contacts.get(limb), sink):
+        old = contacts.get(limb)
+        must_advance = again and kind == "step" and old is not None
+        for q_new, new_contacts, robust in self.placements(limb, q, remaining, pose, yaw, old, sink, must_advance):
             yield head + [self.state("place", limb, q_new, new_contacts, robust)]

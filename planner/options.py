@@ -23,6 +23,8 @@ class PlannerOptions:
         contact_distance: a database sample is a candidate when its effector is within
             this of a surface, m (default 0.10).
         candidates: candidates tried (IK, collision, equilibrium) per contact search (default 25).
+        hand_candidates: the same for a hand (default 10: a hand's contact is optional or
+            one of many along a rail).
         lift_height: how far a foot is lifted from its surface in the "lift" state, m (0.05).
         hand_lift_height: the same for a hand, m (0.10: the fingertips reach 6-7 cm below
             the hand's contact frame).
@@ -60,6 +62,7 @@ class PlannerOptions:
     db_samples: int = 10000
     contact_distance: float = 0.10
     candidates: int = 25
+    hand_candidates: int = 10
     lift_height: float = 0.05
     hand_lift_height: float = 0.10
     max_key_pose_attempts: int = 6
@@ -95,6 +98,7 @@ class PlannerOptions:
             "shortcut_tries",
             "db_samples",
             "candidates",
+            "hand_candidates",
             "max_key_pose_attempts",
             "search_budget",
         ):

@@ -41,6 +41,8 @@ class RankingWeights:
         behind: a held foot whose contact is less than this ahead of the key pose moves
             first, m (0.05).
         hand_behind: a held hand less than this ahead of the key pose is regrasped, m (0.10).
+        hand_reach: so is a held hand farther than this from the key pose's root, m (0.65:
+            the arm near full stretch, e.g. the path turning away from a rail).
     """
 
     ahead: float = 0.10
@@ -55,6 +57,7 @@ class RankingWeights:
     reach_slack: float = 0.10
     behind: float = 0.05
     hand_behind: float = 0.10
+    hand_reach: float = 0.65
 
 
 def heading(yaw: float) -> tuple[np.ndarray, np.ndarray]:
@@ -147,12 +150,12 @@ def move_order(
 ) -> list[Move]:
     """The moves to try at a key pose, in order.
 
-    Held hands that fell behind the key pose (regrasped forward first: a hand held far
-    behind keeps the feet from moving), held feet that are behind (most behind first),
-    then the other held limbs (feet first); the limb that moved
-    last goes after the other held ones (it rarely needs to move twice). Free hands grasp
-    first under the "reachable" policy, after every step under "needed", never under
-    "never". A held hand is released as the last resort (its arm may be what keeps a
+    Held hands that fell behind the key pose or out of its reach first: regrasped forward,
+    else released (a hand held far behind keeps the feet from moving); then held feet that are behind (most
+    behind first), then the other held feet and hands; the limb that moved last goes
+    after the other held ones (it rarely needs to move twice). Free hands grasp first
+    under the "reachable" policy, after every step under "needed", never under "never".
+    The other held hands are released as the last resort (an arm may be what keeps a
     foot from moving).
 
     Args:
@@ -166,15 +169,24 @@ def move_order(
     ahead = {x: float((held[x] - pose) @ h) for x in limbs if x in held}
     by_ahead = sorted(ahead, key=lambda x: (ahead[x], rank[x]))
     feet_behind = [x for x in by_ahead if kinds[x] == "foot" and ahead[x] < weights.behind]
-    hands_behind = [x for x in by_ahead if kinds[x] == "hand" and ahead[x] < weights.hand_behind]
+    hands_behind = [
+        x
+        for x in by_ahead
+        if kinds[x] == "hand"
+        and (ahead[x] < weights.hand_behind or np.linalg.norm(held[x] - pose) > weights.hand_reach)
+    ]
     others = [x for x in by_ahead if kinds[x] == "foot" and x not in feet_behind]
     others += [x for x in by_ahead if kinds[x] == "hand" and x not in hands_behind]
-    steps = hands_behind + feet_behind + others
+    steps = feet_behind + others
     if last in steps:
         steps.remove(last)
         steps.append(last)
+    # a hand left behind is regrasped forward, else let go, before anything else
+    moves = [Move(x, k) for x in hands_behind for k in ("step", "release")]
+    moves += [Move(x, "step") for x in steps]
     free_hands = [x for x in limbs if x not in held and kinds[x] == "hand"]
-    grasps = [Move(x, "grasp") for x in free_hands] if hand_policy != "never" else []
-    moves = [Move(x, "step") for x in steps if hand_policy != "never" or kinds[x] == "foot"]
-    releases = [Move(x, "release") for x in by_ahead if kinds[x] == "hand"]
+    grasps = [Move(x, "grasp") for x in free_hands]
+    releases = [Move(x, "release") for x in by_ahead if kinds[x] == "hand" and x not in hands_behind]
+    if hand_policy == "never":  # held hands (a start with a hand) may only let go
+        return [m for m in moves if kinds[m.limb] == "foot" or m.kind == "release"] + releases
     return (grasps + moves if hand_policy == "reachable" else moves + grasps) + releases

@@ -89,7 +89,8 @@ class Search:
             if hand and move.limb in hands_moved:
                 continue
             alternatives = 0
-            for new_states in self.moves.steps(move.limb, move.kind, q, contacts, pose, yaw, sink):
+            again = move.limb == last
+            for new_states in self.moves.steps(move.limb, move.kind, q, contacts, pose, yaw, sink, again):
                 self.deadline.spend()
                 alternatives += 1
                 self.key_pose_seconds.append(time.perf_counter() - t_pose)

@@ -3,8 +3,9 @@
 Rubble design (the paper's own rubble is not public). 5 columns x 2 rows of blocks with
 0.50 x 0.50 m top faces (2 cm gaps, 2.6 m to cross; one row under each foot's natural
 track, wide enough for both feet), inclined 0 / 15 / 20 degrees (4 green, 3 blue, 3 red),
-the order, tilt directions and top heights (4-10 cm) drawn from the seed, every column
-keeping at least one block that is not red (so that a robust crossing can exist), flat
+the order, tilt directions and top heights (4-10 cm) drawn from the seed, redrawn until a
+robust crossing exists (:func:`robust_route_exists`: every column keeps a block that is not
+red, and no two neighbouring columns are without a green one), flat
 ground before and after. (A 3 x 5 field of 0.40 m blocks was tried first: there the
 robust planner often found no crossing within a 0.45 m step, because avoiding a red
 block meant a diagonal step of 0.59 m.) Friction ``mu = 0.5`` on every surface and the suggested
@@ -52,6 +53,24 @@ def _tilt(angle_deg: float, direction_rad: float) -> np.ndarray:
     return np.eye(3) + np.sin(a) * K + (1 - np.cos(a)) * K @ K
 
 
+def robust_route_exists(inclinations) -> bool:
+    """Whether a rubble field of (columns, rows) inclinations, degrees, admits a robust crossing.
+
+    At the rubble's settings (8 generators, e_max 12 N, mu 0.5) one sole on a 15-degree
+    block is robust (15.1-16.7 N) but two soles both on 15-degree blocks are not (below
+    12 N, whatever the pair), and a 20-degree block never is; a 15-degree block beside a
+    flat one is about e_max (11.8-14.3 N, soles at the blocks' centres). A column is crossed with a
+    foot on one of its blocks while the other stays on the previous column (or the ground),
+    so two neighbouring columns without a flat block force a double support on two
+    15-degree blocks. A route exists when every column has a block that is not 20 degrees
+    and no two neighbouring columns lack a flat one.
+    """
+    inc = np.asarray(inclinations)
+    usable = (inc < 17.5).any(axis=1)
+    flat = (inc < 7.5).any(axis=1)
+    return bool(usable.all() and not np.any(~flat[:-1] & ~flat[1:]))
+
+
 def rubble(seed: int = 0, *, side: float = 0.50, rows: int = 2, cols: int = 5) -> Scenario:
     """The rubble field drawn from ``seed`` (``side`` m blocks in ``rows`` x ``cols``)."""
     if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)):
@@ -61,9 +80,9 @@ def rubble(seed: int = 0, *, side: float = 0.50, rows: int = 2, cols: int = 5) -
     x0 = 0.35
     n = rows * cols
     base = ([0, 15, 20] * n)[:n]
-    while True:  # every column keeps a block that is not 20 degrees (a robust route can exist)
+    while True:  # a robust route exists (see ``robust_route_exists``)
         inclinations = rng.permutation(base)
-        if all(min(inclinations[i * rows : (i + 1) * rows]) < 20 for i in range(cols)):
+        if robust_route_exists(inclinations.reshape(cols, rows)):
             break
     surfaces = [
         Surface("ground_start", "ground", (-0.45, 0.0, -0.05), (1.6, 1.6, 0.1), (0.0, 0.0, 0.0), RUBBLE_MU, GREY),
@@ -186,11 +205,13 @@ def mirrored(scenario: Scenario) -> Scenario:
 
 
 #: The stairs' e_max (N, 4 generators). Under the paper's per-point error model every
-#: contact point must carry e_max kappa: both soles reach 17.4 N, one sole about 31 N at
-#: its best CoM, one sole and the hand on the rail 9-10 N, both soles and the hand 8.4 N.
-#: At 10 N (the first choice) no stance with the hand passes, and the robust planner
-#: climbs without it; at 8 N the hand stances pass and the rail is used.
-STAIRS_E_MAX = 8.0
+#: contact point must carry e_max kappa, so a hand lowers the robustness of a stance: at
+#: their best CoM both soles reach 17.4 N, one sole about 31 N, one sole and the hand on
+#: the rail 9-10 N, both soles and the hand 8.4 N. At 10 N (the first choice) no stance
+#: with the hand passes and the robust planner climbs without the rail; at 8 N hands are
+#: still never kept (the planner's postures are not the best CoMs); at 5 N the robust
+#: planner climbs with the rail in most single supports, as in the paper's Fig. 7d.
+STAIRS_E_MAX = 5.0
 SLOPE_DEG, SLOPE_MU, SLOPE_RUN = 12.0, 0.15, 0.60
 
 
@@ -262,7 +283,7 @@ def slope() -> Scenario:
     )
 
 
-SLOPE_E_MAX = 4.0
+SLOPE_E_MAX = 3.0
 
 
 def ramp(angle_deg: float = 10.0, *, mu: float = 0.5) -> Scenario:

@@ -98,14 +98,21 @@ def test_hand_policies(policy, expected):
     assert [f"{m.kind} {m.limb}" for m in order] == expected
 
 
-def test_a_hand_left_behind_is_regrasped_first_and_released_last():
+def test_a_hand_left_behind_is_regrasped_else_released_first():
     h = held(left_leg=[-0.3, 0.1, 0], right_leg=[0.1, -0.1, 0], right_arm=[-0.2, -0.3, 0.8])
     order = move_order(LIMBS, KINDS, h, np.zeros(3), 0.0, last=None, hand_policy="needed", weights=W)
     names = [f"{m.kind} {m.limb}" for m in order]
-    assert names[0] == "step right_arm"
-    assert names[1] == "step left_leg"
-    assert names[-1] == "release right_arm"
+    assert names[:3] == ["step right_arm", "release right_arm", "step left_leg"]
     assert "grasp left_arm" in names and "grasp right_arm" not in names
+
+
+def test_a_hand_ahead_is_kept_and_released_only_as_the_last_resort():
+    h = held(left_leg=[-0.3, 0.1, 0], right_leg=[0.1, -0.1, 0], right_arm=[0.3, -0.3, 0.8])
+    order = move_order(LIMBS, KINDS, h, np.zeros(3), 0.0, last=None, hand_policy="needed", weights=W)
+    names = [f"{m.kind} {m.limb}" for m in order]
+    assert names[0] == "step left_leg" and names[-1] == "release right_arm"
+    never = move_order(LIMBS, KINDS, h, np.zeros(3), 0.0, last=None, hand_policy="never", weights=W)
+    assert [f"{m.kind} {m.limb}" for m in never] == ["step left_leg", "step right_leg", "release right_arm"]
 
 
 def test_an_unknown_policy_is_refused():

@@ -72,6 +72,69 @@ def test_rubble_parameters_make_20_degree_blocks_feasible_but_not_robust():
     assert 0 < min(rob[20]) and max(rob[20]) < e_max
 
 
+def two_soles(a, b, offset=0.09):
+    """Soles on blocks ``a`` and ``b`` (side by side when the same block), heading +x."""
+    sets = []
+    for block, dy in ((a, offset if a is b else 0.0), (b, -offset if a is b else 0.0)):
+        R = block.rotation
+        x = np.array([1.0, 0, 0]) - R[0, 2] * R[:, 2]
+        x /= np.linalg.norm(x)
+        Rf = np.column_stack([x, np.cross(R[:, 2], x), R[:, 2]])
+        centre = block.top_center + Rf[:, 1] * dy
+        sets.append((SOLE @ Rf.T + centre, Rf))
+    pts = np.vstack([p for p, _ in sets])
+    normals = np.vstack([np.tile(Rf[:, 2], (4, 1)) for _, Rf in sets])
+    tangents = np.vstack([np.tile(Rf[:, 0], (4, 1)) for _, Rf in sets])
+    return eq.ContactSet(pts, normals, 0.5, tangents=tangents)
+
+
+def best_robustness(contacts, m, centre):
+    test = eq.make_test("lp", contacts, mass=58.0, generators=m)
+    grid = [centre + [dx, dy, 0.8] for dx in np.linspace(-0.4, 0.4, 17) for dy in np.linspace(-0.3, 0.3, 13)]
+    return max(test.robustness(c) for c in grid)
+
+
+def test_two_soles_on_15_degree_blocks_are_never_robust_one_flat_block_is():
+    """The premise of ``robust_route_exists``, measured with the LP on built blocks: the
+    best CoM of two soles both on 15-degree blocks (one block, or two neighbours) stays
+    below e_max; a flat block under both soles exceeds it. (A 15-degree block beside a flat
+    one is about e_max: 11.8-14.3 N with the soles at the blocks' centres, layout 7; a robust
+    route through it exists but must be found.)"""
+    s = sc.rubble(7)
+    m, e_max = int(s.parameters["generators"]), s.parameters["e_max"]
+    blocks = {b.label: b for b in s.surfaces if b.kind == "block"}
+    blue = [b for b in blocks.values() if round(b.inclination_deg) == 15]
+    green = [b for b in blocks.values() if round(b.inclination_deg) == 0]
+    for a in blue:
+        assert best_robustness(two_soles(a, a), m, a.top_center) < e_max
+    pairs = [(a, b) for a in blue for b in blue if a is not b and abs(a.top_center[0] - b.top_center[0]) < 0.6]
+    assert pairs
+    for a, b in pairs:
+        assert best_robustness(two_soles(a, b), m, (a.top_center + b.top_center) / 2) < e_max
+    assert best_robustness(two_soles(green[0], green[0]), m, green[0].top_center) > e_max
+
+
+@pytest.mark.parametrize("seed", range(12))
+def test_every_rubble_layout_has_a_robust_route(seed):
+    s = sc.rubble(seed)
+    inc = np.zeros((5, 2))
+    for b in s.surfaces:
+        if b.kind == "block":
+            i, j = map(int, b.label.split("_")[1:])
+            inc[i, j] = b.inclination_deg
+    assert (inc < 17.5).any(axis=1).all()
+    flat = (inc < 7.5).any(axis=1)
+    assert not np.any(~flat[:-1] & ~flat[1:])
+
+
+def test_the_route_condition():
+    from scenarios.builtin import robust_route_exists
+
+    assert robust_route_exists([[0, 20], [15, 20], [0, 15]])
+    assert not robust_route_exists([[0, 20], [15, 20], [15, 15], [0, 0]])  # two columns without flat
+    assert not robust_route_exists([[20, 20], [0, 0]])  # a column of red only
+
+
 def test_stairs_geometry():
     s = sc.stairs()
     steps = sorted((x for x in s.surfaces if x.kind == "step"), key=lambda x: x.top_center[0])
