@@ -38,6 +38,10 @@ class RankingWeights:
             middle (0.3: a foot at the riser puts the knee into the next step).
         reach_slack: slack on ``max_foot_distance`` of the pre-filter on unprojected
             database positions, m (0.10).
+        min_foot_gap: a foot never lands closer than this (horizontally, centre to centre)
+            to another foot, m (0.15: the soles are 0.14 m wide; closer, the legs collide).
+        turn: a key pose whose heading differs from the held feet's by more than this,
+            rad (0.05), is a turn: the foot on the side of the turn moves first.
         behind: a held foot whose contact is less than this ahead of the key pose moves
             first, m (0.05).
         hand_behind: a held hand less than this ahead of the key pose is regrasped, m (0.10).
@@ -55,6 +59,8 @@ class RankingWeights:
     narrow_depth: float = 0.36
     narrow_weight: float = 0.3
     reach_slack: float = 0.10
+    min_foot_gap: float = 0.15
+    turn: float = 0.05
     behind: float = 0.05
     hand_behind: float = 0.10
     hand_reach: float = 0.65
@@ -111,8 +117,9 @@ def candidate_scores(
         off = np.abs((positions[narrow] - centres[narrow]) @ h)
         score[narrow] -= w.narrow_weight * off / (depth[narrow] / 2)
         if len(feet):
-            gap = np.max([np.linalg.norm((positions - f)[:, :2], axis=1) for f in feet], axis=0)
-            score[gap > max_foot_distance + w.reach_slack] = -np.inf
+            gaps = np.array([np.linalg.norm((positions - f)[:, :2], axis=1) for f in feet])
+            score[gaps.max(axis=0) > max_foot_distance + w.reach_slack] = -np.inf
+            score[gaps.min(axis=0) < w.min_foot_gap] = -np.inf
     return score
 
 
@@ -147,6 +154,7 @@ def move_order(
     last: str | None,
     hand_policy: str,
     weights: RankingWeights,
+    feet_yaw: float | None = None,
 ) -> list[Move]:
     """The moves to try at a key pose, in order.
 
@@ -161,14 +169,20 @@ def move_order(
     Args:
         limbs: the limbs the planner may move (ties keep this order). kinds: limb -> "foot"
             or "hand". held: limb -> contact position (m) of the limbs in contact.
+        feet_yaw: the key pose's heading minus the held feet's mean heading, rad (None:
+            not known): beyond ``weights.turn``, the foot on the side of the turn first.
     """
     if hand_policy not in HAND_POLICIES:
         raise ValueError(f"hand_policy must be one of {HAND_POLICIES}, got {hand_policy!r}")
-    h, _ = heading(yaw)
+    h, left = heading(yaw)
     rank = {x: i for i, x in enumerate(limbs)}
     ahead = {x: float((held[x] - pose) @ h) for x in limbs if x in held}
     by_ahead = sorted(ahead, key=lambda x: (ahead[x], rank[x]))
     feet_behind = [x for x in by_ahead if kinds[x] == "foot" and ahead[x] < weights.behind]
+    if feet_yaw is not None and abs(feet_yaw) > weights.turn and len(feet_behind) > 1:
+        # turning: the foot on the side of the turn first (it opens, the other closes)
+        side = {x: float((held[x] - pose) @ left) * np.sign(feet_yaw) for x in feet_behind}
+        feet_behind.sort(key=lambda x: (-side[x], rank[x]))
     hands_behind = [
         x
         for x in by_ahead

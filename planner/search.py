@@ -18,10 +18,11 @@ from collections.abc import Callable
 
 import numpy as np
 
-from .moves import Deadline, Moves, Rejections
+from .moves import Deadline, Moves, Rejections, frame_yaw, mean_yaw
 from .options import PlannerOptions
 from .plan import State
 from .ranking import move_order
+from .root_path import wrap_angle
 
 log = logging.getLogger("planner")
 
@@ -73,6 +74,8 @@ class Search:
         self.key_poses += 1
         sink = self._record(k)
         held = {x: c.position for x, c in contacts.items()}
+        feet = [frame_yaw(c.rotation) for x, c in contacts.items() if self.kinds.get(x) == "foot"]
+        turn = wrap_angle(yaw - mean_yaw(feet)) if feet else None
         last = prefix[-1].moving if prefix else None
         order = move_order(
             self.limbs,
@@ -83,6 +86,7 @@ class Search:
             last=last,
             hand_policy=self.options.hand_policy,
             weights=self.options.weights,
+            feet_yaw=turn,
         )
         for move in order:
             hand = self.kinds[move.limb] == "hand"
