@@ -106,13 +106,31 @@ def test_a_hand_left_behind_is_regrasped_else_released_first():
     assert "grasp left_arm" in names and "grasp right_arm" not in names
 
 
+ROOT = np.array([0.0, 0.0, 0.9])  # a key pose: the root 0.9 m above the floor
+
+
 def test_a_hand_ahead_is_kept_and_released_only_as_the_last_resort():
     h = held(left_leg=[-0.3, 0.1, 0], right_leg=[0.1, -0.1, 0], right_arm=[0.3, -0.3, 0.8])
-    order = move_order(LIMBS, KINDS, h, np.zeros(3), 0.0, last=None, hand_policy="needed", weights=W)
+    order = move_order(LIMBS, KINDS, h, ROOT, 0.0, last=None, hand_policy="needed", weights=W)
     names = [f"{m.kind} {m.limb}" for m in order]
     assert names[0] == "step left_leg" and names[-1] == "release right_arm"
-    never = move_order(LIMBS, KINDS, h, np.zeros(3), 0.0, last=None, hand_policy="never", weights=W)
+    never = move_order(LIMBS, KINDS, h, ROOT, 0.0, last=None, hand_policy="never", weights=W)
     assert [f"{m.kind} {m.limb}" for m in never] == ["step left_leg", "step right_leg", "release right_arm"]
+    # the same hand beyond the arm's reach of the key pose is moved first
+    far = move_order(LIMBS, KINDS, h, ROOT - [0.0, 0.6, 0.0], 0.0, last=None, hand_policy="needed", weights=W)
+    assert [f"{m.kind} {m.limb}" for m in far][:2] == ["step right_arm", "release right_arm"]
+
+
+def test_in_a_turn_the_foot_on_its_side_moves_first():
+    h = held(left_leg=[0.0, 0.085, 0], right_leg=[0.0, -0.085, 0])
+    for turn, first in ((0.3, "left_leg"), (-0.3, "right_leg")):
+        order = move_order(LIMBS, KINDS, h, np.zeros(3), 0.0, last=None, hand_policy="never", weights=W, feet_yaw=turn)
+        assert order[0].limb == first
+
+
+def test_a_foot_never_lands_on_another():
+    s = scores([[0.05, 0.0, 0.0], [0.1, 0.2, 0.0]], feet=[[0.0, 0.05, 0.0]])
+    assert s[0] == -np.inf and np.isfinite(s[1])
 
 
 def test_an_unknown_policy_is_refused():
