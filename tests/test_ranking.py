@@ -117,7 +117,7 @@ def test_a_hand_ahead_is_kept_and_released_only_as_the_last_resort():
     never = move_order(LIMBS, KINDS, h, ROOT, 0.0, last=None, hand_policy="never", weights=W)
     assert [f"{m.kind} {m.limb}" for m in never] == ["step left_leg", "step right_leg", "release right_arm"]
     # the same hand beyond the arm's reach of the key pose is moved first
-    far = move_order(LIMBS, KINDS, h, ROOT - [0.0, 0.6, 0.0], 0.0, last=None, hand_policy="needed", weights=W)
+    far = move_order(LIMBS, KINDS, h, ROOT + [0.0, 0.6, 0.0], 0.0, last=None, hand_policy="needed", weights=W)
     assert [f"{m.kind} {m.limb}" for m in far][:2] == ["step right_arm", "release right_arm"]
 
 
