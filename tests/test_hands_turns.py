@@ -176,3 +176,36 @@ def test_no_null_moves(robot):
                     replaced += 1
                     assert np.linalg.norm(old.position - new.position) >= 0.02 - 1e-9
         assert replaced > 0
+
+
+def test_a_hand_costs_robustness_under_the_per_point_error_model(robot):
+    """Every contact point must carry e_max kappa (the paper's model), so a hand on the rail
+    lowers the best robustness of a stairs stance (LP, best CoM on a grid): with the soles on
+    step 1 and the hand on the rail about 37 -> 8 N for one sole, 19 -> 7 N for two. At the
+    stairs' e_max (5 N) the hand stances exist; at 10 N (the first choice) none does."""
+    s = sc.stairs()
+
+    def patch(surface, point, limb):
+        p, n = surface.closest_point(np.asarray(point, float))
+        F = oriented_frame(n, 0.0)
+        return robot.limbs[limb].contact_points @ F.T + p, np.tile(n, (4, 1)), np.tile(F[:, 0], (4, 1)), surface.mu
+
+    def best(parts):
+        cs = eq.ContactSet(
+            np.vstack([p[0] for p in parts]),
+            np.vstack([p[1] for p in parts]),
+            np.concatenate([np.full(4, p[3]) for p in parts]),
+            tangents=np.vstack([p[2] for p in parts]),
+        )
+        test = eq.make_test("lp", cs, mass=robot.mass, generators=int(s.parameters["generators"]))
+        grid = np.linspace(0.4, 1.1, 22), np.linspace(-1.1, -0.4, 22)
+        return max(test.robustness(np.array([x, y, 1.0])) for x in grid[0] for y in grid[1])
+
+    left = patch(s.surface("step_1"), [0.70, -0.6, 1.0], "left_leg")
+    right = patch(s.surface("step_1"), [0.70, -0.8, 1.0], "right_leg")
+    hand = patch(s.surface("handrail"), [0.85, -1.2, 1.2], "right_arm")
+    one, one_hand = best([right]), best([right, hand])
+    two, two_hand = best([left, right]), best([left, right, hand])
+    assert one_hand < one / 3 and two_hand < two / 2, (one, one_hand, two, two_hand)
+    e_max = float(s.parameters["e_max"])
+    assert min(one_hand, two_hand) > e_max and max(one_hand, two_hand) < 10.0
