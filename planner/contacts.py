@@ -23,26 +23,48 @@ def oriented_frame(normal: np.ndarray, heading: float) -> np.ndarray:
     return np.column_stack([x, np.cross(normal, x), normal])
 
 
+def _patch_extent(robot: Humanoid, limb: str, surface: Surface, frame: np.ndarray) -> np.ndarray:
+    """Half-extent (2,) of the limb's contact patch along the surface's face axes, m."""
+    L = robot.limbs[limb]
+    if L.kind == "foot":
+        return np.abs((L.contact_points @ frame.T) @ surface.rotation)[:, :2].max(axis=0)
+    # a hand may turn about the normal: keep its whole patch in, whatever the turn
+    return np.full(2, np.linalg.norm(L.contact_points, axis=1).max())
+
+
+def _clip_to_face(surface: Surface, points: np.ndarray, extent: np.ndarray) -> np.ndarray:
+    """(n, 3) points of the top face nearest ``points`` (n, 3), ``extent`` inside its edges."""
+    R = surface.rotation
+    local = (np.asarray(points, float) - surface.top_center) @ R
+    half = np.maximum(np.asarray(surface.size[:2]) / 2 - extent - 1e-3, 0.0)
+    local[:, :2] = np.clip(local[:, :2], -half, half)
+    local[:, 2] = 0.0
+    return local @ R.T + surface.top_center
+
+
 def project(robot: Humanoid, limb: str, surface: Surface, point: np.ndarray, heading: float) -> tuple[Target, Contact]:
     """Target and contact of ``limb`` on ``surface`` nearest ``point``, whole patch on the face."""
     L = robot.limbs[limb]
-    R = surface.rotation
-    p, n = surface.closest_point(point)
+    n = surface.normal
     frame = oriented_frame(n, heading)
-    # keep the contact patch inside the face: shrink the allowed area by the patch's extent
-    local = R.T @ (p - surface.top_center)
-    if L.kind == "foot":
-        extent = np.abs((L.contact_points @ frame.T) @ R)[:, :2].max(axis=0)
-    else:  # a hand may turn about the normal: keep its whole patch in, whatever the turn
-        extent = np.full(2, np.linalg.norm(L.contact_points, axis=1).max())
-    half = np.maximum(np.asarray(surface.size[:2]) / 2 - extent - 1e-3, 0.0)
-    local[:2] = np.clip(local[:2], -half, half)
-    p = surface.top_center + R @ np.array([local[0], local[1], 0.0])
-    if L.kind == "foot":
-        target = Target(position=p, rotation=frame)
-    else:
-        target = Target(position=p, normal=n)
+    p = _clip_to_face(surface, np.asarray(point, float)[None], _patch_extent(robot, limb, surface, frame))[0]
+    target = Target(position=p, rotation=frame) if L.kind == "foot" else Target(position=p, normal=n)
     return target, Contact(surface.label, p, frame, surface.mu, L.contact_points @ frame.T + p)
+
+
+def project_positions(robot: Humanoid, limb: str, surfaces, points: np.ndarray, heading: float) -> np.ndarray:
+    """The target positions (n, 3) :func:`project` gives for ``points`` (n, 3) on their
+    ``surfaces`` (n), vectorised per surface (the patch extent is one per surface)."""
+    points = np.asarray(points, float)
+    out = np.empty_like(points)
+    groups: dict[int, list[int]] = {}
+    for i, sf in enumerate(surfaces):
+        groups.setdefault(id(sf), []).append(i)
+    for idx in groups.values():
+        sf = surfaces[idx[0]]
+        extent = _patch_extent(robot, limb, sf, oriented_frame(sf.normal, heading))
+        out[idx] = _clip_to_face(sf, points[idx], extent)
+    return out
 
 
 def contact_of(robot: Humanoid, limb: str, q: np.ndarray, surface: Surface) -> Contact:

@@ -11,9 +11,9 @@ heading), checked for collisions (each effector excluded against its own surface
 tested for (robust) equilibrium, with a static and a kinematic look-ahead (the next
 foot can still be lifted). Failures are counted by reason in ``counts``.
 
-Strict robust mode: a placement whose stance fails the test at e_max is rejected (its
-``lp`` robustness is remembered in the key pose's :class:`Rejections`: a failure names
-it); with
+Strict robust mode: a placement whose stance fails the test at e_max is rejected (it is
+remembered in the key pose's :class:`Rejections`: a failure names the best robustness
+among them); with
 ``PlannerOptions.accept_non_robust`` the most robust nominally stable ones are offered
 last, flagged ``robust = False``.
 """
@@ -30,11 +30,12 @@ import pinocchio as pin
 import equilibrium as eq
 from robots import CollisionChecker, Humanoid, IKOptions, Target, solve_ik
 
-from .contacts import contact_of, on_surface, project
+from .contacts import contact_of, on_surface, project, project_positions
 from .limb_db import LimbDatabase
 from .options import PlannerOptions
 from .plan import Contact, State
 from .ranking import candidate_order, candidate_scores
+from .ranking import heading as _heading
 from .stability import Stability
 from .stance import stance_key
 from .timing import Timers
@@ -52,6 +53,11 @@ def yaw_rotation(yaw: float) -> np.ndarray:
     """Rotation by ``yaw`` (rad) about the world z axis."""
     c, s = np.cos(yaw), np.sin(yaw)
     return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+
+
+def heading_of(yaw: float) -> np.ndarray:
+    """Unit vector (3,) along the heading ``yaw``."""
+    return _heading(yaw)[0]
 
 
 def frame_yaw(R: np.ndarray) -> float:
@@ -85,13 +91,19 @@ class Deadline:
 
 
 class Rejections(Counter):
-    """Why candidates were rejected at one key pose (reason -> count), and ``best``: the
-    largest ``lp`` robustness (N) of a nominally stable stance that failed at e_max."""
+    """Why candidates were rejected at one key pose (reason -> count), and the stances that
+    failed the test at e_max (their robustness is computed only when asked: :meth:`best`)."""
 
-    best: float | None = None
+    def __init__(self) -> None:
+        super().__init__()
+        self.failed: list[tuple[dict, np.ndarray]] = []
 
-    def note_robustness(self, value: float) -> None:
-        self.best = value if self.best is None else max(self.best, value)
+    def best(self, stability: Stability) -> float | None:
+        """The largest ``lp`` robustness (N) of a nominally stable stance that failed at
+        e_max here, or None when none was nominally stable."""
+        values = [stability.robustness(c, com) for c, com in self.failed]
+        values = [v for v in values if v >= 0]
+        return max(values) if values else None
 
 
 class Moves:
@@ -290,30 +302,40 @@ class Moves:
                 max_foot_distance=opts.max_foot_distance,
                 weights=opts.weights,
             )
+            if must_advance:  # cheap pre-filter on the unprojected positions, as for the reach
+                slack = opts.weights.reach_slack
+                scores[(cands.position - old.position) @ heading_of(yaw) < opts.weights.forward_step - slack] = -np.inf
             order = candidate_order(scores)
         com_xy = self.robot.com(q)[:2]
-        ahead = np.array([np.cos(yaw), np.sin(yaw), 0.0])
-        second, fallback, offered, tried = [], [], [], []
+        ahead = heading_of(yaw)
+        second, fallback, offered = [], [], []
         attempts = 0
         budget = opts.candidates if foot else opts.hand_candidates
-        for j in order:
+        # the projected targets, vectorised, and the checks that need no IK on all of them
+        targets = project_positions(self.robot, limb, [cands.surface[j] for j in order], cands.position[order], yaw)
+        reject = np.full(len(order), "", dtype=object)
+        if old is not None:
+            same = np.array([cands.surface[j].label == old.surface for j in order], dtype=bool)
+            null = same & (np.linalg.norm(targets - old.position, axis=1) < opts.min_replace_distance)
+            reject[null] = "place_null_move"
+            if must_advance:
+                slow = (targets - old.position) @ ahead < opts.weights.forward_step
+                reject[slow & (reject == "")] = "place_no_progress"
+        if foot and feet:
+            far = np.max([np.linalg.norm((targets - f)[:, :2], axis=1) for f in feet], axis=0) > opts.max_foot_distance
+            reject[far & (reject == "")] = "place_too_far"
+        tried = np.empty((0, 3))
+        for i, j in enumerate(order):
             if attempts >= budget or self.deadline.out_of_time:
                 break
+            if len(tried) and np.min(np.linalg.norm(tried - targets[i], axis=1)) < DISTINCT:
+                continue
+            if reject[i]:
+                self.reject(reject[i], sink)
+                continue
             surface = cands.surface[j]
             target, _ = project(self.robot, limb, surface, cands.position[j], yaw)
-            if any(np.linalg.norm(target.position - t) < DISTINCT for t in tried):
-                continue
-            if old is not None and old.surface == surface.label:
-                if np.linalg.norm(target.position - old.position) < opts.min_replace_distance:
-                    self.reject("place_null_move", sink)
-                    continue
-            if must_advance and (target.position - old.position) @ ahead < opts.weights.forward_step:
-                self.reject("place_no_progress", sink)
-                continue
-            if foot and any(np.linalg.norm((target.position - f)[:2]) > opts.max_foot_distance for f in feet):
-                self.reject("place_too_far", sink)
-                continue
-            tried.append(target.position)
+            tried = np.vstack([tried, target.position])
             attempts += 1
             self.counts["candidates"] += 1
             found = self._place_one(limb, q, remaining, surface, target, cands.index[j], com_xy, pose, yaw, sink)
@@ -326,7 +348,9 @@ class Moves:
             elif status == "second":
                 second.append((q_new, contacts))
             elif status == "not_robust":
-                fallback.append((self.stability.robustness(contacts, self.robot.com(q_new)), q_new, contacts))
+                rob = self.stability.robustness(contacts, self.robot.com(q_new))
+                if rob >= 0:  # nominally stable
+                    fallback.append((rob, q_new, contacts))
         for q_s, contacts_s in second:
             if self._new(offered, contacts_s[limb]):
                 yield q_s, contacts_s, True
@@ -368,11 +392,8 @@ class Moves:
         q_ok = r.q if self.stable(contacts, com) else self.recentre(r.q, contacts)
         if q_ok is None:
             self.reject("place_not_robust" if self.stability.e_max > 0 else "place_unstable", sink)
-            rob = self.stability.robustness(contacts, com)
-            if rob >= 0:
-                sink.note_robustness(rob)
-                return "not_robust", r.q, contacts
-            return None
+            sink.failed.append((contacts, com))
+            return ("not_robust", r.q, contacts) if self.options.accept_non_robust else None
         if not self.supportable(contacts, limb, pose, yaw):
             self.reject("place_dead_end", sink)
             return None

@@ -32,7 +32,7 @@ class PlannerOptions:
         goal_tolerance: the plan succeeds when both feet are within this of the goal's xy, m (0.35).
         max_foot_distance: largest horizontal distance between two feet contacts, m (0.45).
         search_budget: contact changes explored (depth-first with backtracking) before the
-            search gives up (default 80).
+            search gives up (default 300; the time budget is the one that usually binds).
         time_budget: wall-clock seconds of contact search before it gives up and reports
             why (default 25: a failure is explained within 30 s).
         limbs: the limbs the planner may move.
@@ -68,7 +68,7 @@ class PlannerOptions:
     max_key_pose_attempts: int = 6
     goal_tolerance: float = 0.35
     max_foot_distance: float = 0.45
-    search_budget: int = 80
+    search_budget: int = 300
     time_budget: float = 25.0
     limbs: tuple[str, ...] = ("left_leg", "right_leg", "left_arm", "right_arm")
     hand_policy: str = "needed"

@@ -40,6 +40,9 @@ class RankingWeights:
             database positions, m (0.10).
         min_foot_gap: a foot never lands closer than this (horizontally, centre to centre)
             to another foot, m (0.15: the soles are 0.14 m wide; closer, the legs collide).
+        cross_margin: a foot never lands beyond another foot on that foot's side: its
+            offset from it, towards its own side (the sign of its nominal lateral offset),
+            is at least this, m (0.0: tandem allowed, crossed legs not).
         turn: a key pose whose heading differs from the held feet's by more than this,
             rad (0.05), is a turn: the foot on the side of the turn moves first.
         behind: a held foot whose contact is less than this ahead of the key pose moves
@@ -60,6 +63,7 @@ class RankingWeights:
     narrow_weight: float = 0.3
     reach_slack: float = 0.10
     min_foot_gap: float = 0.15
+    cross_margin: float = 0.0
     turn: float = 0.05
     behind: float = 0.05
     hand_behind: float = 0.10
@@ -120,6 +124,10 @@ def candidate_scores(
             gaps = np.array([np.linalg.norm((positions - f)[:, :2], axis=1) for f in feet])
             score[gaps.max(axis=0) > max_foot_distance + w.reach_slack] = -np.inf
             score[gaps.min(axis=0) < w.min_foot_gap] = -np.inf
+            if lateral != 0:  # no crossed legs: stay on this foot's side of the others
+                own = np.sign(lateral) * side
+                beyond = np.min([(positions - f) @ own for f in feet], axis=0) < w.cross_margin
+                score[beyond] = -np.inf
     return score
 
 

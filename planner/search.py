@@ -135,7 +135,7 @@ class Search:
                 if hand and alternatives >= HAND_ALTERNATIVES:
                     break
         self.key_pose_seconds.append(time.perf_counter() - t_pose)
-        if skipped < 2 and not hands_moved:  # no move here: try the next key pose from the same state
+        if skipped < 2:  # no move here (or none after a hand move): the next key pose from this state
             return self._search(q, contacts, k + 1, skipped + 1, prefix, frozenset())
         return None
 

@@ -58,7 +58,8 @@ def _failure_reason(search: Search, stability: Stability, why: str, n_states: in
     rej = search.rejections.get(k)
     parts = [f"goal not reached: {why}; deepest branch {n_states} states, blocked at key pose {k + 1}"]
     if stability.e_max > 0 and rej is not None and rej.get("place_not_robust"):
-        best = f"best {rej.best:.1f} N" if rej.best is not None else "none nominally stable"
+        value = rej.best(stability)
+        best = f"best {value:.1f} N" if value is not None else "none nominally stable"
         parts.append(f"no stance at key pose {k + 1} reaches e_max {stability.e_max:g} N: {best}")
     if rej:
         parts.append("rejected there: " + ", ".join(f"{r} {n}" for r, n in sorted(rej.items(), key=lambda t: -t[1])))

@@ -69,6 +69,11 @@ class IKOptions:
                 raise ValueError(f"{name} must be a finite number > 0, got {v!r}")
 
 
+def _is_rotation(R: np.ndarray) -> bool:
+    """A finite (3, 3) matrix with R^T R = I (to 1e-6) and det > 0."""
+    return bool(np.all(np.isfinite(R)) and np.abs(R.T @ R - np.eye(3)).max() <= 1e-6 and np.linalg.det(R) > 0)
+
+
 @dataclass(frozen=True)
 class Target:
     """Where a limb's contact frame must go: a pose (feet) or a position and normal (hands).
@@ -92,7 +97,7 @@ class Target:
             raise ValueError("a Target needs exactly one of rotation (pose) or normal (position + normal)")
         if self.rotation is not None:
             R = np.asarray(self.rotation, float)
-            if R.shape != (3, 3) or not np.allclose(R.T @ R, np.eye(3), atol=1e-6) or np.linalg.det(R) < 0:
+            if R.shape != (3, 3) or not _is_rotation(R):
                 raise ValueError("rotation must be a (3, 3) rotation matrix")
             object.__setattr__(self, "rotation", R)
         if self.normal is not None:
@@ -218,7 +223,7 @@ def solve_ik(
         if not opts.move_root:
             raise ValueError("root_rotation needs options.move_root")
         R = np.asarray(root_rotation, float)
-        if R.shape != (3, 3) or not np.allclose(R.T @ R, np.eye(3), atol=1e-6) or np.linalg.det(R) < 0:
+        if R.shape != (3, 3) or not _is_rotation(R):
             raise ValueError("root_rotation must be a (3, 3) rotation matrix")
         root_rotation = R
     elif opts.move_root:

@@ -86,12 +86,13 @@ def test_strict_mode_rejects_and_remembers_the_best_robustness(robot):
     sink = Rejections()
     assert list(moves.steps("left_leg", "step", q, contacts, pose, 0.0, sink)) == []
     assert sink["place_not_robust"] > 0 and sink["lift_failed"] == 0
-    assert 0.0 < sink.best < 25.0
+    best = sink.best(moves.stability)
+    assert 0.0 < best < 25.0
     lenient = planner.PlannerOptions(db_samples=3000, candidates=15, accept_non_robust=True)
     moves = make_moves(robot, lenient, e_max=25.0)
     lift, place = next(moves.steps("left_leg", "step", q, contacts, pose, 0.0, Rejections()))
     assert lift.robust and lift.robustness >= 25.0
-    assert not place.robust and 0.0 <= place.robustness <= sink.best + 1e-9
+    assert not place.robust and 0.0 <= place.robustness <= best + 1e-9
 
 
 def test_a_spent_time_budget_stops_the_candidates(robot):
