@@ -96,12 +96,18 @@ class Rejections(Counter):
 
     def __init__(self) -> None:
         super().__init__()
-        self.failed: list[tuple[dict, np.ndarray]] = []
+        #: failed stances, one per contact set to 0.1 mm (backtracking revisits a key pose
+        #: and meets the same candidates again, a few micrometres apart)
+        self.failed: dict[bytes, tuple[dict, np.ndarray]] = {}
+
+    def note_failed(self, contacts: dict, com: np.ndarray) -> None:
+        key = b"".join(k.encode() + np.round(contacts[k].points, 4).tobytes() for k in sorted(contacts))
+        self.failed.setdefault(key, (contacts, com))
 
     def best(self, stability: Stability) -> float | None:
         """The largest ``lp`` robustness (N) of a nominally stable stance that failed at
         e_max here, or None when none was nominally stable."""
-        values = [stability.robustness(c, com) for c, com in self.failed]
+        values = [stability.robustness(c, com) for c, com in self.failed.values()]
         values = [v for v in values if v >= 0]
         return max(values) if values else None
 
@@ -392,7 +398,7 @@ class Moves:
         q_ok = r.q if self.stable(contacts, com) else self.recentre(r.q, contacts)
         if q_ok is None:
             self.reject("place_not_robust" if self.stability.e_max > 0 else "place_unstable", sink)
-            sink.failed.append((contacts, com))
+            sink.note_failed(contacts, com)
             return ("not_robust", r.q, contacts) if self.options.accept_non_robust else None
         if not self.supportable(contacts, limb, pose, yaw):
             self.reject("place_dead_end", sink)
