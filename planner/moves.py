@@ -340,8 +340,10 @@ class Moves:
                 self.reject(reject[i], sink)
                 continue
             surface = cands.surface[j]
-            target, _ = project(self.robot, limb, surface, cands.position[j], yaw)
+            target, planned = project(self.robot, limb, surface, cands.position[j], yaw)
             tried = np.vstack([tried, target.position])
+            if foot and not self._feasible_stance({**remaining, limb: planned}, limb, pose, yaw, sink):
+                continue  # no IK for a stance that cannot pass at any CoM
             attempts += 1
             self.counts["candidates"] += 1
             found = self._place_one(limb, q, remaining, surface, target, cands.index[j], com_xy, pose, yaw, sink)
@@ -367,6 +369,18 @@ class Moves:
                 self.reject("place_dead_end", sink)
             elif self._new(offered, contacts_f[limb]):
                 yield q_f, contacts_f, False
+
+    def _feasible_stance(self, contacts: dict[str, Contact], limb: str, pose, yaw, sink: Rejections) -> bool:
+        """Before any IK, on the planned contact (a foot's target is its whole pose, so the
+        IK's contact is this one to 1e-5 m): the stance has a (robust) section, and keeps
+        one without the next foot (the static look-ahead)."""
+        if len(self.section(contacts)) == 0:
+            self.reject("place_no_section", sink)
+            return False
+        if not self.supportable(contacts, limb, pose, yaw):
+            self.reject("place_dead_end", sink)
+            return False
+        return True
 
     def _place_one(self, limb, q, remaining, surface, target, sample, com_xy, pose, yaw, sink):
         """One candidate made exact and checked: ("ok" | "second" | "not_robust", q, contacts)

@@ -26,6 +26,9 @@ from .root_path import wrap_angle
 
 log = logging.getLogger("planner")
 
+#: the share of the time budget given to the first pass (the ranking's lead foot)
+LEAD_PASS = 0.5
+
 #: a hand move (grasp, regrasp, release) offers this many alternatives for backtracking:
 #: a hand elsewhere on the same rail rarely changes what the feet can do
 HAND_ALTERNATIVES = 1
@@ -56,10 +59,29 @@ class Search:
         self.backtracks = 0
         self.key_poses = 0
         self._t0 = time.monotonic()
+        self._pass_end = float("inf")
+        self._swap_lead = False
 
     def run(self, q: np.ndarray, contacts: dict) -> list[State] | None:
-        """The states after the start state up to the goal, or None."""
+        """The states after the start state up to the goal, or None.
+
+        Two passes: the first with the ranking's lead foot, for half the time budget; then,
+        when it failed, one with the other foot first. Which foot reaches a block first
+        is fixed at the start of a walk and undone by backtracking only after every
+        alternative of every later step: restarting on the other foot is the cheap way to
+        try the other parity.
+        """
+        self._pass_end = self.deadline.start + LEAD_PASS * self.deadline.seconds
+        rest = self._search(q, contacts, 0, 0, (), frozenset())
+        if rest is not None or self.deadline.exhausted:
+            return rest
+        log.info("  no plan with the first lead foot; again with the other one")
+        self._pass_end = float("inf")
+        self._swap_lead = True
         return self._search(q, contacts, 0, 0, (), frozenset())
+
+    def _stop(self) -> bool:
+        return self.deadline.exhausted or time.monotonic() > self._pass_end
 
     def _record(self, k: int) -> Rejections:
         return self.rejections.setdefault(k, Rejections())
@@ -67,7 +89,7 @@ class Search:
     def _search(self, q, contacts, k: int, skipped: int, prefix: tuple, hands_moved: frozenset) -> list | None:
         if k >= self.n_poses and self.at_goal(contacts):
             return []
-        if k >= len(self.schedule) or self.deadline.exhausted:
+        if k >= len(self.schedule) or self._stop():
             return None
         pose, yaw = self.schedule[k]
         t_pose = time.perf_counter()
@@ -88,6 +110,11 @@ class Search:
             weights=self.options.weights,
             feet_yaw=turn,
         )
+        if self._swap_lead and not prefix:  # the other foot leads
+            feet_first = [m for m in order if m.kind == "step" and self.kinds[m.limb] == "foot"]
+            if len(feet_first) >= 2:
+                i, j = order.index(feet_first[0]), order.index(feet_first[1])
+                order[i], order[j] = order[j], order[i]
         for move in order:
             hand = self.kinds[move.limb] == "hand"
             if hand and move.limb in hands_moved:
@@ -120,7 +147,7 @@ class Search:
                     rest = self._search(end.q, end.contacts, k + 1, 0, branch, frozenset())
                 if rest is not None:
                     return new_states + rest
-                if self.deadline.exhausted:
+                if self._stop():
                     return None
                 self.backtracks += 1
                 log.info(
