@@ -312,7 +312,8 @@ class Moves:
                 slack = opts.weights.reach_slack
                 scores[(cands.position - old.position) @ heading_of(yaw) < opts.weights.forward_step - slack] = -np.inf
             order = candidate_order(scores)
-        com_xy = self.robot.com(q)[:2]
+        com = self.robot.com(q)
+        com_xy = com[:2]
         ahead = heading_of(yaw)
         second, fallback, offered = [], [], []
         attempts = 0
@@ -342,7 +343,8 @@ class Moves:
             surface = cands.surface[j]
             target, planned = project(self.robot, limb, surface, cands.position[j], yaw)
             tried = np.vstack([tried, target.position])
-            if foot and not self._feasible_stance({**remaining, limb: planned}, limb, pose, yaw, sink):
+            strict = not opts.accept_non_robust  # (lenient: a stance without a robust section may serve)
+            if foot and strict and not self._feasible_stance({**remaining, limb: planned}, limb, pose, yaw, sink, com):
                 continue  # no IK for a stance that cannot pass at any CoM
             attempts += 1
             self.counts["candidates"] += 1
@@ -370,12 +372,14 @@ class Moves:
             elif self._new(offered, contacts_f[limb]):
                 yield q_f, contacts_f, False
 
-    def _feasible_stance(self, contacts: dict[str, Contact], limb: str, pose, yaw, sink: Rejections) -> bool:
+    def _feasible_stance(self, contacts: dict[str, Contact], limb: str, pose, yaw, sink: Rejections, com) -> bool:
         """Before any IK, on the planned contact (a foot's target is its whole pose, so the
         IK's contact is this one to 1e-5 m): the stance has a (robust) section, and keeps
-        one without the next foot (the static look-ahead)."""
+        one without the next foot (the static look-ahead). A stance without a section is
+        remembered as failed at the current CoM ``com`` (for the failure report)."""
         if len(self.section(contacts)) == 0:
             self.reject("place_no_section", sink)
+            sink.note_failed(contacts, com)
             return False
         if not self.supportable(contacts, limb, pose, yaw):
             self.reject("place_dead_end", sink)

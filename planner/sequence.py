@@ -57,7 +57,7 @@ def _failure_reason(search: Search, stability: Stability, why: str, n_states: in
     k = search.blocking_pose()
     rej = search.rejections.get(k)
     parts = [f"goal not reached: {why}; deepest branch {n_states} states, blocked at key pose {k + 1}"]
-    if stability.e_max > 0 and rej is not None and rej.get("place_not_robust"):
+    if stability.e_max > 0 and rej is not None and rej.failed:
         value = rej.best(stability)
         best = f"best {value:.1f} N" if value is not None else "none nominally stable"
         parts.append(f"no stance at key pose {k + 1} reaches e_max {stability.e_max:g} N: {best}")

@@ -79,13 +79,14 @@ def test_no_limb_is_placed_again_where_it_was_lifted(robot):
 def test_strict_mode_rejects_and_remembers_the_best_robustness(robot):
     """At 25 N one sole passes (about 37 N at its centre) and two soles do not (the paper's
     per-point model: every point must carry e_max kappa): the lift is made, every placement
-    is rejected with its robustness; accept_non_robust offers the best of them, flagged."""
+    is rejected, before any IK (no robust section), and remembered with its robustness;
+    accept_non_robust offers the best placements, flagged."""
     pose = np.array([0.15, 0.0, 0.9265])
     q, contacts = standing(robot)
     moves = make_moves(robot, e_max=25.0)
     sink = Rejections()
     assert list(moves.steps("left_leg", "step", q, contacts, pose, 0.0, sink)) == []
-    assert sink["place_not_robust"] > 0 and sink["lift_failed"] == 0
+    assert sink["place_no_section"] > 0 and sink["lift_failed"] == 0 and moves.counts["candidates"] == 0
     best = sink.best(moves.stability)
     assert 0.0 < best < 25.0
     lenient = planner.PlannerOptions(db_samples=3000, candidates=15, accept_non_robust=True)
