@@ -67,11 +67,27 @@ def project_positions(robot: Humanoid, limb: str, surfaces, points: np.ndarray, 
     return out
 
 
+#: A contact frame whose z axis is within this of its surface's normal (rad) is snapped to it.
+SNAP_ANGLE = np.deg2rad(1.0)
+
+
 def contact_of(robot: Humanoid, limb: str, q: np.ndarray, surface: Surface) -> Contact:
-    """The contact realised by ``limb`` at configuration ``q`` on ``surface``."""
+    """The contact realised by ``limb`` at configuration ``q`` on ``surface``.
+
+    The frame is the limb's by forward kinematics, turned (by the IK's residual, about
+    1e-10 rad) so that its z axis is the surface's normal exactly: the environment's normal
+    is the contact's (as ``planner check`` tests it), and the equilibrium problem then has
+    exact axes instead of round-off tilts (a 1e-10 tilt of one sole defeated the section's
+    certificates, ``tests/data/uncertified_section.json``).
+    """
     M = robot.frame_placement(limb, q)
     R = np.array(M.rotation)
     p = np.array(M.translation)
+    n = surface.normal
+    if np.arccos(np.clip(R[:, 2] @ n, -1.0, 1.0)) <= SNAP_ANGLE:
+        x = R[:, 0] - (R[:, 0] @ n) * n
+        x /= np.linalg.norm(x)
+        R = np.column_stack([x, np.cross(n, x), n])
     return Contact(surface.label, p, R, surface.mu, robot.limbs[limb].contact_points @ R.T + p)
 
 

@@ -143,6 +143,7 @@ def _plan(scenario, robot, method, e_max, seed, options, tests) -> Plan:
             "counts": dict(extra.get("counts", {})),
             "equilibrium_tests": stability.tests,
             "contact_sets": stability.stances,
+            "uncertified_sections": stability.uncertified,
             "key_pose_seconds": list(extra.get("key_pose_seconds", [])),
             "non_robust_states": sum(not s.robust for s in states),
         }

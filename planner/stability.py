@@ -45,6 +45,11 @@ class Stability:
         return len(self._stances)
 
     @property
+    def uncertified(self) -> int:
+        """Contact sets whose section no method could certify (rejected by the planner)."""
+        return sum(s.uncertified for s in self._stances.values())
+
+    @property
     def region_fallbacks(self) -> int:
         return sum(s.section_fallback for s in self._stances.values())
 

@@ -60,6 +60,8 @@ class Stance:
         self._section: np.ndarray | None = None
         #: the section came from ``pp`` because the region method refused the set
         self.section_fallback = False
+        #: neither could certify a section (the stance is treated as having none)
+        self.uncertified = False
 
     def _make(self, method: str, e_max: float):
         return eq.make_test(method, self.set, mass=self.mass, generators=self.generators, e_max=e_max)
@@ -86,13 +88,21 @@ class Stance:
         return float(self._robustness.robustness(com))
 
     def section(self) -> np.ndarray:
-        """The (robust) support section (world xy, ccw; empty (0, 2) when none)."""
+        """The (robust) support section (world xy, ccw; empty (0, 2) when none).
+
+        ``sv``'s, or ``pp``'s when ``sv`` refuses the set; when neither can certify it
+        (``uncertified``), the stance is given no section: the planner never relies on a
+        section it cannot certify, so it rejects the stance instead."""
         if self._section is None:
             try:
                 self._section = self._make(REGION_METHOD, self.e_max).support_polygon()
             except (eq.NotQuasiFlatError, eq.SolverError):
                 self.section_fallback = True
-                self._section = self._make("pp", self.e_max).support_polygon()
+                try:
+                    self._section = self._make("pp", self.e_max).support_polygon()
+                except eq.SolverError:
+                    self.uncertified = True
+                    self._section = np.zeros((0, 2))
         return self._section
 
     def border_distance(self, com: np.ndarray) -> float:

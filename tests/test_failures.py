@@ -151,3 +151,39 @@ def test_extreme_friction_and_error_bounds_get_the_reference_answer(method, mu, 
 def test_friction_beyond_the_limit_is_refused():
     with pytest.raises(ValueError, match="mu must be > 0 and <= 1e"):
         eq.ContactSet([[0.0, 0.0, 0.0]], [[0.0, 0.0, 1.0]], 1e12)
+
+
+UNCERTIFIED = json.loads((Path(__file__).parent / "data" / "uncertified_section.json").read_text())
+
+
+@pytest.mark.parametrize("method", ["sv", "pp", "ip", "ipr", "lp"])
+def test_two_soles_one_tilted_by_1e_10_never_give_a_wrong_section(method):
+    """Found by the planner (slope, seed 6): two soles on flat ground, one tilted by 1e-10 rad
+    and 1.5e-9 m high (the IK's residual). ``pp``'s double description returned a 10-gon
+    reaching 0.38 m beyond the soles, and neither its certificates nor ``sv``'s could repair
+    it (SolverError after 1000 / 64 rounds). Open: the certified repair; meanwhile a method
+    either raises SolverError or agrees with the reference LP (the planner snaps contact
+    frames to the surface's normal, so it no longer builds such sets, and rejects a stance
+    whose section no method certifies)."""
+    d = UNCERTIFIED
+    cs = eq.ContactSet(
+        np.array(d["points"]), np.array(d["normals"]), np.array(d["mu"]), tangents=np.array(d["tangents"])
+    )
+    rng = np.random.default_rng(1)
+    coms = np.column_stack([rng.uniform(-0.5, 0.6, 300), rng.uniform(-0.5, 0.5, 300), np.full(300, 0.8)])
+    try:
+        test = eq.make_test(method, cs, mass=d["mass"], generators=d["generators"])
+        got = test.are_stable(coms)
+    except eq.SolverError:
+        assert method in ("sv", "pp"), method
+        return
+    # the reference: on flat contacts (here flat to 1e-9) with friction and no e_max, the
+    # CoM is balanced iff its xy lies in the convex hull of the points (HiGHS, the face
+    # LP's solver, itself reports a solve error on this set); decided 1 mm off the border
+    from scipy.spatial import ConvexHull
+
+    hull = ConvexHull(cs.points[:, :2])
+    signed = (hull.equations[:, :2] @ coms[:, :2].T + hull.equations[:, 2:3]).max(axis=0)  # > 0 outside
+    clear = np.abs(signed) > 1e-3
+    assert np.array_equal(got[clear], signed[clear] < 0), method
+    assert 0 < got.sum() < len(coms)
