@@ -67,15 +67,16 @@ def project_positions(robot: Humanoid, limb: str, surfaces, points: np.ndarray, 
     return out
 
 
-#: A contact frame whose z axis is within this of its surface's normal (rad) is snapped to it.
-SNAP_ANGLE = np.deg2rad(1.0)
+#: A contact frame whose z axis is within this of its surface's normal (rad: the IK's
+#: orientation tolerance) is snapped to it; its points move by at most 1.2e-5 m.
+SNAP_ANGLE = 1e-4
 
 
 def contact_of(robot: Humanoid, limb: str, q: np.ndarray, surface: Surface) -> Contact:
     """The contact realised by ``limb`` at configuration ``q`` on ``surface``.
 
-    The frame is the limb's by forward kinematics, turned (by the IK's residual, about
-    1e-10 rad) so that its z axis is the surface's normal exactly: the environment's normal
+    The frame is the limb's by forward kinematics, turned (by the IK's residual, at most
+    ``SNAP_ANGLE``) so that its z axis is the surface's normal exactly: the environment's normal
     is the contact's (as ``planner check`` tests it), and the equilibrium problem then has
     exact axes instead of round-off tilts (a 1e-10 tilt of one sole defeated the section's
     certificates, ``tests/data/uncertified_section.json``).
