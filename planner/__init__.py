@@ -1,9 +1,11 @@
 """The reachability-based multi-contact planner (Tonneau et al., ISRR 2015; Test 3 of the paper).
 
-Stages, one module each: ``root_path`` (RRT under the reachability condition),
-``limb_db`` (per-limb configuration databases), ``contacts`` (projection on surfaces),
-``stability`` (the pluggable equilibrium filter), ``sequence`` (key poses and contact
-changes), ``plan`` (the plan file), ``check`` (independent validation).
+Stages, one module each: ``root_path`` (RRT under the reachability condition, key poses
+with headings), ``limb_db`` (per-limb configuration databases), ``contacts`` (projection on
+surfaces), ``ranking`` (candidate and move order, pure functions), ``moves`` (lift, place,
+grasp, release, recentre), ``stance`` / ``stability`` (the pluggable equilibrium filter, one
+cached stance per contact set), ``search`` (depth-first with budgets), ``sequence`` (the
+stages together), ``plan`` (the plan file), ``check`` (independent validation).
 """
 
 from .errors import PlanFileError
