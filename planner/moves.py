@@ -202,8 +202,11 @@ class Moves:
         centre = eq.polygon.centroid(poly)
         # CoM targets: the section's centre, then halfway there from the CoM (a shorter
         # shift, for when a held hand limits how far the trunk can go), when inside
-        half = 0.5 * (self.robot.com(q)[:2] + centre)
+        now = self.robot.com(q)[:2]
+        half = 0.5 * (now + centre)
         coms = [centre] + ([half] if eq.polygon.signed_distance(poly, half[None])[0] < -LIFT_MARGIN else [])
+        if self.kind(limb) == "hand" and eq.polygon.signed_distance(poly, now[None])[0] < -LIFT_MARGIN:
+            coms.append(now)  # a hand can let go without the trunk moving
         old = contacts[limb]
         foot = self.kind(limb) == "foot"
         h = self.options.lift_height if foot else self.options.hand_lift_height
