@@ -35,7 +35,8 @@ def _summary(plan, scenario, robot) -> str:
         f"CoM-border distance: min {np.min(bor):.4f} m, median {np.median(bor):.4f} m",
         f"states below e_max: {sum(not s.robust for s in plan.states)}",
         f"time {plan.stats.get('seconds', 0):.1f} s: " + ", ".join(f"{k} {v:.2f}" for k, v in sorted(t.items())),
-        f"equilibrium tests: {plan.stats.get('equilibrium_tests')} on {plan.stats.get('contact_sets')} contact sets",
+        f"equilibrium verdicts: {plan.stats.get('equilibrium_tests')}; contact sets built (tests, sections, "
+        f"robustness, each once): {plan.stats.get('contact_sets')}",
     ]
     return "\n".join(lines)
 
