@@ -39,9 +39,27 @@ def _run_one(job):
 HEARTBEAT_SECONDS = 30.0
 
 
+def _crashed(job: tuple, exc: BaseException) -> tuple:
+    """The result row of a job whose worker raised: a plan document with status "crashed"
+    and the exception as its reason (no states), so that one bad job ends no run."""
+    import scenarios
+
+    name, seed, method, e_max = job
+    doc = {
+        "status": "crashed",
+        "reason": f"{type(exc).__name__}: {exc}",
+        "states": [],
+        "scenario": scenarios.load(name, seed=seed).to_dict(),
+        "settings": {"method": method, "e_max": float(e_max), "seed": int(seed)},
+        "stats": {},
+    }
+    return name, seed, e_max, doc, 0.0, False
+
+
 def run_jobs(jobs_list: list[tuple], jobs: int) -> list[tuple]:
     """Run :func:`_run_one` over ``jobs_list`` in ``jobs`` processes, a line per finished
-    plan on stderr (and a heartbeat naming the slow ones); results in job order."""
+    plan on stderr (and a heartbeat naming the slow ones); results in job order. A job
+    whose worker raises becomes a "crashed" row with the exception as its reason."""
     t0 = time.perf_counter()
     results = [None] * len(jobs_list)
     with ProcessPoolExecutor(max_workers=max(1, jobs)) as pool:
@@ -59,7 +77,10 @@ def run_jobs(jobs_list: list[tuple], jobs: int) -> list[tuple]:
                 )
             for future in finished:
                 k = pending.pop(future)
-                results[k] = future.result()
+                try:
+                    results[k] = future.result()
+                except Exception as exc:  # noqa: BLE001 (a worker's failure is a row, not the end of the run)
+                    results[k] = _crashed(jobs_list[k], exc)
                 name, seed, e, doc, secs, _ = results[k]
                 done += 1
                 mode = "robust" if e > 0 else "nominal"
