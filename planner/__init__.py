@@ -3,7 +3,8 @@
 Stages, one module each: ``root_path`` (RRT under the reachability condition, key poses
 with headings), ``limb_db`` (per-limb configuration databases), ``contacts`` (projection on
 surfaces), ``ranking`` (candidate and move order, pure functions), ``moves`` (lift, place,
-grasp, release, recentre), ``stance`` / ``stability`` (the pluggable equilibrium filter, one
+grasp, release, recentre), ``headings`` (yaw vectors, rotations, means),
+``stance`` / ``stability`` (the pluggable equilibrium filter, one
 cached stance per contact set), ``search`` (depth-first with budgets), ``sequence`` (the
 stages together), ``plan`` (the plan file), ``check`` (independent validation).
 """

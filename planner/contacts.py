@@ -7,6 +7,7 @@ import numpy as np
 from robots import Humanoid, Target
 from scenarios import Surface
 
+from .headings import heading as heading_vectors
 from .plan import Contact
 
 #: Contact points must lie on their surface within this (m).
@@ -15,7 +16,7 @@ ON_SURFACE_TOLERANCE = 1e-3
 
 def oriented_frame(normal: np.ndarray, heading: float) -> np.ndarray:
     """Rotation with z = ``normal`` and x = the heading direction projected on the plane."""
-    h = np.array([np.cos(heading), np.sin(heading), 0.0])
+    h, _ = heading_vectors(heading)
     x = h - (h @ normal) * normal
     if np.linalg.norm(x) < 1e-6:
         x = np.array([1.0, 0.0, 0.0]) - normal[0] * normal

@@ -31,11 +31,11 @@ import equilibrium as eq
 from robots import CollisionChecker, Humanoid, IKOptions, Target, solve_ik
 
 from .contacts import contact_of, on_surface, project, project_positions
+from .headings import frame_yaw, heading, mean_yaw, yaw_rotation
 from .limb_db import LimbDatabase
 from .options import PlannerOptions
 from .plan import Contact, State
 from .ranking import candidate_order, candidate_scores
-from .ranking import heading as _heading
 from .stability import Stability
 from .stance import stance_key
 from .timing import Timers
@@ -47,27 +47,6 @@ DISTINCT = 0.03
 ALTERNATIVE = 0.08
 #: a lift's second CoM target must be this far inside the section (m)
 LIFT_MARGIN = 0.02
-
-
-def yaw_rotation(yaw: float) -> np.ndarray:
-    """Rotation by ``yaw`` (rad) about the world z axis."""
-    c, s = np.cos(yaw), np.sin(yaw)
-    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
-
-
-def heading_of(yaw: float) -> np.ndarray:
-    """Unit vector (3,) along the heading ``yaw``."""
-    return _heading(yaw)[0]
-
-
-def frame_yaw(R: np.ndarray) -> float:
-    """Heading (rad) of a frame's x axis projected on the horizontal plane."""
-    return float(np.arctan2(R[1, 0], R[0, 0]))
-
-
-def mean_yaw(yaws: list[float]) -> float:
-    """Circular mean of headings (rad)."""
-    return float(np.arctan2(np.mean(np.sin(yaws)), np.mean(np.cos(yaws))))
 
 
 class Deadline:
@@ -256,7 +235,7 @@ class Moves:
 
     def next_foot(self, contacts: dict[str, Contact], placed: str, pose: np.ndarray, yaw: float) -> str | None:
         """The foot that moves after ``placed``: the one most behind along the heading."""
-        h = np.array([np.cos(yaw), np.sin(yaw), 0.0])
+        h, _ = heading(yaw)
         feet = sorted(x for x in contacts if x != placed and self.kind(x) == "foot")
         return min(feet, key=lambda x: (contacts[x].position - pose) @ h) if feet else None
 
@@ -313,11 +292,11 @@ class Moves:
             )
             if must_advance:  # cheap pre-filter on the unprojected positions, as for the reach
                 slack = opts.weights.reach_slack
-                scores[(cands.position - old.position) @ heading_of(yaw) < opts.weights.forward_step - slack] = -np.inf
+                scores[(cands.position - old.position) @ heading(yaw)[0] < opts.weights.forward_step - slack] = -np.inf
             order = candidate_order(scores)
         com = self.robot.com(q)
         com_xy = com[:2]
-        ahead = heading_of(yaw)
+        ahead, _ = heading(yaw)
         second, fallback, offered = [], [], []
         attempts = 0
         budget = opts.candidates if foot else opts.hand_candidates

@@ -16,6 +16,8 @@ import numpy as np
 
 from scenarios.model import HAND_POLICIES  # the policies a scenario may suggest
 
+from .headings import heading
+
 __all__ = ["HAND_POLICIES", "Move", "RankingWeights", "candidate_order", "candidate_scores", "move_order"]
 
 
@@ -68,12 +70,6 @@ class RankingWeights:
     behind: float = 0.05
     hand_behind: float = 0.10
     hand_reach: float = 0.65
-
-
-def heading(yaw: float) -> tuple[np.ndarray, np.ndarray]:
-    """Unit vectors (3,) along the heading and to its left."""
-    h = np.array([np.cos(yaw), np.sin(yaw), 0.0])
-    return h, np.array([-h[1], h[0], 0.0])
 
 
 def candidate_scores(

@@ -19,6 +19,7 @@ import numpy as np
 
 from scenarios import Scenario
 
+from .headings import wrap_angle, yaw_rotation
 from .options import PlannerOptions
 
 TRUNK_SIZE = (0.30, 0.40, 0.65)  # m, box around torso and head
@@ -46,11 +47,6 @@ class RootPath:
             p = self.points[i] + t * (self.points[i + 1] - self.points[i])
             out.append((p, float(np.arctan2(seg[i, 1], seg[i, 0]))))
         return out
-
-
-def wrap_angle(a: float) -> float:
-    """``a`` (rad) wrapped to [-pi, pi)."""
-    return float((a + np.pi) % (2 * np.pi) - np.pi)
 
 
 def with_turns(
@@ -113,8 +109,7 @@ class RootValidity:
         root = self.root(xy)
         if root is None:
             return False
-        c, s = np.cos(yaw), np.sin(yaw)
-        R = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+        R = yaw_rotation(yaw)
         centre = root + [0.0, 0.0, TRUNK_OFFSET]
         self._trunk.setTransform(coal.Transform3s(R, centre))
         half = np.abs(R) @ (np.array(TRUNK_SIZE) / 2) + 1e-6

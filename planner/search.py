@@ -18,11 +18,11 @@ from collections.abc import Callable
 
 import numpy as np
 
-from .moves import Deadline, Moves, Rejections, frame_yaw, mean_yaw
+from .headings import frame_yaw, mean_yaw, wrap_angle
+from .moves import Deadline, Moves, Rejections
 from .options import PlannerOptions
 from .plan import State
 from .ranking import move_order
-from .root_path import wrap_angle
 
 log = logging.getLogger("planner")
 

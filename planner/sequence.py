@@ -23,8 +23,9 @@ from scenarios import Scenario
 
 from .contacts import contact_of
 from .goal import HEIGHT_TOLERANCE, goal_miss
+from .headings import yaw_rotation
 from .limb_db import LimbDatabase
-from .moves import Deadline, Moves, yaw_rotation
+from .moves import Deadline, Moves
 from .options import PlannerOptions
 from .plan import Plan
 from .root_path import RootValidity, plan_root_path, with_turns

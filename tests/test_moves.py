@@ -8,8 +8,9 @@ import pytest
 import planner
 import scenarios as sc
 from planner.contacts import contact_of
+from planner.headings import mean_yaw
 from planner.limb_db import LimbDatabase
-from planner.moves import Deadline, Moves, Rejections, mean_yaw
+from planner.moves import Deadline, Moves, Rejections
 from planner.stability import Stability
 from planner.stance import stance_key
 from planner.timing import Timers
