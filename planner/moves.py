@@ -50,11 +50,17 @@ LIFT_MARGIN = 0.02
 
 
 class Deadline:
-    """The search's budgets: contact changes left and a wall-clock deadline (s)."""
+    """The search's budgets: contact changes left and a wall-clock deadline (s), counted
+    from construction or from the last :meth:`restart`."""
 
     def __init__(self, changes: int, seconds: float) -> None:
         self.changes = changes
         self.seconds = seconds
+        self.start = time.monotonic()
+
+    def restart(self) -> None:
+        """Count the seconds from now (the search's start: what came before it, e.g. the
+        kernels compiled by the start state's test on a fresh install, is not the search's)."""
         self.start = time.monotonic()
 
     def spend(self) -> None:

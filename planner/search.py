@@ -71,6 +71,7 @@ class Search:
         alternative of every later step: restarting on the other foot is the cheap way to
         try the other parity.
         """
+        self.deadline.restart()
         self._pass_end = self.deadline.start + LEAD_PASS * self.deadline.seconds
         rest = self._search(q, contacts, 0, 0, (), frozenset())
         if rest is not None or self.deadline.exhausted:

@@ -104,3 +104,16 @@ def test_a_grasp_keeps_the_key_pose_and_each_hand_moves_once_there():
     assert kinds[:3] == [("left_arm", 0.2), ("right_arm", 0.2), ("left_leg", 0.2)]
     first_pose = [c for c in moves.calls if c[0] == 0.1]
     assert sum(1 for c in first_pose if c[1] == "grasp") == 2
+
+
+def test_the_time_budget_counts_from_the_search_start():
+    """What happens before the search (on a fresh install the start state's test compiles
+    the kernels, about 20 s) does not spend its time budget."""
+    schedule = [(np.array([x, 0.0, 0.9]), 0.0) for x in (0.1, 0.2, 0.3)]
+    deadline = Deadline(100, 0.5)
+    deadline.start -= 10.0  # ten seconds went by before the search began
+    search = Search(
+        Moves(), schedule, 3, lambda c: c["left_leg"].position[0] >= 0.3, deadline, planner.PlannerOptions()
+    )
+    start = {"left_leg": contact(0.0, 0.1), "right_leg": contact(0.0, -0.1)}
+    assert search.run(np.array(["ok"], dtype=object), start) is not None
