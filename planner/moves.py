@@ -159,11 +159,16 @@ class Moves:
             border = self.stability.border_distance(contacts, com)
         return State(kind, moving, q.copy(), com, dict(contacts), rob, border, robust)
 
+    def feet_heading(self, contacts: dict[str, Contact]) -> float | None:
+        """The mean heading (rad) of the feet among ``contacts``, or None without feet."""
+        yaws = [frame_yaw(c.rotation) for k, c in contacts.items() if self.kind(k) == "foot"]
+        return mean_yaw(yaws) if yaws else None
+
     def root_rotation(self, contacts: dict[str, Contact]) -> np.ndarray | None:
         """The trunk's orientation for ``contacts``: upright, at the feet's mean heading
         (None without feet: the trunk keeps its orientation)."""
-        yaws = [frame_yaw(c.rotation) for k, c in contacts.items() if self.kind(k) == "foot"]
-        return yaw_rotation(mean_yaw(yaws)) if yaws else None
+        yaw = self.feet_heading(contacts)
+        return None if yaw is None else yaw_rotation(yaw)
 
     # -- lift and release -------------------------------------------------------------------------
     def lift(self, limb: str, q: np.ndarray, contacts: dict[str, Contact]) -> tuple[np.ndarray, dict] | None:
@@ -292,13 +297,11 @@ class Moves:
                 foot=foot,
                 lateral=self.lateral[limb],
                 old_position=None if old is None else old.position,
+                must_advance=must_advance,
                 feet=feet,
                 max_foot_distance=opts.max_foot_distance,
                 weights=opts.weights,
             )
-            if must_advance:  # cheap pre-filter on the unprojected positions, as for the reach
-                slack = opts.weights.reach_slack
-                scores[(cands.position - old.position) @ heading(yaw)[0] < opts.weights.forward_step - slack] = -np.inf
             order = candidate_order(scores)
         com = self.robot.com(q)
         com_xy = com[:2]
@@ -320,6 +323,7 @@ class Moves:
             far = np.max([np.linalg.norm((targets - f)[:, :2], axis=1) for f in feet], axis=0) > opts.max_foot_distance
             reject[far & (reject == "")] = "place_too_far"
         tried = np.empty((0, 3))
+        strict = not opts.accept_non_robust  # (lenient: a stance without a robust section may serve)
         for i, j in enumerate(order):
             if attempts >= budget or self.deadline.out_of_time:
                 break
@@ -331,12 +335,13 @@ class Moves:
             surface = cands.surface[j]
             target, planned = project(self.robot, limb, surface, cands.position[j], yaw)
             tried = np.vstack([tried, target.position])
-            strict = not opts.accept_non_robust  # (lenient: a stance without a robust section may serve)
             if foot and strict and not self._feasible_stance({**remaining, limb: planned}, limb, pose, yaw, sink, com):
                 continue  # no IK for a stance that cannot pass at any CoM
             attempts += 1
             self.counts["candidates"] += 1
-            found = self._place_one(limb, q, remaining, surface, target, cands.index[j], com_xy, pose, yaw, sink)
+            found = self._place_one(
+                limb, q, remaining, surface, target, planned, cands.index[j], com_xy, pose, yaw, sink
+            )
             if found is None:
                 continue
             status, q_new, contacts = found
@@ -374,17 +379,14 @@ class Moves:
             return False
         return True
 
-    def _place_one(self, limb, q, remaining, surface, target, sample, com_xy, pose, yaw, sink):
-        """One candidate made exact and checked: ("ok" | "second" | "not_robust", q, contacts)
-        or None (rejected, counted)."""
+    def _place_one(self, limb, q, remaining, surface, target, planned, sample, com_xy, pose, yaw, sink):
+        """One candidate (``target``, and ``planned``: the contact it plans) made exact and
+        checked: ("ok" | "second" | "not_robust", q, contacts) or None (rejected, counted)."""
         L = self.robot.limbs[limb]
         q0 = q.copy()
         q0[list(L.idx_q)] = self.dbs[limb].joints[sample]
         fixed = sorted(remaining)
-        feet_after = {k: c for k, c in remaining.items() if self.kind(k) == "foot"}
-        if L.kind == "foot":
-            feet_after[limb] = Contact(surface.label, target.position, target.rotation, surface.mu, L.contact_points)
-        root = self.root_rotation(feet_after)
+        root = self.root_rotation({**remaining, limb: planned})
         r = self.solve(q0, {limb: target}, fixed, com_xy, root)
         if not r.success:  # the CoM may have to move once the new contact is made
             r = self.solve(q0, {limb: target}, fixed, None, root)

@@ -82,6 +82,7 @@ def candidate_scores(
     foot: bool,
     lateral: float,
     old_position: np.ndarray | None,
+    must_advance: bool = False,
     feet: Sequence[np.ndarray],
     max_foot_distance: float,
     weights: RankingWeights,
@@ -93,6 +94,9 @@ def candidate_scores(
         surfaces: the candidates' surfaces (``top_center``, ``rotation``, ``size``).
         foot: whether the limb is a foot. lateral: its nominal lateral offset, m.
         old_position: where the limb was before (a re-placement), or None (a new contact).
+        must_advance: the limb moved last: a candidate less than ``weights.forward_step`` -
+            ``weights.reach_slack`` ahead of ``old_position`` is excluded (-inf; the exact
+            test, on the projected target, comes after).
         feet: positions of the other feet in contact (a foot may not land farther than
             ``max_foot_distance`` + ``weights.reach_slack`` from any of them: -inf).
     """
@@ -104,7 +108,10 @@ def candidate_scores(
     score = -w.ahead_weight * np.abs(ahead - pref) - w.lateral_weight * np.abs(lat - lateral)
     score -= w.surface_weight * distances
     if old_position is not None:
-        score[(positions - old_position) @ h < w.forward_step] -= w.backward_penalty
+        forward = (positions - old_position) @ h
+        score[forward < w.forward_step] -= w.backward_penalty
+        if must_advance:
+            score[forward < w.forward_step - w.reach_slack] = -np.inf
     if foot and len(positions):
         unique = {id(s): s for s in surfaces}  # each surface's geometry once, not per candidate
         geometry = {}

@@ -18,7 +18,7 @@ from collections.abc import Callable
 
 import numpy as np
 
-from .headings import frame_yaw, mean_yaw, wrap_angle
+from .headings import wrap_angle
 from .moves import Deadline, Moves, Rejections
 from .options import PlannerOptions
 from .plan import State
@@ -97,8 +97,8 @@ class Search:
         self.key_poses += 1
         sink = self._record(k)
         held = {x: c.position for x, c in contacts.items()}
-        feet = [frame_yaw(c.rotation) for x, c in contacts.items() if self.kinds.get(x) == "foot"]
-        turn = wrap_angle(yaw - mean_yaw(feet)) if feet else None
+        feet_yaw = self.moves.feet_heading(contacts)
+        turn = None if feet_yaw is None else wrap_angle(yaw - feet_yaw)
         last = prefix[-1].moving if prefix else None
         order = move_order(
             self.limbs,

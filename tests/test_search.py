@@ -41,6 +41,9 @@ class Moves:
     def kind(self, limb):
         return self.robot.limbs[limb].kind
 
+    def feet_heading(self, contacts):
+        return 0.0  # every stub contact faces +x
+
     def steps(self, limb, kind, q, contacts, pose, yaw, sink, again=False):
         self.calls.append((round(float(pose[0]), 2), kind, limb))
         if any(q[0] == d for d in ("dead",)):
