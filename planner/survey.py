@@ -17,7 +17,7 @@ import numpy as np
 
 from equilibrium.files import write_text_atomic
 
-from .test3 import run_jobs
+from .test3 import limbs_by_kind, run_jobs
 
 #: The kinds the planner is judged on (built-in names).
 KINDS = ("rubble", "stairs", "stairs_left", "stairs_down", "slope", "ramp", "stones", "turn", "landing_turn")
@@ -47,9 +47,8 @@ def _row(outcomes: list[tuple], hands: set[str]) -> dict:
 def run_survey(seeds: int, method: str, out: Path, jobs: int = 2, kinds=KINDS) -> dict:
     """Plan every kind over seeds 0..seeds-1, both modes; print the table, write JSON."""
     import scenarios
-    from robots import load_humanoid
 
-    hands = {k for k, limb in load_humanoid().limbs.items() if limb.kind == "hand"}
+    _, hands = limbs_by_kind()
     e_of = {k: float(scenarios.load(k).parameters.get("e_max", 0.0)) for k in kinds}
     jobs_list = [(k, seed, method, e) for k in kinds for e in (0.0, e_of[k]) for seed in range(seeds)]
     outcomes = run_jobs(jobs_list, jobs)

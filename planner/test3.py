@@ -93,7 +93,7 @@ def run_jobs(jobs_list: list[tuple], jobs: int) -> list[tuple]:
     return results
 
 
-def _limbs_by_kind() -> tuple[set[str], set[str]]:
+def limbs_by_kind() -> tuple[set[str], set[str]]:
     """(feet, hands): the robot's limb names by kind."""
     from robots import load_humanoid
 
@@ -105,7 +105,7 @@ def plan_metrics(doc: dict) -> dict:
     """Figures of one plan document (as written by ``Plan.to_dict``)."""
     import scenarios
 
-    feet_limbs, hand_limbs = _limbs_by_kind()
+    feet_limbs, hand_limbs = limbs_by_kind()
     scenario = scenarios.from_dict(doc["scenario"])
     states = doc["states"]
     place = [s for s in states if s["kind"] == "place"]
