@@ -215,43 +215,53 @@ STAIRS_E_MAX = 5.0
 SLOPE_DEG, SLOPE_MU, SLOPE_RUN = 12.0, 0.15, 0.60
 
 
+def _incline(
+    label: str, angle_deg: float, run: float, width: float, incline_mu: float, mu: float, color
+) -> tuple[list[Surface], float]:
+    """Flat ground (top z = 0, up to x = ``INCLINE_X0``), an inclined box rising at
+    ``angle_deg`` over ``run`` (m, horizontally) with friction ``incline_mu``, and a platform
+    at its top; the surfaces and the rise (m)."""
+    x0, thick = INCLINE_X0, 0.10
+    rise = run * np.tan(np.deg2rad(angle_deg))
+    R = rotation_rpy_deg((0.0, -angle_deg, 0.0))
+    centre = np.array([x0 + run / 2, 0.0, rise / 2]) - R[:, 2] * thick / 2
+    surfaces = [
+        Surface("ground", "ground", (x0 - 0.8, 0.0, -0.05), (1.6, 1.6, 0.1), (0.0, 0.0, 0.0), mu, GREY),
+        Surface(
+            label,
+            "slope",
+            tuple(float(v) for v in centre),
+            (float(run / np.cos(np.deg2rad(angle_deg))), width, thick),
+            (0.0, -float(angle_deg), 0.0),
+            incline_mu,
+            color,
+        ),
+        Surface(
+            "platform", "ground", (x0 + run + 0.8, 0.0, rise / 2 - 0.05), (1.6, 1.6, rise + 0.1), (0, 0, 0), mu, STONE
+        ),
+    ]
+    return surfaces, float(rise)
+
+
+#: Where the inclines of ``slope`` and ``ramp`` begin (m); the start is 0.6 m before.
+INCLINE_X0 = 0.30
+
+
 def slope() -> Scenario:
     """A slippery slope that feet alone cannot climb, with grab rails on both sides.
 
     Flat ground, then a 12-degree slope with friction 0.15 (tan 12 deg = 0.21 > 0.15:
     every force of a sole on it lies in a cone 8.5 degrees around a normal tilted 12
     degrees, so no force on it can be vertical, and no stance with only feet on the
-    slope balances gravity, whatever the CoM), rising 0.255 m over 1.2 m, then a
-    platform. The slope is longer than a step (1.2 m against ``max_foot_distance``
-    0.45 m), so a crossing needs stances with both feet on it: only hands can hold
-    them. Two grab rails (5 cm square, friction 0.5) run beside it at y = +-0.42 m, their
-    top faces horizontal at z = 0.95 m (not parallel to the slope: a hand pressing on
-    one pushes the robot up the slope).
+    slope balances gravity, whatever the CoM), rising 0.128 m over 0.6 m, then a
+    platform. The slope is longer than a step (0.6 m against ``max_foot_distance``
+    0.45 m): a crossing needs a stance whose feet are all on it (both feet, or one while
+    the other swings), and only hands can hold it. Two grab rails (5 cm square, friction
+    0.5) run beside it at y = +-0.42 m, their top faces horizontal at z = 0.95 m (not
+    parallel to the slope: a hand pressing on one pushes the robot up the slope).
     """
-    mu = 0.5
-    run = SLOPE_RUN
-    rise = run * np.tan(np.deg2rad(SLOPE_DEG))
-    x0 = 0.30
-    length = run / np.cos(np.deg2rad(SLOPE_DEG))
-    thick = 0.10
-    R = rotation_rpy_deg((0.0, -SLOPE_DEG, 0.0))
-    top = np.array([x0 + run / 2, 0.0, rise / 2])
-    centre = top - R[:, 2] * thick / 2
-    surfaces = [
-        Surface("ground", "ground", (x0 - 0.8, 0.0, -0.05), (1.6, 1.6, 0.1), (0.0, 0.0, 0.0), mu, GREY),
-        Surface(
-            "slope",
-            "slope",
-            tuple(float(v) for v in centre),
-            (float(length), 0.80, thick),
-            (0.0, -SLOPE_DEG, 0.0),
-            SLOPE_MU,
-            (0.55, 0.75, 0.9),
-        ),
-        Surface(
-            "platform", "ground", (x0 + run + 0.8, 0.0, rise / 2 - 0.05), (1.6, 1.6, rise + 0.1), (0, 0, 0), mu, STONE
-        ),
-    ]
+    mu, run, x0 = 0.5, SLOPE_RUN, INCLINE_X0
+    surfaces, rise = _incline("slope", SLOPE_DEG, run, 0.80, SLOPE_MU, mu, (0.55, 0.75, 0.9))
     rail_z, rail_x0, rail_x1 = 0.95, x0 - 0.40, x0 + run + 0.50
     for side, y in (("left", 0.42), ("right", -0.42)):
         surfaces.append(
@@ -290,28 +300,11 @@ def ramp(angle_deg: float = 10.0, *, mu: float = 0.5) -> Scenario:
     """A ``angle_deg`` ramp (2 m run, friction ``mu``) between flat ground and a platform."""
     if not 0 < angle_deg < 30:
         raise ValueError(f"angle_deg must be in (0, 30) degrees, got {angle_deg!r}")
-    run, x0, thick = 2.0, 0.30, 0.10
-    rise = run * np.tan(np.deg2rad(angle_deg))
-    R = rotation_rpy_deg((0.0, -angle_deg, 0.0))
-    centre = np.array([x0 + run / 2, 0.0, rise / 2]) - R[:, 2] * thick / 2
-    surfaces = (
-        Surface("ground", "ground", (x0 - 0.8, 0.0, -0.05), (1.6, 1.6, 0.1), (0.0, 0.0, 0.0), mu, GREY),
-        Surface(
-            "ramp",
-            "slope",
-            tuple(float(v) for v in centre),
-            (float(run / np.cos(np.deg2rad(angle_deg))), 1.2, thick),
-            (0.0, -float(angle_deg), 0.0),
-            mu,
-            BLUE,
-        ),
-        Surface(
-            "platform", "ground", (x0 + run + 0.8, 0.0, rise / 2 - 0.05), (1.6, 1.6, rise + 0.1), (0, 0, 0), mu, STONE
-        ),
-    )
+    run, x0 = 2.0, INCLINE_X0
+    surfaces, rise = _incline("ramp", angle_deg, run, 1.2, mu, mu, BLUE)
     return Scenario(
         name="ramp",
-        surfaces=surfaces,
+        surfaces=tuple(surfaces),
         start=Pose((-0.3, 0.0, ROOT_HEIGHT), 0.0),
         goal=Pose((x0 + run + 0.55, 0.0, rise + ROOT_HEIGHT), 0.0),
         parameters={"generators": 4, "e_max": RAMP_E_MAX, "root_height": ROOT_HEIGHT},
@@ -319,8 +312,8 @@ def ramp(angle_deg: float = 10.0, *, mu: float = 0.5) -> Scenario:
     )
 
 
-#: Both soles on the 10-degree ramp (4 generators) reach about 12 N at their best CoM:
-#: a robust crossing exists at 8 N, not at 14 N (``tests/test_planner_search.py``).
+#: On the 10-degree ramp (4 generators) a robust crossing exists at 8 N and none at 14 N
+#: (``tests/test_hands_turns.py``).
 RAMP_E_MAX = 8.0
 
 
