@@ -98,14 +98,16 @@ class Rejections(Counter):
 
 
 class Moves:
-    """Lift, place, grasp, release and recentre for one plan (robot, world, databases)."""
+    """Lift, place, grasp, release and recentre for one plan (robot, world, databases).
+
+    ``supports``: per limb kind ("foot", "hand"), the surfaces it may touch."""
 
     def __init__(
         self,
         robot: Humanoid,
         stability: Stability,
         collisions: CollisionChecker,
-        supports,
+        supports: dict[str, tuple],
         dbs: dict[str, LimbDatabase],
         options: PlannerOptions,
         timers: Timers,
@@ -285,7 +287,7 @@ class Moves:
         foot = self.kind(limb) == "foot"
         with self.timers("candidates"):
             cands = self.dbs[limb].query(
-                yaw_rotation(yaw), pose, self.supports, opts.contact_distance, 0.8 if foot else 0.5
+                yaw_rotation(yaw), pose, self.supports[self.kind(limb)], opts.contact_distance, 0.8 if foot else 0.5
             )
             feet = [c.position for k, c in remaining.items() if self.kind(k) == "foot"]
             scores = candidate_scores(

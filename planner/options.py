@@ -18,6 +18,8 @@ class PlannerOptions:
         shortcut_tries: random shortcut attempts on the root path (default 100).
         min_normal_z: a surface supports contacts when its normal has z >= this (0.4, the
             original planner's value).
+        hand_min_normal_z: the same for the hands (0.4; 0 or less lets them push on
+            vertical faces, walls or the sides of a block; a scenario may suggest it).
         db_samples: limb configurations sampled per limb for the candidate database
             (default 10000, as in the original).
         contact_distance: a database sample is a candidate when its effector is within
@@ -59,6 +61,7 @@ class PlannerOptions:
     rrt_step: float = 0.25
     shortcut_tries: int = 100
     min_normal_z: float = 0.4
+    hand_min_normal_z: float = 0.4
     db_samples: int = 10000
     contact_distance: float = 0.10
     candidates: int = 25
@@ -105,8 +108,10 @@ class PlannerOptions:
             v = getattr(self, name)
             if not isinstance(v, int) or isinstance(v, bool) or v < 1:
                 raise ValueError(f"{name} must be an integer >= 1, got {v!r}")
-        if not -1.0 <= self.min_normal_z <= 1.0:
-            raise ValueError(f"min_normal_z must be in [-1, 1], got {self.min_normal_z!r}")
+        for name in ("min_normal_z", "hand_min_normal_z"):
+            v = getattr(self, name)
+            if not (isinstance(v, (int, float)) and -1.0 <= v <= 1.0):
+                raise ValueError(f"{name} must be a number in [-1, 1], got {v!r}")
         if not isinstance(self.limbs, tuple) or not self.limbs or len(set(self.limbs)) != len(self.limbs):
             raise ValueError(f"limbs must be a non-empty tuple of distinct names, got {self.limbs!r}")
         if self.hand_policy not in HAND_POLICIES:
@@ -120,12 +125,13 @@ class PlannerOptions:
 
 
 def suggested_options(scenario, base: PlannerOptions | None = None, **overrides) -> PlannerOptions:
-    """``base`` (default options) with the scenario's suggested ``hand_policy`` (its
-    ``parameters``), then ``overrides`` (field name -> value) on top."""
+    """``base`` (default options) with the scenario's suggested ``hand_policy`` and
+    ``hand_min_normal_z`` (its ``parameters``), then ``overrides`` (field name -> value)."""
     import dataclasses
 
     fields = {}
-    if "hand_policy" in scenario.parameters:
-        fields["hand_policy"] = scenario.parameters["hand_policy"]
+    for name in ("hand_policy", "hand_min_normal_z"):
+        if name in scenario.parameters:
+            fields[name] = scenario.parameters[name]
     fields.update(overrides)
     return dataclasses.replace(base or PlannerOptions(), **fields)

@@ -173,11 +173,16 @@ def _plan(scenario, robot, method, e_max, seed, options, tests) -> Plan:
         contacts[leg] = contact_of(robot, leg, q, surface)
     deadline = Deadline(options.search_budget, options.time_budget)
     collisions = CollisionChecker(robot, scenario.obstacles())
-    moves = Moves(
-        robot, stability, collisions, scenario.contact_surfaces(options.min_normal_z), dbs, options, timers, deadline
-    )
+    supports = {
+        "foot": scenario.contact_surfaces(options.min_normal_z),
+        "hand": scenario.contact_surfaces(options.hand_min_normal_z),
+    }
+    moves = Moves(robot, stability, collisions, supports, dbs, options, timers, deadline)
     ok = moves.stable(contacts, robot.com(q))
     states = [moves.state("start", None, q, contacts, ok)]
+    if not moves.collision_free(q, contacts):
+        pairs = collisions.colliding_pairs(q, [(limb, c.surface) for limb, c in contacts.items()])
+        return finish("failure", f"the start posture collides: {pairs[:3]}", states)
     if not ok:
         return finish("failure", "the start state is not in (robust) equilibrium", states)
     poses = path.key_poses(options.step_length)

@@ -47,6 +47,7 @@ PARAMETERS = {
     "e_max": "robust contact-force error bound, N (>= 0)",
     "root_height": "nominal root height above the support surface, m",
     "hand_policy": f"when the hands make contacts, one of {', '.join(HAND_POLICIES)}",
+    "hand_min_normal_z": "hands may touch faces whose normal has z >= this, in [-1, 1] (0 or less: walls too)",
 }
 
 
@@ -204,6 +205,8 @@ class Scenario:
                 params[key] = value
                 continue
             v = float(value)
+            if key == "hand_min_normal_z" and not -1.0 <= v <= 1.0:
+                raise ScenarioError(f"parameters.hand_min_normal_z: expected a number in [-1, 1], got {value!r}")
             if key == "generators":
                 if v != int(v) or v < 3:
                     raise ScenarioError(f"parameters.generators: expected an integer >= 3, got {value!r}")
@@ -345,7 +348,8 @@ def from_dict(data: Any, source: str = "<scenario>") -> Scenario:
                 c.fail("parameters.hand_policy", f"expected one of {HAND_POLICIES}, got {value!r}")
             params[key] = value
             continue
-        params[key] = c.number(value, f"parameters.{key}", lo=0.0)
+        lo, hi = (-1.0, 1.0) if key == "hand_min_normal_z" else (0.0, math.inf)
+        params[key] = c.number(value, f"parameters.{key}", lo=lo, hi=hi)
     poses = {}
     for key in ("start", "goal"):
         p = c.obj(top[key], key, {"position"}, {"yaw_deg"})

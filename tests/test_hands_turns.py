@@ -209,3 +209,29 @@ def test_a_hand_costs_robustness_under_the_per_point_error_model(robot):
     assert one_hand < one / 3 and two_hand < two / 2, (one, one_hand, two, two_hand)
     e_max = float(s.parameters["e_max"])
     assert min(one_hand, two_hand) > e_max and max(one_hand, two_hand) < 10.0
+
+
+def wall_scenario(face_y, hand_min_normal_z):
+    """Flat ground, 1 m to walk, a wall on the left whose face (normal -y) is at ``face_y``."""
+    ground = sc.Surface("ground", "ground", (0.5, 0.0, -0.05), (3.0, 2.0, 0.1), (0, 0, 0), 0.6, (0.6, 0.6, 0.6))
+    wall = sc.Surface("wall", "block", (0.6, face_y + 0.05, 1.0), (2.0, 0.8, 0.1), (90.0, 0, 0), 0.6, (0.7, 0.7, 0.7))
+    params = {"generators": 4, "e_max": 5.0, "root_height": 0.9265, "hand_policy": "reachable"}
+    params["hand_min_normal_z"] = hand_min_normal_z
+    return sc.Scenario("wall", (ground, wall), sc.Pose((0.0, 0.0, 0.9265)), sc.Pose((1.0, 0.0, 0.9265)), params, "")
+
+
+def test_hands_push_on_vertical_faces_only_when_the_scenario_allows_it(robot):
+    for allowed, hand_min_normal_z in ((False, 0.4), (True, -0.1)):
+        s = wall_scenario(0.53, hand_min_normal_z)
+        assert s.surface("wall").normal[2] == pytest.approx(0.0, abs=1e-12)
+        p = planner.plan(s, robot, e_max=0.0, seed=0, options=suggested_options(s))
+        assert p.success, p.reason
+        assert check_plan(p, robot).ok
+        on_wall = [st for st in p.states if any(c.surface == "wall" for c in st.contacts.values())]
+        assert bool(on_wall) == allowed
+        assert all(k == "left_arm" for st in on_wall for k, c in st.contacts.items() if c.surface == "wall")
+
+
+def test_a_start_posture_in_collision_is_a_failure(robot):
+    p = planner.plan(wall_scenario(0.40, 0.4), robot, e_max=0.0, seed=0)
+    assert not p.success and "the start posture collides" in p.reason and "env:wall" in p.reason

@@ -31,7 +31,14 @@ def make_moves(robot, options=OPTIONS, e_max=0.0, seconds=60.0):
     dbs = {limb: LimbDatabase(robot, limb, options.db_samples, rng) for limb in options.limbs}
     obstacles = sc.Scenario("flat", (FLAT,), sc.Pose((0, 0, 0.9265)), sc.Pose((1, 0, 0.9265))).obstacles()
     return Moves(
-        robot, stability, CollisionChecker(robot, obstacles), (FLAT,), dbs, options, Timers(), Deadline(100, seconds)
+        robot,
+        stability,
+        CollisionChecker(robot, obstacles),
+        {"foot": (FLAT,), "hand": (FLAT,)},
+        dbs,
+        options,
+        Timers(),
+        Deadline(100, seconds),
     )
 
 

@@ -220,6 +220,11 @@ def write(tmp_path, doc, raw=None):
         (lambda d: d.__setitem__("format", "other"), r"format: expected"),
         (lambda d: d["start"].pop("position"), r"start: missing field"),
         (lambda d: d["parameters"].__setitem__("gravity", 9.8), r"parameters.gravity: unknown parameter"),
+        (
+            lambda d: d["parameters"].__setitem__("hand_min_normal_z", 1.5),
+            r"parameters.hand_min_normal_z: expected a number >= -1.0 and <= 1.0",
+        ),
+        (lambda d: d["parameters"].__setitem__("hand_policy", "always"), r"parameters.hand_policy: expected one of"),
         (lambda d: d.__setitem__("surfaces", []), r"surfaces: expected a non-empty list"),
         (lambda d: d["goal"].__setitem__("yaw_deg", "north"), r"goal.yaw_deg: expected a number"),
     ],
@@ -231,6 +236,15 @@ def test_malformed_files_give_specific_errors(tmp_path, mutate, match):
     with pytest.raises(sc.ScenarioError, match=match) as info:
         sc.Scenario.load(p)
     assert str(p) in str(info.value)
+
+
+def test_hand_parameters_round_trip(tmp_path):
+    doc = good_doc()
+    doc["parameters"].update(hand_min_normal_z=-0.2, hand_policy="never")
+    back = sc.Scenario.load(write(tmp_path, doc))
+    assert back.parameters["hand_min_normal_z"] == -0.2 and back.parameters["hand_policy"] == "never"
+    with pytest.raises(sc.ScenarioError, match="hand_min_normal_z"):
+        sc.Scenario("x", back.surfaces, back.start, back.goal, {"hand_min_normal_z": -3.0})
 
 
 def test_not_json_and_missing_file(tmp_path):
