@@ -1,7 +1,8 @@
-"""Command line: ``python -m planner plan | check | test3``."""
+"""Command line: ``python -m planner plan | check | view | sweep | test3 | survey``."""
 
 from __future__ import annotations
 
+import contextlib
 import sys
 from pathlib import Path
 
@@ -11,9 +12,11 @@ from equilibrium.cli import Parser, at_least, check_output, non_negative_float, 
 from equilibrium.errors import UsageError
 from scenarios.model import HAND_POLICIES
 
+from .sweep.grid import OWN
+
 
 def _summary(plan, scenario, robot) -> str:
-    from .test3 import RED_DEG
+    from .sweep.cell import RED_DEG
 
     if not plan.states:
         return f"status: {plan.status} ({plan.reason})\nsettings: {plan.settings}\nstates: 0"
@@ -46,6 +49,9 @@ DEFAULT_METHOD = "sv"
 
 
 PROG = "python -m planner"
+
+#: Local worker processes of a sweep when none are asked for (this machine has 2 cores).
+DEFAULT_JOBS = 2
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -85,17 +91,25 @@ def main(argv: list[str] | None = None) -> int:
     v.add_argument("--html", type=Path, default=None, help="write a self-contained page instead of serving")
     v.add_argument("--png", type=Path, default=None, help="render a picture in headless Chromium")
     v.add_argument("--state", type=at_least(0), default=0, help="state shown by --png (default 0)")
-    t = sub.add_parser("test3", help="Test 3: robust vs non-robust over seeds")
+    w = sub.add_parser("sweep", help="plans over a grid: scenarios x seeds x e_max x mu x methods (resumable)")
+    w.add_argument("scenarios", nargs="+", help="built-in names or scenario files")
+    w.add_argument("--seeds", default="0-9", help="seeds, e.g. 0-99 or 0,3,7-9 (default 0-9)")
+    w.add_argument("--e-max", default=OWN, help=f"e_max values, N, e.g. 0,4,8 ({OWN!r}: the scenario's; default)")
+    w.add_argument("--mu", default=OWN, help=f"friction on every surface, e.g. 0.4,0.7 ({OWN!r}: the scenario's)")
+    w.add_argument("--methods", default=DEFAULT_METHOD, help=f"equilibrium methods (default {DEFAULT_METHOD})")
+    w.add_argument("--out", type=Path, default=Path("out/sweep"))
+    _executor_options(w)
+    t = sub.add_parser("test3", help="Test 3: robust vs non-robust over seeds (a sweep preset)")
     t.add_argument("--seeds", type=at_least(1), default=5, help="seeds 0..N-1 per scenario and mode (default 5)")
     t.add_argument("--method", default=DEFAULT_METHOD, help=f"equilibrium method (default {DEFAULT_METHOD})")
-    t.add_argument("--jobs", type=at_least(1), default=2, help="worker processes (default 2)")
     t.add_argument("--out", type=Path, default=Path("out/test3"))
+    _executor_options(t)
     u = sub.add_parser("survey", help="every built-in kind of scenario over seeds, robust and not: one table")
     u.add_argument("--seeds", type=at_least(1), default=10, help="seeds 0..N-1 per scenario and mode (default 10)")
     u.add_argument("--method", default=DEFAULT_METHOD, help=f"equilibrium method (default {DEFAULT_METHOD})")
-    u.add_argument("--jobs", type=at_least(1), default=2, help="worker processes (default 2)")
     u.add_argument("--only", default=None, help="comma-separated built-in names (default: every kind)")
     u.add_argument("--out", type=Path, default=Path("out/survey"))
+    _executor_options(u)
     args = parser.parse_args(argv)
     if getattr(args, "method", None) is not None:
         import equilibrium as eq
@@ -107,8 +121,19 @@ def main(argv: list[str] | None = None) -> int:
     for option, attr in (("-o", "output"), ("--dump-tests", "dump_tests"), ("--html", "html"), ("--png", "png")):
         if getattr(args, attr, None) is not None:
             check_output(getattr(args, attr), option)
-    if args.command in ("test3", "survey"):
+    if args.command in ("test3", "survey", "sweep"):
         check_output(args.out, "--out", directory=True)
+    if args.command == "sweep":  # the whole grid is checked before any work
+        from .sweep import make_grid, parse_seeds, parse_values
+
+        cells = make_grid(
+            args.scenarios,
+            parse_seeds(args.seeds),
+            e_max=parse_values(args.e_max, "--e-max", positive=False),
+            mu=parse_values(args.mu, "--mu", positive=True),
+            methods=tuple(x.strip() for x in args.methods.split(",") if x.strip()),
+        )
+        return _sweep(args, cells)
 
     import scenarios
     from robots import load_humanoid
@@ -177,14 +202,58 @@ def main(argv: list[str] | None = None) -> int:
         unknown = [k for k in kinds if k not in scenarios.BUILTINS]
         if unknown or not kinds:
             raise UsageError(f"--only: unknown built-in(s) {unknown}; available: {', '.join(scenarios.BUILTINS)}")
-        run_survey(args.seeds, args.method, args.out, jobs=args.jobs, kinds=kinds)
+        with _executor(args) as executor:
+            run_survey(args.seeds, args.method, args.out, executor, kinds=kinds)
         return 0
     if args.command == "test3":
         from .test3 import run_test3
 
-        run_test3(args.seeds, args.method, args.out, jobs=args.jobs)
+        with _executor(args) as executor:
+            run_test3(args.seeds, args.method, args.out, executor)
         return 0
     return 2
+
+
+def _executor_options(p) -> None:
+    """Where the plans of a sweep run: local processes (default), this process, or Dask."""
+    g = p.add_mutually_exclusive_group()
+    g.add_argument("--jobs", type=at_least(1), default=None, help="local worker processes (default 2; 1: this process)")
+    g.add_argument("--dask-local", type=at_least(1), default=None, help="a Dask LocalCluster of N worker processes")
+    g.add_argument("--scheduler", default=None, help="a running Dask scheduler, e.g. tcp://host:8786")
+    p.add_argument("--dashboard", default=None, help="with --dask-local: its dashboard address, e.g. 127.0.0.1:8787")
+
+
+@contextlib.contextmanager
+def _executor(args):
+    """The executor the options name, closed on the way out (Ctrl-C included)."""
+    from .sweep.executors import DaskExecutor, LocalExecutor, SerialExecutor
+
+    if args.dashboard is not None and args.dask_local is None:
+        raise UsageError("--dashboard: only with --dask-local (a scheduler started by hand has its own)")
+    if args.scheduler is not None or args.dask_local is not None:
+        executor = DaskExecutor(args.scheduler, args.dask_local, args.dashboard)
+    elif args.jobs == 1:
+        executor = SerialExecutor()
+    else:
+        executor = LocalExecutor(args.jobs or DEFAULT_JOBS)
+    _stderr(f"running on {executor.describe()}")
+    try:
+        yield executor
+    finally:
+        executor.close()
+
+
+def _sweep(args, cells) -> int:
+    from .sweep import run_sweep, summary_table
+
+    _stderr(f"{len(cells)} plan(s) in the grid; results in {args.out}")
+    with _executor(args) as executor:
+        _, summaries, stats, written = run_sweep(cells, args.out, executor)
+    print(summary_table(summaries))
+    print(stats.line())
+    for path in written:
+        print(f"wrote {path}")
+    return 0
 
 
 def _stderr(msg: str) -> None:

@@ -3,3 +3,11 @@
 
 class PlanFileError(ValueError):
     """A plan file that is malformed or does not match its scenario/robot; names file and field."""
+
+
+class SweepError(ValueError):
+    """A sweep grid or executor setting that cannot run (refused before any work)."""
+
+
+class SweepFileError(ValueError):
+    """A sweep result file (row) that is malformed or belongs to another cell; names the file."""

@@ -2,61 +2,55 @@
 
 Each cell plans one scenario (its layout and the planner drawn from the seed) with the
 scenario's suggested options, once at e_max = 0 and once at the scenario's e_max, and
-re-validates every success with :func:`planner.check.check_plan`. The table gives per
+re-validates every success with :func:`planner.check.check_plan` (a sweep:
+:func:`planner.sweep.run_sweep`, resumable, local or on Dask). The table gives per
 scenario and mode the successes, the plans that check, plan times (median, 95th
-percentile, the slowest failure), the share of states with a hand contact, and the
-smallest robustness over all states of the successful plans.
+percentile, the slowest failure), the mean share of states with a hand contact in the
+successful plans, and the smallest robustness over all their states.
 """
 
 from __future__ import annotations
 
 import json
+import math
 from pathlib import Path
 
 import numpy as np
 
 from equilibrium.files import write_text_atomic
 
-from .test3 import limbs_by_kind, run_jobs
+from .sweep import OWN, group_records, make_grid, run_sweep
 
 #: The kinds the planner is judged on (built-in names).
 KINDS = ("rubble", "stairs", "stairs_left", "stairs_down", "slope", "ramp", "stones", "turn", "landing_turn")
 
 
-def _row(outcomes: list[tuple], hands: set[str]) -> dict:
-    docs = [o[3] for o in outcomes]
-    secs = [o[4] for o in outcomes]
-    ok = [d["status"] == "success" for d in docs]
-    states = [s for d, good in zip(docs, ok, strict=True) if good for s in d["states"]]
-    with_hand = [any(k in hands for k in s["contacts"]) for s in states]
-    rob = [float(s["robustness"]) for s in states]
-    failed = [t for t, good in zip(secs, ok, strict=True) if not good]
+def survey_row(records: list[dict]) -> dict:
+    """The survey's figures of the records of one scenario and mode."""
+    rows = [r["row"] for r in records]
+    ok = [row for row in rows if row["status"] == "success"]
+    secs = [row["seconds"] for row in rows if row["status"] != "crashed"]
+    failed = [row["seconds"] for row in rows if row["status"] == "failure"]
+    rob = [v for r in records if r["row"]["status"] == "success" for v in r["per_state"]["robustness"]]
+    hand = [row["hand_state_share"] for row in ok if math.isfinite(row["hand_state_share"])]
     return {
-        "plans": len(docs),
-        "success": int(sum(ok)),
-        "checked": int(sum(o[5] for o in outcomes)),
-        "seconds_median": float(np.median(secs)),
-        "seconds_p95": float(np.percentile(secs, 95)),
+        "plans": len(rows),
+        "success": len(ok),
+        "checked": sum(bool(row["checked"]) for row in rows),
+        "seconds_median": float(np.median(secs)) if secs else math.nan,
+        "seconds_p95": float(np.percentile(secs, 95)) if secs else math.nan,
         "slowest_failure": max(failed) if failed else None,
-        "hand_state_share": float(np.mean(with_hand)) if with_hand else 0.0,
+        "hand_state_share": float(np.mean(hand)) if hand else 0.0,
         "robustness_min": min(rob) if rob else None,
-        "reasons": sorted({d["reason"][:160] for d, good in zip(docs, ok, strict=True) if not good}),
+        "reasons": sorted({row["reason"][:160] for row in rows if row["status"] != "success"}),
     }
 
 
-def run_survey(seeds: int, method: str, out: Path, jobs: int = 2, kinds=KINDS) -> dict:
-    """Plan every kind over seeds 0..seeds-1, both modes; print the table, write JSON."""
-    import scenarios
-
-    _, hands = limbs_by_kind()
-    e_of = {k: float(scenarios.load(k).parameters.get("e_max", 0.0)) for k in kinds}
-    jobs_list = [(k, seed, method, e) for k in kinds for e in (0.0, e_of[k]) for seed in range(seeds)]
-    outcomes = run_jobs(jobs_list, jobs)
-    table = {}
-    for k in kinds:
-        for e in (0.0, e_of[k]):
-            sel = [o for j, o in zip(jobs_list, outcomes, strict=True) if j[0] == k and j[3] == e]
-            table[f"{k} e_max={e:g}"] = _row(sel, hands)
+def run_survey(seeds: int, method: str, out: Path, executor, kinds=KINDS) -> dict:
+    """Plan every kind over seeds 0..seeds-1, both modes, on ``executor``; print the table, write JSON."""
+    cells = make_grid(kinds, tuple(range(seeds)), e_max=(0.0, OWN), methods=(method,))
+    records, _, stats, _ = run_sweep(cells, out, executor, figures=False)
+    table = {f"{k[0]} e_max={k[3]:g}": survey_row(v) for k, v in group_records(records).items()}
     print(
         f"{'scenario, mode':26s} {'success':>8s} {'checked':>8s} {'median s':>9s} {'p95 s':>6s} "
         f"{'fail max s':>10s} {'hand share':>10s} {'min rob N':>9s}"
@@ -70,7 +64,7 @@ def run_survey(seeds: int, method: str, out: Path, jobs: int = 2, kinds=KINDS) -
         )
         for reason in r["reasons"]:
             print(f"    failure: {reason}")
-    out.mkdir(parents=True, exist_ok=True)
+    print(stats.line())
     path = write_text_atomic(
         out / "survey.json", json.dumps({"method": method, "seeds": seeds, "table": table}, indent=1)
     )

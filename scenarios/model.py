@@ -22,6 +22,7 @@ required except ``description`` and ``parameters``; unknown keys are errors.
 
 from __future__ import annotations
 
+import dataclasses
 import functools
 import json
 import math
@@ -238,6 +239,15 @@ class Scenario:
         """The surface whose top face holds ``point`` within ``tol`` (m), or None."""
         hits = [s for s in self.contact_surfaces(-1.0) if s.contains(point, tol)]
         return min(hits, key=lambda s: s.distance(point)) if hits else None
+
+    def with_friction(self, mu: float) -> Scenario:
+        """The same scenario with every surface's friction coefficient set to ``mu`` (> 0).
+
+        The geometry (including a seeded layout) is unchanged: a friction sweep compares
+        plans on the same ground."""
+        if isinstance(mu, bool) or not isinstance(mu, (int, float)) or not (math.isfinite(mu) and mu > 0):
+            raise ScenarioError(f"with_friction: mu must be a finite number > 0, got {mu!r}")
+        return dataclasses.replace(self, surfaces=tuple(dataclasses.replace(s, mu=float(mu)) for s in self.surfaces))
 
     def obstacles(self):
         """Collision objects for :class:`robots.CollisionChecker` (coal boxes)."""

@@ -1,0 +1,171 @@
+"""One cell of a sweep: plan it in a worker, and its row of the table.
+
+:func:`run_cell` runs in the worker (a local process or a Dask worker). The robot is
+loaded once per worker process (``robots.load_humanoid`` is cached), the scenario once per
+cell. It returns a record: the row (settings, status, figures), the per-state values the
+figures need, and the plan document, which the driver writes to disk.
+
+Row columns (one row per plan; figures over the plan's states; NaN when it has none):
+
+- settings: ``key, scenario, source, seed, e_max`` (N), ``mu`` (or "scenario"), ``method``;
+- ``status`` (success, failure, crashed), ``reason``, ``checked`` (a success that
+  :func:`planner.check.check_plan` re-validates), ``seconds`` (wall time of the plan);
+- ``time_<stage>``: seconds per planner stage (``planner.timing``), ``key_poses``;
+- ``states``, ``contact_changes``, ``foot_contacts``, ``red_foot_contacts`` (on blocks
+  steeper than :data:`RED_DEG`), ``red_contact_rate``, ``uses_red``,
+  ``hand_state_share`` (states with a hand contact / states),
+  ``single_support_states``, ``single_support_hand_states``;
+- ``robustness_min / _p10 / _median`` (N, the plan's ``robustness`` per state),
+  ``border_min / _median`` (m, CoM distance to the support border), ``non_robust_states``
+  (states below e_max), ``equilibrium_tests``.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+
+import numpy as np
+
+from .grid import Cell
+
+#: Blocks steeper than this (degrees) are the rubble's red (20 degree) ones.
+RED_DEG = 17.5
+
+#: Planner stages timed in every plan (``plan.stats["timers"]``), as ``time_<stage>`` columns.
+STAGES = ("root_path", "database", "search", "candidates", "ik", "collision", "equilibrium", "measures")
+
+#: Columns that are measured times: they differ between runs of the same cell.
+TIME_COLUMNS = ("seconds", *(f"time_{s}" for s in STAGES))
+
+COLUMNS = (
+    "key",
+    "scenario",
+    "source",
+    "seed",
+    "e_max",
+    "mu",
+    "method",
+    "status",
+    "reason",
+    "checked",
+    *TIME_COLUMNS,
+    "key_poses",
+    "states",
+    "contact_changes",
+    "foot_contacts",
+    "red_foot_contacts",
+    "red_contact_rate",
+    "uses_red",
+    "hand_state_share",
+    "single_support_states",
+    "single_support_hand_states",
+    "robustness_min",
+    "robustness_p10",
+    "robustness_median",
+    "border_min",
+    "border_median",
+    "non_robust_states",
+    "equilibrium_tests",
+)
+
+
+def _quantile(values: list[float], q: float) -> float:
+    finite = [v for v in values if math.isfinite(v)]
+    return float(np.percentile(finite, q)) if finite else math.nan
+
+
+def plan_row(doc: dict, scenario, feet: set[str], hands: set[str]) -> tuple[dict, dict]:
+    """(figures, per-state values) of a plan document (``Plan.to_dict``) on ``scenario``."""
+    states = doc["states"]
+    place = [s for s in states if s["kind"] == "place"]
+    foot = [s["contacts"][s["moving"]]["surface"] for s in place if s["moving"] in feet]
+    red = [f for f in foot if scenario.surface(f).inclination_deg > RED_DEG]
+    with_hand = [any(k in hands for k in s["contacts"]) for s in states]
+    single = [s for s in states if sum(k in feet for k in s["contacts"]) == 1]
+    rob = [float(s["robustness"]) for s in states]
+    border = [float(s["border_distance"]) for s in states]
+    stats = doc.get("stats", {})
+    timers = stats.get("timers", {})
+    row = {
+        "status": doc["status"],
+        "reason": doc["reason"],
+        **{f"time_{s}": float(timers.get(s, 0.0)) for s in STAGES},
+        "key_poses": int(stats.get("counts", {}).get("key_poses", 0)),
+        "states": len(states),
+        "contact_changes": len(place),
+        "foot_contacts": len(foot),
+        "red_foot_contacts": len(red),
+        "red_contact_rate": len(red) / len(foot) if foot else math.nan,
+        "uses_red": bool(red),
+        "hand_state_share": float(np.mean(with_hand)) if with_hand else math.nan,
+        "single_support_states": len(single),
+        "single_support_hand_states": int(sum(any(k in hands for k in s["contacts"]) for s in single)),
+        "robustness_min": _quantile(rob, 0),
+        "robustness_p10": _quantile(rob, 10),
+        "robustness_median": _quantile(rob, 50),
+        "border_min": _quantile(border, 0),
+        "border_median": _quantile(border, 50),
+        "non_robust_states": sum(not s["robust"] for s in states),
+        "equilibrium_tests": int(stats.get("equilibrium_tests", 0)),
+    }
+    per_state = {
+        "robustness": rob,
+        "border_distance": border,
+        "key_pose_seconds": [float(x) for x in stats.get("key_pose_seconds", [])],
+    }
+    return row, per_state
+
+
+def run_cell(cell: Cell) -> dict:
+    """Plan ``cell`` with the scenario's suggested options and re-check a success.
+
+    Returns ``{"row": ..., "per_state": ..., "plan": plan document}``; exceptions propagate
+    (the driver turns them into a "crashed" row).
+    """
+    from robots import load_humanoid
+
+    from ..check import check_plan
+    from ..options import suggested_options
+    from ..sequence import plan
+
+    scenario = cell.load_scenario()
+    robot = load_humanoid()  # cached: once per worker process
+    t0 = time.perf_counter()
+    p = plan(scenario, robot, method=cell.method, e_max=cell.e_max, seed=cell.seed, options=suggested_options(scenario))
+    seconds = time.perf_counter() - t0
+    doc = p.to_dict()
+    feet = {k for k, x in robot.limbs.items() if x.kind == "foot"}
+    hands = {k for k, x in robot.limbs.items() if x.kind == "hand"}
+    figures, per_state = plan_row(doc, scenario, feet, hands)
+    checked = bool(check_plan(p, robot).ok) if p.success else False
+    row = {**cell.settings(), **figures, "checked": checked, "seconds": seconds}
+    return {"row": {c: row[c] for c in COLUMNS}, "per_state": per_state, "plan": doc}
+
+
+def crashed_record(cell: Cell, exc: BaseException) -> dict:
+    """The record of a cell whose worker raised: status "crashed", the exception as reason."""
+    row = {c: math.nan for c in COLUMNS}
+    row.update(cell.settings())
+    message = " ".join(f"{type(exc).__name__}: {exc}".split())
+    row.update(
+        status="crashed",
+        reason=message[:500],
+        checked=False,
+        uses_red=False,
+        **dict.fromkeys(
+            (
+                "states",
+                "contact_changes",
+                "foot_contacts",
+                "red_foot_contacts",
+                "single_support_states",
+                "single_support_hand_states",
+                "non_robust_states",
+                "equilibrium_tests",
+                "key_poses",
+            ),
+            0,
+        ),
+    )
+    return {"row": row, "per_state": {"robustness": [], "border_distance": [], "key_pose_seconds": []}, "plan": None}

@@ -1,0 +1,169 @@
+"""Where the cells of a sweep run: in this process, in local processes, or on Dask.
+
+Every executor has the same small interface, used by :func:`planner.sweep.run.execute`:
+``slots`` (cells that run at once), ``window`` (cells kept submitted), ``submit(fn, cell)``
+(a future), ``wait(futures, timeout)`` (the finished ones), ``restart_if_broken(exc)``
+and ``close()``. Scheduling is the executor's own (``concurrent.futures`` or Dask
+distributed); nothing here is a scheduler or a queue of its own.
+
+- :class:`SerialExecutor`: in the calling process (``--jobs 1``), for debugging.
+- :class:`LocalExecutor`: a ``concurrent.futures.ProcessPoolExecutor`` of fresh (spawned)
+  processes. A killed worker breaks the pool: its cells in flight become "crashed" rows
+  (retried when the sweep is run again) and a new pool runs the rest.
+- :class:`DaskExecutor`: a Dask distributed ``Client``, on an existing scheduler
+  (``--scheduler tcp://host:8786``) or on a ``LocalCluster`` of N worker processes with
+  one thread each (``--dask-local N``), bound to 127.0.0.1. A worker process loads the
+  robot once (``robots.load_humanoid`` is cached per process), not once per task. A
+  worker that dies is replaced by Dask, which reruns its task elsewhere; a task that
+  kills workers three times (Dask's ``allowed-failures``) becomes a "crashed" row.
+"""
+
+from __future__ import annotations
+
+import concurrent.futures as cf
+import multiprocessing
+from collections.abc import Callable
+
+from ..errors import SweepError
+
+DASK_HINT = "install Dask distributed: pip install -e '.[sweep]' (or pip install 'dask[distributed]')"
+
+
+class SerialExecutor:
+    """Runs each cell in this process when it is submitted."""
+
+    name = "serial"
+    slots = 1
+    window = 1
+
+    def submit(self, fn: Callable, cell) -> cf.Future:
+        future: cf.Future = cf.Future()
+        try:
+            future.set_result(fn(cell))
+        except Exception as exc:  # noqa: BLE001 (the driver makes it a crashed row)
+            future.set_exception(exc)
+        return future
+
+    def wait(self, futures, timeout: float) -> set:
+        return set(futures)
+
+    def restart_if_broken(self, exc: BaseException) -> bool:
+        return False
+
+    def close(self) -> None:
+        pass
+
+    def describe(self) -> str:
+        return "this process"
+
+
+class LocalExecutor:
+    """``workers`` spawned processes (``concurrent.futures``)."""
+
+    name = "local"
+
+    def __init__(self, workers: int) -> None:
+        if isinstance(workers, bool) or not isinstance(workers, int) or workers < 1:
+            raise SweepError(f"--jobs: expected an integer >= 1, got {workers!r}")
+        self.slots = self.window = workers
+        self._pool = self._new_pool()
+
+    def _new_pool(self) -> cf.ProcessPoolExecutor:
+        return cf.ProcessPoolExecutor(max_workers=self.slots, mp_context=multiprocessing.get_context("spawn"))
+
+    def submit(self, fn: Callable, cell) -> cf.Future:
+        return self._pool.submit(fn, cell)
+
+    def wait(self, futures, timeout: float) -> set:
+        done, _ = cf.wait(list(futures), timeout=timeout, return_when=cf.FIRST_COMPLETED)
+        return done
+
+    def restart_if_broken(self, exc: BaseException) -> bool:
+        """After a worker process died (``BrokenProcessPool``), start a new pool."""
+        if not isinstance(exc, cf.process.BrokenProcessPool):
+            return False
+        self._pool.shutdown(wait=False, cancel_futures=True)
+        self._pool = self._new_pool()
+        return True
+
+    def close(self) -> None:
+        self._pool.shutdown(wait=False, cancel_futures=True)
+
+    def describe(self) -> str:
+        return f"{self.slots} local process(es)"
+
+
+class DaskExecutor:
+    """A Dask distributed client: an existing scheduler, or a LocalCluster of N processes.
+
+    Args:
+        scheduler: the scheduler's address (``tcp://host:8786``), or None.
+        local_workers: start a LocalCluster of this many worker processes (one thread
+            each: a plan is single-threaded Python), or None.
+        dashboard: the LocalCluster's dashboard address (``127.0.0.1:8787``); None (the
+            default) starts none. It binds where it is told: keep 127.0.0.1 unless the
+            machine is yours.
+    """
+
+    name = "dask"
+
+    def __init__(self, scheduler: str | None = None, local_workers: int | None = None, dashboard: str | None = None):
+        if (scheduler is None) == (local_workers is None):
+            raise SweepError("Dask: give either a scheduler address or a number of local workers")
+        try:
+            import distributed
+        except ImportError:
+            raise SweepError(f"Dask distributed is not installed: {DASK_HINT}") from None
+        self._distributed = distributed
+        self.cluster = None
+        if local_workers is not None:
+            if isinstance(local_workers, bool) or not isinstance(local_workers, int) or local_workers < 1:
+                raise SweepError(f"--dask-local: expected an integer >= 1, got {local_workers!r}")
+            self.cluster = distributed.LocalCluster(
+                n_workers=local_workers,
+                threads_per_worker=1,
+                processes=True,
+                host="127.0.0.1",
+                dashboard_address=dashboard,
+            )
+            self.client = distributed.Client(self.cluster)
+        else:
+            try:
+                self.client = distributed.Client(scheduler, timeout="15s")
+            except (OSError, TimeoutError, ValueError) as exc:
+                raise SweepError(f"--scheduler {scheduler}: cannot reach the Dask scheduler ({exc})") from None
+            try:
+                self.client.wait_for_workers(1, timeout=60)
+            except TimeoutError:
+                self.client.close()
+                raise SweepError(f"--scheduler {scheduler}: no worker joined within 60 s") from None
+
+    @property
+    def slots(self) -> int:
+        return max(1, sum(self.client.nthreads().values()))
+
+    @property
+    def window(self) -> int:
+        return 2 * self.slots  # a queued cell per thread hides the scheduler's round trip
+
+    def submit(self, fn: Callable, cell):
+        return self.client.submit(fn, cell, key=f"{fn.__name__}-{cell.key}", pure=False, retries=0)
+
+    def wait(self, futures, timeout: float) -> set:
+        try:
+            done, _ = self._distributed.wait(list(futures), timeout=timeout, return_when="FIRST_COMPLETED")
+        except TimeoutError:
+            return set()
+        return set(done)
+
+    def restart_if_broken(self, exc: BaseException) -> bool:
+        return False  # Dask replaces dead workers itself
+
+    def close(self) -> None:
+        self.client.close()
+        if self.cluster is not None:
+            self.cluster.close()
+
+    def describe(self) -> str:
+        where = "a LocalCluster" if self.cluster is not None else f"the scheduler {self.client.scheduler.address}"
+        return f"Dask, {self.slots} worker thread(s) on {where}"

@@ -1,0 +1,116 @@
+"""95 % confidence intervals for the sweep's figures, and the summary of a group of plans.
+
+- Rates (success, plans using a red block): Wilson score interval of ``k`` successes in
+  ``n`` independent plans (one per seed).
+- Medians (plan time): percentile bootstrap over the plans, seeded (same data, same
+  interval).
+- The red-contact rate (red foot contacts / foot contacts) pools contacts of several
+  plans, which are not independent: its interval is a bootstrap over plans (each
+  resample draws whole plans), not a binomial interval over contacts.
+
+Figures of a group are over its **successful** plans (the plans a user would run), except
+the success rate, the crash count and the plan time, which are over all its plans.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+Z95 = 1.959963984540054
+BOOTSTRAP_RESAMPLES = 2000
+BOOTSTRAP_SEED = 0
+
+
+def wilson(k: int, n: int, z: float = Z95) -> tuple[float, float, float]:
+    """(rate, low, high) of ``k`` successes in ``n`` trials; NaN for ``n = 0``."""
+    if n == 0:
+        return math.nan, math.nan, math.nan
+    p = k / n
+    centre = (p + z * z / (2 * n)) / (1 + z * z / n)
+    half = z / (1 + z * z / n) * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n))
+    return p, max(0.0, centre - half), min(1.0, centre + half)
+
+
+def _resamples(n: int) -> np.ndarray:
+    rng = np.random.default_rng(BOOTSTRAP_SEED)
+    return rng.integers(0, n, size=(BOOTSTRAP_RESAMPLES, n))
+
+
+def bootstrap_median(values) -> tuple[float, float, float]:
+    """(median, low, high): the 2.5 / 97.5 percentiles of the bootstrap medians."""
+    x = np.asarray([v for v in values if math.isfinite(v)], float)
+    if x.size == 0:
+        return math.nan, math.nan, math.nan
+    medians = np.median(x[_resamples(x.size)], axis=1)
+    return float(np.median(x)), float(np.percentile(medians, 2.5)), float(np.percentile(medians, 97.5))
+
+
+def bootstrap_ratio(numerators, denominators) -> tuple[float, float, float]:
+    """(sum num / sum den, low, high), resampling whole units (plans); NaN when den sums to 0."""
+    num, den = np.asarray(numerators, float), np.asarray(denominators, float)
+    if den.sum() == 0:
+        return math.nan, math.nan, math.nan
+    idx = _resamples(num.size)
+    n_s, d_s = num[idx].sum(axis=1), den[idx].sum(axis=1)
+    ratios = n_s[d_s > 0] / d_s[d_s > 0]
+    return float(num.sum() / den.sum()), float(np.percentile(ratios, 2.5)), float(np.percentile(ratios, 97.5))
+
+
+def _q(values, p: float) -> float:
+    finite = [v for v in values if math.isfinite(v)]
+    return float(np.percentile(finite, p)) if finite else math.nan
+
+
+def summarise(records: list[dict]) -> dict:
+    """The figures of a group of plans (records of one scenario, mu, method and e_max)."""
+    rows = [r["row"] for r in records]
+    ok = [r for r in records if r["row"]["status"] == "success"]
+    ok_rows = [r["row"] for r in ok]
+    rob = [v for r in ok for v in r["per_state"]["robustness"]]
+    border = [v for r in ok for v in r["per_state"]["border_distance"]]
+    kps = [v for r in records for v in r["per_state"]["key_pose_seconds"]]
+    stages = sorted({k for row in rows for k in row if k.startswith("time_")})
+    n_kp = max(sum(row["key_poses"] for row in rows), 1)
+    success = wilson(len(ok), len(rows))
+    uses_red = wilson(sum(bool(row["uses_red"]) for row in ok_rows), len(ok_rows))
+    red = bootstrap_ratio([row["red_foot_contacts"] for row in ok_rows], [row["foot_contacts"] for row in ok_rows])
+    seconds = bootstrap_median([row["seconds"] for row in rows if row["status"] != "crashed"])
+    return {
+        "plans": len(rows),
+        "successes": len(ok),
+        "checked": sum(bool(row["checked"]) for row in rows),
+        "crashed": sum(row["status"] == "crashed" for row in rows),
+        "success_rate": success[0],
+        "success_rate_ci": success[1:],
+        "states_median": _q([row["states"] for row in ok_rows], 50),
+        "contact_changes_median": _q([row["contact_changes"] for row in ok_rows], 50),
+        "red_foot_contact_fraction": red[0],
+        "red_foot_contact_fraction_ci": red[1:],
+        "plans_using_red": uses_red[0],
+        "plans_using_red_ci": uses_red[1:],
+        "hand_state_fraction": _mean([row["hand_state_share"] for row in ok_rows]),
+        "single_support_hand_fraction": sum(row["single_support_hand_states"] for row in ok_rows)
+        / max(sum(row["single_support_states"] for row in ok_rows), 1),
+        "non_robust_states": sum(row["non_robust_states"] for row in ok_rows),
+        "robustness_min": _q(rob, 0),
+        "robustness_p10": _q(rob, 10),
+        "robustness_median": _q(rob, 50),
+        "border_min": _q(border, 0),
+        "border_median": _q(border, 50),
+        "key_pose_seconds_median": _q(kps, 50),
+        "key_pose_seconds_p95": _q(kps, 95),
+        "plan_seconds_median": seconds[0],
+        "plan_seconds_median_ci": seconds[1:],
+        "plan_seconds_p95": _q([row["seconds"] for row in rows if row["status"] != "crashed"], 95),
+        "stage_seconds_per_key_pose": {
+            s[5:]: sum(row[s] for row in rows if row["status"] != "crashed") / n_kp for s in stages
+        },
+        "equilibrium_tests_per_key_pose": sum(row["equilibrium_tests"] for row in rows) / n_kp,
+    }
+
+
+def _mean(values) -> float:
+    finite = [v for v in values if math.isfinite(v)]
+    return float(np.mean(finite)) if finite else math.nan
