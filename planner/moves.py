@@ -50,12 +50,15 @@ LIFT_MARGIN = 0.02
 
 
 class Deadline:
-    """The search's budgets: contact changes left and a wall-clock deadline (s), counted
-    from construction or from the last :meth:`restart`."""
+    """The search's budgets: contact changes left, IK solves left (the work budget: the
+    same decisions on every machine) and a wall-clock guard (s), counted from
+    construction or from the last :meth:`restart`."""
 
-    def __init__(self, changes: int, seconds: float) -> None:
+    def __init__(self, changes: int, seconds: float, work: int = 10**9) -> None:
         self.changes = changes
         self.seconds = seconds
+        self.work = work
+        self.work_done = 0
         self.start = time.monotonic()
 
     def restart(self) -> None:
@@ -66,13 +69,26 @@ class Deadline:
     def spend(self) -> None:
         self.changes -= 1
 
+    def spend_work(self) -> None:
+        """One IK solve."""
+        self.work_done += 1
+
+    @property
+    def out_of_work(self) -> bool:
+        return self.work_done >= self.work
+
     @property
     def out_of_time(self) -> bool:
         return time.monotonic() - self.start > self.seconds
 
     @property
+    def spent(self) -> bool:
+        """No more candidates: the work budget or the time guard is spent."""
+        return self.out_of_work or self.out_of_time
+
+    @property
     def exhausted(self) -> bool:
-        return self.changes <= 0 or self.out_of_time
+        return self.changes <= 0 or self.spent
 
 
 class Rejections(Counter):
@@ -141,6 +157,7 @@ class Moves:
     def solve(self, q, targets, fixed, com_xy, root_rotation=None):
         with self.timers("ik"):
             self.counts["ik"] += 1
+            self.deadline.spend_work()
             return solve_ik(
                 self.robot, q, targets, fixed=fixed, options=self.ik, com_xy=com_xy, root_rotation=root_rotation
             )
@@ -327,7 +344,7 @@ class Moves:
         tried = np.empty((0, 3))
         strict = not opts.accept_non_robust  # (lenient: a stance without a robust section may serve)
         for i, j in enumerate(order):
-            if attempts >= budget or self.deadline.out_of_time:
+            if attempts >= budget or self.deadline.spent:
                 break
             if len(tried) and np.min(np.linalg.norm(tried - targets[i], axis=1)) < DISTINCT:
                 continue

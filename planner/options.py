@@ -34,9 +34,15 @@ class PlannerOptions:
         goal_tolerance: the plan succeeds when both feet are within this of the goal's xy, m (0.35).
         max_foot_distance: largest horizontal distance between two feet contacts, m (0.45).
         search_budget: contact changes explored (depth-first with backtracking) before the
-            search gives up (default 300; the time budget is the one that usually binds).
-        time_budget: wall-clock seconds of contact search before it gives up and reports
-            why (default 25: a failure is explained within 30 s).
+            search gives up (default 300).
+        work_budget: IK solves the contact search may spend before it gives up and
+            reports why (default 3000: about 20-45 s here, by scenario). The first pass (the
+            ranking's lead foot) gets half of it. A count, not seconds: the same seed gives
+            the same plan on every machine, however fast or loaded.
+        time_budget: a wall-clock guard, seconds of contact search (default 90). On a
+            machine as fast as the one of the README the work budget ends a search first;
+            a search the guard ends is the one result that depends on the machine, and its
+            reason says so.
         limbs: the limbs the planner may move.
         hand_policy: when the hands make contacts: "never"; "needed" (default: a free hand
             grasps only when no foot can step at a key pose. Under the paper's per-point
@@ -72,7 +78,8 @@ class PlannerOptions:
     goal_tolerance: float = 0.35
     max_foot_distance: float = 0.45
     search_budget: int = 300
-    time_budget: float = 25.0
+    work_budget: int = 3000
+    time_budget: float = 90.0
     limbs: tuple[str, ...] = ("left_leg", "right_leg", "left_arm", "right_arm")
     hand_policy: str = "needed"
     accept_non_robust: bool = False
@@ -104,6 +111,7 @@ class PlannerOptions:
             "hand_candidates",
             "max_key_pose_attempts",
             "search_budget",
+            "work_budget",
         ):
             v = getattr(self, name)
             if not isinstance(v, int) or isinstance(v, bool) or v < 1:

@@ -13,6 +13,7 @@ branch and, per key pose, why candidates were rejected, so that a failure is exp
 from __future__ import annotations
 
 import logging
+import math
 import time
 from collections.abc import Callable
 
@@ -26,7 +27,7 @@ from .ranking import move_order
 
 log = logging.getLogger("planner")
 
-#: the share of the time budget given to the first pass (the ranking's lead foot)
+#: the share of the work budget (IK solves) given to the first pass (the ranking's lead foot)
 LEAD_PASS = 0.5
 
 #: a hand move (grasp, regrasp, release) offers this many alternatives for backtracking:
@@ -59,30 +60,31 @@ class Search:
         self.backtracks = 0
         self.key_poses = 0
         self._t0 = time.monotonic()
-        self._pass_end = float("inf")
+        self._pass_end = math.inf  # in IK solves (deadline.work_done)
         self._swap_lead = False
 
     def run(self, q: np.ndarray, contacts: dict) -> list[State] | None:
         """The states after the start state up to the goal, or None.
 
-        Two passes: the first with the ranking's lead foot, for half the time budget; then,
+        Two passes: the first with the ranking's lead foot, for half the work budget (IK
+        solves: a count, so that the switch happens at the same point on every machine); then,
         when it failed, one with the other foot first. Which foot reaches a block first
         is fixed at the start of a walk and undone by backtracking only after every
         alternative of every later step: restarting on the other foot is the cheap way to
         try the other parity.
         """
         self.deadline.restart()
-        self._pass_end = self.deadline.start + LEAD_PASS * self.deadline.seconds
+        self._pass_end = self.deadline.work_done + LEAD_PASS * self.deadline.work
         rest = self._search(q, contacts, 0, 0, (), frozenset())
         if rest is not None or self.deadline.exhausted:
             return rest
         log.info("  no plan with the first lead foot; again with the other one")
-        self._pass_end = float("inf")
+        self._pass_end = math.inf
         self._swap_lead = True
         return self._search(q, contacts, 0, 0, (), frozenset())
 
     def _stop(self) -> bool:
-        return self.deadline.exhausted or time.monotonic() > self._pass_end
+        return self.deadline.exhausted or self.deadline.work_done >= self._pass_end
 
     def _record(self, k: int) -> Rejections:
         return self.rejections.setdefault(k, Rejections())
@@ -153,11 +155,11 @@ class Search:
                 self.backtracks += 1
                 log.info(
                     "  backtrack: no way on after this move at key pose %d (%d states kept, %d changes and "
-                    "%.0f s of budget left)",
+                    "%d IK solves of budget left)",
                     k + 1,
                     len(prefix),
                     self.deadline.changes,
-                    self.deadline.seconds - (time.monotonic() - self.deadline.start),
+                    self.deadline.work - self.deadline.work_done,
                 )
                 t_pose = time.perf_counter()
                 if hand and alternatives >= HAND_ALTERNATIVES:

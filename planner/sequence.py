@@ -171,7 +171,7 @@ def _plan(scenario, robot, method, e_max, seed, options, tests) -> Plan:
         if surface is None:
             return finish("failure", f"the start pose does not put {leg} on a surface", ())
         contacts[leg] = contact_of(robot, leg, q, surface)
-    deadline = Deadline(options.search_budget, options.time_budget)
+    deadline = Deadline(options.search_budget, options.time_budget, options.work_budget)
     collisions = CollisionChecker(robot, scenario.obstacles())
     supports = {
         "foot": scenario.contact_surfaces(options.min_normal_z),
@@ -204,8 +204,10 @@ def _plan(scenario, robot, method, e_max, seed, options, tests) -> Plan:
             reason += f" with {fallbacks} state(s) below e_max {e_max:g} N (accept_non_robust)"
         return finish("success", reason, states)
     states += search.deepest
-    if deadline.out_of_time:
-        why = f"time budget of {options.time_budget:g} s spent"
+    if deadline.out_of_work:
+        why = f"work budget of {options.work_budget} IK solves spent"
+    elif deadline.out_of_time:
+        why = f"time guard of {options.time_budget:g} s spent (this outcome depends on the machine's speed)"
     elif deadline.changes <= 0:
         why = f"budget of {options.search_budget} contact changes spent"
     else:

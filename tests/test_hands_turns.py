@@ -66,7 +66,7 @@ def test_no_feet_only_stance_on_the_slope_is_in_equilibrium(robot):
 
 def test_feet_alone_fail_on_the_slope_and_hands_cross_it(robot):
     s = sc.slope()
-    never = planner.PlannerOptions(hand_policy="never", time_budget=5.0)
+    never = planner.PlannerOptions(hand_policy="never", work_budget=300)
     feet_only = planner.plan(s, robot, e_max=0.0, seed=0, options=never)
     assert not feet_only.success
     with_hands = planner.plan(s, robot, e_max=0.0, seed=0)  # default policy: hands when needed
@@ -135,18 +135,19 @@ def test_a_turn_on_the_landing(robot):
 def test_no_robust_crossing_fails_fast_and_says_where_and_how_close(robot):
     """Two soles on the 10-degree ramp reach about 12 N: at 14 N no stance exists there."""
     s = sc.ramp(10.0)
-    p = planner.plan(s, robot, e_max=14.0, seed=0, options=planner.PlannerOptions(time_budget=10.0))
+    p = planner.plan(s, robot, e_max=14.0, seed=0, options=planner.PlannerOptions(work_budget=600))
     assert not p.success
     assert "no stance at key pose" in p.reason and "reaches e_max 14 N: best" in p.reason
     best = float(p.reason.split("best ")[1].split(" N")[0])
     assert 0 < best < 14
-    assert p.stats["seconds"] < 10.0 + 15.0  # the budget, plus the stages before the search
+    assert "work budget of 600 IK solves spent" in p.reason
+    assert 600 <= p.stats["counts"]["ik"] <= 601  # a candidate's retry without the CoM target completes
     assert all(st.robust for st in p.states)  # strict: the deepest branch kept is robust too
 
 
 def test_accepting_non_robust_states_is_explicit_and_said(robot):
     s = sc.ramp(10.0)
-    options = planner.PlannerOptions(accept_non_robust=True, time_budget=20.0)
+    options = planner.PlannerOptions(accept_non_robust=True)
     p = planner.plan(s, robot, e_max=14.0, seed=0, options=options)
     assert p.success, p.reason
     below = [st for st in p.states if not st.robust]
@@ -157,9 +158,13 @@ def test_accepting_non_robust_states_is_explicit_and_said(robot):
 
 def test_a_failure_reports_the_budget_that_stopped_it(robot):
     s = sc.slope()
-    p = planner.plan(s, robot, e_max=0.0, seed=0, options=planner.PlannerOptions(hand_policy="never", time_budget=3.0))
-    assert not p.success
+    work = planner.PlannerOptions(hand_policy="never", work_budget=500)
+    p = planner.plan(s, robot, e_max=0.0, seed=0, options=work)
+    assert not p.success and "work budget of 500 IK solves spent" in p.reason
     assert "blocked at key pose" in p.reason and "rejected there:" in p.reason
+    guard = planner.PlannerOptions(hand_policy="never", time_budget=2.0)  # the wall-clock guard
+    p = planner.plan(s, robot, e_max=0.0, seed=0, options=guard)
+    assert not p.success and "time guard of 2 s spent (this outcome depends on the machine" in p.reason
 
 
 def test_no_null_moves(robot):

@@ -25,7 +25,7 @@ def robot():
     return load_humanoid()
 
 
-def make_moves(robot, options=OPTIONS, e_max=0.0, seconds=60.0):
+def make_moves(robot, options=OPTIONS, e_max=0.0, seconds=60.0, work=10**6):
     stability = Stability("lp", e_max, 4, robot.mass)
     rng = np.random.default_rng(0)
     dbs = {limb: LimbDatabase(robot, limb, options.db_samples, rng) for limb in options.limbs}
@@ -38,7 +38,7 @@ def make_moves(robot, options=OPTIONS, e_max=0.0, seconds=60.0):
         dbs,
         options,
         Timers(),
-        Deadline(100, seconds),
+        Deadline(100, seconds, work),
     )
 
 
@@ -112,6 +112,18 @@ def test_a_spent_time_budget_stops_the_candidates(robot):
     placed = list(moves.placements("left_leg", q, remaining, np.array([0.15, 0, 0.9265]), 0.0, None, Rejections()))
     assert placed == [] and moves.counts["candidates"] == 0
     assert moves.deadline.out_of_time and moves.deadline.exhausted
+
+
+def test_a_spent_work_budget_stops_the_candidates_and_every_ik_counts(robot):
+    q, contacts = standing(robot)
+    remaining = {"right_leg": contacts["right_leg"]}
+    target = np.array([0.15, 0, 0.9265])
+    moves = make_moves(robot, work=0)
+    placed = list(moves.placements("left_leg", q, remaining, target, 0.0, None, Rejections()))
+    assert placed == [] and moves.counts["ik"] == 0 and moves.deadline.out_of_work
+    moves = make_moves(robot, work=10**6)
+    list(moves.placements("left_leg", q, remaining, target, 0.0, None, Rejections()))
+    assert moves.counts["ik"] > 0 and moves.deadline.work_done == moves.counts["ik"]
 
 
 def test_a_stance_is_built_once_whatever_the_order_of_its_contacts(robot):

@@ -106,6 +106,10 @@ def test_the_rows_are_whole_and_every_plan_is_a_file(local_rows):
     assert all(r["robustness_min"] >= 10.0 for r in rows if r["e_max"] == 10.0)
     table = read_table(out / "runs.csv")
     assert [r["key"] for r in table] == [c.key for c in make_grid(**GRID)]
+    pq = pytest.importorskip("pyarrow.parquet")
+    parquet = pq.read_table(out / "runs.parquet").to_pylist()
+    assert [r["key"] for r in parquet] == [r["key"] for r in table]
+    assert [r["states"] for r in parquet] == [r["states"] for r in rows]
     from planner.plan import Plan
 
     plan = Plan.load(out / "plans" / f"{rows[0]['key']}.json")
@@ -135,11 +139,14 @@ def read_rows(folder):
     return [json.loads(p.read_text())["row"] for p in sorted((folder / "rows").glob("*.json"))]
 
 
-def test_a_task_that_raises_is_a_crashed_row_and_the_sweep_goes_on(tmp_path, local_rows):
+def test_a_task_that_raises_is_a_crashed_row_and_the_sweep_goes_on(tmp_path, local_rows, capsys):
     _, rows = local_rows
     cells = (Cell("turn", 0, 0.0, None, "no_such_method"), *make_grid(**GRID)[:1])
-    stats = execute(cells, SerialExecutor(), Store(tmp_path), progress=False)
+    stats = execute(cells, SerialExecutor(), Store(tmp_path), progress=True)
     assert (stats.ran, stats.crashed) == (2, 1)
+    err = capsys.readouterr().err.splitlines()  # not a terminal: plain log lines, no bar
+    assert any(line.startswith(f"{cells[0].key}: crashed:") and "no_such_method" in line for line in err), err
+    assert err[-1].startswith("sweep: 2/2 done, 0 running, 1 failed"), err
     store = Store(tmp_path)
     bad, good = store.read(cells[0])["row"], store.read(cells[1])["row"]
     assert bad["status"] == "crashed" and "no_such_method" in bad["reason"] and bad["states"] == 0

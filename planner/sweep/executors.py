@@ -14,8 +14,9 @@ distributed); nothing here is a scheduler or a queue of its own.
   (``--scheduler tcp://host:8786``) or on a ``LocalCluster`` of N worker processes with
   one thread each (``--dask-local N``), bound to 127.0.0.1. A worker process loads the
   robot once (``robots.load_humanoid`` is cached per process), not once per task. A
-  worker that dies is replaced by Dask, which reruns its task elsewhere; a task that
-  kills workers three times (Dask's ``allowed-failures``) becomes a "crashed" row.
+  worker that dies is replaced by Dask, which reruns its task elsewhere; a task whose
+  workers keep dying becomes a "crashed" row (``KilledWorker``) once Dask has retried it
+  ``allowed-failures`` times (3 by default).
 """
 
 from __future__ import annotations

@@ -1,8 +1,9 @@
 """The sweep's pictures (matplotlib PNG): rates and times against e_max, margin distributions.
 
-- ``curves.png``: one row per scenario; success rate, red-contact rate and median plan
-  time against e_max, one line per (friction, method), with 95 % intervals (Wilson for
-  the success rate, bootstrap over plans for the red-contact rate and the median).
+- ``curves.png``: one row per scenario; success rate, red-block use (the share of foot
+  contacts on red blocks, and of plans with one) and median plan time against e_max, one
+  line per (friction, method), with 95 % intervals (Wilson for the rates over plans,
+  bootstrap over plans for the contact share and the median).
 - ``margins.png``: one row per scenario; the distributions of the states' robustness (N)
   and CoM-border distance (m) in the successful plans, one histogram per e_max
   (e_max = 0 is the non-robust planner).
@@ -33,7 +34,7 @@ def _series_label(mu, method: str, several_mu: bool, several_methods: bool) -> s
         parts.append(f"mu {mu}")
     if several_methods:
         parts.append(method)
-    return ", ".join(parts) or "plans"
+    return ", ".join(parts)
 
 
 def plot_curves(groups: dict[tuple, dict], path: Path) -> Path:
@@ -43,10 +44,14 @@ def plot_curves(groups: dict[tuple, dict], path: Path) -> Path:
     series = list(dict.fromkeys((k[1], k[2]) for k in groups))
     several_mu = len({s[0] for s in series}) > 1
     several_methods = len({s[1] for s in series}) > 1
-    panels = (
-        ("success_rate", "success rate", (0.0, 1.05)),
-        ("red_foot_contact_fraction", "foot contacts on red blocks", None),
-        ("plan_seconds_median", "median plan time [s]", None),
+    panels = (  # (fields drawn with their intervals, y label, y limits)
+        ((("success_rate", ""),), "success rate", (0.0, 1.05)),
+        (
+            (("red_foot_contact_fraction", "foot contacts"), ("plans_using_red", "plans using one")),
+            "on red blocks (successful plans)",
+            (-0.02, 1.02),
+        ),
+        ((("plan_seconds_median", ""),), "median plan time [s]", None),
     )
     fig, axes = plt.subplots(len(scenarios), 3, figsize=(13, 3.3 * len(scenarios)), squeeze=False)
     for i, name in enumerate(scenarios):
@@ -54,12 +59,15 @@ def plot_curves(groups: dict[tuple, dict], path: Path) -> Path:
             keys = sorted((k for k in groups if k[0] == name and (k[1], k[2]) == (mu, method)), key=lambda k: k[3])
             e = np.array([k[3] for k in keys])
             label = _series_label(mu, method, several_mu, several_methods)
-            for j, (field, _, _) in enumerate(panels):
-                y = np.array([groups[k][field] for k in keys], float)
-                ci = np.array([groups[k][field + "_ci"] for k in keys], float).reshape(-1, 2)
-                err = np.vstack([y - ci[:, 0], ci[:, 1] - y])
-                err = np.where(np.isfinite(err), np.maximum(err, 0.0), 0.0)
-                axes[i, j].errorbar(e, y, yerr=err, marker="o", capsize=3, label=label)
+            for j, (fields, _, _) in enumerate(panels):
+                for field, what in fields:
+                    y = np.array([groups[k][field] for k in keys], float)
+                    ci = np.array([groups[k][field + "_ci"] for k in keys], float).reshape(-1, 2)
+                    err = np.vstack([y - ci[:, 0], ci[:, 1] - y])
+                    err = np.where(np.isfinite(err), np.maximum(err, 0.0), 0.0)
+                    style = "--" if what == "plans using one" else "-"
+                    text = ": ".join(x for x in (label, what) if x) or "plans"
+                    axes[i, j].errorbar(e, y, yerr=err, marker="o", capsize=3, linestyle=style, label=text)
         for j, (_, ylabel, ylim) in enumerate(panels):
             ax = axes[i, j]
             ax.set_xlabel("e_max [N]")
@@ -69,6 +77,7 @@ def plot_curves(groups: dict[tuple, dict], path: Path) -> Path:
             if ylim:
                 ax.set_ylim(*ylim)
         axes[i, 0].legend(fontsize=8)
+        axes[i, 1].legend(fontsize=8)
     fig.suptitle("sweep: 95 % intervals (Wilson for rates, bootstrap over plans for the others)")
     fig.tight_layout()
     return save_figure_atomic(fig, path, dpi=90)

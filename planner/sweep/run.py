@@ -42,18 +42,49 @@ class RunStats:
         )
 
 
-def _bar(total: int, done: int):
-    from tqdm import tqdm
+class Progress:
+    """Done / running / failed over the grid, with an ETA, on stderr: a tqdm bar on a
+    terminal, a plain log line every ``LOG_SECONDS`` otherwise (a log file stays readable)."""
 
-    return tqdm(
-        total=total,
-        initial=done,
-        desc="sweep",
-        unit="plan",
-        file=sys.stderr,
-        dynamic_ncols=True,
-        mininterval=0.5 if sys.stderr.isatty() else 15.0,  # a log line every 15 s when not a terminal
-    )
+    LOG_SECONDS = 15.0
+
+    def __init__(self, total: int, done: int) -> None:
+        self.total, self.done, self.running, self.failed = total, done, 0, 0
+        self.start_done, self.t0, self.last = done, time.perf_counter(), 0.0
+        self.bar = None
+        if sys.stderr.isatty():
+            from tqdm import tqdm
+
+            self.bar = tqdm(total=total, initial=done, desc="sweep", unit="plan", file=sys.stderr, dynamic_ncols=True)
+
+    def update(self, finished: int, running: int, failed: int) -> None:
+        self.done += finished
+        self.running, self.failed = running, failed
+        if self.bar is not None:
+            self.bar.set_postfix_str(f"running {running}, failed {failed}", refresh=False)
+            self.bar.update(finished)
+            return
+        now = time.perf_counter() - self.t0
+        if now - self.last >= self.LOG_SECONDS or self.done == self.total:
+            self.last = now
+            rate = (self.done - self.start_done) / now if now > 0 else 0.0
+            eta = f"{(self.total - self.done) / rate:.0f} s" if rate > 0 else "?"
+            print(
+                f"sweep: {self.done}/{self.total} done, {running} running, {failed} failed; "
+                f"elapsed {now:.0f} s, ETA {eta}",
+                file=sys.stderr,
+                flush=True,
+            )
+
+    def say(self, message: str) -> None:
+        if self.bar is not None:
+            self.bar.write(message, file=sys.stderr)
+        else:
+            print(message, file=sys.stderr, flush=True)
+
+    def close(self) -> None:
+        if self.bar is not None:
+            self.bar.close()
 
 
 def execute(cells: tuple[Cell, ...], executor, store: Store, fn=run_cell, progress: bool = True) -> RunStats:
@@ -72,14 +103,16 @@ def execute(cells: tuple[Cell, ...], executor, store: Store, fn=run_cell, progre
     inflight: dict = {}
     ran = crashed = failed = 0
     busy = 0.0
-    bar = _bar(len(cells), skipped) if progress else None
+    bar = Progress(len(cells), skipped) if progress else None
     try:
+        finished = 0
         while todo or inflight:
             while todo and len(inflight) < executor.window:
                 cell = todo.popleft()
                 inflight[executor.submit(fn, cell)] = cell
             if bar is not None:
-                bar.set_postfix_str(f"running {min(len(inflight), executor.slots)}, failed {failed}", refresh=False)
+                bar.update(finished, min(len(inflight), executor.slots), failed)
+            finished = 0
             for future in executor.wait(inflight, timeout=1.0):
                 cell = inflight.pop(future)
                 try:
@@ -95,9 +128,10 @@ def execute(cells: tuple[Cell, ...], executor, store: Store, fn=run_cell, progre
                     failed += 1
                     crashed += row["status"] == "crashed"
                     if bar is not None:
-                        bar.write(f"{cell.key}: {row['status']}: {row['reason'][:200]}", file=sys.stderr)
-                if bar is not None:
-                    bar.update(1)
+                        bar.say(f"{cell.key}: {row['status']}: {row['reason'][:200]}")
+                finished += 1
+        if bar is not None:
+            bar.update(finished, 0, failed)
     finally:
         if bar is not None:
             bar.close()
