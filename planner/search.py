@@ -6,7 +6,9 @@ regrasp or release keeps the key pose, so that the feet still step there, each h
 moving at most once per key pose). When nothing below a move succeeds, the next
 alternative is tried (backtracking). A key pose where no move is found may be skipped
 twice in a row. The search stops at the goal, or when a budget is spent: contact
-changes (``search_budget``) or wall-clock time (``time_budget``). It keeps the deepest
+changes (``search_budget``), IK solves (``work_budget``), or the wall-clock guard
+(``time_budget``). The decisions count work, never seconds, so that a seed gives the same
+plan on every machine; only the guard depends on the machine. The search keeps the deepest
 branch and, per key pose, why candidates were rejected, so that a failure is explained.
 """
 
