@@ -80,7 +80,10 @@ def main(argv: list[str] | None = None) -> int:
         help="when no stance passes at e_max, accept the most robust nominally stable one (default: strict)",
     )
     p.add_argument(
-        "--time-budget", type=positive_float, default=None, help="seconds of contact search before giving up (25)"
+        "--work-budget", type=at_least(1), default=None, help="IK solves of contact search before giving up (3000)"
+    )
+    p.add_argument(
+        "--time-budget", type=positive_float, default=None, help="wall-clock guard on the contact search, s (90)"
     )
     p.add_argument("--limbs", default=None, help="comma-separated limbs the planner may move (default: all four)")
     c = sub.add_parser("check", help="re-validate a plan file independently")
@@ -153,6 +156,8 @@ def main(argv: list[str] | None = None) -> int:
             overrides["hand_policy"] = args.hands
         if args.time_budget is not None:
             overrides["time_budget"] = args.time_budget
+        if args.work_budget is not None:
+            overrides["work_budget"] = args.work_budget
         if args.limbs is not None:
             limbs = tuple(x.strip() for x in args.limbs.split(",") if x.strip())
             unknown = [x for x in limbs if x not in robot.limbs]

@@ -1,9 +1,9 @@
 """Throughput of the sweep executors, side by side on one grid (run by hand, prints a table).
 
 ``python -m planner.sweep.bench --scenario rubble --seeds 0-19`` plans the same grid
-(the scenario at e_max 0 and at its own e_max) from scratch on one local process, two
-local processes and a two-worker Dask LocalCluster (when Dask is installed), one after
-the other, and prints per executor: wall time, plans per minute, the plans' own time, and
+(the scenario at e_max 0 and at its own e_max) from scratch on one and two local
+processes and on a one- and a two-worker Dask LocalCluster (when Dask is installed), one
+after the other, and prints per executor: wall time, plans per minute, the plans' own time, and
 the overhead per plan, i.e. the slot time not spent planning
 (``wall x slots / plans - mean plan time``: start-up, transfers, writing, the idle tail).
 It also checks that every executor gave the same rows (times aside).
@@ -21,10 +21,11 @@ from .executors import DaskExecutor, LocalExecutor
 
 
 def _executors(dask: bool):
-    yield "1 local process", lambda: LocalExecutor(1)
-    yield "2 local processes", lambda: LocalExecutor(2)
+    yield "1 local process", 1, lambda: LocalExecutor(1)
+    yield "2 local processes", 2, lambda: LocalExecutor(2)
     if dask:
-        yield "Dask LocalCluster, 2 workers", lambda: DaskExecutor(local_workers=2)
+        yield "Dask LocalCluster, 1 worker", 1, lambda: DaskExecutor(local_workers=1)
+        yield "Dask LocalCluster, 2 workers", 2, lambda: DaskExecutor(local_workers=2)
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -35,7 +36,7 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(argv)
     cells = make_grid([args.scenario], parse_seeds(args.seeds), e_max=(0.0, OWN))
     results = []
-    for label, make in _executors(dask=not args.no_dask):
+    for label, workers, make in _executors(dask=not args.no_dask):
         with tempfile.TemporaryDirectory() as tmp:
             executor = make()
             try:
@@ -43,25 +44,29 @@ def main(argv: list[str] | None = None) -> int:
             finally:
                 executor.close()
         rows = [{k: v for k, v in r["row"].items() if k not in TIME_COLUMNS} for r in records]
-        results.append((label, stats, rows))
+        results.append((label, workers, stats, rows))
         print(stats.line(), flush=True)
     print(f"\n{len(cells)} plans ({args.scenario}, seeds {args.seeds}, e_max 0 and the scenario's)")
     print(f"{'executor':30s} {'wall s':>7s} {'plans/min':>9s} {'mean plan s':>11s} {'overhead/plan s':>15s} {'%':>6s}")
-    for label, stats, _ in results:
+    for label, _, stats, _ in results:
         mean = stats.busy_seconds / stats.ran
         overhead = stats.wall_seconds * stats.slots / stats.ran - mean
         print(
             f"{label:30s} {stats.wall_seconds:7.1f} {stats.plans_per_minute:9.1f} {mean:11.2f} "
             f"{overhead:15.3f} {100 * overhead / mean:5.1f}%"
         )
-    if len(results) == 3:  # Dask against the same number of plain processes
-        (_, local, _), (_, dask, _) = results[1], results[2]
-        extra = (dask.wall_seconds - local.wall_seconds) * dask.slots / dask.ran
-        mean = local.busy_seconds / local.ran
-        print(
-            f"Dask's own cost per plan against 2 local processes: {extra:.3f} s ({100 * extra / mean:.1f} % of a plan)"
-        )
-    same = all(rows == results[0][2] for _, _, rows in results)
+    local = {w: st for label, w, st, _ in results if not label.startswith("Dask")}
+    for label, workers, dask, _ in results:
+        if label.startswith("Dask"):  # against the same number of plain processes
+            base = local[workers]
+            extra = (dask.wall_seconds - base.wall_seconds) * workers / dask.ran
+            mean = base.busy_seconds / base.ran
+            print(
+                f"Dask's cost per plan, {workers} worker(s) against {workers} local process(es): "
+                f"{extra:.3f} s ({100 * extra / mean:.1f} % of a plan); the plans' own time "
+                f"{dask.busy_seconds:.1f} s against {base.busy_seconds:.1f} s"
+            )
+    same = all(rows == results[0][3] for _, _, _, rows in results)
     print(f"same rows on every executor (times aside): {same}")
     return 0 if same else 1
 
