@@ -29,6 +29,18 @@ from ..errors import SweepError
 
 DASK_HINT = "install Dask distributed: pip install -e '.[sweep]' (or pip install 'dask[distributed]')"
 
+#: Dask worker diagnostics that cost a plan time: the statistical profiler (every 10 ms) and
+#: the event-loop tick (20 ms) take the GIL from the planning thread. Measured here, one
+#: worker with a core to spare, 14 rubble plans twice: the plans' own time 22-24 s with
+#: Dask's defaults, 18.5-19.0 s with these, 18-19 s in a plain process. Set for the
+#: LocalCluster's workers; for ``dask worker`` see the README (environment variables).
+QUIET_WORKERS = {
+    "distributed.worker.profile.enabled": False,
+    "distributed.admin.tick.interval": "1s",
+    "distributed.admin.system-monitor.interval": "5s",
+    "distributed.worker.memory.monitor-interval": "5s",
+}
+
 
 class SerialExecutor:
     """Runs each cell in this process when it is submitted."""
@@ -120,13 +132,16 @@ class DaskExecutor:
         if local_workers is not None:
             if isinstance(local_workers, bool) or not isinstance(local_workers, int) or local_workers < 1:
                 raise SweepError(f"--dask-local: expected an integer >= 1, got {local_workers!r}")
-            self.cluster = distributed.LocalCluster(
-                n_workers=local_workers,
-                threads_per_worker=1,
-                processes=True,
-                host="127.0.0.1",
-                dashboard_address=dashboard,
-            )
+            import dask
+
+            with dask.config.set(QUIET_WORKERS):  # the workers take the configuration at their start
+                self.cluster = distributed.LocalCluster(
+                    n_workers=local_workers,
+                    threads_per_worker=1,
+                    processes=True,
+                    host="127.0.0.1",
+                    dashboard_address=dashboard,
+                )
             self.client = distributed.Client(self.cluster)
         else:
             try:
