@@ -9,6 +9,7 @@ processes, Dask), :mod:`.run` (submit, collect, write each cell as it finishes),
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import math
 from pathlib import Path
@@ -96,16 +97,7 @@ def run_sweep(cells: tuple[Cell, ...], out: Path, executor, progress: bool = Tru
     summaries = {k: summarise(v) for k, v in groups.items()}
     doc = {
         "groups": [{"scenario": k[0], "mu": k[1], "method": k[2], "e_max": k[3], **s} for k, s in summaries.items()],
-        "run": {
-            "cells": stats.cells,
-            "skipped": stats.skipped,
-            "ran": stats.ran,
-            "crashed": stats.crashed,
-            "wall_seconds": stats.wall_seconds,
-            "busy_seconds": stats.busy_seconds,
-            "slots": stats.slots,
-            "executor": stats.executor,
-        },
+        "run": dataclasses.asdict(stats),
     }
     written.append(write_text_atomic(out / "summary.json", json.dumps(_strict(doc), indent=1) + "\n"))
     if figures:

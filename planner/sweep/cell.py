@@ -28,6 +28,7 @@ import time
 import numpy as np
 
 from .grid import Cell
+from .stats import quantile
 
 #: Blocks steeper than this (degrees) are the rubble's red (20 degree) ones.
 RED_DEG = 17.5
@@ -70,11 +71,6 @@ COLUMNS = (
 )
 
 
-def _quantile(values: list[float], q: float) -> float:
-    finite = [v for v in values if math.isfinite(v)]
-    return float(np.percentile(finite, q)) if finite else math.nan
-
-
 def plan_row(doc: dict, scenario, feet: set[str], hands: set[str]) -> tuple[dict, dict]:
     """(figures, per-state values) of a plan document (``Plan.to_dict``) on ``scenario``."""
     states = doc["states"]
@@ -101,11 +97,11 @@ def plan_row(doc: dict, scenario, feet: set[str], hands: set[str]) -> tuple[dict
         "hand_state_share": float(np.mean(with_hand)) if with_hand else math.nan,
         "single_support_states": len(single),
         "single_support_hand_states": int(sum(any(k in hands for k in s["contacts"]) for s in single)),
-        "robustness_min": _quantile(rob, 0),
-        "robustness_p10": _quantile(rob, 10),
-        "robustness_median": _quantile(rob, 50),
-        "border_min": _quantile(border, 0),
-        "border_median": _quantile(border, 50),
+        "robustness_min": quantile(rob, 0),
+        "robustness_p10": quantile(rob, 10),
+        "robustness_median": quantile(rob, 50),
+        "border_min": quantile(border, 0),
+        "border_median": quantile(border, 50),
         "non_robust_states": sum(not s["robust"] for s in states),
         "equilibrium_tests": int(stats.get("equilibrium_tests", 0)),
     }

@@ -58,7 +58,8 @@ def bootstrap_ratio(numerators, denominators) -> tuple[float, float, float]:
     return float(num.sum() / den.sum()), float(np.percentile(ratios, 2.5)), float(np.percentile(ratios, 97.5))
 
 
-def _q(values, p: float) -> float:
+def quantile(values, p: float) -> float:
+    """The ``p``-th percentile of the finite values, NaN when there are none."""
     finite = [v for v in values if math.isfinite(v)]
     return float(np.percentile(finite, p)) if finite else math.nan
 
@@ -84,8 +85,8 @@ def summarise(records: list[dict]) -> dict:
         "crashed": sum(row["status"] == "crashed" for row in rows),
         "success_rate": success[0],
         "success_rate_ci": success[1:],
-        "states_median": _q([row["states"] for row in ok_rows], 50),
-        "contact_changes_median": _q([row["contact_changes"] for row in ok_rows], 50),
+        "states_median": quantile([row["states"] for row in ok_rows], 50),
+        "contact_changes_median": quantile([row["contact_changes"] for row in ok_rows], 50),
         "red_foot_contact_fraction": red[0],
         "red_foot_contact_fraction_ci": red[1:],
         "plans_using_red": uses_red[0],
@@ -94,16 +95,16 @@ def summarise(records: list[dict]) -> dict:
         "single_support_hand_fraction": sum(row["single_support_hand_states"] for row in ok_rows)
         / max(sum(row["single_support_states"] for row in ok_rows), 1),
         "non_robust_states": sum(row["non_robust_states"] for row in ok_rows),
-        "robustness_min": _q(rob, 0),
-        "robustness_p10": _q(rob, 10),
-        "robustness_median": _q(rob, 50),
-        "border_min": _q(border, 0),
-        "border_median": _q(border, 50),
-        "key_pose_seconds_median": _q(kps, 50),
-        "key_pose_seconds_p95": _q(kps, 95),
+        "robustness_min": quantile(rob, 0),
+        "robustness_p10": quantile(rob, 10),
+        "robustness_median": quantile(rob, 50),
+        "border_min": quantile(border, 0),
+        "border_median": quantile(border, 50),
+        "key_pose_seconds_median": quantile(kps, 50),
+        "key_pose_seconds_p95": quantile(kps, 95),
         "plan_seconds_median": seconds[0],
         "plan_seconds_median_ci": seconds[1:],
-        "plan_seconds_p95": _q([row["seconds"] for row in rows if row["status"] != "crashed"], 95),
+        "plan_seconds_p95": quantile([row["seconds"] for row in rows if row["status"] != "crashed"], 95),
         "stage_seconds_per_key_pose": {
             s[5:]: sum(row[s] for row in rows if row["status"] != "crashed") / n_kp for s in stages
         },
