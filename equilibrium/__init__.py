@@ -16,7 +16,7 @@ from .contacts import ContactSet
 from .errors import EquilibriumError, NotQuasiFlatError, SolverError, UnknownMethodError
 from .ip import IPTest
 from .ipr import IPRTest
-from .lp import LPTest
+from .lp import LPTest, most_robust_forces
 from .pp import PPTest
 from .problem import EquilibriumProblem
 from .qf import QFTest, is_quasi_flat
@@ -38,6 +38,7 @@ __all__ = [
     "UnknownMethodError",
     "available_methods",
     "is_quasi_flat",
+    "most_robust_forces",
     "make_test",
     "register_method",
 ]

@@ -53,3 +53,30 @@ def lp_robustness(problem, com: np.ndarray) -> float:
     if status == OPTIMAL:
         return float(x[-1])
     return float("inf") if status == UNBOUNDED else float("-inf")
+
+
+def most_robust_forces(problem, com, cap: float | None = None) -> tuple[float, np.ndarray] | None:
+    """The contact forces with the largest robustness margin at ``com``, and that margin.
+
+    Solves ``max e`` subject to ``V_w beta = w0(c) - e A l_1``, ``beta >= 0``,
+    ``e <= cap`` (the LP of :meth:`LPTest.robustness` with a cap), and returns
+    ``(e, forces)``: ``forces`` (k, 3) in newtons (world frame) satisfy eq. (3) and each
+    lies in its linearised cone shifted by ``e kappa_i n_i`` (section V-B), so every
+    error with ``|R_i^T e_i| <= e`` componentwise keeps ``forces_i + e_i`` in the cone
+    (for ``m`` = 4 or 8 generators, where the shift is exact). ``cap`` (N, default the
+    robot's weight) bounds the margin of states no error can break (opposing walls).
+    ``e < 0`` for a CoM that is not statically stable (the forces then leave the cones).
+    None when no shift of the cones balances the CoM.
+    """
+    c = float_array("com", com, 1, 3)
+    cap = problem.weight if cap is None else float(cap)
+    w = problem.wrench(problem.relative_xy(c[None]), e_max=0.0)[0]
+    n = problem.V_w.shape[1]
+    A_eq = np.hstack([problem.V_w, problem.unit_shift_wrench[:, None] / problem.weight])
+    cost = np.zeros(n + 1)
+    cost[-1] = -1.0
+    status, x, _ = solve_lp(cost, A_eq=A_eq, b_eq=w, bounds=[(0, None)] * n + [(None, cap)])
+    if status != OPTIMAL:
+        return None
+    e = float(x[-1])
+    return e, problem.forces(x[:-1], e_max=e)

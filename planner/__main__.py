@@ -1,4 +1,4 @@
-"""Command line: ``python -m planner plan | check | view | sweep | test3 | survey``."""
+"""Command line: ``python -m planner plan | check | view | sweep | test3 | survey | trial``."""
 
 from __future__ import annotations
 
@@ -113,6 +113,9 @@ def main(argv: list[str] | None = None) -> int:
     u.add_argument("--only", default=None, help="comma-separated built-in names (default: every kind)")
     u.add_argument("--out", type=Path, default=Path("out/survey"))
     _executor_options(u)
+    from .trial.cli import add_parser as add_trial_parser
+
+    add_trial_parser(sub)
     args = parser.parse_args(argv)
     if getattr(args, "method", None) is not None:
         import equilibrium as eq
@@ -126,6 +129,10 @@ def main(argv: list[str] | None = None) -> int:
             check_output(getattr(args, attr), option)
     if args.command in ("test3", "survey", "sweep"):
         check_output(args.out, "--out", directory=True)
+    if args.command == "trial":
+        from .trial.cli import run as run_trial
+
+        return run_trial(args, check_output)
     if args.command == "sweep":  # the whole grid is checked before any work
         from .sweep import make_grid, parse_seeds, parse_values
 

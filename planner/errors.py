@@ -11,3 +11,8 @@ class SweepError(ValueError):
 
 class SweepFileError(ValueError):
     """A sweep result file (row) that is malformed or belongs to another cell; names the file."""
+
+
+class TrialError(ValueError):
+    """A simulated trial that cannot run: MuJoCo missing, a bad state index, error level or
+    option, or a trial result file that is malformed (names the file and field)."""

@@ -306,16 +306,51 @@ def _camera(vis, tf, scene: PlanScene, n_plans: int, options: ViewOptions) -> No
     vis["/Cameras/default/rotated/<object>"].set_property("position", [0.35 * d, 0.75 * d, 0.85 * d])
 
 
+def build_replay(
+    vis, plan: Plan, index: int, trajectory: np.ndarray, robot, fps: int, options: ViewOptions = ViewOptions()
+):
+    """Draw state ``index`` of ``plan`` (its overlay: planned contacts, cones, forces,
+    sections, CoM) and animate the robot along ``trajectory`` ((n, nq) pinocchio
+    configurations, ``fps`` frames per second of simulated time): a simulated trial."""
+    _, _, tf, Animation = _meshcat()
+    if not 0 <= index < len(plan.states):
+        raise ValueError(f"index must be a state of the plan (0..{len(plan.states) - 1}), got {index}")
+    traj = np.asarray(trajectory, dtype=float)
+    if traj.ndim != 2 or traj.shape[1] != robot.model.nq or len(traj) < 1:
+        raise ValueError(f"trajectory must have shape (n >= 1, {robot.model.nq}), got {traj.shape}")
+    one = Plan(plan.status, plan.reason, (plan.states[index],), plan.scenario, plan.settings, plan.stats)
+    vis.delete()
+    vis["plans"].set_property("visible", False)
+    vis["/Grid"].set_property("visible", False)
+    vis["/Axes"].set_property("visible", False)
+    scene = PlanScene(vis, one, robot, "a", np.zeros(3), options)
+    animation = Animation(default_framerate=fps)
+    for f, q in enumerate(traj):
+        with animation.at_frame(vis, f) as frame:
+            for name, T in scene.placements(q):
+                frame[name].set_transform(T)
+    _camera(vis, tf, scene, 1, options)
+    vis.set_animation(animation, play=False)
+    vis["plans"].set_property("visible", True)
+    return scene
+
+
 # -- pages and the live session ----------------------------------------------------------------
 def static_page(plans: list[Plan], robot, options: ViewOptions = ViewOptions(), progress=None) -> str:
     """A self-contained HTML page of the plans (meshcat static page with its animation),
     instrumented for :mod:`planner.browser`; drawn through a short-lived loopback server."""
+    return drawn_page(lambda vis: build(vis, plans, robot, options, progress))
+
+
+def drawn_page(draw) -> str:
+    """The static meshcat page of what ``draw(vis)`` draws (instrumented for
+    :mod:`planner.browser`), through a short-lived loopback server."""
     from .browser import instrument
     from .meshcat_server import LocalServer
 
     with LocalServer() as server:
         vis = server.visualizer(quiet=True)
-        build(vis, plans, robot, options, progress)
+        draw(vis)
         html = vis.static_html()
     return instrument(html)[0]
 

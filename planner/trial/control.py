@@ -1,0 +1,118 @@
+"""The posture-holding controller of a trial: planned forces, feed-forward torques, PD.
+
+For a plan state (posture ``q*``, contact points ``p_i`` with frames ``R_i``):
+
+1. **Planned forces.** The state's contact forces ``f_i`` are the ones with the largest
+   robustness margin (:func:`equilibrium.most_robust_forces`, the plan's number of
+   generators): they balance gravity at the CoM (eq. (3)) and each lies in its
+   linearised cone shifted by the margin ``e*`` (section V-B). A robust state has
+   ``e* >= e_max``. A plan stores its verdicts, not forces; these are the forces a
+   controller that trusts the plan would ask for.
+2. **Feed-forward torques** ``tau = g(q*) - sum_i J_i(q*)^T f_i`` (actuated rows), from
+   pinocchio (RNEA at zero velocity and acceleration, point Jacobians in the world
+   frame). The free-flyer rows ``g_b - sum J_b^T f`` are the Newton-Euler residual of
+   the planned forces: zero up to round-off (``base_residual``), which is what makes
+   ``q*`` with contact forces ``f`` a rest state of the controlled robot.
+3. **PD** about ``q*`` (MuJoCo joint springs, ``TrialOptions.kp`` / ``kd``): it corrects
+   the sinking into MuJoCo's soft contacts and the motions the errors cause.
+
+Errors (``simulate``): an external force ``-e_i`` applied to the robot at each contact
+point leaves the joint torques needed at ``q*`` unchanged and makes the ground reaction
+``f_i + e_i``. This is the paper's model: the contact force differs from the planned one
+by a tracking error bounded by ``|R_i^T e_i| <= e`` componentwise (section V-B).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import pinocchio as pin
+
+import equilibrium as eq
+
+from ..plan import State
+from ..stance import contact_set
+from .model import SimModel
+
+
+@dataclass(frozen=True)
+class Setpoint:
+    """What the controller holds for one state.
+
+    Attributes:
+        qpos: MuJoCo configuration of ``q*``.
+        torque: (nv,) MuJoCo generalised feed-forward force (zero on the free joint), N m.
+        limbs: limb of each contact point (sorted limbs, 4 points each).
+        points: (k, 3) contact points, m (world). rotations: (k, 3, 3) contact frames
+            (columns t1, t2, n, world).
+        forces: (k, 3) planned contact forces, N (world).
+        margin: their robustness margin ``e*``, N (< 0: the CoM is not statically stable).
+        base_residual: norm of the free-flyer rows of the torques, N / N m (round-off).
+        com: CoM at ``q*`` (pinocchio), m.
+    """
+
+    qpos: np.ndarray
+    torque: np.ndarray
+    limbs: tuple[str, ...]
+    points: np.ndarray
+    rotations: np.ndarray
+    forces: np.ndarray
+    margin: float
+    base_residual: float
+    com: np.ndarray
+
+
+def _point_jacobian(model, data, frame_id: int, point: np.ndarray) -> np.ndarray:
+    J = pin.getFrameJacobian(model, data, frame_id, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)
+    return J[:3] - pin.skew(point - data.oMf[frame_id].translation) @ J[3:]
+
+
+def setpoint(robot, sim: SimModel, state: State, generators: int) -> Setpoint:
+    """The controller's setpoint for ``state`` (forces from ``generators``-sided cones)."""
+    model, data = robot.model, robot.model.createData()
+    q = state.q
+    limbs = tuple(sorted(state.contacts))
+    cs = contact_set(state.contacts)
+    com = np.array(pin.centerOfMass(model, data, q))
+    problem = eq.EquilibriumProblem(cs, robot.mass, generators)
+    solved = eq.most_robust_forces(problem, com)
+    if solved is None:  # no shift balances the CoM: the least-squares forces (it will fall)
+        margin = -np.inf
+        forces = _least_squares_forces(cs.points, com, robot.mass * 9.81)
+    else:
+        margin, forces = solved
+    pin.computeJointJacobians(model, data, q)
+    pin.updateFramePlacements(model, data)
+    tau = pin.rnea(model, data, q, np.zeros(model.nv), np.zeros(model.nv)).copy()
+    point_limbs = []
+    for j, limb in enumerate(limbs):
+        fid = model.getFrameId(robot.limbs[limb].frame)
+        for i in range(4 * j, 4 * j + 4):
+            tau -= _point_jacobian(model, data, fid, cs.points[i]).T @ forces[i]
+            point_limbs.append(limb)
+    torque = np.zeros(sim.model.nv)
+    torque[sim.dof_index] = tau[6:]
+    rotations = np.stack([cs.t1, cs.t2, cs.normals], axis=2)
+    return Setpoint(
+        sim.qpos(q),
+        torque,
+        tuple(point_limbs),
+        np.array(cs.points),
+        rotations,
+        forces,
+        float(margin),
+        float(np.linalg.norm(tau[:6])),
+        com,
+    )
+
+
+def _least_squares_forces(points: np.ndarray, com: np.ndarray, weight: float) -> np.ndarray:
+    """Minimum-norm forces whose wrench balances the weight at ``com`` (no friction limits)."""
+    k = len(points)
+    A = np.zeros((6, 3 * k))
+    for i, p in enumerate(points):
+        A[:3, 3 * i : 3 * i + 3] = np.eye(3)
+        A[3:, 3 * i : 3 * i + 3] = pin.skew(p)
+    w = np.concatenate([[0.0, 0.0, weight], np.cross(com, [0.0, 0.0, weight])])
+    return np.linalg.lstsq(A, w, rcond=None)[0].reshape(k, 3)

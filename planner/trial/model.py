@@ -1,0 +1,193 @@
+"""The MuJoCo model of a trial: the scaled Talos among a scenario's boxes.
+
+How the URDF becomes a MuJoCo model (``build_model``):
+
+- The URDF is the one pinocchio loads (``talos_reduced.urdf`` scaled by
+  :mod:`robots.urdf_scale`), its ``package://`` paths resolved to the installed
+  ``example-robot-data`` share folder, with ``discardvisual`` (the viewer draws
+  pinocchio's visual model) and ``fusestatic="false"`` (every link stays a body). The
+  root body gets a free joint: ``nq = 39``, ``nv = 38`` like pinocchio's free-flyer
+  model. Masses and inertias are the URDF's (58.045 kg); added geometries carry no mass.
+- **Contact geometry.** Each limb gets a thin box on the robot side of its contact
+  frame: the sole rectangle (0.24 x 0.14 m) for a foot, the 3 cm hand patch for a hand,
+  so that the simulated contact area is the rectangle whose corners the equilibrium
+  tests use. The collision meshes of the end effectors (``Limb.links``) do not touch the
+  environment (the box stands for them); every other robot mesh does (an unplanned
+  contact of a knee or an elbow is simulated, not ignored). Robot-robot collisions are
+  off (the planner's postures are collision-free; contacts inside the robot would only
+  slow the solver).
+- **Scenario boxes**: one static box per surface with its size, pose and friction
+  ``mu``. The environment has contact ``priority`` over the robot, so a contact's
+  friction is the surface's. ``condim = 3``: Coulomb friction without torsional or
+  rolling terms, like the point contacts of the tests; a flat box-on-box contact gives
+  MuJoCo's corner contacts, so a face carries a wrench cone as four points do.
+- **Friction cone**: elliptic (the true circular Coulomb cone) with ``impratio = 10``
+  and the no-slip post-solver, so static friction does not creep. The tests' pyramids
+  (``m`` generators, inscribed in the circle) are inside MuJoCo's cone: whatever a test
+  accepts, the simulator's cone accepts too; the simulator can only be more lenient.
+- **Integration**: ``implicitfast``, 2 ms step (``TrialOptions.timestep``), joint armature 0.05 kg m^2 (the light
+  wrist and finger links diverge without it). The joint PD of the controller is MuJoCo's
+  joint spring-damper (``stiffness`` about ``springref`` = the planned posture, and
+  ``damping``), integrated implicitly.
+
+World frame, z up, gravity -9.81 m/s^2 along z; metres, kilograms, newtons.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from robots.assets import robot_file, share_dir
+from robots.humanoid import LENGTH_SCALE, MASS_SCALE, Humanoid
+from robots.urdf_scale import scale_urdf
+
+from ..errors import TrialError
+from .options import TrialOptions
+
+#: thickness of the contact boxes added under soles and hands, m
+CONTACT_BOX_THICKNESS = 0.01
+_ROBOT = 1  # contype bit of robot geoms, conaffinity bit of the boxes
+
+
+def mujoco():
+    """The ``mujoco`` module, or an error saying how to install it."""
+    try:
+        import mujoco as mj
+    except ImportError as exc:  # pragma: no cover - exercised only without the extra
+        raise TrialError(
+            "simulated trials need MuJoCo: pip install 'robust-equilibrium[sim]' (or pip install mujoco)"
+        ) from exc
+    return mj
+
+
+@dataclass(frozen=True)
+class SimModel:
+    """A compiled MuJoCo model with the maps to and from pinocchio.
+
+    Attributes:
+        model: the ``mujoco.MjModel``.
+        qpos_index: (nq - 7,) MuJoCo qpos address of each pinocchio joint coordinate q[7:].
+        dof_index: (nv - 6,) MuJoCo dof address of each pinocchio velocity v[6:].
+        limb_body: limb -> MuJoCo body id that carries its contact frame.
+        limb_frame: limb -> (4, 4) placement of the contact frame in that body.
+        contact_geoms: limb -> geom id of its contact box.
+        robot_geoms: ids of every robot geom that can touch the environment.
+        env_geoms: surface label -> geom id.
+    """
+
+    model: object
+    qpos_index: np.ndarray
+    dof_index: np.ndarray
+    limb_body: dict[str, int]
+    limb_frame: dict[str, np.ndarray]
+    contact_geoms: dict[str, int]
+    robot_geoms: frozenset[int]
+    env_geoms: dict[str, int]
+
+    def qpos(self, q: np.ndarray) -> np.ndarray:
+        """MuJoCo qpos of pinocchio configuration ``q`` (quaternion x,y,z,w -> w,x,y,z)."""
+        out = np.zeros(self.model.nq)
+        out[:3] = q[:3]
+        out[3] = q[6]
+        out[4:7] = q[3:6]
+        out[self.qpos_index] = q[7:]
+        return out
+
+    def pinocchio_q(self, qpos: np.ndarray) -> np.ndarray:
+        """Pinocchio configuration of MuJoCo ``qpos`` (the inverse of :meth:`qpos`)."""
+        q = np.zeros(len(self.qpos_index) + 7)
+        q[:3] = qpos[:3]
+        q[3:6] = qpos[4:7]
+        q[6] = qpos[3]
+        q[7:] = qpos[self.qpos_index]
+        return q
+
+
+def _urdf_text() -> str:
+    text = scale_urdf(robot_file("talos_data", "robots", "talos_reduced.urdf").read_text(), LENGTH_SCALE, MASS_SCALE)
+    text = text.replace("package://", f"{share_dir()}/")
+    compiler = '<mujoco><compiler discardvisual="true" fusestatic="false" balanceinertia="true"/></mujoco>'
+    return text.replace("</robot>", f"{compiler}</robot>", 1)
+
+
+def build_model(robot: Humanoid, scenario, options: TrialOptions) -> SimModel:
+    """The MuJoCo model of ``robot`` among the boxes of ``scenario`` (see the module text)."""
+    import pinocchio as pin
+
+    mj = mujoco()
+    spec = mj.MjSpec.from_string(_urdf_text())
+    spec.option.timestep = options.timestep
+    spec.option.integrator = mj.mjtIntegrator.mjINT_IMPLICITFAST
+    spec.option.cone = mj.mjtCone.mjCONE_ELLIPTIC
+    spec.option.impratio = options.impratio
+    spec.option.noslip_iterations = options.noslip_iterations
+    spec.option.gravity = [0.0, 0.0, -9.81]
+    root = spec.worldbody.first_body()
+    root.add_freejoint()
+
+    end_effector = {g for limb in robot.limbs.values() for g in limb.links}
+    # pinocchio names collision geometries <link>_<k>; MuJoCo keeps the URDF link (body) names
+    ee_bodies = {g.rsplit("_", 1)[0] for g in end_effector}
+    for geom in spec.geoms:
+        body = geom.parent.name
+        geom.contype = 0 if body in ee_bodies else _ROBOT
+        geom.conaffinity = 0
+        geom.condim = 3
+    for joint in spec.joints:
+        if joint.type != mj.mjtJoint.mjJNT_FREE:
+            joint.armature = options.armature
+
+    limb_body, limb_frame = {}, {}
+    for name, limb in robot.limbs.items():
+        frame = robot.model.frames[robot.model.getFrameId(limb.frame)]
+        joint_name = robot.model.names[frame.parentJoint]
+        body = next(b for b in spec.bodies if any(j.name == joint_name for j in b.joints))
+        placement = frame.placement
+        half = np.abs(limb.contact_points).max(axis=0)
+        t = CONTACT_BOX_THICKNESS / 2
+        box = body.add_geom()
+        box.name = f"contact_{name}"
+        box.type = mj.mjtGeom.mjGEOM_BOX
+        box.size = [half[0], half[1], t]
+        box.pos = placement.translation + placement.rotation @ np.array([0.0, 0.0, t])
+        box.quat = pin.Quaternion(placement.rotation).coeffs()[[3, 0, 1, 2]]
+        box.contype, box.conaffinity, box.condim = _ROBOT, 0, 3
+        box.mass = 0.0
+        box.group = 3
+        limb_body[name] = body.name
+        limb_frame[name] = placement.homogeneous
+    for s in scenario.surfaces:
+        g = spec.worldbody.add_geom()
+        g.name = f"surface_{s.label}"
+        g.type = mj.mjtGeom.mjGEOM_BOX
+        g.size = np.asarray(s.size) / 2
+        g.pos = s.center
+        g.quat = pin.Quaternion(s.rotation).coeffs()[[3, 0, 1, 2]]
+        g.friction = [s.mu, 0.0, 0.0]
+        g.contype, g.conaffinity, g.condim, g.priority = 0, _ROBOT, 3, 1
+    model = spec.compile()
+
+    pin_joints = [robot.model.names[j] for j in range(2, robot.model.njoints)]
+    qpos_index, dof_index = [], []
+    for name in pin_joints:
+        jid = mj.mj_name2id(model, mj.mjtObj.mjOBJ_JOINT, name)
+        if jid < 0:
+            raise TrialError(f"joint {name!r} of the pinocchio model is missing from the MuJoCo model")
+        qpos_index.append(int(model.jnt_qposadr[jid]))
+        dof_index.append(int(model.jnt_dofadr[jid]))
+    body_id = {n: mj.mj_name2id(model, mj.mjtObj.mjOBJ_BODY, b) for n, b in limb_body.items()}
+    contact = {n: mj.mj_name2id(model, mj.mjtObj.mjOBJ_GEOM, f"contact_{n}") for n in robot.limbs}
+    env = {s.label: mj.mj_name2id(model, mj.mjtObj.mjOBJ_GEOM, f"surface_{s.label}") for s in scenario.surfaces}
+    robot_geoms = frozenset(int(i) for i in range(model.ngeom) if model.geom_contype[i] & _ROBOT)
+    return SimModel(
+        model,
+        np.array(qpos_index),
+        np.array(dof_index),
+        body_id,
+        limb_frame,
+        contact,
+        robot_geoms,
+        env,
+    )

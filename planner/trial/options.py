@@ -1,0 +1,82 @@
+"""Settings of a simulated trial (frozen; units in the field docs)."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from ..errors import TrialError
+
+ERROR_DRAWS = ("vertex", "uniform")
+
+
+@dataclass(frozen=True)
+class TrialOptions:
+    """How a state is simulated and judged.
+
+    Attributes:
+        seconds: simulated time of one trial, s (default 2).
+        timestep: MuJoCo time step, s (default 0.002: survival within one trial in ten of a
+            1 ms step on rubble states, at half the time; measured).
+        kp: joint stiffness of the posture PD, N m/rad (default 3000; 300 lets the scaled
+            Talos sag out of its posture in 2 s, measured).
+        kd: joint damping, N m s/rad (default 60).
+        armature: joint armature, kg m^2 (default 0.05, keeps the light wrists stable).
+        impratio: MuJoCo's ratio of frictional to normal constraint impedance (default 10:
+            stiff friction, as Coulomb's law assumes).
+        noslip_iterations: MuJoCo's no-slip post-solver iterations (default 10; 0 lets
+            static friction creep under load).
+        error_draw: how a trial's error at a contact point is drawn, per component of the
+            contact frame: "vertex" (default: +-level, a corner of the paper's error box,
+            the worst case of each point) or "uniform" (in [-level, level]).
+        error_period: the errors are redrawn every this many seconds (default 0.25;
+            piecewise constant, so a trial meets several corners of the box).
+        slip: a contact point that moves more than this along its surface has slipped, m
+            (default 0.005).
+        lift: a contact point that moves more than this away from its surface has lifted, m
+            (default 0.005).
+        fall: the CoM dropping more than this below its start has fallen, m (default 0.05).
+        follow: after the first event a trial goes on for this many seconds to see whether
+            it ends in a fall, then stops (default 0.5).
+        settle: seconds at the start of a trial without errors, while the robot settles
+            into MuJoCo's soft contacts (default 0.2; counted in ``seconds``).
+    """
+
+    seconds: float = 2.0
+    timestep: float = 0.002
+    kp: float = 3000.0
+    kd: float = 60.0
+    armature: float = 0.05
+    impratio: float = 10.0
+    noslip_iterations: int = 10
+    error_draw: str = "vertex"
+    error_period: float = 0.25
+    slip: float = 0.005
+    lift: float = 0.005
+    fall: float = 0.05
+    follow: float = 0.5
+    settle: float = 0.2
+
+    def __post_init__(self) -> None:
+        for name in ("seconds", "timestep", "kp", "kd", "impratio", "error_period", "slip", "lift", "fall"):
+            value = getattr(self, name)
+            if isinstance(value, bool) or not isinstance(value, (int, float)) or not (0 < value < math.inf):
+                raise TrialError(f"TrialOptions.{name} must be a finite number > 0, got {value!r}")
+        for name in ("armature", "settle", "follow"):
+            value = getattr(self, name)
+            if isinstance(value, bool) or not isinstance(value, (int, float)) or not (0 <= value < math.inf):
+                raise TrialError(f"TrialOptions.{name} must be a finite number >= 0, got {value!r}")
+        if not isinstance(self.noslip_iterations, int) or self.noslip_iterations < 0:
+            raise TrialError(f"TrialOptions.noslip_iterations must be an integer >= 0, got {self.noslip_iterations!r}")
+        if self.error_draw not in ERROR_DRAWS:
+            raise TrialError(f"TrialOptions.error_draw must be one of {ERROR_DRAWS}, got {self.error_draw!r}")
+        if self.timestep > 0.01 or self.seconds < 10 * self.timestep:
+            raise TrialError(
+                f"TrialOptions: timestep {self.timestep} s must be <= 0.01 s and seconds {self.seconds} >= 10 steps"
+            )
+        if self.settle >= self.seconds:
+            raise TrialError(f"TrialOptions.settle ({self.settle} s) must be shorter than seconds ({self.seconds} s)")
+
+    @property
+    def steps(self) -> int:
+        return int(round(self.seconds / self.timestep))
