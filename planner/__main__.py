@@ -50,6 +50,10 @@ DEFAULT_METHOD = "sv"
 
 PROG = "python -m planner"
 
+TRIALS_HELP = (
+    "also simulate every plan in MuJoCo: trials per state at 0, 0.5, 1, 1.5 x the scenario's e_max (default 0: none)"
+)
+
 #: Local worker processes of a sweep when none are asked for (this machine has 2 cores).
 DEFAULT_JOBS = 2
 
@@ -101,11 +105,13 @@ def main(argv: list[str] | None = None) -> int:
     w.add_argument("--mu", default=OWN, help=f"friction on every surface, e.g. 0.4,0.7 ({OWN!r}: the scenario's)")
     w.add_argument("--methods", default=DEFAULT_METHOD, help=f"equilibrium methods (default {DEFAULT_METHOD})")
     w.add_argument("--out", type=Path, default=Path("out/sweep"))
+    w.add_argument("--trials", type=at_least(0), default=0, help=TRIALS_HELP)
     _executor_options(w)
     t = sub.add_parser("test3", help="Test 3: robust vs non-robust over seeds (a sweep preset)")
     t.add_argument("--seeds", type=at_least(1), default=5, help="seeds 0..N-1 per scenario and mode (default 5)")
     t.add_argument("--method", default=DEFAULT_METHOD, help=f"equilibrium method (default {DEFAULT_METHOD})")
     t.add_argument("--out", type=Path, default=Path("out/test3"))
+    t.add_argument("--trials", type=at_least(0), default=0, help=TRIALS_HELP)
     _executor_options(t)
     u = sub.add_parser("survey", help="every built-in kind of scenario over seeds, robust and not: one table")
     u.add_argument("--seeds", type=at_least(1), default=10, help="seeds 0..N-1 per scenario and mode (default 10)")
@@ -142,6 +148,7 @@ def main(argv: list[str] | None = None) -> int:
             e_max=parse_values(args.e_max, "--e-max", positive=False),
             mu=parse_values(args.mu, "--mu", positive=True),
             methods=tuple(x.strip() for x in args.methods.split(",") if x.strip()),
+            trials=args.trials,
         )
         return _sweep(args, cells)
 
@@ -221,7 +228,7 @@ def main(argv: list[str] | None = None) -> int:
         from .test3 import run_test3
 
         with _executor(args) as executor:
-            run_test3(args.seeds, args.method, args.out, executor)
+            run_test3(args.seeds, args.method, args.out, executor, trials=args.trials)
         return 0
     return 2
 

@@ -12,6 +12,7 @@ import math
 from pathlib import Path
 
 from .sweep import OWN, make_grid, run_sweep
+from .sweep.cell import TRIAL_FACTORS
 
 #: The scenarios of Test 3: the paper's two, and the one feet alone cannot cross.
 TEST3_SCENARIOS = ("rubble", "stairs", "slope")
@@ -40,13 +41,25 @@ ROWS = [
     ("equilibrium tests per key pose", "equilibrium_tests_per_key_pose", "{:.1f}"),
 ]
 
+#: Rows of the simulated trials (``--trials``), per error factor of the scenario's e_max.
+TRIAL_ROWS = [
+    row
+    for f in TRIAL_FACTORS
+    for row in (
+        (f"trials at {f:g} e_max: plan survival", f"trial_plan_survival_x{f:g}", "{:.2f}"),
+        ("  plans that held every trial", f"trial_all_held_x{f:g}", "{:.2f}"),
+        ("  95 % interval (Wilson)", f"trial_all_held_x{f:g}_ci", "{:.2f}"),
+    )
+]
+
 
 def table(name: str, summary: dict, e_max: float) -> str:
     lines = [
         f"== {name}: non-robust (e_max = 0) vs robust (e_max = {e_max:g} N) ==",
         f"{'':34s} {'non-robust':>12s} {'robust':>12s}",
     ]
-    for label, key, fmt in ROWS:
+    with_trials = summary["nominal"].get("trial_plans_x0", 0) or summary["robust"].get("trial_plans_x0", 0)
+    for label, key, fmt in ROWS + (TRIAL_ROWS if with_trials else []):
         lines.append(
             f"{label:34s} {_cell(summary['nominal'][key], fmt):>12s} {_cell(summary['robust'][key], fmt):>12s}"
         )
@@ -66,10 +79,11 @@ def _cell(value, fmt: str) -> str:
     return fmt.format(value)
 
 
-def run_test3(seeds: int, method: str, out: Path, executor, scenario_names=TEST3_SCENARIOS) -> dict:
+def run_test3(seeds: int, method: str, out: Path, executor, scenario_names=TEST3_SCENARIOS, trials: int = 0) -> dict:
     """Plan every scenario over ``seeds`` seeds, robust and not, on ``executor``; print the
-    tables (one per scenario) and the run's throughput; the sweep files go to ``out``."""
-    cells = make_grid(scenario_names, tuple(range(seeds)), e_max=(0.0, OWN), methods=(method,))
+    tables (one per scenario) and the run's throughput; the sweep files go to ``out``.
+    With ``trials`` > 0 every plan is also simulated (:mod:`planner.trial`)."""
+    cells = make_grid(scenario_names, tuple(range(seeds)), e_max=(0.0, OWN), methods=(method,), trials=trials)
     records, summaries, stats, written = run_sweep(cells, out, executor)
     report = {}
     for name in scenario_names:

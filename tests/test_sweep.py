@@ -28,7 +28,11 @@ def cli(*args, timeout=300):
 
 
 def untimed(rows):
-    return [{k: v for k, v in r.items() if k not in TIME_COLUMNS} for r in rows]
+    """Rows without their measured times; NaN (no value) as a string, so that rows compare."""
+    return [
+        {k: "nan" if isinstance(v, float) and math.isnan(v) else v for k, v in r.items() if k not in TIME_COLUMNS}
+        for r in rows
+    ]
 
 
 # -- the grid ----------------------------------------------------------------------------------
@@ -244,3 +248,38 @@ def test_bootstrap_intervals_are_seeded_and_hold_the_estimate():
     r = bootstrap_ratio([0, 1, 0, 2], [4, 4, 5, 4])
     assert r[0] == pytest.approx(3 / 17) and r[1] <= r[0] <= r[2]
     assert math.isnan(bootstrap_ratio([0, 0], [0, 0])[0])
+
+
+# -- simulated trials in the table -------------------------------------------------------------
+def test_a_sweep_with_trials_fills_the_trial_columns(tmp_path, local_rows):
+    from planner.sweep.cell import TRIAL_COLUMNS
+    from planner.trial import results
+
+    cells = make_grid(["turn"], (0,), e_max=(0.0,), trials=1)
+    assert cells[0].key == "turn_s0_e0_muscenario_sv_t1" and cells[0].settings()["trials"] == 1
+    records, summaries, _, _ = run_sweep(cells, tmp_path, SerialExecutor(), progress=False, figures=False)
+    row = records[0]["row"]
+    assert row["status"] == "success" and row["trials"] == 1 and row["trial_e_ref"] == 10.0
+    for f in ("0", "0.5", "1", "1.5"):
+        assert 0.0 <= row[f"trial_plan_x{f}"] <= row[f"trial_mean_x{f}"] <= 1.0
+    assert row["trial_mean_x0"] == 1.0  # every state of a successful plan holds without errors
+    (res,) = results.load(Store(tmp_path).trials_path(cells[0]))
+    assert len(res.states) == row["states"] and res.levels == (0.0, 5.0, 10.0, 15.0)
+    assert float(res.plan_survival()[2]) == row["trial_plan_x1"]
+    (summary,) = summaries.values()
+    assert summary["trial_plans_x1"] == 1 and summary["trial_plan_survival_x1"] == row["trial_plan_x1"]
+    with pytest.raises(SweepError, match="--trials"):
+        make_grid(["turn"], (0,), trials=-1)
+    # a row written before the trial columns existed reads back with them empty
+    out, _ = local_rows
+    cell = make_grid(**GRID)[0]
+    doc = json.loads(Store(out).row_path(cell).read_text())
+    for k in ("trials", *TRIAL_COLUMNS):
+        del doc["row"][k]
+    old = Store(tmp_path / "old")
+    old.rows.mkdir(parents=True)
+    old.row_path(cell).write_text(json.dumps(doc))
+    old.plan_path(cell).parent.mkdir()
+    old.plan_path(cell).write_text("{}")
+    back = old.read(cell)["row"]
+    assert back["trials"] == 0 and all(math.isnan(back[k]) for k in TRIAL_COLUMNS)

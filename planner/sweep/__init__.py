@@ -73,6 +73,24 @@ def summary_table(summaries: dict[tuple, dict]) -> str:
             f"{_ci(s['plan_seconds_median'], s['plan_seconds_median_ci'], '{:.1f}'):>20s} "
             f"{s['robustness_min']:7.2f} {s['border_min']:10.4f} {s['crashed']:7d}"
         )
+    with_trials = {k: s for k, s in summaries.items() if s.get("trial_plans_x0", 0)}
+    if with_trials:
+        from .cell import TRIAL_FACTORS
+
+        lines.append("simulated trials (MuJoCo): plan survival (min over states) at f x the scenario's e_max;")
+        lines.append("  'all held': plans that held every trial of every state, with 95 % Wilson interval")
+        lines.append(
+            f"{'scenario':14s} {'mu':>8s} {'method':>6s} {'e_max':>5s} {'plans':>5s} "
+            + " ".join(f"{'f=' + format(f, 'g'):>6s}" for f in TRIAL_FACTORS)
+            + f" {'all held at 1 e_max':>20s} {'all held at 1.5 e_max':>22s}"
+        )
+        for (name, mu, method, e), s in with_trials.items():
+            lines.append(
+                f"{name:14s} {str(mu):>8s} {method:>6s} {e:5g} {s['trial_plans_x0']:5d} "
+                + " ".join(f"{s.get(f'trial_plan_survival_x{f:g}', math.nan):6.2f}" for f in TRIAL_FACTORS)
+                + f" {_ci(s['trial_all_held_x1'], s['trial_all_held_x1_ci'], '{:.2f}'):>20s}"
+                + f" {_ci(s['trial_all_held_x1.5'], s['trial_all_held_x1.5_ci'], '{:.2f}'):>22s}"
+            )
     return "\n".join(lines)
 
 

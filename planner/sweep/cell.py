@@ -7,7 +7,8 @@ figures need, and the plan document, which the driver writes to disk.
 
 Row columns (one row per plan; figures over the plan's states; NaN when it has none):
 
-- settings: ``key, scenario, source, seed, e_max`` (N), ``mu`` (or "scenario"), ``method``;
+- settings: ``key, scenario, source, seed, e_max`` (N), ``mu`` (or "scenario"), ``method``,
+  ``trials`` (simulated trials per state and level, 0: none);
 - ``status`` (success, failure, crashed), ``reason``, ``checked`` (a success that
   :func:`planner.check.check_plan` re-validates), ``seconds`` (wall time of the plan);
 - ``time_<stage>``: seconds per planner stage (``planner.timing``), ``key_poses``;
@@ -17,7 +18,12 @@ Row columns (one row per plan; figures over the plan's states; NaN when it has n
   ``single_support_states``, ``single_support_hand_states``;
 - ``robustness_min / _p10 / _median`` (N, the plan's ``robustness`` per state),
   ``border_min / _median`` (m, CoM distance to the support border), ``non_robust_states``
-  (states below e_max), ``equilibrium_tests``.
+  (states below e_max), ``equilibrium_tests``;
+- trials (:mod:`planner.trial`, NaN when the cell has none): ``trial_e_ref`` (N, the
+  scenario's own e_max: the levels are ``TRIAL_FACTORS`` times it, the same for the
+  robust and the non-robust plans of a scenario), ``trial_plan_x<f>`` (the plan's survival
+  at level ``f e_ref``: the minimum over its states of the share of trials held),
+  ``trial_mean_x<f>`` (the mean over states), ``trial_seconds`` (wall time).
 """
 
 from __future__ import annotations
@@ -36,8 +42,22 @@ RED_DEG = 17.5
 #: Planner stages timed in every plan (``plan.stats["timers"]``), as ``time_<stage>`` columns.
 STAGES = ("root_path", "database", "search", "candidates", "ik", "collision", "equilibrium", "measures")
 
+#: Wall times of the planner's stages, as columns.
+_STAGE_COLUMNS = ("seconds", *(f"time_{s}" for s in STAGES))
+
+#: Error levels of a cell's trials, as multiples of the scenario's own e_max.
+TRIAL_FACTORS = (0.0, 0.5, 1.0, 1.5)
+
+#: The trial columns (a row written before they existed reads back with them as NaN).
+TRIAL_COLUMNS = (
+    "trial_e_ref",
+    *(f"trial_plan_x{f:g}" for f in TRIAL_FACTORS),
+    *(f"trial_mean_x{f:g}" for f in TRIAL_FACTORS),
+    "trial_seconds",
+)
+
 #: Columns that are measured times: they differ between runs of the same cell.
-TIME_COLUMNS = ("seconds", *(f"time_{s}" for s in STAGES))
+TIME_COLUMNS = (*_STAGE_COLUMNS, "trial_seconds")
 
 COLUMNS = (
     "key",
@@ -47,10 +67,11 @@ COLUMNS = (
     "e_max",
     "mu",
     "method",
+    "trials",
     "status",
     "reason",
     "checked",
-    *TIME_COLUMNS,
+    *_STAGE_COLUMNS,
     "key_poses",
     "states",
     "contact_changes",
@@ -68,6 +89,7 @@ COLUMNS = (
     "border_median",
     "non_robust_states",
     "equilibrium_tests",
+    *TRIAL_COLUMNS,
 )
 
 
@@ -135,8 +157,35 @@ def run_cell(cell: Cell) -> dict:
     hands = {k for k, x in robot.limbs.items() if x.kind == "hand"}
     figures, per_state = plan_row(doc, scenario, feet, hands)
     checked = bool(check_plan(p, robot).ok) if p.success else False
-    row = {**cell.settings(), **figures, "checked": checked, "seconds": seconds}
-    return {"row": {c: row[c] for c in COLUMNS}, "per_state": per_state, "plan": doc}
+    row = {
+        **cell.settings(),
+        **figures,
+        "checked": checked,
+        "seconds": seconds,
+        **dict.fromkeys(TRIAL_COLUMNS, math.nan),
+    }
+    trials = None
+    if cell.trials and any(s.contacts for s in p.states):
+        trials = trial_columns(p, scenario, cell, row)
+    return {"row": {c: row[c] for c in COLUMNS}, "per_state": per_state, "plan": doc, "trials": trials}
+
+
+def trial_columns(plan, scenario, cell: Cell, row: dict) -> dict:
+    """Simulate ``cell.trials`` trials per state and level of ``plan`` (seeded by the cell's
+    seed), fill the row's trial columns, and return the results document."""
+    from ..trial import results
+    from ..trial.run import trial_plan
+
+    e_ref = float(scenario.parameters.get("e_max", 0.0))
+    factors = TRIAL_FACTORS if e_ref > 0 else (0.0,)
+    t0 = time.perf_counter()
+    res = trial_plan(plan, cell.key, levels=[f * e_ref for f in factors], trials=cell.trials, seed=cell.seed)
+    row["trial_seconds"] = time.perf_counter() - t0
+    row["trial_e_ref"] = e_ref
+    for f, low, mean in zip(factors, res.plan_survival(), res.mean_survival(), strict=True):
+        row[f"trial_plan_x{f:g}"] = float(low)
+        row[f"trial_mean_x{f:g}"] = float(mean)
+    return results.to_dict([res])
 
 
 def crashed_record(cell: Cell, exc: BaseException) -> dict:
@@ -164,4 +213,5 @@ def crashed_record(cell: Cell, exc: BaseException) -> dict:
             0,
         ),
     )
-    return {"row": row, "per_state": {"robustness": [], "border_distance": [], "key_pose_seconds": []}, "plan": None}
+    per_state = {"robustness": [], "border_distance": [], "key_pose_seconds": []}
+    return {"row": row, "per_state": per_state, "plan": None, "trials": None}

@@ -33,6 +33,8 @@ class Cell:
         document: the scenario file's JSON text (None for a built-in), so that a worker
             on another machine needs no copy of the file.
         source: where the scenario came from (a built-in name or the file path given).
+        trials: simulated trials per state and error level of the plan (MuJoCo,
+            :mod:`planner.trial`; 0: none). Part of the key when > 0.
     """
 
     scenario: str
@@ -42,12 +44,14 @@ class Cell:
     method: str
     document: str | None = None
     source: str = ""
+    trials: int = 0
 
     @property
     def key(self) -> str:
         """A file-name-safe name that holds every setting of the cell."""
         mu = OWN if self.mu is None else f"{self.mu:g}"
-        return f"{self.scenario}_s{self.seed}_e{self.e_max:g}_mu{mu}_{self.method}"
+        key = f"{self.scenario}_s{self.seed}_e{self.e_max:g}_mu{mu}_{self.method}"
+        return f"{key}_t{self.trials}" if self.trials else key
 
     def settings(self) -> dict:
         """The cell's settings as table columns."""
@@ -59,6 +63,7 @@ class Cell:
             "e_max": self.e_max,
             "mu": OWN if self.mu is None else self.mu,
             "method": self.method,
+            "trials": self.trials,
         }
 
     def load_scenario(self):
@@ -134,13 +139,15 @@ def make_grid(
     e_max: tuple[float | str, ...] = (OWN,),
     mu: tuple[float | str, ...] = (OWN,),
     methods: tuple[str, ...] = ("sv",),
+    trials: int = 0,
 ) -> tuple[Cell, ...]:
     """Every cell of the grid, in order: scenario, method, mu, e_max, then seed.
 
     ``e_max`` values of ``"scenario"`` take the scenario's ``parameters.e_max`` (0 when it
     has none), ``mu`` values of ``"scenario"`` keep its surfaces' friction. Raises
     :class:`SweepError` (one line) for an unknown scenario or method, a bad value or an
-    empty seed list; a cell that two values name twice (``0`` and a scenario whose own
+    empty seed list, or ``trials`` (simulated trials per state and error level, 0: none)
+    that is not an integer >= 0; a cell that two values name twice (``0`` and a scenario whose own
     e_max is 0) appears once.
     """
     import equilibrium as eq
@@ -162,6 +169,15 @@ def make_grid(
                 raise SweepError(f"{option}: expected finite numbers >= 0 or {OWN!r}, got {v!r}")
             if positive and v == 0:
                 raise SweepError(f"{option}: expected numbers > 0, got {v!r}")
+    if isinstance(trials, bool) or not isinstance(trials, int) or trials < 0:
+        raise SweepError(f"--trials: expected an integer >= 0, got {trials!r}")
+    if trials:
+        from ..trial.model import mujoco
+
+        try:
+            mujoco()
+        except ValueError as exc:
+            raise SweepError(f"--trials: {exc}") from None
     unknown = [m for m in methods if m not in eq.available_methods()]
     if unknown or not methods:
         raise SweepError(f"--methods: unknown method(s) {unknown}; available: {', '.join(eq.available_methods())}")
@@ -182,6 +198,7 @@ def make_grid(
                             method,
                             document,
                             name,
+                            trials,
                         )
                         if cell.key not in seen:
                             seen.add(cell.key)

@@ -109,7 +109,26 @@ def summarise(records: list[dict]) -> dict:
             s[5:]: sum(row[s] for row in rows if row["status"] != "crashed") / n_kp for s in stages
         },
         "equilibrium_tests_per_key_pose": sum(row["equilibrium_tests"] for row in rows) / n_kp,
+        **_trial_figures(ok_rows),
     }
+
+
+def _trial_figures(rows: list[dict]) -> dict:
+    """Per error factor f (level = f x the scenario's e_max), over the plans with trials:
+    the mean plan survival (min over states) and the share of plans that held every trial
+    of every state, with its Wilson interval."""
+    from .cell import TRIAL_FACTORS
+
+    out = {}
+    for f in TRIAL_FACTORS:
+        values = [row.get(f"trial_plan_x{f:g}", math.nan) for row in rows]
+        values = [v for v in values if isinstance(v, float) and math.isfinite(v)]
+        held = wilson(sum(v == 1.0 for v in values), len(values))
+        out[f"trial_plans_x{f:g}"] = len(values)
+        out[f"trial_plan_survival_x{f:g}"] = _mean(values)
+        out[f"trial_all_held_x{f:g}"] = held[0]
+        out[f"trial_all_held_x{f:g}_ci"] = held[1:]
+    return out
 
 
 def _mean(values) -> float:

@@ -25,7 +25,7 @@ from pathlib import Path
 from equilibrium.files import read_json, write_text_atomic
 
 from ..errors import SweepFileError
-from .cell import COLUMNS
+from .cell import COLUMNS, TRIAL_COLUMNS
 from .grid import Cell
 
 FORMAT = "robust-equilibrium/sweep-row"
@@ -57,10 +57,15 @@ class Store:
     def plan_path(self, cell: Cell) -> Path:
         return self.plans / f"{cell.key}.json"
 
+    def trials_path(self, cell: Cell) -> Path:
+        return self.root / "trials" / f"{cell.key}.json"
+
     def write(self, cell: Cell, record: dict) -> None:
         """Write a finished cell: its plan file (if any), then its row file."""
         if record["plan"] is not None:
             write_text_atomic(self.plan_path(cell), json.dumps(record["plan"]) + "\n")
+        if record.get("trials") is not None:
+            write_text_atomic(self.trials_path(cell), json.dumps(record["trials"]) + "\n")
         doc = {
             "format": FORMAT,
             "version": VERSION,
@@ -78,6 +83,8 @@ class Store:
         if not isinstance(doc, dict) or doc.get("format") != FORMAT or doc.get("version") != VERSION:
             raise SweepFileError(f"{path}: not a sweep row file (format {FORMAT!r}, version {VERSION}); delete it")
         row, per_state = doc.get("row"), doc.get("per_state")
+        if isinstance(row, dict) and set(row) == set(COLUMNS) - {"trials", *TRIAL_COLUMNS}:
+            row = {**row, "trials": 0, **dict.fromkeys(TRIAL_COLUMNS, "nan")}  # written before trials existed
         if not isinstance(row, dict) or set(row) != set(COLUMNS):
             raise SweepFileError(f"{path}: row: expected the columns {list(COLUMNS)}; delete it to rerun the cell")
         if not isinstance(per_state, dict) or not all(isinstance(v, list) for v in per_state.values()):
