@@ -8,9 +8,10 @@ plan stores is only compared with it, never trusted:
   against the stored ones (``IK_TOLERANCE``); those points on their surface within 1 mm
   and the frame's normal within 1 degree of the surface's; the stored ``mu`` and normal
   against the surface's; no collision (each effector excused only against its own
-  surface); the stored CoM; static equilibrium re-tested with ``lp`` on the points from
-  forward kinematics, the surfaces' normals and friction, at the plan's e_max (states
-  flagged non-robust: at e_max = 0);
+  surface); each contact patch clear of the other surfaces (a 2 cm slab over it,
+  :func:`planner.contacts.patch_obstructions`); the stored CoM; static equilibrium
+  re-tested with ``lp`` on the points from forward kinematics, the surfaces' normals and
+  friction, at the plan's e_max (states flagged non-robust: at e_max = 0);
 - the sequence: the first state is the only "start"; every contact change is a "lift"
   of the moving limb (it leaves its contact, nothing else changes) or a "place" of a
   limb that was not in contact in the previous state (it gains a contact, nothing else
@@ -29,6 +30,7 @@ import equilibrium as eq
 from robots import CollisionChecker, Humanoid
 from scenarios import from_dict
 
+from .contacts import patch_obstructions
 from .goal import goal_miss
 from .options import PlannerOptions
 from .plan import Contact, Plan
@@ -102,6 +104,9 @@ def _state_problems(s, robot: Humanoid, scenario, cc, m: int, e_max: float) -> l
             if abs(local[2]) > POSITION_TOLERANCE or np.any(np.abs(local[:2]) > half + POSITION_TOLERANCE):
                 out.append(f"{limb} contact point off {c.surface} by {abs(local[2]):.2e} m (normal)")
                 break
+        blocked = patch_obstructions(scenario, c)
+        if blocked:
+            out.append(f"{limb} contact patch on {c.surface} intersects {', '.join(blocked)}")
         angle = np.degrees(np.arccos(np.clip(R[:, 2] @ surface.normal, -1.0, 1.0)))
         if angle > ANGLE_TOLERANCE_DEG:
             out.append(f"{limb} normal {angle:.2f} deg from {c.surface}'s")

@@ -12,6 +12,14 @@ from .plan import Contact
 
 #: Contact points must lie on their surface within this (m).
 ON_SURFACE_TOLERANCE = 1e-3
+#: The slab over a contact patch that must be free of other surfaces: from this far above
+#: the contact plane ... (m; below it, coplanar neighbours and round-off are allowed)
+PATCH_CLEARANCE_LOW = 1e-3
+#: ... to this far above it (m): the sole plate of a foot, the fingers of a hand. Without
+#: it a sole rectangle wider than the Talos foot mesh could overlap a neighbouring block
+#: (54-59 % of the rubble plans had one; MuJoCo trials showed those states slipping at
+#: zero error).
+PATCH_CLEARANCE_HIGH = 0.02
 
 
 def oriented_frame(normal: np.ndarray, heading: float) -> np.ndarray:
@@ -91,6 +99,18 @@ def contact_of(robot: Humanoid, limb: str, q: np.ndarray, surface: Surface) -> C
         x /= np.linalg.norm(x)
         R = np.column_stack([x, np.cross(n, x), n])
     return Contact(surface.label, p, R, surface.mu, robot.limbs[limb].contact_points @ R.T + p)
+
+
+def patch_obstructions(scenario, contact: Contact) -> list[str]:
+    """Surfaces other than the contact's own that intersect the slab over its patch (from
+    ``PATCH_CLEARANCE_LOW`` to ``PATCH_CLEARANCE_HIGH`` along its normal): a contact there
+    would rest on, or be pushed by, another block."""
+    R = contact.rotation
+    local = (contact.points - contact.position) @ R
+    half = np.abs(local).max(axis=0)
+    half[2] = (PATCH_CLEARANCE_HIGH - PATCH_CLEARANCE_LOW) / 2
+    centre = contact.position + R @ np.array([0.0, 0.0, (PATCH_CLEARANCE_HIGH + PATCH_CLEARANCE_LOW) / 2])
+    return scenario.boxes_overlapping(centre, R, half, exclude=(contact.surface,))
 
 
 def on_surface(contact: Contact, surface: Surface) -> bool:

@@ -30,7 +30,7 @@ import pinocchio as pin
 import equilibrium as eq
 from robots import CollisionChecker, Humanoid, IKOptions, Target, solve_ik
 
-from .contacts import contact_of, on_surface, project, project_positions
+from .contacts import contact_of, on_surface, patch_obstructions, project, project_positions
 from .headings import frame_yaw, heading, mean_yaw, yaw_rotation
 from .limb_db import LimbDatabase
 from .options import PlannerOptions
@@ -116,7 +116,9 @@ class Rejections(Counter):
 class Moves:
     """Lift, place, grasp, release and recentre for one plan (robot, world, databases).
 
-    ``supports``: per limb kind ("foot", "hand"), the surfaces it may touch."""
+    ``supports``: per limb kind ("foot", "hand"), the surfaces it may touch; ``scenario``
+    (when given): a placed patch must be clear of its other surfaces
+    (:func:`~planner.contacts.patch_obstructions`)."""
 
     def __init__(
         self,
@@ -128,8 +130,10 @@ class Moves:
         options: PlannerOptions,
         timers: Timers,
         deadline: Deadline,
+        scenario=None,
     ) -> None:
         self.robot, self.stability, self.collisions = robot, stability, collisions
+        self.scenario = scenario
         self.supports, self.dbs, self.options, self.timers = supports, dbs, options, timers
         self.deadline = deadline
         self.ik = IKOptions(move_root=True, max_iterations=60)
@@ -354,6 +358,9 @@ class Moves:
             surface = cands.surface[j]
             target, planned = project(self.robot, limb, surface, cands.position[j], yaw)
             tried = np.vstack([tried, target.position])
+            if self.scenario is not None and patch_obstructions(self.scenario, planned):
+                self.reject("place_patch_blocked", sink)
+                continue
             if foot and strict and not self._feasible_stance({**remaining, limb: planned}, limb, pose, yaw, sink, com):
                 continue  # no IK for a stance that cannot pass at any CoM
             attempts += 1

@@ -177,7 +177,7 @@ def _plan(scenario, robot, method, e_max, seed, options, tests) -> Plan:
         "foot": scenario.contact_surfaces(options.min_normal_z),
         "hand": scenario.contact_surfaces(options.hand_min_normal_z),
     }
-    moves = Moves(robot, stability, collisions, supports, dbs, options, timers, deadline)
+    moves = Moves(robot, stability, collisions, supports, dbs, options, timers, deadline, scenario)
     ok = moves.stable(contacts, robot.com(q))
     states = [moves.state("start", None, q, contacts, ok)]
     if not moves.collision_free(q, contacts):

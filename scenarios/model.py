@@ -62,6 +62,28 @@ def rotation_rpy_deg(rpy_deg) -> np.ndarray:
     return Rz @ Ry @ Rx
 
 
+def boxes_overlap(c1, R1, h1, c2, R2, h2, tol: float = 0.0) -> bool:
+    """True when two oriented boxes (centres ``c``, rotations ``R`` whose columns are the
+    box axes, half extents ``h``; m, world) overlap by more than ``tol`` along every one of
+    the 15 separating axes (face normals of both and their cross products)."""
+    R1, R2 = np.asarray(R1, float), np.asarray(R2, float)
+    h1, h2 = np.asarray(h1, float), np.asarray(h2, float)
+    t = np.asarray(c2, float) - np.asarray(c1, float)
+    axes = [R1[:, i] for i in range(3)] + [R2[:, i] for i in range(3)]
+    for i in range(3):
+        for j in range(3):
+            a = np.cross(R1[:, i], R2[:, j])
+            n = np.linalg.norm(a)
+            if n > 1e-9:
+                axes.append(a / n)
+    for a in axes:
+        r1 = np.abs(R1.T @ a) @ h1
+        r2 = np.abs(R2.T @ a) @ h2
+        if abs(t @ a) >= r1 + r2 - tol:
+            return False
+    return True
+
+
 @dataclass(frozen=True)
 class Surface:
     """An oriented box whose top face can support contacts.
@@ -239,6 +261,18 @@ class Scenario:
         """The surface whose top face holds ``point`` within ``tol`` (m), or None."""
         hits = [s for s in self.contact_surfaces(-1.0) if s.contains(point, tol)]
         return min(hits, key=lambda s: s.distance(point)) if hits else None
+
+    def boxes_overlapping(self, center, rotation, half, exclude: tuple[str, ...] = (), tol: float = 0.0) -> list[str]:
+        """Labels of the surfaces (boxes) other than ``exclude`` that the oriented box
+        (``center``, ``rotation`` columns = its axes, ``half`` extents; m, world) overlaps
+        by more than ``tol`` (m)."""
+        out = []
+        for s in self.surfaces:
+            if s.label in exclude:
+                continue
+            if boxes_overlap(center, rotation, half, s.center, s.rotation, np.asarray(s.size) / 2, tol):
+                out.append(s.label)
+        return out
 
     def with_friction(self, mu: float) -> Scenario:
         """The same scenario with every surface's friction coefficient set to ``mu`` (> 0).

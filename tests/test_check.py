@@ -120,3 +120,37 @@ def test_plan_load_refuses(valid, robot, tmp_path, change, message):
     path.write_text(json.dumps(doc))
     with pytest.raises(PlanFileError, match=message):
         planner.Plan.load(path, nq=robot.model.nq, limbs=tuple(robot.limbs))
+
+
+def test_a_contact_patch_inside_another_block_is_reported(robot):
+    """The regression case found by the MuJoCo trials (tests/data/patch_overlap.json): a sole
+    rectangle on the ground overlapping a tilted neighbouring block."""
+    from pathlib import Path
+
+    import scenarios
+    from planner.contacts import patch_obstructions
+    from planner.plan import Plan
+
+    case = json.loads((Path(__file__).parent / "data" / "patch_overlap.json").read_text())
+    scenario = scenarios.load(case["scenario"], seed=case["seed"])
+    doc = {
+        "format": "robust-equilibrium-plan",
+        "version": 1,
+        "status": "success",
+        "reason": "regression case",
+        "robot": {"name": "hrp2-like-talos", "nq": robot.model.nq},
+        "scenario": scenario.to_dict(),
+        "settings": case["settings"],
+        "states": [{**case["state"], "kind": "start", "moving": None}],
+        "stats": {},
+    }
+    plan = from_dict(doc)
+    assert patch_obstructions(scenario, plan.states[0].contacts["right_leg"]) == ["block_0_0"]
+    assert patch_obstructions(scenario, plan.states[0].contacts["left_leg"]) == []
+    assert "right_leg contact patch on ground_start intersects block_0_0" in problems(plan, robot)
+    # the planner now avoids it: the same scenario and seed give a plan whose patches are clear
+    fresh = planner.plan(scenario, robot, method="sv", e_max=12.0, seed=0)
+    assert fresh.success, fresh.reason
+    assert not [p for p in check_plan(fresh, robot).problems if "patch" in p]
+    assert all(not patch_obstructions(scenario, c) for s in fresh.states for c in s.contacts.values())
+    assert isinstance(fresh, Plan)

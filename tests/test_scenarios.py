@@ -269,3 +269,35 @@ def test_robot_stands_collision_free_at_start(name, ground):
     q[:2] = (1.0, -0.7) if name == "stairs" else (0.55, 0.0)  # feet sunk into a step / a block
     hits = cc.colliding_pairs(q, ignore=[("left_leg", ground), ("right_leg", ground)])
     assert any(b.startswith("env:step") or b.startswith("env:block") for _, b in hits)
+
+
+def test_boxes_overlap_agrees_with_point_sampling():
+    """The separating-axis test against an independent method: points sampled in one box
+    that fall in the other prove an overlap; structured cases (touching faces, nested,
+    edge against edge at 45 degrees) are decided exactly."""
+    from scenarios.model import boxes_overlap, rotation_rpy_deg
+
+    rng = np.random.default_rng(7)
+    eye = np.eye(3)
+    # structured: faces touching (not overlapping), nested, a hair apart, edge-edge crossing
+    assert not boxes_overlap([0, 0, 0], eye, [1, 1, 1], [2, 0, 0], eye, [1, 1, 1])
+    assert boxes_overlap([0, 0, 0], eye, [1, 1, 1], [1.999, 0, 0], eye, [1, 1, 1])
+    assert boxes_overlap([0, 0, 0], eye, [1, 1, 1], [0.1, 0.2, 0.0], eye, [0.1, 0.1, 0.1])
+    assert not boxes_overlap([0, 0, 0], eye, [1, 1, 1], [2.001, 0, 0], eye, [1, 1, 1])
+    R45 = rotation_rpy_deg([45.0, 0.0, 0.0])  # an edge along x, pointing down at the box
+    gap = 1.0 + np.sqrt(2.0)
+    assert not boxes_overlap([0, 0, 0], eye, [1, 1, 1], [0, 0, gap + 1e-6], R45, [1, 1, 1])
+    assert boxes_overlap([0, 0, 0], eye, [1, 1, 1], [0, 0, gap - 1e-3], R45, [1, 1, 1])
+    R = rotation_rpy_deg([45.0, 45.0, 0.0])  # edge-edge: only a cross-product axis separates
+    agree = 0
+    for _ in range(300):
+        c1, c2 = rng.uniform(-1, 1, 3), rng.uniform(-1, 1, 3)
+        R1, R2 = rotation_rpy_deg(rng.uniform(-180, 180, 3)), rng.choice([R, rotation_rpy_deg(rng.uniform(-90, 90, 3))])
+        h1, h2 = rng.uniform(0.05, 0.6, 3), rng.uniform(0.05, 0.6, 3)
+        pts = c1 + (rng.uniform(-1, 1, (4000, 3)) * h1) @ R1.T
+        inside = np.all(np.abs((pts - c2) @ R2) < h2, axis=1).any()
+        sat = boxes_overlap(c1, R1, h1, c2, R2, h2)
+        assert sat or not inside  # a sampled point inside both proves the overlap
+        if inside == sat:
+            agree += 1
+    assert agree >= 290  # sampling misses only thin overlaps

@@ -15,6 +15,16 @@ For a plan state (posture ``q*``, contact points ``p_i`` with frames ``R_i``):
    ``q*`` with contact forces ``f`` a rest state of the controlled robot.
 3. **PD** about ``q*`` (MuJoCo joint springs, ``TrialOptions.kp`` / ``kd``): it corrects
    the sinking into MuJoCo's soft contacts and the motions the errors cause.
+4. **Wrench loop.** With two or more contacts the statics leave the distribution of the
+   forces among them free; a robot with joint PD and soft contacts settles into its own
+   distribution, up to 125 N per limb away from the planned one on rubble (measured).
+   Each limb's wrench (force and moment about its contact frame) is measured as a
+   force-torque sensor between the limb and its contact would (the environment's contact
+   forces plus the external forces applied at the contact points) and integrated:
+   ``z += force_gain dt (W_planned - W_measured)``, projected on the internal wrenches
+   (those with zero resultant: the resultant is gravity's), and commanded through
+   ``tau -= J_l(q*)^T z_l``. It drives the distribution to the planned one; a single
+   contact has no internal wrench and no loop.
 
 Errors (``simulate``): an external force ``-e_i`` applied to the robot at each contact
 point leaves the joint torques needed at ``q*`` unchanged and makes the ground reaction
@@ -50,6 +60,11 @@ class Setpoint:
         margin: their robustness margin ``e*``, N (< 0: the CoM is not statically stable).
         base_residual: norm of the free-flyer rows of the torques, N / N m (round-off).
         com: CoM at ``q*`` (pinocchio), m.
+        origins: (n, 3) contact-frame origin of each limb (``dict.fromkeys(limbs)`` order), m.
+        wrenches: (n, 6) planned wrench of each limb (force, moment about its origin), N, N m.
+        jacobians_T: (n, nv, 6) MuJoCo-dof rows of each limb's frame Jacobian transposed
+            (linear, angular; world-aligned), at ``q*``.
+        internal: (6n, 6n) projector on the internal wrenches (zero resultant).
     """
 
     qpos: np.ndarray
@@ -61,6 +76,10 @@ class Setpoint:
     margin: float
     base_residual: float
     com: np.ndarray
+    origins: np.ndarray
+    wrenches: np.ndarray
+    jacobians_T: np.ndarray
+    internal: np.ndarray
 
 
 def _point_jacobian(model, data, frame_id: int, point: np.ndarray) -> np.ndarray:
@@ -94,6 +113,22 @@ def setpoint(robot, sim: SimModel, state: State, generators: int) -> Setpoint:
     torque = np.zeros(sim.model.nv)
     torque[sim.dof_index] = tau[6:]
     rotations = np.stack([cs.t1, cs.t2, cs.normals], axis=2)
+    origins, wrenches, jac_T, resultant = [], [], [], []
+    for j, limb in enumerate(limbs):
+        fid = model.getFrameId(robot.limbs[limb].frame)
+        o = np.array(data.oMf[fid].translation)
+        f = forces[4 * j : 4 * j + 4]
+        origins.append(o)
+        wrenches.append(np.concatenate([f.sum(axis=0), np.cross(cs.points[4 * j : 4 * j + 4] - o, f).sum(axis=0)]))
+        J = pin.getFrameJacobian(model, data, fid, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)
+        rows = np.zeros((sim.model.nv, 6))
+        rows[sim.dof_index] = J[:, 6:].T
+        jac_T.append(rows)
+        A = np.eye(6)
+        A[3:, :3] = pin.skew(o)  # wrench at o -> wrench at the world origin
+        resultant.append(A)
+    A = np.hstack(resultant)
+    internal = np.eye(A.shape[1]) - np.linalg.pinv(A) @ A
     return Setpoint(
         sim.qpos(q),
         torque,
@@ -104,6 +139,10 @@ def setpoint(robot, sim: SimModel, state: State, generators: int) -> Setpoint:
         float(margin),
         float(np.linalg.norm(tau[:6])),
         com,
+        np.array(origins),
+        np.array(wrenches),
+        np.array(jac_T),
+        internal,
     )
 
 

@@ -21,6 +21,9 @@ class TrialOptions:
         kp: joint stiffness of the posture PD, N m/rad (default 3000; 300 lets the scaled
             Talos sag out of its posture in 2 s, measured).
         kd: joint damping, N m s/rad (default 60).
+        force_gain: integral gain of the wrench loop that drives each limb's contact wrench
+            to the planned one, 1/s (default 20; 0: feed-forward and PD only, the robot
+            settles into its own force distribution).
         armature: joint armature, kg m^2 (default 0.05, keeps the light wrists stable).
         impratio: MuJoCo's ratio of frictional to normal constraint impedance (default 10:
             stiff friction, as Coulomb's law assumes).
@@ -46,6 +49,7 @@ class TrialOptions:
     timestep: float = 0.002
     kp: float = 3000.0
     kd: float = 60.0
+    force_gain: float = 20.0
     armature: float = 0.05
     impratio: float = 10.0
     noslip_iterations: int = 10
@@ -62,7 +66,7 @@ class TrialOptions:
             value = getattr(self, name)
             if isinstance(value, bool) or not isinstance(value, (int, float)) or not (0 < value < math.inf):
                 raise TrialError(f"TrialOptions.{name} must be a finite number > 0, got {value!r}")
-        for name in ("armature", "settle", "follow"):
+        for name in ("armature", "settle", "follow", "force_gain"):
             value = getattr(self, name)
             if isinstance(value, bool) or not isinstance(value, (int, float)) or not (0 <= value < math.inf):
                 raise TrialError(f"TrialOptions.{name} must be a finite number >= 0, got {value!r}")

@@ -6,9 +6,10 @@ File (``format = "robust-equilibrium-trials"``, ``version = 1``)::
      "plans": [{"plan": name, "method": "sv", "e_max": 12.0, "levels": [0, 6, 12, 18],
                 "trials": 50, "seed": 0, "options": {<TrialOptions fields>},
                 "states": [{"index": 3, "kind": "place", "moving": "left_leg",
-                            "limbs": [...], "robustness": N, "margin": N, "seconds": s,
+                            "limbs": [...], "robustness": N, "margin": N, "tracking": N, "seconds": s,
                             "outcomes": [[{"outcome": "held", "time": null, "limb": null,
-                                           "slip": m, "lift": m, "drop": m}, ...] per level]}]}]}
+                                           "slip": m, "lift": m, "drop": m, "tracking": N}, ...]
+                                         per level]}]}]}
 """
 
 from __future__ import annotations
@@ -18,6 +19,8 @@ import json
 import math
 import os
 from pathlib import Path
+
+import numpy as np
 
 from equilibrium.files import read_json, write_text_atomic
 
@@ -55,6 +58,7 @@ def to_dict(results: list[PlanTrials]) -> dict:
                         "limbs": list(s.limbs),
                         "robustness": _num(s.robustness),
                         "margin": _num(s.margin),
+                        "tracking": s.tracking,
                         "seconds": s.seconds,
                         "outcomes": [[o.to_dict() for o in row] for row in s.outcomes],
                     }
@@ -117,7 +121,7 @@ class _Reader:
 
 
 _OUTCOME_KEYS = {f.name for f in dataclasses.fields(TrialOutcome)}
-_STATE_KEYS = {"index", "kind", "moving", "limbs", "robustness", "margin", "seconds", "outcomes"}
+_STATE_KEYS = {"index", "kind", "moving", "limbs", "robustness", "margin", "tracking", "seconds", "outcomes"}
 _PLAN_KEYS = {"plan", "method", "e_max", "levels", "trials", "seed", "options", "states"}
 
 
@@ -162,6 +166,7 @@ def from_dict(doc, src: str = "<trials>") -> list[PlanTrials]:
                             r.number(o["slip"], f"{ow}.slip", 0.0),
                             r.number(o["lift"], f"{ow}.lift"),
                             r.number(o["drop"], f"{ow}.drop"),
+                            r.number(o["tracking"], f"{ow}.tracking", 0.0),
                         )
                     )
                 rows.append(tuple(outs))
@@ -173,6 +178,7 @@ def from_dict(doc, src: str = "<trials>") -> list[PlanTrials]:
                     tuple(r.name(x, f"{sw}.limbs") for x in r.list(s["limbs"], f"{sw}.limbs")),
                     r.number(s["robustness"], f"{sw}.robustness"),
                     r.number(s["margin"], f"{sw}.margin"),
+                    r.number(s["tracking"], f"{sw}.tracking", 0.0),
                     levels,
                     tuple(rows),
                     r.number(s["seconds"], f"{sw}.seconds", 0.0),
@@ -207,6 +213,12 @@ def table(results: list[PlanTrials]) -> str:
         lines.append(f"  {'error level (N)':<28}{head}")
         lines.append(f"  {'plan survival (min states)':<28}" + " ".join(f"{x:>7.2f}" for x in r.plan_survival()))
         lines.append(f"  {'mean state survival':<28}" + " ".join(f"{x:>7.2f}" for x in r.mean_survival()))
+        tracking = [s.tracking for s in r.states]
+        if tracking:
+            lines.append(
+                f"  controller's own force error before errors (per limb): median {np.median(tracking):.1f} N, "
+                f"max {np.max(tracking):.1f} N"
+            )
         order = sorted(range(len(r.states)), key=lambda i: (tuple(surv[i]), r.states[i].index))
         for i in order[:5]:
             s = r.states[i]

@@ -34,6 +34,9 @@ class StateTrials:
         index: state index in the plan. kind, moving, limbs: the state's kind, moving limb
             and contact limbs. robustness: the plan's robustness of the state, N.
         margin: robustness margin of the controller's planned forces, N.
+        tracking: the controller's own force-tracking error before any injected error,
+            N (the largest, over limbs, norm of simulated minus planned contact force when
+            the errors start; :attr:`TrialOutcome.tracking`).
         levels: error levels, N. outcomes: per level, the trials' outcomes.
         seconds: wall time of this state's trials, s.
     """
@@ -44,6 +47,7 @@ class StateTrials:
     limbs: tuple[str, ...]
     robustness: float
     margin: float
+    tracking: float
     levels: tuple[float, ...]
     outcomes: tuple[tuple[TrialOutcome, ...], ...]
     seconds: float
@@ -158,6 +162,7 @@ def _state_trials(args) -> StateTrials:
         tuple(sorted(state.contacts)),
         float(state.robustness),
         sp.margin,
+        max(o.tracking for row in rows for o in row),
         tuple(levels),
         tuple(rows),
         time.perf_counter() - t0,

@@ -50,6 +50,8 @@ class TrialOutcome:
             CoM fell first).
         slip: largest tangential motion of a contact point, m. lift: largest motion away
             from its surface, m. drop: largest CoM drop, m.
+        tracking: the controller's own force-tracking error when the errors start: the
+            largest, over limbs, norm of measured minus planned contact force, N.
     """
 
     outcome: str
@@ -58,6 +60,7 @@ class TrialOutcome:
     slip: float
     lift: float
     drop: float
+    tracking: float
 
     @property
     def held(self) -> bool:
@@ -71,6 +74,7 @@ class TrialOutcome:
             "slip": self.slip,
             "lift": self.lift,
             "drop": self.drop,
+            "tracking": self.tracking,
         }
 
 
@@ -99,6 +103,33 @@ def _prepare(sim: SimModel, sp: Setpoint, options: TrialOptions):
     return mj, model, data
 
 
+def limb_wrenches(sim: SimModel, sp: Setpoint, data, applied: np.ndarray, points: np.ndarray) -> np.ndarray:
+    """(n, 6) wrench (force, moment about the limb's contact-frame origin; N, N m; world)
+    on each limb of ``sp`` through its contact: the environment's contact forces on its
+    contact box plus the forces ``applied`` (k, 3) at the contact ``points`` (k, 3), as
+    a force-torque sensor between the limb and its contact would measure it."""
+    mj = mujoco()
+    order = {limb: j for j, limb in enumerate(dict.fromkeys(sp.limbs))}
+    geoms = {sim.contact_geoms[limb]: j for limb, j in order.items()}
+    out = np.zeros((len(order), 6))
+    f6 = np.zeros(6)
+    for i in range(data.ncon):
+        con = data.contact[i]
+        j = geoms.get(con.geom2, geoms.get(con.geom1))
+        if j is None:
+            continue
+        mj.mj_contactForce(sim.model, data, i, f6)
+        f = con.frame.reshape(3, 3).T @ f6[:3]  # on geom2, world frame
+        if con.geom2 not in geoms:
+            f = -f
+        out[j, :3] += f
+        out[j, 3:] += np.cross(con.pos - sp.origins[j], f)
+    idx = np.array([order[limb] for limb in sp.limbs])
+    np.add.at(out[:, :3], idx, applied)
+    np.add.at(out[:, 3:], idx, np.cross(points - sp.origins[idx], applied))
+    return out
+
+
 def simulate(
     sim: SimModel,
     sp: Setpoint,
@@ -119,10 +150,13 @@ def simulate(
     com0 = data.subtree_com[1].copy()
     settle = int(round(options.settle / options.timestep))
     period = max(1, int(round(options.error_period / options.timestep)))
+    loop = options.force_gain > 0 and len(sp.wrenches) > 1
+    z = np.zeros(sp.wrenches.size)  # the wrench loop's integral, N and N m per limb
+    gain = options.force_gain * CHECK_EVERY * options.timestep
     ref = sp.points.copy()
     first: tuple[float, str | None, str] | None = None
     worst = "held"
-    slip_max = lift_max = drop_max = 0.0
+    slip_max = lift_max = drop_max = tracking = 0.0
     frames = [data.qpos.copy()] if record else None
     world_err = np.zeros_like(sp.points)
     judging = True  # False once the outcome is settled (a recorded trial runs on for the picture)
@@ -131,19 +165,30 @@ def simulate(
         if new_draw:
             u = draws[(step - settle) // period]
             world_err = -level * np.einsum("kij,kj->ki", sp.rotations, u)
-        if step % CHECK_EVERY == 0 or new_draw:
-            R = data.xmat[bodies].reshape(-1, 3, 3)
-            p = np.einsum("kij,kj->ki", R, local) + data.xpos[bodies]
+        if not (step % CHECK_EVERY == 0 or new_draw):
+            mj.mj_step(model, data)
+            if record and (step + 1) % record == 0:
+                frames.append(data.qpos.copy())
+            continue
+        R = data.xmat[bodies].reshape(-1, 3, 3)
+        p = np.einsum("kij,kj->ki", R, local) + data.xpos[bodies]
+        applied = world_err if step >= settle else np.zeros_like(world_err)
+        if loop or step == settle:
+            measured = limb_wrenches(sim, sp, data, applied, p)
             if step == settle:
                 ref = p.copy()
-            if step >= settle and level > 0:
-                data.xfrc_applied[:] = 0.0
-                arm = p - data.xipos[bodies]
-                for b in uniq:
-                    sel = bodies == b
-                    data.xfrc_applied[b, :3] = world_err[sel].sum(axis=0)
-                    data.xfrc_applied[b, 3:] = np.cross(arm[sel], world_err[sel]).sum(axis=0)
-        if judging and (step % CHECK_EVERY == 0 or new_draw):
+                tracking = float(np.linalg.norm(measured[:, :3] - sp.wrenches[:, :3], axis=1).max())
+            if loop:
+                z = sp.internal @ (z + gain * (sp.wrenches - measured).ravel())
+                data.qfrc_applied[:] = sp.torque - np.einsum("lvk,lk->v", sp.jacobians_T, z.reshape(-1, 6))
+        if level > 0:
+            data.xfrc_applied[:] = 0.0
+            arm = p - data.xipos[bodies]
+            for b in uniq:
+                sel = bodies == b
+                data.xfrc_applied[b, :3] = applied[sel].sum(axis=0)
+                data.xfrc_applied[b, 3:] = np.cross(arm[sel], applied[sel]).sum(axis=0)
+        if judging:
             d = p - ref
             dn = np.einsum("kj,kj->k", d, normals)
             dt = np.linalg.norm(d - dn[:, None] * normals, axis=1)
@@ -176,5 +221,6 @@ def simulate(
         float(slip_max),
         float(lift_max),
         float(drop_max),
+        tracking,
     )
     return outcome, (np.array(frames) if record else None)
