@@ -8,6 +8,7 @@ import socket
 import numpy as np
 import pytest
 
+import equilibrium as eq
 import planner
 import planner.__main__
 import scenarios as sc
@@ -128,10 +129,22 @@ def _near(img: np.ndarray, rgb) -> int:
 
 
 @needs_browser
+def _section_area(plan, i: int) -> float:
+    from planner.stance import contact_set
+
+    st = plan.states[i]
+    test = eq.make_test("sv", contact_set(st.contacts), mass=58.045, generators=8, e_max=plan.settings["e_max"])
+    xy = test.support_polygon()
+    if len(xy) < 3:
+        return 0.0
+    return 0.5 * abs(float(np.dot(xy[:, 0], np.roll(xy[:, 1], -1)) - np.dot(xy[:, 1], np.roll(xy[:, 0], -1))))
+
+
 def test_what_a_person_sees(page, plans):
     with browser.Browser() as b:
         tab = b.open(page)
-        state = 10
+        # the state from 10 on with the largest robust section (a single support's is hidden under its sole)
+        state = max(range(10, len(plans[0].states)), key=lambda i: _section_area(plans[0], i))
         b.seek(tab, view.state_time(state))
         shot = _png(b.capture(tab))
         # the rubble blocks, in their colours (green 0 deg, blue 15 deg, red 20 deg)
@@ -144,11 +157,15 @@ def test_what_a_person_sees(page, plans):
         b.set_visible(tab, "/plans/a/robot", False)
         assert _changed(shot, _png(b.capture(tab))) > 0.005  # about 1.5 % of the pixels here
         b.set_visible(tab, "/plans/a/robot", True)
-        # the force arrows and the support regions of the state are drawn
+        # the force arrows and the support regions of the state are drawn (the robot hidden:
+        # at the default camera its legs cover most of them)
+        b.set_visible(tab, "/plans/a/robot", False)
+        bare = _png(b.capture(tab))
         for part in ("forces", "region"):
             b.set_visible(tab, f"/plans/a/states/{state}/{part}", False)
-            assert _changed(shot, _png(b.capture(tab))) > 1e-4, part
+            assert _changed(bare, _png(b.capture(tab))) > 1e-4, part
             b.set_visible(tab, f"/plans/a/states/{state}/{part}", True)
+        b.set_visible(tab, "/plans/a/robot", True)
         # seeking the animation to another state gives another picture
         b.seek(tab, view.state_time(20))
         assert _changed(shot, _png(b.capture(tab))) > 0.01
