@@ -103,6 +103,18 @@ def _prepare(sim: SimModel, sp: Setpoint, options: TrialOptions):
     return mj, model, data
 
 
+def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Row-wise cross product of (n, 3) arrays (``np.cross`` costs 20 us a call here)."""
+    return np.stack(
+        [
+            a[:, 1] * b[:, 2] - a[:, 2] * b[:, 1],
+            a[:, 2] * b[:, 0] - a[:, 0] * b[:, 2],
+            a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0],
+        ],
+        axis=1,
+    )
+
+
 def limb_wrenches(sim: SimModel, sp: Setpoint, data, applied: np.ndarray, points: np.ndarray) -> np.ndarray:
     """(n, 6) wrench (force, moment about the limb's contact-frame origin; N, N m; world)
     on each limb of ``sp`` through its contact: the environment's contact forces on its
@@ -111,7 +123,7 @@ def limb_wrenches(sim: SimModel, sp: Setpoint, data, applied: np.ndarray, points
     mj = mujoco()
     order = {limb: j for j, limb in enumerate(dict.fromkeys(sp.limbs))}
     geoms = {sim.contact_geoms[limb]: j for limb, j in order.items()}
-    out = np.zeros((len(order), 6))
+    rows, forces, positions = [], [], []
     f6 = np.zeros(6)
     for i in range(data.ncon):
         con = data.contact[i]
@@ -120,13 +132,16 @@ def limb_wrenches(sim: SimModel, sp: Setpoint, data, applied: np.ndarray, points
             continue
         mj.mj_contactForce(sim.model, data, i, f6)
         f = con.frame.reshape(3, 3).T @ f6[:3]  # on geom2, world frame
-        if con.geom2 not in geoms:
-            f = -f
-        out[j, :3] += f
-        out[j, 3:] += np.cross(con.pos - sp.origins[j], f)
+        forces.append(f if con.geom2 in geoms else -f)
+        positions.append(con.pos.copy())
+        rows.append(j)
     idx = np.array([order[limb] for limb in sp.limbs])
-    np.add.at(out[:, :3], idx, applied)
-    np.add.at(out[:, 3:], idx, np.cross(points - sp.origins[idx], applied))
+    all_rows = np.concatenate([np.array(rows, dtype=int), idx])
+    all_f = np.vstack([np.reshape(forces, (-1, 3)), applied])
+    all_p = np.vstack([np.reshape(positions, (-1, 3)), points])
+    out = np.zeros((len(order), 6))
+    np.add.at(out[:, :3], all_rows, all_f)
+    np.add.at(out[:, 3:], all_rows, _cross(all_p - sp.origins[all_rows], all_f))
     return out
 
 
@@ -142,7 +157,6 @@ def simulate(
     return the MuJoCo qpos every ``record`` steps (for a replay), else None."""
     mj, model, data = _prepare(sim, sp, options)
     bodies = np.array([sim.limb_body[limb] for limb in sp.limbs])
-    uniq = np.unique(bodies)
     # contact points in their bodies' frames
     R0 = data.xmat[bodies].reshape(-1, 3, 3)
     local = np.einsum("kji,kj->ki", R0, sp.points - data.xpos[bodies])
@@ -183,11 +197,8 @@ def simulate(
                 data.qfrc_applied[:] = sp.torque - np.einsum("lvk,lk->v", sp.jacobians_T, z.reshape(-1, 6))
         if level > 0:
             data.xfrc_applied[:] = 0.0
-            arm = p - data.xipos[bodies]
-            for b in uniq:
-                sel = bodies == b
-                data.xfrc_applied[b, :3] = applied[sel].sum(axis=0)
-                data.xfrc_applied[b, 3:] = np.cross(arm[sel], applied[sel]).sum(axis=0)
+            np.add.at(data.xfrc_applied[:, :3], bodies, applied)
+            np.add.at(data.xfrc_applied[:, 3:], bodies, _cross(p - data.xipos[bodies], applied))
         if judging:
             d = p - ref
             dn = np.einsum("kj,kj->k", d, normals)
