@@ -250,3 +250,17 @@ def test_trial_command_writes_results_figure_and_replay(tmp_path, robot, standin
     assert "out of range" in capsys.readouterr().err
     assert run(main, ["trial", str(plan_file), "--errors", "0,x"], "planner") == 2
     assert "--errors" in capsys.readouterr().err
+
+
+def test_a_recorded_trial_has_the_unrecorded_outcome(robot, standing):
+    from planner.trial.replay import REPLAY_FPS, record_trial
+
+    scenario, state = standing
+    plan = _plan(scenario, [state])
+    opts = TrialOptions(seconds=1.0)
+    res = trial_plan(plan, "standing", levels=(250.0,), trials=2, seed=5, options=opts)
+    outcome, traj = record_trial(plan, 0, 250.0, 1, 5, opts, robot)
+    assert outcome == res.states[0].outcomes[0][1] and not outcome.held
+    assert traj.shape == (int(opts.seconds * REPLAY_FPS) + 1, robot.model.nq)
+    np.testing.assert_allclose(traj[0], state.q, atol=1e-12)
+    assert np.linalg.norm(traj[-1][:3] - state.q[:3]) > 1e-3  # it moved: something to see
