@@ -264,3 +264,20 @@ def test_a_recorded_trial_has_the_unrecorded_outcome(robot, standing):
     assert traj.shape == (int(opts.seconds * REPLAY_FPS) + 1, robot.model.nq)
     np.testing.assert_allclose(traj[0], state.q, atol=1e-12)
     assert np.linalg.norm(traj[-1][:3] - state.q[:3]) > 1e-3  # it moved: something to see
+
+
+def test_the_wrench_loop_realises_the_planned_distribution(robot, standing):
+    """Two soles: statics leave the distribution free; the loop brings each sole's force to
+    the planned one (the measure is taken before any error acts, so it does not depend on
+    the error level)."""
+    scenario, state = standing
+    weight = robot.mass * 9.81
+    errors = {}
+    for gain in (0.0, 20.0):
+        opts = TrialOptions(force_gain=gain)
+        sim = build_model(robot, scenario, opts)
+        sp = setpoint(robot, sim, state, GENERATORS)
+        outs = [simulate(sim, sp, level, unit_draws(0, 0, 0, 8, opts), opts)[0] for level in (0.0, 10.0)]
+        assert outs[0].tracking == outs[1].tracking
+        errors[gain] = outs[0].tracking
+    assert errors[20.0] < 0.02 * weight and errors[20.0] < 0.5 * errors[0.0], errors

@@ -208,7 +208,8 @@ def table(results: list[PlanTrials]) -> str:
         head = " ".join(f"{x:>7g}" for x in r.levels)
         lines.append(
             f"{r.plan}: method {r.method}, e_max {r.e_max:g} N, {len(r.states)} states x {r.trials} trials, "
-            f"seed {r.seed}, {r.trial_seconds() * 1000:.0f} ms per trial"
+            f"seed {r.seed}, {r.trial_seconds() * 1000:.0f} ms per trial, "
+            f"{np.median([s.seconds for s in r.states]) if r.states else math.nan:.1f} s per state (median)"
         )
         lines.append(f"  {'error level (N)':<28}{head}")
         lines.append(f"  {'plan survival (min states)':<28}" + " ".join(f"{x:>7.2f}" for x in r.plan_survival()))

@@ -187,14 +187,14 @@ def simulate(
         R = data.xmat[bodies].reshape(-1, 3, 3)
         p = np.einsum("kij,kj->ki", R, local) + data.xpos[bodies]
         applied = world_err if step >= settle else np.zeros_like(world_err)
-        if loop or step == settle:
+        if step == settle:  # before the first error acts: the controller's own tracking
+            ref = p.copy()
+            settled = limb_wrenches(sim, sp, data, np.zeros_like(applied), p)
+            tracking = float(np.linalg.norm(settled[:, :3] - sp.wrenches[:, :3], axis=1).max())
+        if loop:
             measured = limb_wrenches(sim, sp, data, applied, p)
-            if step == settle:
-                ref = p.copy()
-                tracking = float(np.linalg.norm(measured[:, :3] - sp.wrenches[:, :3], axis=1).max())
-            if loop:
-                z = sp.internal @ (z + gain * (sp.wrenches - measured).ravel())
-                data.qfrc_applied[:] = sp.torque - np.einsum("lvk,lk->v", sp.jacobians_T, z.reshape(-1, 6))
+            z = sp.internal @ (z + gain * (sp.wrenches - measured).ravel())
+            data.qfrc_applied[:] = sp.torque - np.einsum("lvk,lk->v", sp.jacobians_T, z.reshape(-1, 6))
         if level > 0:
             data.xfrc_applied[:] = 0.0
             np.add.at(data.xfrc_applied[:, :3], bodies, applied)
