@@ -17,7 +17,8 @@ For a plan state (posture ``q*``, contact points ``p_i`` with frames ``R_i``):
    the sinking into MuJoCo's soft contacts and the motions the errors cause.
 4. **Wrench loop.** With two or more contacts the statics leave the distribution of the
    forces among them free; a robot with joint PD and soft contacts settles into its own
-   distribution, up to 125 N per limb away from the planned one on rubble (measured).
+   distribution: 26.5 N per sole away from the planned one standing, up to 28 N on the
+   robust rubble plan of seed 0 (measured; 7.9 N and 14 N with the loop).
    Each limb's wrench (force and moment about its contact frame) is measured as a
    force-torque sensor between the limb and its contact would (the environment's contact
    forces plus the external forces applied at the contact points) and integrated:
