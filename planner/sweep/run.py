@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 import sys
 import time
 from collections import deque
@@ -15,7 +16,7 @@ from .store import Store
 @dataclass(frozen=True)
 class RunStats:
     """What a run did: cells in the grid, already done, run now, crashed; wall seconds;
-    the sum of the plans' own seconds (utilisation = busy / (wall x slots))."""
+    the sum of the cells' own seconds, plan and trials (utilisation = busy / (wall x slots))."""
 
     cells: int
     skipped: int
@@ -37,7 +38,7 @@ class RunStats:
     def line(self) -> str:
         return (
             f"{self.ran} plan(s) run on {self.executor} in {self.wall_seconds:.1f} s ({self.plans_per_minute:.1f} "
-            f"plans/min; the plans' own time {self.busy_seconds:.1f} s, utilisation {self.utilisation:.1%} of "
+            f"plans/min; the cells' own time {self.busy_seconds:.1f} s, utilisation {self.utilisation:.1%} of "
             f"{self.slots} slot(s)); {self.skipped} already done, {self.crashed} crashed"
         )
 
@@ -123,7 +124,9 @@ def execute(cells: tuple[Cell, ...], executor, store: Store, fn=run_cell, progre
                 store.write(cell, record)
                 row = record["row"]
                 ran += 1
-                busy += 0.0 if row["status"] == "crashed" else float(row["seconds"])
+                if row["status"] != "crashed":  # a cell's own time: its plan and its trials
+                    trial = row.get("trial_seconds", math.nan)
+                    busy += float(row["seconds"]) + (float(trial) if math.isfinite(trial) else 0.0)
                 if row["status"] != "success":
                     failed += 1
                     crashed += row["status"] == "crashed"
