@@ -67,6 +67,11 @@ def _rectangle(length: float, width: float) -> np.ndarray:
     return np.array([[a, b, 0.0], [-a, b, 0.0], [-a, -b, 0.0], [a, -b, 0.0]])
 
 
+def scaled_urdf_text() -> str:
+    """The Talos URDF scaled to HRP-2's size (``LENGTH_SCALE``, ``MASS_SCALE``), as text."""
+    return scale_urdf(robot_file("talos_data", "robots", "talos_reduced.urdf").read_text(), LENGTH_SCALE, MASS_SCALE)
+
+
 class Humanoid:
     """Model, data, collision and visual models, limbs and reference posture.
 
@@ -79,9 +84,7 @@ class Humanoid:
     """
 
     def __init__(self) -> None:
-        text = scale_urdf(
-            robot_file("talos_data", "robots", "talos_reduced.urdf").read_text(), LENGTH_SCALE, MASS_SCALE
-        )
+        text = scaled_urdf_text()
         srdf = robot_file("talos_data", "srdf", "talos.srdf")
         model = pin.buildModelFromXML(text, pin.JointModelFreeFlyer())
         pkg = [str(share_dir())]

@@ -33,6 +33,7 @@ import time
 
 import numpy as np
 
+from ..trial.options import LEVEL_FACTORS
 from .grid import Cell
 from .stats import quantile
 
@@ -46,7 +47,7 @@ STAGES = ("root_path", "database", "search", "candidates", "ik", "collision", "e
 _STAGE_COLUMNS = ("seconds", *(f"time_{s}" for s in STAGES))
 
 #: Error levels of a cell's trials, as multiples of the scenario's own e_max.
-TRIAL_FACTORS = (0.0, 0.5, 1.0, 1.5)
+TRIAL_FACTORS = LEVEL_FACTORS
 
 #: The trial columns (a row written before they existed reads back with them as NaN).
 TRIAL_COLUMNS = (

@@ -16,6 +16,7 @@ import numpy as np
 
 from equilibrium.files import save_figure_atomic
 
+from ..sweep.figures import _pyplot
 from ..sweep.stats import wilson
 from .run import PlanTrials
 
@@ -24,11 +25,7 @@ COLORS = ("tab:blue", "tab:red", "tab:green", "tab:purple")
 
 def plot_survival(results: list[PlanTrials], path: str | os.PathLike, e_max: float | None = None) -> Path:
     """Write the survival picture of one or more plans' trials to ``path``."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
+    plt = _pyplot()
     fig, (ax, bx) = plt.subplots(1, 2, figsize=(11, 4.2))
     e = e_max if e_max is not None else max((r.e_max for r in results), default=0.0)
     for r, color in zip(results, COLORS * 4, strict=False):

@@ -39,9 +39,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from robots.assets import robot_file, share_dir
-from robots.humanoid import LENGTH_SCALE, MASS_SCALE, Humanoid
-from robots.urdf_scale import scale_urdf
+from robots.assets import share_dir
+from robots.humanoid import Humanoid, scaled_urdf_text
 
 from ..errors import TrialError
 from .options import TrialOptions
@@ -106,8 +105,7 @@ class SimModel:
 
 
 def _urdf_text() -> str:
-    text = scale_urdf(robot_file("talos_data", "robots", "talos_reduced.urdf").read_text(), LENGTH_SCALE, MASS_SCALE)
-    text = text.replace("package://", f"{share_dir()}/")
+    text = scaled_urdf_text().replace("package://", f"{share_dir()}/")
     compiler = '<mujoco><compiler discardvisual="true" fusestatic="false" balanceinertia="true"/></mujoco>'
     return text.replace("</robot>", f"{compiler}</robot>", 1)
 

@@ -8,6 +8,8 @@ from dataclasses import dataclass
 from ..errors import TrialError
 
 ERROR_DRAWS = ("vertex", "uniform")
+#: Default error levels of a plan's trials, as multiples of its scenario's own e_max.
+LEVEL_FACTORS = (0.0, 0.5, 1.0, 1.5)
 
 
 @dataclass(frozen=True)

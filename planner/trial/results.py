@@ -25,16 +25,13 @@ import numpy as np
 from equilibrium.files import read_json, write_text_atomic
 
 from ..errors import TrialError
+from ..plan import _num
 from .options import TrialOptions
 from .run import PlanTrials, StateTrials
 from .simulate import OUTCOMES, TrialOutcome
 
 FORMAT = "robust-equilibrium-trials"
 VERSION = 1
-
-
-def _num(x: float):
-    return x if math.isfinite(x) else ("inf" if x > 0 else "-inf")
 
 
 def to_dict(results: list[PlanTrials]) -> dict:

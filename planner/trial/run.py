@@ -9,7 +9,6 @@ and reads it.
 from __future__ import annotations
 
 import json
-import logging
 import math
 import time
 from collections.abc import Callable, Sequence
@@ -20,10 +19,8 @@ import numpy as np
 
 from ..errors import TrialError
 from ..plan import Plan
-from .options import TrialOptions
+from .options import LEVEL_FACTORS, TrialOptions
 from .simulate import OUTCOMES, TrialOutcome, simulate, unit_draws
-
-log = logging.getLogger(__name__)
 
 
 @dataclass(frozen=True)
@@ -126,7 +123,7 @@ def default_levels(plan: Plan) -> tuple[float, ...]:
     e = float(plan.scenario.get("parameters", {}).get("e_max", plan.settings["e_max"]))
     if e <= 0:
         e = float(plan.settings["e_max"])
-    return (0.0, e / 2, e, 1.5 * e) if e > 0 else (0.0,)
+    return tuple(f * e for f in LEVEL_FACTORS) if e > 0 else (0.0,)
 
 
 _WORKER: dict = {}
