@@ -17,6 +17,7 @@ from .errors import EquilibriumError, NotQuasiFlatError, SolverError, UnknownMet
 from .ip import IPTest
 from .ipr import IPRTest
 from .lp import LPTest, most_robust_forces
+from .oneshot import are_stable
 from .pp import PPTest
 from .problem import EquilibriumProblem
 from .qf import QFTest, is_quasi_flat
@@ -36,6 +37,7 @@ __all__ = [
     "NotQuasiFlatError",
     "SolverError",
     "UnknownMethodError",
+    "are_stable",
     "available_methods",
     "is_quasi_flat",
     "most_robust_forces",

@@ -90,6 +90,28 @@ def frames(points, normals, tangents, given, mu):
     return _OK, -1, 0.0, n, t1, t2
 
 
+def frame_error(status: int, i: int, value: float) -> ValueError:
+    """The ``ValueError`` naming the argument and row of a non-zero :func:`frames` status."""
+    if status == _NOT_FINITE:
+        name = _NAMES[int(value)]
+        return ValueError(f"{name} must be finite (no NaN or inf); {name}[{i}] is not")
+    if status == _BAD_MU:
+        return ValueError(f"mu must be > 0 and <= {MAX_FRICTION:g} for every contact; mu[{i}] = {value!r}")
+    if status == _BAD_NORMAL:
+        return ValueError(
+            f"normals must be unit vectors (norm within {NORMAL_NORM_TOLERANCE} of 1); "
+            f"normals[{i}] has norm {value:.6g}"
+        )
+    if status == _ZERO_TANGENT:
+        return ValueError(f"tangents must be non-zero vectors; tangents[{i}] has norm {value:.3g}")
+    if status == _OBLIQUE_TANGENT:
+        return ValueError(
+            f"tangents must be orthogonal to their normal (|t1.n| <= "
+            f"{TANGENT_ORTHOGONALITY_TOLERANCE}); tangents[{i}] has |t1.n| = {value:.3g}"
+        )
+    return ValueError(f"contacts: unknown kernel status {status}")  # pragma: no cover
+
+
 @functools.lru_cache(maxsize=1)
 def _kernels() -> types.SimpleNamespace:
     return jit(globals(), ("frames",))
@@ -149,23 +171,8 @@ class ContactSet:
         status, i, value, normals, t1, t2 = _kernels().frames(
             points, normals, tangents, self.tangents is not None, mu_arr
         )
-        if status == _NOT_FINITE:
-            name = _NAMES[int(value)]
-            raise ValueError(f"{name} must be finite (no NaN or inf); {name}[{i}] is not")
-        if status == _BAD_MU:
-            raise ValueError(f"mu must be > 0 and <= {MAX_FRICTION:g} for every contact; mu[{i}] = {value!r}")
-        if status == _BAD_NORMAL:
-            raise ValueError(
-                f"normals must be unit vectors (norm within {NORMAL_NORM_TOLERANCE} of 1); "
-                f"normals[{i}] has norm {value:.6g}"
-            )
-        if status == _ZERO_TANGENT:
-            raise ValueError(f"tangents must be non-zero vectors; tangents[{i}] has norm {value:.3g}")
-        if status == _OBLIQUE_TANGENT:
-            raise ValueError(
-                f"tangents must be orthogonal to their normal (|t1.n| <= "
-                f"{TANGENT_ORTHOGONALITY_TOLERANCE}); tangents[{i}] has |t1.n| = {value:.3g}"
-            )
+        if status != _OK:
+            raise frame_error(status, i, value)
         # every array here is a fresh copy: freezing it in place is enough
         for name, value in (("points", points), ("normals", normals), ("mu", mu_arr), ("t1", t1), ("t2", t2)):
             object.__setattr__(self, name, freeze(value))

@@ -103,12 +103,24 @@ def _kernels() -> types.SimpleNamespace:
     return jit(globals(), ("span",))
 
 
-def _gravity(value) -> tuple[tuple[float, float, float], float]:
-    """``value`` as a float 3-tuple and its norm (the default is not re-validated)."""
-    if value is GRAVITY:
+def check_gravity(value) -> tuple[tuple[float, float, float], float]:
+    """``value`` (m/s^2) as a float 3-tuple along -z and its norm; ``ValueError`` otherwise."""
+    if value is GRAVITY:  # the default is not re-validated
         return GRAVITY, _G0
     g = float_array("gravity", value, 1, 3)
-    return tuple(float(x) for x in g), float(np.linalg.norm(g))
+    gravity, g0 = tuple(float(x) for x in g), float(np.linalg.norm(g))
+    if g0 <= 0.0 or math.hypot(gravity[0], gravity[1]) > 1e-12 * g0 or gravity[2] >= 0:
+        raise ValueError(f"gravity must point along -z (world frame, z up), got {gravity}")
+    return gravity, g0
+
+
+def check_generators(value) -> int:
+    """``value`` as an int >= 3 (generators per linearised cone); ``TypeError``/``ValueError``."""
+    if type(value) is not int and (isinstance(value, bool) or not isinstance(value, (int, np.integer))):
+        raise TypeError(f"generators must be an integer >= 3, got {value!r}")
+    if value < 3:
+        raise ValueError(f"generators must be an integer >= 3, got {value}")
+    return int(value)
 
 
 _G0 = float(np.linalg.norm(GRAVITY))
@@ -164,18 +176,10 @@ class EquilibriumProblem:
         if not isinstance(self.contacts, ContactSet):
             raise TypeError(f"contacts must be an equilibrium.ContactSet, got {type(self.contacts).__name__}")
         mass = positive_float("mass", self.mass)
-        if type(self.generators) is not int and (
-            isinstance(self.generators, bool) or not isinstance(self.generators, (int, np.integer))
-        ):
-            raise TypeError(f"generators must be an integer >= 3, got {self.generators!r}")
-        if self.generators < 3:
-            raise ValueError(f"generators must be an integer >= 3, got {self.generators}")
+        m = check_generators(self.generators)
         e_max = positive_float("e_max", self.e_max, allow_zero=True)
-        gravity, g0 = _gravity(self.gravity)
-        if g0 <= 0.0 or math.hypot(gravity[0], gravity[1]) > 1e-12 * g0 or gravity[2] >= 0:
-            raise ValueError(f"gravity must point along -z (world frame, z up), got {tuple(gravity)}")
+        gravity, g0 = check_gravity(self.gravity)
         c = self.contacts
-        m = int(self.generators)
         sin, cos, cos_m, l1_max, exact = _cone_constants(m)
         gens, V_w, kappa, origin, unit_shift_wrench = _kernels().span(
             c.points, c.normals, c.t1, c.t2, c.mu, sin, cos, cos_m, l1_max

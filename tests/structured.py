@@ -50,6 +50,8 @@ POLYGON_MARGIN = 1e-3
 PARAMETERS = ((4, 0.0), (8, 0.0), (4, 5.0), (8, 12.0))
 #: Half-length and half-width (m) of a sole, half-side of a hand patch.
 SOLE, HAND = (0.12, 0.07), 0.02
+#: The name the batteries give :func:`equilibrium.are_stable` (not a registered method).
+ONESHOT = "oneshot"
 _BOX = eq.base.REGION_HALF_WIDTH * (1 - 1e-9)
 
 
@@ -365,8 +367,21 @@ def compare_with(stance: Stance, ref: Reference, methods: tuple[str, ...], polyg
         for method in methods:
             t = tallies.setdefault((stance.family, method), Tally())
             try:
-                test = eq.make_test(method, contacts, mass=MASS, generators=m, e_max=e)
-                got = test.are_stable(stance.coms)
+                if method == ONESHOT:  # the lean path: raw arrays to lp's verdicts
+                    test = None
+                    got = eq.are_stable(
+                        stance.points,
+                        stance.normals,
+                        stance.mu,
+                        stance.coms,
+                        mass=MASS,
+                        generators=m,
+                        e_max=e,
+                        tangents=stance.t1,
+                    )
+                else:
+                    test = eq.make_test(method, contacts, mass=MASS, generators=m, e_max=e)
+                    got = test.are_stable(stance.coms)
             except eq.NotQuasiFlatError:
                 continue
             except Exception as exc:  # an exception instead of an answer is a failure
@@ -459,7 +474,7 @@ def check_polygon(stance: Stance, method: str, test, m: int, e: float, ref: Refe
 def run(
     stance_list: list[Stance], methods: tuple[str, ...] | None = None, polygons: bool = True, progress=None
 ) -> dict:
-    methods = methods or eq.available_methods()
+    methods = methods or (*eq.available_methods(), ONESHOT)
     tallies: dict = {}
     for i, stance in enumerate(stance_list):
         compare(stance, methods, polygons, tallies)

@@ -63,7 +63,7 @@ def test_test2_command_writes_tables_json_csv_and_figures(tmp_path):
     times = data["result"]["times"]
     assert set(times) == {"2/4", "2/8", "4/4", "4/8"}
     for group in times.values():
-        for method in ("lp", "pp", "ip", "ipr", "sv"):
+        for method in ("lp", "pp", "ip", "ipr", "sv", "oneshot"):
             assert all(len(v) == 1 and v[0] > 0 for v in group[method].values())
     counts = data["summary"]["lp_counts"]
     assert all(c["ipr"] >= 1 and c["ip"] >= 1 for c in counts.values())
@@ -71,3 +71,4 @@ def test_test2_command_writes_tables_json_csv_and_figures(tmp_path):
     assert (tmp_path / "test2_fig5.png").exists() and (tmp_path / "test2_fig6.png").exists()
     if "agreement" in data["summary"]:  # the library is installed (the bench extra)
         assert all(a["lp_vs_DLP_mismatches"] == 0 for a in data["summary"]["agreement"].values())
+        assert all(a["oneshot_vs_lp_mismatches"] == 0 for a in data["summary"]["agreement"].values())

@@ -7,7 +7,7 @@ exception; the full size is ``python tests/structured.py`` (README, "Correctness
 import functools
 
 import pytest
-from structured import Reference, compare_with, stances
+from structured import ONESHOT, Reference, compare_with, stances
 
 import equilibrium as eq
 
@@ -17,7 +17,7 @@ def battery():
     return [(s, Reference(s)) for s in stances(seed=0, draws=1, quick=True)]
 
 
-@pytest.mark.parametrize("method", eq.available_methods())
+@pytest.mark.parametrize("method", (*eq.available_methods(), ONESHOT))
 def test_structured_battery(method):
     tallies = {}
     for stance, ref in battery():
@@ -39,7 +39,7 @@ def planner_battery():
     return [(s, Reference(s)) for s in states[::4]]
 
 
-@pytest.mark.parametrize("method", eq.available_methods())
+@pytest.mark.parametrize("method", (*eq.available_methods(), ONESHOT))
 def test_planner_states_replayed(method):
     tallies = {}
     for stance, ref in planner_battery():

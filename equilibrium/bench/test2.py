@@ -4,8 +4,10 @@ For 2 and 4 rectangular contacts (8 and 16 points), 4 and 8 generators, ``mu = 0
 each random configuration is handed to every method from raw arrays (contact set and
 test built inside the timed region), which then tests the first ``k`` of 100 random
 CoMs drawn in a box slightly bigger than the contacts' xy bounding box. Our methods are
-``lp pp ip ipr sv`` (CoMs tested by one vectorised ``are_stable`` call, or one
-``is_stable`` call per CoM with ``per_com``); the library's are DLP and PP (one call per
+``lp pp ip ipr sv`` (contact set and test built, then the CoMs tested by one vectorised
+``are_stable`` call, or one ``is_stable`` call per CoM with ``per_com``) and
+``oneshot``, the lean path :func:`equilibrium.are_stable` (raw arrays to ``lp``'s
+verdicts in one compiled call); the library's are DLP and PP (one call per
 CoM, its API). Every timing is a single run on a fresh configuration (the library's
 warm start then carries over between configurations, as in a planner), with the
 garbage collector paused. Each method runs over all configurations before the next
@@ -27,7 +29,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .. import ContactSet, make_test
+from .. import ContactSet, are_stable, make_test
 from ..files import save_figure_atomic, write_text_atomic
 from .library import Library, library_tangents, load
 from .progress import Progress
@@ -35,7 +37,7 @@ from .sampling import MASS, MU, Configuration, coms_around, feet
 
 K_VALUES = (1, 2, 5, 10, 20, 50, 100)
 TABLE_K = (1, 10, 100)
-OURS = ("lp", "pp", "ip", "ipr", "sv")
+OURS = ("lp", "pp", "ip", "ipr", "sv", "oneshot")
 LIBRARY = ("DLP", "PP")
 GROUPS = ((2, 4), (2, 8), (4, 4), (4, 8))
 #: Contact tilts drawn in [0, MAX_TILT] (rad).
@@ -77,6 +79,14 @@ def _timed(work):
 
 
 def _time_ours(method: str, cfg: Configuration, tangents: np.ndarray, m: int, k: int, per_com: bool):
+    if method == "oneshot":
+        elapsed, verdicts = _timed(
+            lambda: are_stable(
+                cfg.points, cfg.normals, cfg.mu, cfg.coms[:k], mass=MASS, generators=m, tangents=tangents
+            )
+        )
+        return elapsed, None, verdicts
+
     def work():
         contacts = ContactSet(cfg.points, cfg.normals, cfg.mu, tangents=tangents)
         test = make_test(method, contacts, mass=MASS, generators=m)
@@ -101,7 +111,7 @@ def run(options: Test2Options) -> dict:
     methods = OURS + lib_algs
     times = {f"{n}/{m}": {meth: {k: [] for k in K_VALUES} for meth in methods} for n, m in GROUPS}
     lps = {f"{n}/{m}": {meth: {k: [] for k in K_VALUES} for meth in ("ip", "ipr")} for n, m in GROUPS}
-    verdicts = {f"{n}/{m}": {"lp": [], "DLP": [], "PP": [], "robustness": []} for n, m in GROUPS}
+    verdicts = {f"{n}/{m}": {"lp": [], "oneshot": [], "DLP": [], "PP": [], "robustness": []} for n, m in GROUPS}
     warm = sample(np.random.default_rng(12345), 2)
     for m in (4, 8):  # compile / load every kernel and solver before timing
         for meth in OURS:
@@ -190,6 +200,7 @@ def summarise(result: dict) -> dict:
             clear = np.isfinite(rob) & (np.abs(rob) > AGREEMENT_MARGIN)
             agree[group] = {
                 "compared": int(clear.sum()),
+                "oneshot_vs_lp_mismatches": int(np.sum(np.array(v["oneshot"], dtype=int) != ours_v)),
                 "lp_vs_DLP_mismatches": int(np.sum(clear & (dlp >= 0) & (ours_v != dlp))),
                 "DLP_errors": int(np.sum(dlp < 0)),
                 "PP_errors": int(np.sum(pp < 0)),
@@ -243,6 +254,7 @@ def tables(result: dict, summary: dict) -> str:
         for group, a in summary["agreement"].items():
             lines.append(
                 f"  {group}: {a['compared']} compared, lp vs DLP mismatches {a['lp_vs_DLP_mismatches']}, "
+                f"oneshot vs lp {a['oneshot_vs_lp_mismatches']}, "
                 f"library PP false positives {a['PP_false_positives']} / false negatives {a['PP_false_negatives']}, "
                 f"errors DLP {a['DLP_errors']} PP {a['PP_errors']}"
             )

@@ -1,0 +1,148 @@
+"""The lean path for "new contacts + a few CoMs": raw arrays in, ``lp`` verdicts out.
+
+A planner tests one or two CoMs per new contact set (section VI-B, Test 2 at small k).
+There the object path (:class:`ContactSet`, :class:`EquilibriumProblem`, a test) costs
+more in Python than the LP costs in machine code. :func:`are_stable` makes one compiled
+call that checks the contacts, builds the frames and the span form of the linearised
+cones (section II-E, shifted for robustness as in section V-B) and decides the
+feasibility LP (8) of every CoM with the certified phase-1 simplex of ``lp``: the same
+kernels in the same order, hence the same verdicts to the bit as
+``make_test("lp", ContactSet(...), ...).are_stable(coms)``.
+
+Well-formed input (C-contiguous float64 arrays, a float ``mu``) is checked by a few
+attribute tests in Python and by the kernel itself (finiteness, unit normals, friction
+range, tangents); anything else goes through the library's usual conversions, so a
+bad argument still raises a ``ValueError``/``TypeError`` that names it.
+"""
+
+from __future__ import annotations
+
+import functools
+import types
+
+import numpy as np
+
+from . import _simplex
+from ._jit import jit
+from ._simplex import feasible
+from ._validate import float_array, positive_float
+from .contacts import ContactSet, frame_error, frames
+from .contacts import _kernels as _contact_kernels
+from .problem import FEASIBILITY_TOLERANCE, GRAVITY, _cone_constants, check_generators, check_gravity, span
+from .problem import _kernels as _problem_kernels
+
+#: Status of a CoM that is not finite (the contacts' statuses are those of ``contacts``).
+_BAD_COM = 6
+#: Pivot limit of one phase-1 solve, as in ``lp`` (beyond it: NNLS on the object path).
+_MAX_PIVOTS = 500
+
+
+def decide(points, normals, tangents, given, mu, sin, cos, cos_m, l1_max, coms, shift_scale, tolerance, max_pivots):
+    """Kernel: contacts checked, frames, span form, then LP (8) for each CoM.
+
+    ``shift_scale`` is ``e_max / (m g)`` (1/N * N: the scaled apex shift). Returns
+    ``(status, index, value, verdicts, undecided)``: a non-zero status names the first
+    bad row as :func:`contacts.frames` does (``_BAD_COM``: ``coms[index]``); verdicts
+    are those of ``_simplex.feasible`` (1, 0, -1 undecided).
+    """
+    for i in range(coms.shape[0]):
+        for d in range(coms.shape[1]):
+            if not np.isfinite(coms[i, d]):
+                return _BAD_COM, i, 0.0, np.zeros(0, np.int8), 0
+    status, index, value, n, t1, t2 = frames(points, normals, tangents, given, mu)
+    if status != 0:
+        return status, index, value, np.zeros(0, np.int8), 0
+    _, V_w, _, origin, unit_shift = span(points, n, t1, t2, mu, sin, cos, cos_m, l1_max)
+    shift = unit_shift * shift_scale
+    verdicts, undecided = feasible(V_w, coms, origin, shift, tolerance, max_pivots)
+    return 0, -1, 0.0, verdicts, undecided
+
+
+@functools.lru_cache(maxsize=1)
+def _kernels() -> types.SimpleNamespace:
+    helpers = {
+        "frames": _contact_kernels().frames,
+        "span": _problem_kernels().span,
+        "feasible": _simplex.compiled().feasible,
+    }
+    return jit(globals(), ("decide",), helpers)
+
+
+def _rows(name: str, value) -> np.ndarray:
+    """``value`` as a C-contiguous float64 (n, 3) array (finiteness: in the kernel)."""
+    if type(value) is np.ndarray and value.dtype == np.float64 and value.ndim == 2 and value.shape[1] == 3:
+        return value if value.flags.c_contiguous else np.ascontiguousarray(value)
+    return float_array(name, value, 2, 3, finite=False)
+
+
+def are_stable(
+    points,
+    normals,
+    mu,
+    coms,
+    *,
+    mass: float,
+    generators: int = 4,
+    e_max: float = 0.0,
+    tangents=None,
+    gravity: tuple[float, float, float] = GRAVITY,
+) -> np.ndarray:
+    """(n,) bool: is each CoM of ``coms`` in (robust) static equilibrium on these contacts?
+
+    The verdicts of the ``lp`` method (the exact LP (8), robust for ``e_max`` > 0 by the
+    apex shift of section V-B), from raw arrays in one compiled call.
+
+    Args:
+        points: (k, 3) contact positions, m, world frame (z up).
+        normals: (k, 3) inward unit normals (norms within ``NORMAL_NORM_TOLERANCE`` of 1).
+        mu: friction coefficient, a float or (k,) array, each in (0, ``MAX_FRICTION``].
+        coms: (n, 3) CoMs, m (the verdict does not depend on the height, section II-B).
+        mass: kg, > 0. generators: per linearised cone, integer >= 3.
+        e_max: contact-force error bound, N, >= 0. tangents: optional (k, 3) ``t1``
+            (else :func:`contacts.default_tangents`). gravity: m/s^2, along -z.
+    """
+    points = _rows("points", points)
+    k = points.shape[0]
+    normals = _rows("normals", normals)
+    coms = _rows("coms", coms)
+    if k == 0 or normals.shape[0] != k or (tangents is not None and np.shape(tangents) != (k, 3)):
+        # the contact set's own checks name the argument and the expected shape
+        ContactSet(points, normals, mu, tangents=tangents)
+    given = tangents is not None
+    tangents = _rows("tangents", tangents) if given else normals
+    # mu's range is checked by the kernel; an array goes through the contact set's checks
+    if type(mu) is float:
+        mu_arr = np.full(k, mu)
+    else:
+        mu_arr = ContactSet(points, normals, mu, tangents=tangents if given else None).mu
+    generators = check_generators(generators)
+    mass = positive_float("mass", mass)
+    e_max = positive_float("e_max", e_max, allow_zero=True)
+    gravity, g0 = check_gravity(gravity)
+    sin, cos, cos_m, l1_max, _ = _cone_constants(generators)
+    status, index, value, verdicts, undecided = _kernels().decide(
+        points,
+        normals,
+        tangents,
+        given,
+        mu_arr,
+        sin,
+        cos,
+        cos_m,
+        l1_max,
+        coms,
+        e_max / (mass * g0),
+        FEASIBILITY_TOLERANCE,
+        _MAX_PIVOTS,
+    )
+    if status == _BAD_COM:
+        raise ValueError(f"coms must be finite (no NaN or inf); coms[{index}] is not")
+    if status != 0:
+        raise frame_error(status, index, value)
+    if undecided:  # the phase-1 pivot limit or an uncertified tableau: the object path decides
+        from .registry import make_test
+
+        contacts = ContactSet(points, normals, mu_arr, tangents=tangents if given else None)
+        test = make_test("lp", contacts, mass=mass, generators=generators, e_max=e_max, gravity=gravity)
+        return test.are_stable(coms)
+    return verdicts.view(np.bool_)
