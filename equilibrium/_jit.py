@@ -3,13 +3,16 @@
 A kernel is an ordinary module-level function written with the numpy subset numba
 supports. :func:`jit` returns compiled copies whose global names resolve to the other
 compiled kernels, so kernels call each other; numba caches the machine code on disk
-(the first call in a fresh checkout compiles, later processes load it).
+(the first call in a fresh checkout compiles, later processes load it). Compiling takes
+about 20 s for all the kernels, once per checkout: the first time it happens in a
+process, one line on stderr says so (:func:`announce_compiling`).
 """
 
 from __future__ import annotations
 
 import hashlib
-import inspect
+import marshal
+import sys
 import types
 
 
@@ -31,11 +34,46 @@ def jit(namespace: dict, names: tuple[str, ...], compiled_helpers: dict | None =
         # fingerprint of everything the kernel reads makes the key change with them.
         g.__qualname__ = f"{name}_{fingerprint(g)}"
         out[name] = ns[name] = numba.njit(cache=True)(g)
+    announce_compiling(out.values())
     return types.SimpleNamespace(**out)
 
 
+#: The stderr line printed once per process when numba starts compiling one of our kernels.
+COMPILING_NOTICE = "equilibrium: compiling the numba kernels, once (about 20 s; later runs load them from the cache)"
+_ours: set[int] = set()
+_announced = False
+_listening = False
+
+
+def announce_compiling(dispatchers) -> None:
+    """Print :data:`COMPILING_NOTICE` when numba compiles one of ``dispatchers`` (once per process).
+
+    A numba "numba:compile" event listener (numba's documented event API): the event is
+    fired on a cache miss only, so a process that loads every kernel from the cache
+    prints nothing, and neither does one that never calls an uncached kernel.
+    """
+    global _listening
+    _ours.update(id(d) for d in dispatchers)
+    if _listening:
+        return
+    from numba.core import event
+
+    class Notice(event.Listener):
+        def on_start(self, ev) -> None:
+            global _announced
+            if not _announced and id(ev.data.get("dispatcher")) in _ours:
+                _announced = True
+                print(COMPILING_NOTICE, file=sys.stderr, flush=True)
+
+        def on_end(self, ev) -> None:
+            pass
+
+    event.register("numba:compile", Notice())
+    _listening = True
+
+
 def fingerprint(f: types.FunctionType) -> str:
-    """Short hash of ``f``'s source, the numbers it reads and the kernels it calls."""
+    """Short hash of ``f``'s code, the numbers it reads and the kernels it calls."""
     h = hashlib.sha256()
     seen: set[int] = set()
 
@@ -44,7 +82,7 @@ def fingerprint(f: types.FunctionType) -> str:
         if id(func) in seen:
             return
         seen.add(id(func))
-        h.update(inspect.getsource(func).encode())
+        h.update(marshal.dumps(func.__code__))  # bytecode, constants, names: fast, unlike the source
         for global_name in func.__code__.co_names:
             value = func.__globals__.get(global_name)
             if isinstance(value, (bool, int, float)):

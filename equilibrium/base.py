@@ -138,7 +138,9 @@ class IncrementalTest(BaseTest):
     ``_in_inner``, ``_in_outer`` (vectorised over relative CoMs) and ``_refine`` (one LP
     aimed at deciding a CoM; False when it cannot refine). A CoM still undecided after
     ``MAX_ITERATIONS`` refinements goes to the exact LP (counted in ``fallbacks``), as do
-    CoMs outside the region square. ``lp_count`` counts the LPs solved.
+    CoMs outside the region square. ``lp_count`` counts the LPs solved and
+    ``lp_seconds`` the wall time spent in them (phase 1 included; Test 2's Fig. 5
+    splits each method's time into its LPs and the rest with it).
     """
 
     MAX_ITERATIONS = 100
@@ -146,6 +148,7 @@ class IncrementalTest(BaseTest):
     def __init__(self, problem: EquilibriumProblem) -> None:
         super().__init__(problem)
         self.lp_count = 0
+        self.lp_seconds = 0.0
         self.fallbacks = 0
         #: set when the LP solver failed (HiGHS "solve error" on a degenerate set): every
         #: verdict is then the exact LP's

@@ -11,13 +11,15 @@ outside the outer approximation. Both approximations persist across queries.
 
 from __future__ import annotations
 
+import time
+
 import numpy as np
 
 from .base import REGION_HALF_WIDTH, REGION_TOLERANCE, IncrementalTest
 from .errors import SolverError
 from .polygon import box, contains, convex_hull, from_halfplanes, nearest_point
 from .problem import EquilibriumProblem
-from .sv import support_point
+from .sv import SupportLP, support_point
 
 #: ``support_polygon`` stops when every outer vertex is this close (m) to the inner set
 #: (above the accuracy of the LP optima: 1e-9 m certified, 1e-7 m where HiGHS decides).
@@ -38,6 +40,9 @@ class IPTest(IncrementalTest):
         self._b: list[float] = []
         self._inner = np.zeros((0, 2))
         try:
+            t0 = time.perf_counter()
+            self._lp = SupportLP(problem)  # LP (10), phase 1 once, kept warm
+            self.lp_seconds += time.perf_counter() - t0
             for t in _INITIAL_ANGLES:
                 if not self._cut(np.array([np.cos(t), np.sin(t)])):
                     break
@@ -47,13 +52,16 @@ class IPTest(IncrementalTest):
     def _cut(self, a: np.ndarray) -> bool:
         """One LP (10) in direction ``a``; False when the section is empty.
 
-        The LP is solved by the small compiled simplex of ``sv`` with its optimum
-        certified on the data (primal point and dual bound; HiGHS where they do not
-        close), so the inner points are points of the section and the outer half-planes
-        bound it to 1e-9 m: with HiGHS's 1e-7 optima the two approximations could stall
-        a few 1e-7 m apart on degenerate sections and never meet.
+        The LP is solved by the small compiled simplex of ``sv`` (:class:`SupportLP`,
+        warm-started from the previous LP's basis) with its optimum certified on the
+        data (primal point and dual bound; HiGHS where they do not close), so the inner
+        points are points of the section and the outer half-planes bound it to 1e-9 m:
+        with HiGHS's 1e-7 optima the two approximations could stall a few 1e-7 m apart
+        on degenerate sections and never meet.
         """
-        c = support_point(self.problem, a)
+        t0 = time.perf_counter()
+        c = support_point(self.problem, a, self._lp)
+        self.lp_seconds += time.perf_counter() - t0
         self.lp_count += 1
         if c is None:
             self.empty = True

@@ -16,9 +16,18 @@ Unbounded sections: the method switches to the section restricted to the square 
 half width ``REGION_HALF_WIDTH``, whose support function is the dual
 ``min -d'.h + R ||a - D^T h||_1  s.t.  V_w^T h <= 0`` (still no force variables), and
 rebuilds its approximations.
+
+Solver: the small compiled simplex of ``sv`` (:class:`~equilibrium.sv.SupportLP`), on
+the dual of LP (12) (four equality rows, one per free variable of (12); its phase 1
+once per contact set, then each direction warm-started from the previous optimum) and,
+boxed, on LP (10) in the square; its value is the certified upper bound (a dual bound
+checked on the data), so every outer half-plane contains the section. HiGHS only where
+the certificates do not close.
 """
 
 from __future__ import annotations
+
+import time
 
 import numpy as np
 
@@ -27,6 +36,7 @@ from .base import REGION_HALF_WIDTH, REGION_TOLERANCE, IncrementalTest
 from .errors import SolverError
 from .polygon import box, contains
 from .problem import EquilibriumProblem
+from .sv import SUPPORT_TOLERANCE, SupportLP
 
 _INITIAL_ANGLES = np.deg2rad([90.0, 210.0, 330.0])
 _START_HALF_WIDTH = 1e3 * REGION_HALF_WIDTH
@@ -47,7 +57,11 @@ class IPRTest(IncrementalTest):
     def __init__(self, problem: EquilibriumProblem) -> None:
         super().__init__(problem)
         self.boxed = False
+        self._lp_boxed: SupportLP | None = None
         try:
+            t0 = time.perf_counter()
+            self._lp_free = SupportLP(problem, boxed=False)  # the dual of LP (12), kept warm
+            self.lp_seconds += time.perf_counter() - t0
             try:
                 self._reset()
             except _Unbounded:
@@ -58,9 +72,26 @@ class IPRTest(IncrementalTest):
 
     # -- the support function ------------------------------------------------------------
     def _support(self, a: np.ndarray) -> float | None:
-        """Max of ``a . c`` over the section (None: empty); raises _Unbounded."""
-        V, d = self.problem.V_w, self._d
+        """Max of ``a . c`` over the section (None: empty); raises _Unbounded. Timed."""
         self.lp_count += 1
+        t0 = time.perf_counter()
+        try:
+            return self._support_value(a)
+        finally:
+            self.lp_seconds += time.perf_counter() - t0
+
+    def _support_value(self, a: np.ndarray) -> float | None:
+        V, d = self.problem.V_w, self._d
+        if self.boxed and self._lp_boxed is None:
+            self._lp_boxed = SupportLP(self.problem, boxed=True)
+        status, low, up, _ = (self._lp_boxed if self.boxed else self._lp_free).solve(a)
+        if status == 1:  # phase 1 certified the section empty
+            return None
+        if status == -1:  # phase 2 unbounded (without the square only)
+            raise _Unbounded
+        if status == 0 and up - low <= SUPPORT_TOLERANCE:
+            return up
+        # the compiled certificates did not close: HiGHS
         if not self.boxed:
             rhs = -(V[3] * a[1] - V[4] * a[0])
             status, _, val = solve_lp(-d[_FREE], A_ub=V[_FREE].T, b_ub=rhs, bounds=[(None, None)] * 4)
@@ -89,6 +120,7 @@ class IPRTest(IncrementalTest):
     # -- outer polygon with edge and vertex labels ----------------------------------------
     def _reset(self) -> None:
         self.empty = False
+        self._chord_cache = None
         half = REGION_HALF_WIDTH if self.boxed else _START_HALF_WIDTH
         self._v = box(np.zeros(2), half)
         self._tangent = np.zeros(4, dtype=bool)  # edge i: v[i] -> v[i+1]
@@ -99,6 +131,7 @@ class IPRTest(IncrementalTest):
 
     def _cut(self, a: np.ndarray, vertex: int | None = None) -> bool:
         """Add the support half-plane in direction ``a``; False when the section is empty."""
+        self._chord_cache = None  # the polygon or its confirmed vertices may change
         sigma = self._support(a)
         if sigma is None:
             self.empty = True
@@ -142,7 +175,11 @@ class IPRTest(IncrementalTest):
 
     # -- inner approximation ------------------------------------------------------------------
     def _chords(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """Half-planes of the chords at unconfirmed vertices: (A, b, vertex index)."""
+        """Half-planes of the chords at unconfirmed vertices: (A, b, vertex index).
+
+        Computed once per outer polygon (queries between two cuts share them)."""
+        if self._chord_cache is not None:
+            return self._chord_cache
         v = self._v
         idx = np.flatnonzero(~self._confirmed)
         d = np.roll(v, -1, axis=0)[idx] - np.roll(v, 1, axis=0)[idx]
@@ -150,7 +187,8 @@ class IPRTest(IncrementalTest):
         norm = np.linalg.norm(A, axis=1)
         A = A / np.where(norm > 0, norm, 1.0)[:, None]
         b = np.sum(A * np.roll(v, 1, axis=0)[idx], axis=1)
-        return A, b, idx
+        self._chord_cache = (A, b, idx)
+        return self._chord_cache
 
     def _in_inner(self, c: np.ndarray) -> np.ndarray:
         if self.empty or len(self._v) < 3 or not np.all(self._tangent):

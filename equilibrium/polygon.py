@@ -111,29 +111,72 @@ def convex_hull(points: np.ndarray, tol: float = MERGE_TOLERANCE) -> np.ndarray:
 @functools.lru_cache(maxsize=1)
 def compiled() -> types.SimpleNamespace:
     """The compiled kernels of this module (the first call compiles or loads them)."""
-    return jit(globals(), ("hull",))
+    return jit(globals(), ("hull", "distances", "cut"))
+
+
+def cut(vertices, A, b, order, tol, merge):
+    """Kernel: the convex polygon ``vertices`` (ccw) cut by ``A[i] . x <= b[i]``, ``i`` in ``order``.
+
+    Sutherland-Hodgman, one half-plane at a time: vertices with ``a . x - b <= tol``
+    stay, each edge that crosses the line adds its crossing point, then consecutive
+    (cyclic) vertices closer than ``merge`` are merged. Empty (0, 2) once a half-plane
+    leaves nothing.
+    """
+    poly = vertices.copy()
+    for q in range(order.shape[0]):
+        i = order[q]
+        nv = poly.shape[0]
+        if nv == 0:
+            break
+        s = np.empty(nv)
+        inside = 0
+        for v in range(nv):
+            s[v] = A[i, 0] * poly[v, 0] + A[i, 1] * poly[v, 1] - b[i]
+            if s[v] <= tol:
+                inside += 1
+        if inside == nv:
+            continue
+        if inside == 0:
+            return poly[:0].copy()
+        out = np.empty((2 * nv, 2))
+        m = 0
+        for v in range(nv):
+            w = (v + 1) % nv
+            if s[v] <= tol:
+                out[m, 0], out[m, 1] = poly[v, 0], poly[v, 1]
+                m += 1
+            if (s[v] <= tol) != (s[w] <= tol):
+                t = s[v] / (s[v] - s[w])
+                out[m, 0] = poly[v, 0] + t * (poly[w, 0] - poly[v, 0])
+                out[m, 1] = poly[v, 1] + t * (poly[w, 1] - poly[v, 1])
+                m += 1
+        keep = np.empty(m, np.int64)  # merge near-coincident consecutive vertices
+        k = 0
+        for v in range(m):
+            if k > 0:
+                dx, dy = out[v, 0] - out[keep[k - 1], 0], out[v, 1] - out[keep[k - 1], 1]
+                if np.sqrt(dx * dx + dy * dy) <= merge:
+                    continue
+            keep[k] = v
+            k += 1
+        if k > 1:
+            dx, dy = out[keep[k - 1], 0] - out[keep[0], 0], out[keep[k - 1], 1] - out[keep[0], 1]
+            if np.sqrt(dx * dx + dy * dy) <= merge:
+                k -= 1
+        poly = np.empty((k, 2))
+        for v in range(k):
+            poly[v, 0], poly[v, 1] = out[keep[v], 0], out[keep[v], 1]
+    return poly
+
+
+def _polygon(vertices) -> np.ndarray:
+    return np.ascontiguousarray(np.asarray(vertices, dtype=float).reshape(-1, 2))
 
 
 def clip(vertices: np.ndarray, a: np.ndarray, b: float, tol: float = 1e-12) -> np.ndarray:
-    """Convex polygon (ccw) intersected with the half-plane ``a . x <= b``."""
-    if len(vertices) == 0:
-        return vertices
-    s = vertices @ a - b
-    if np.all(s <= tol):
-        return vertices
-    if np.all(s > tol):
-        return vertices[:0]
-    out = []
-    n = len(vertices)
-    for i in range(n):
-        j = (i + 1) % n
-        si, sj = s[i], s[j]
-        if si <= tol:
-            out.append(vertices[i])
-        if (si <= tol) != (sj <= tol):
-            t = si / (si - sj)
-            out.append(vertices[i] + t * (vertices[j] - vertices[i]))
-    return dedupe(np.array(out))
+    """Convex polygon (ccw) intersected with the half-plane ``a . x <= b`` (:func:`cut`)."""
+    A = np.asarray(a, dtype=float).reshape(1, 2)
+    return compiled().cut(_polygon(vertices), A, np.array([float(b)]), np.zeros(1, np.int64), tol, MERGE_TOLERANCE)
 
 
 def box(center: np.ndarray, half_width: float) -> np.ndarray:
@@ -143,14 +186,12 @@ def box(center: np.ndarray, half_width: float) -> np.ndarray:
 
 
 def from_halfplanes(A: np.ndarray, b: np.ndarray, start: np.ndarray) -> np.ndarray:
-    """Polygon ``{x : A x <= b}`` intersected with the convex polygon ``start``."""
-    poly = start
-    order = np.argsort(b - A @ start.mean(axis=0))  # tightest first: shrinks fast
-    for i in order:
-        poly = clip(poly, A[i], b[i])
-        if len(poly) == 0:
-            break
-    return poly
+    """Polygon ``{x : A x <= b}`` intersected with the convex polygon ``start`` (:func:`cut`)."""
+    start = _polygon(start)
+    A = np.ascontiguousarray(A, dtype=float).reshape(-1, 2)
+    b = np.ascontiguousarray(b, dtype=float).reshape(-1)
+    order = np.argsort(b - A @ start.mean(axis=0), kind="stable")  # tightest first: shrinks fast
+    return compiled().cut(start, A, b, order, 1e-12, MERGE_TOLERANCE)
 
 
 def edge_halfplanes(vertices: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -161,41 +202,79 @@ def edge_halfplanes(vertices: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return normals, np.sum(normals * vertices, axis=1)
 
 
-def _segment_distance(points: np.ndarray, p: np.ndarray, q: np.ndarray) -> np.ndarray:
-    d = q - p
-    dd = float(d @ d)
-    t = np.clip(((points - p) @ d) / dd, 0.0, 1.0) if dd > 0 else np.zeros(len(points))
-    return np.linalg.norm(points - (p + t[:, None] * d), axis=1)
+def distances(vertices, points, edge_tol):
+    """Kernel of :func:`signed_distance` on (v, 2) ``vertices`` and (n, 2) ``points``.
+
+    Consecutive (cyclic) vertices closer than ``edge_tol`` are merged first (as
+    :func:`dedupe`).
+    """
+    nv = vertices.shape[0]
+    keep = np.empty(nv, np.int64)
+    m = 0
+    for i in range(nv):
+        if m == 0:
+            keep[0], m = i, 1
+            continue
+        dx, dy = vertices[i, 0] - vertices[keep[m - 1], 0], vertices[i, 1] - vertices[keep[m - 1], 1]
+        if np.sqrt(dx * dx + dy * dy) > edge_tol:
+            keep[m] = i
+            m += 1
+    if m > 1:
+        dx, dy = vertices[keep[m - 1], 0] - vertices[keep[0], 0], vertices[keep[m - 1], 1] - vertices[keep[0], 1]
+        if np.sqrt(dx * dx + dy * dy) <= edge_tol:
+            m -= 1
+    out = np.empty(points.shape[0])
+    if m == 0:
+        out[:] = np.inf
+        return out
+    V = np.empty((m, 2))
+    for i in range(m):
+        V[i, 0], V[i, 1] = vertices[keep[i], 0], vertices[keep[i], 1]
+    edges = m if m >= 3 else m - 1  # a segment: its one edge; a point: none
+    A = np.empty((m, 2))
+    b = np.empty(m)
+    for i in range(m if m >= 3 else 0):  # the edge lines of a full polygon
+        j = (i + 1) % m
+        ex, ey = V[j, 0] - V[i, 0], V[j, 1] - V[i, 1]
+        size = np.sqrt(ex * ex + ey * ey)
+        A[i, 0], A[i, 1] = ey / size, -ex / size
+        b[i] = A[i, 0] * V[i, 0] + A[i, 1] * V[i, 1]
+    for q in range(points.shape[0]):
+        px, py = points[q, 0], points[q, 1]
+        worst = -np.inf
+        if m >= 3:
+            for i in range(m):
+                worst = max(worst, A[i, 0] * px + A[i, 1] * py - b[i])
+            if worst <= 0.0:
+                out[q] = worst
+                continue
+        if m == 1:
+            out[q] = np.sqrt((px - V[0, 0]) ** 2 + (py - V[0, 1]) ** 2)
+            continue
+        best = np.inf
+        for i in range(edges):
+            j = (i + 1) % m
+            dx, dy = V[j, 0] - V[i, 0], V[j, 1] - V[i, 1]
+            dd = dx * dx + dy * dy
+            t = 0.0
+            if dd > 0.0:
+                t = min(max(((px - V[i, 0]) * dx + (py - V[i, 1]) * dy) / dd, 0.0), 1.0)
+            best = min(best, np.sqrt((px - V[i, 0] - t * dx) ** 2 + (py - V[i, 1] - t * dy) ** 2))
+        out[q] = best
+    return out
 
 
 def signed_distance(vertices: np.ndarray, points: np.ndarray) -> np.ndarray:
-    """Distance of each point to the convex set (> 0 outside); ``-inf``-free.
+    """Distance (m) of each point to the convex set (> 0 outside); ``-inf``-free.
 
     Inside a full polygon the value is minus the distance to the nearest edge line
     (a lower bound of the depth). Degenerate sets (segment, point) give the plain
-    distance, >= 0. An empty set gives +inf.
+    distance, >= 0. An empty set gives +inf. Edges shorter than ``EDGE_TOLERANCE`` are
+    merged first. Compiled (:func:`distances`).
     """
-    points = np.atleast_2d(points)
-    vertices = dedupe(vertices, EDGE_TOLERANCE)
-    n = len(vertices)
-    if n == 0:
-        return np.full(len(points), np.inf)
-    if n == 1:
-        return np.linalg.norm(points - vertices[0], axis=1)
-    if n == 2:
-        return _segment_distance(points, vertices[0], vertices[1])
-    A, b = edge_halfplanes(vertices)
-    s = points @ A.T - b
-    worst = s.max(axis=1)
-    outside = worst > 0
-    if np.any(outside):
-        d = np.min(
-            np.stack([_segment_distance(points[outside], vertices[i], vertices[(i + 1) % n]) for i in range(n)]),
-            axis=0,
-        )
-        worst = worst.copy()
-        worst[outside] = d
-    return worst
+    v = np.ascontiguousarray(np.asarray(vertices, dtype=float).reshape(-1, 2))
+    p = np.ascontiguousarray(np.atleast_2d(np.asarray(points, dtype=float))[..., :2].reshape(-1, 2))
+    return compiled().distances(v, p, float(EDGE_TOLERANCE))
 
 
 def centroid(vertices: np.ndarray) -> np.ndarray:

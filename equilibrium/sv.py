@@ -83,15 +83,17 @@ def _tableau(V, u, W):
     Returns ``(T, basis, offset, A, b)``; the columns are ``beta`` (n), the four box
     slacks, then the four artificials of the equality rows (their right-hand sides made
     non-negative by a sign per row), and the right-hand side; ``A``, ``b`` are the
-    original rows (:func:`_rows`), kept for the certificates.
+    original rows (:func:`_rows`), kept for the certificates. Without the square
+    (``W = inf``) there are only the four equality rows and the slack columns stay
+    zero (they never enter): the layout, hence every helper, is the same.
     """
     n = V.shape[1]
-    R = 8  # constraint rows: 4 equalities, 4 box rows
+    A, b = _rows(V, u, W)
+    R = A.shape[0]  # constraint rows: 4 equalities, then 4 box rows unless W = inf
     N = n + 8  # columns: beta, box slacks, artificials (rhs at index N)
     T = np.zeros((R + 3, N + 1))
     basis = np.empty(R, np.int64)
     offset = np.array([-u[4], u[3]])
-    A, b = _rows(V, u, W)
     for i in range(R):
         for c in range(n):
             T[i, c] = A[i, c]
@@ -102,8 +104,9 @@ def _tableau(V, u, W):
         T[R, N] += T[i, N]
         T[i, n + 4 + i] = 1.0
         basis[i] = n + 4 + i
-        T[4 + i, n + i] = 1.0
-        basis[4 + i] = n + i
+        if R == 8:
+            T[4 + i, n + i] = 1.0
+            basis[4 + i] = n + i
     for c in range(n):
         T[R + 1, c] = -V[4, c]  # reduced costs g_x, g_y of the 2-D objective
         T[R + 2, c] = V[3, c]
@@ -208,11 +211,13 @@ def _rows(V, u, W):
     """The constraint rows on ``beta`` of the support LPs, as the tableau holds them.
 
     ``A beta = b`` for rows 0-3 (force balance and vertical torque, each signed so that
-    ``b >= 0``), ``A beta <= b`` for rows 4-7 (the bounding square).
+    ``b >= 0``), ``A beta <= b`` for rows 4-7 (the bounding square; none when ``W`` is
+    infinite: the support LP is then the dual of the paper's LP (12)).
     """
     n = V.shape[1]
-    A = np.empty((8, n))
-    b = np.empty(8)
+    R = 4 if W == np.inf else 8
+    A = np.empty((R, n))
+    b = np.empty(R)
     for i in range(4):
         row = i if i < 3 else 5
         rhs = (1.0 if i == 2 else 0.0) - u[row]
@@ -220,6 +225,8 @@ def _rows(V, u, W):
         for c in range(n):
             A[i, c] = s * V[row, c]
         b[i] = s * rhs
+    if R == 4:
+        return A, b
     for c in range(n):
         A[4, c], A[5, c], A[6, c], A[7, c] = -V[4, c], V[4, c], V[3, c], -V[3, c]
     b[4], b[5], b[6], b[7] = W + u[4], W - u[4], W - u[3], W + u[3]
@@ -248,7 +255,7 @@ def _basic_point(V, offset, A, b, T, basis, beta, out, solve=False):
         except Exception:  # a singular basis: no certificate
             return False
         beta[:] = 0.0
-        for r in range(8):
+        for r in range(A.shape[0]):
             if x[r] < -CERTIFICATE_TOLERANCE:
                 return False
             if basis[r] < n:
@@ -268,13 +275,13 @@ def _com(V, offset, beta, out):
 
 
 def _basis_matrix(A, basis):
-    """(8, 8) basic columns of ``[A | I_square | I_equalities]`` (the tableau's columns)."""
-    n = A.shape[1]
-    B = np.zeros((8, 8))
-    for r in range(8):
+    """(R, R) basic columns of ``[A | I_square | I_equalities]`` (the tableau's columns)."""
+    R, n = A.shape
+    B = np.zeros((R, R))
+    for r in range(R):
         j = basis[r]
         if j < n:
-            for i in range(8):
+            for i in range(R):
                 B[i, r] = A[i, j]
         elif j < n + 4:
             B[4 + j - n, r] = 1.0
@@ -286,7 +293,7 @@ def _basis_matrix(A, basis):
 def _holds(A, b, beta):
     """``A beta = b`` (rows 0-3) and ``A beta <= b`` (rows 4-7) to ``CERTIFICATE_TOLERANCE``."""
     n = beta.shape[0]
-    for i in range(8):
+    for i in range(A.shape[0]):
         r = -b[i]
         for c in range(n):
             r += A[i, c] * beta[c]
@@ -307,16 +314,16 @@ def _dual_bound(V, offset, A, b, T, basis, cost_row, a0, a1, solve=False):
     non-negative. ``solve``: always from the basis (then primal and dual values of the
     same basis agree to round-off).
     """
-    n = A.shape[1]
-    y = np.empty(8)
+    R, n = A.shape
+    y = np.empty(R)
     if not solve:
-        for i in range(8):
+        for i in range(R):
             y[i] = -T[cost_row, n + 4 + i if i < 4 else n + i - 4]
         bound = _checked_bound(V, offset, A, b, y, a0, a1)
         if bound < np.inf:
             return bound
-    cB = np.zeros(8)  # objective of the basic columns (slacks and artificials: 0)
-    for r in range(8):
+    cB = np.zeros(R)  # objective of the basic columns (slacks and artificials: 0)
+    for r in range(R):
         if basis[r] < n:
             cB[r] = -a0 * V[4, basis[r]] + a1 * V[3, basis[r]]
     try:
@@ -328,18 +335,18 @@ def _dual_bound(V, offset, A, b, T, basis, cost_row, a0, a1, solve=False):
 
 def _checked_bound(V, offset, A, b, y, a0, a1):
     """``y . b + a . offset`` when ``y`` is dual feasible on the data (tolerance), else inf."""
-    n = A.shape[1]
-    for i in range(4, 8):
+    R, n = A.shape
+    for i in range(4, R):
         if y[i] < -CERTIFICATE_TOLERANCE:
             return np.inf
     for c in range(n):
         d = -a0 * V[4, c] + a1 * V[3, c]
-        for i in range(8):
+        for i in range(R):
             d -= y[i] * A[i, c]
         if d > CERTIFICATE_TOLERANCE:
             return np.inf
     bound = a0 * offset[0] + a1 * offset[1]
-    for i in range(8):
+    for i in range(R):
         bound += y[i] * b[i]
     return bound
 
@@ -353,8 +360,9 @@ def _phase1(V, u, W, max_pivots):
     emptiness could not be certified).
     """
     n = V.shape[1]
-    R, N, cols = 8, n + 8, n + 4
+    N, cols = n + 8, n + 4
     T, basis, offset, A, b = _tableau(V, u, W)
+    R = A.shape[0]
     if maximise(T, basis, R, R, cols, max_pivots) < 0:
         return 2, T, basis, A, b, offset
     if T[R, N] <= FEASIBILITY_TOLERANCE:
@@ -422,17 +430,14 @@ def _supports(V, u, W, dirs, max_pivots):
     """Certified support values of the section (inside the bounding square) in ``dirs``.
 
     Phase 1 once (:func:`_phase1`), then for each unit direction ``a`` (rows of
-    ``dirs``) phase 2 of ``max a . c`` from the phase-1 basis, with both certificates
-    checked on the original data, never on the tableau (whose entries carry the
-    round-off of the pivots): the basic solution must satisfy the rows
-    (:func:`_basic_point`: a point ``p`` of the section, ``a . p`` a lower bound) and
-    the duals must be feasible (:func:`_dual_bound`: an upper bound).
+    ``dirs``) phase 2 of ``max a . c`` (:func:`_support`), warm-started from the previous
+    direction's optimal basis.
 
-    Returns ``(status, low, up, points, certified)``: the status of :func:`_phase1`;
-    per direction the bounds, the point and whether ``up - low <= SUPPORT_TOLERANCE``.
+    Returns ``(status, low, up, points, certified)``: the status of :func:`_phase1`
+    (2 also when a phase 2 failed); per direction the bounds, the point and whether
+    ``up - low <= SUPPORT_TOLERANCE``.
     """
     n = V.shape[1]
-    R, cols = 8, n + 4
     k = dirs.shape[0]
     low = np.full(k, -np.inf)
     up = np.full(k, np.inf)
@@ -443,28 +448,50 @@ def _supports(V, u, W, dirs, max_pivots):
         return status, low, up, points, certified
     beta = np.empty(n)
     T1, basis1 = T.copy(), basis.copy()  # the phase-1 basis, for cold restarts
-    Tc, basis_c = np.empty_like(T), np.empty_like(basis)
     for q in range(k):
-        # warm start: the optimal basis of the previous direction (the probes turn
-        # around the hull, so that is usually one or two pivots away); row R, the
-        # phase-1 cost row, now holds a . (g_x, g_y), which the pivots keep reduced
-        a0, a1 = dirs[q, 0], dirs[q, 1]
-        T[R, :] = a0 * T[R + 1, :] + a1 * T[R + 2, :]
-        if maximise(T, basis, R, R, cols, max_pivots) < 0:
+        st, low[q], up[q] = _support(
+            V, u, offset, A, b, T, basis, T1, basis1, beta, points[q], dirs[q, 0], dirs[q, 1], max_pivots
+        )
+        if st != 0:
             return 2, low, up, points, certified
-        low[q], up[q] = _bounds(V, u, offset, A, b, T, basis, beta, points[q], a0, a1, max_pivots)
-        if not up[q] - low[q] <= SUPPORT_TOLERANCE:  # the warm chain's round-off: solve cold
-            Tc[:, :] = T1
-            basis_c[:] = basis1
-            Tc[R, :] = a0 * Tc[R + 1, :] + a1 * Tc[R + 2, :]
-            if maximise(Tc, basis_c, R, R, cols, max_pivots) >= 0:
-                keep = points[q].copy()
-                lc, uc = _bounds(V, u, offset, A, b, Tc, basis_c, beta, points[q], a0, a1, max_pivots)
-                if lc < low[q]:  # the warm point was the better one
-                    points[q] = keep
-                low[q], up[q] = max(low[q], lc), min(up[q], uc)
         certified[q] = up[q] - low[q] <= SUPPORT_TOLERANCE
     return 0, low, up, points, certified
+
+
+def _support(V, u, offset, A, b, T, basis, T1, basis1, beta, point, a0, a1, max_pivots):
+    """Phase 2 of ``max a . c`` from the tableau ``T`` (after :func:`_phase1`), certified.
+
+    Warm start: ``T``, ``basis`` hold the previous direction's optimal basis (the
+    directions of a refinement turn around the hull, so that is usually one or two
+    pivots away) and are updated in place; row ``R``, the phase-1 cost row, is set to
+    ``a . (g_x, g_y)``, which the pivots keep reduced. Both certificates are checked on
+    the original data, never on the tableau (whose entries carry the round-off of the
+    pivots): the basic solution must satisfy the rows (:func:`_basic_point`: a point
+    ``p`` of the section, ``a . p`` a lower bound) and the duals must be feasible
+    (:func:`_dual_bound`: an upper bound). When the warm chain's round-off leaves them
+    apart, phase 2 is solved again from the phase-1 tableau ``T1``, ``basis1``.
+
+    Returns ``(status, low, up)`` and writes the point into ``point``: status 0, or -1
+    when the LP is unbounded (only without the square: the section is unbounded in
+    direction ``a``), or 2 when the pivot limit was reached.
+    """
+    R = A.shape[0]
+    cols = V.shape[1] + 4
+    T[R, :] = a0 * T[R + 1, :] + a1 * T[R + 2, :]
+    status = maximise(T, basis, R, R, cols, max_pivots)
+    if status < 0:
+        return status if status == -1 else 2, -np.inf, np.inf
+    low, up = _bounds(V, u, offset, A, b, T, basis, beta, point, a0, a1, max_pivots)
+    if not up - low <= SUPPORT_TOLERANCE:  # the warm chain's round-off: solve cold
+        Tc, basis_c = T1.copy(), basis1.copy()
+        Tc[R, :] = a0 * Tc[R + 1, :] + a1 * Tc[R + 2, :]
+        if maximise(Tc, basis_c, R, R, cols, max_pivots) >= 0:
+            keep = point.copy()
+            lc, uc = _bounds(V, u, offset, A, b, Tc, basis_c, beta, point, a0, a1, max_pivots)
+            if lc < low:  # the warm point was the better one
+                point[:] = keep
+            low, up = max(low, lc), min(up, uc)
+    return 0, low, up
 
 
 def _bounds(V, u, offset, A, b, T, basis, beta, point, a0, a1, max_pivots):
@@ -479,10 +506,10 @@ def _bounds(V, u, offset, A, b, T, basis, beta, point, a0, a1, max_pivots):
     low = -np.inf
     if _basic_point(V, offset, A, b, T, basis, beta, point):
         low = a0 * point[0] + a1 * point[1]
-    up = _dual_bound(V, offset, A, b, T, basis, 8, a0, a1)
+    up = _dual_bound(V, offset, A, b, T, basis, A.shape[0], a0, a1)
     if up - low <= SUPPORT_TOLERANCE:
         return low, up
-    up = min(up, _dual_bound(V, offset, A, b, T, basis, 8, a0, a1, True))
+    up = min(up, _dual_bound(V, offset, A, b, T, basis, A.shape[0], a0, a1, True))
     if low == -np.inf:
         tableau_point = point.copy()
         if _basic_point(V, offset, A, b, T, basis, beta, point, True):
@@ -548,6 +575,7 @@ def _compiled():
         "_phase1",
         "_probe",
         "_bounds",
+        "_support",
         "_supports",
         "_certify",
         "_trace",
@@ -628,23 +656,59 @@ def section(problem: EquilibriumProblem) -> tuple[np.ndarray, int]:
     return polygon.compiled().hull(hull, VERTEX_TOLERANCE), pivots
 
 
-def support_point(problem: EquilibriumProblem, a: np.ndarray) -> np.ndarray | None:
+class SupportLP:
+    """The support LP of one section: phase 1 once, then one warm phase 2 per direction.
+
+    ``boxed`` (default): ``max a . c`` over the section within the square of half width
+    ``REGION_HALF_WIDTH`` (LP (10) of ``ip``, bounded). ``boxed=False``: over the whole
+    section, four equality rows: the dual of the paper's LP (12) (its four free
+    variables are this LP's four rows), unbounded when the section is.
+
+    ``status`` after phase 1: 0 feasible, 1 empty (Farkas-certified), 2 phase 1 failed.
+    The tableau is kept between calls (each direction starts from the previous one's
+    optimal basis), as an incremental method that keeps its LP warm would.
+    """
+
+    def __init__(self, problem: EquilibriumProblem, boxed: bool = True) -> None:
+        V, u = problem.V_w, problem.shift_wrench
+        self.boxed = bool(boxed)
+        self._max_pivots = 20 * (V.shape[1] + 16)
+        W = float(REGION_HALF_WIDTH) if self.boxed else np.inf
+        self.status, T, basis, A, b, offset = _compiled()._phase1(V, u, W, self._max_pivots)
+        self._args = (V, u, offset, A, b, T, basis, T.copy(), basis.copy(), np.empty(V.shape[1]))
+
+    def solve(self, a: np.ndarray) -> tuple[int, float, float, np.ndarray]:
+        """``(status, low, up, point)`` for the unit direction ``a`` (2,), after phase 1.
+
+        ``low = a . point`` for a point of the section checked on the data, ``up`` a
+        dual bound checked on the data (scaled units: metres relative to the centroid);
+        they are certified when ``up - low <= SUPPORT_TOLERANCE``. Status 0, -1 when the
+        section is unbounded in direction ``a`` (``boxed=False`` only), 2 when phase 2
+        reached its pivot limit; a phase-1 status other than 0 is returned as it is.
+        """
+        point = np.zeros(2)
+        if self.status != 0:
+            return self.status, -np.inf, np.inf, point
+        status, low, up = _compiled()._support(*self._args, point, float(a[0]), float(a[1]), self._max_pivots)
+        return status, low, up, point
+
+
+def support_point(problem: EquilibriumProblem, a: np.ndarray, lp: SupportLP | None = None) -> np.ndarray | None:
     """A maximiser of ``a . c`` over the section in the bounding square (LP (10)), or None.
 
     Relative to the contacts' centroid (m). Solved by the compiled simplex of this
-    module (:func:`_supports`) with its primal and dual certificates checked on the
-    data; HiGHS where they do not close. None: the section is empty.
+    module (``lp``, a boxed :class:`SupportLP` of ``problem`` kept warm by the caller,
+    else a fresh one) with its primal and dual certificates checked on the data; HiGHS
+    where they do not close. None: the section is empty.
     """
-    V = problem.V_w
-    dirs = np.ascontiguousarray(np.asarray(a, dtype=float).reshape(1, 2))
-    status, _, _, points, certified = _compiled()._supports(
-        V, problem.shift_wrench, float(REGION_HALF_WIDTH), dirs, 20 * (V.shape[1] + 16)
-    )
+    lp = SupportLP(problem) if lp is None else lp
+    a = np.asarray(a, dtype=float).reshape(2)
+    status, low, up, point = lp.solve(a)
     if status == 1:
         return None
-    if status == 0 and certified[0]:
-        return points[0].copy()
-    return _highs_support(problem, dirs[0])
+    if status == 0 and up - low <= SUPPORT_TOLERANCE:
+        return point
+    return _highs_support(problem, a)
 
 
 def _highs_section(problem: EquilibriumProblem, seeds: np.ndarray) -> np.ndarray:

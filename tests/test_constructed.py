@@ -150,8 +150,8 @@ def test_lp_solver_failure_falls_back_to_the_exact_lp(method, monkeypatch):
     def broken(*args, **kwargs):
         raise eq.SolverError("LP solver failed: (HiGHS Status 4: Solve error)")
 
-    # ip solves LP (10) by sv's certified simplex, ipr LP (12) by HiGHS
-    monkeypatch.setattr(getattr(equilibrium, method), {"ip": "support_point", "ipr": "solve_lp"}[method], broken)
+    # ip solves LP (10), ipr the dual of LP (12), by sv's certified simplex (HiGHS as fallback)
+    monkeypatch.setattr(getattr(equilibrium, method), "SupportLP", broken)
     feet = [[0.1, 0.05, 0], [0.1, -0.05, 0], [-0.1, 0.05, 0], [-0.1, -0.05, 0]]
     test = eq.make_test(method, flat(feet, 0.5), mass=MASS)
     coms = np.array([[0.0, 0.0, 1.0], [0.3, 0.0, 1.0], [0.09, 0.04, 1.0]])
