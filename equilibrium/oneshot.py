@@ -25,7 +25,7 @@ import numpy as np
 from . import _simplex
 from ._jit import jit
 from ._simplex import feasible
-from ._validate import float_array, positive_float
+from ._validate import float_array, positive_float, readonly
 from .contacts import ContactSet, frame_error, frames
 from .contacts import _kernels as _contact_kernels
 from .problem import FEASIBILITY_TOLERANCE, GRAVITY, _cone_constants, check_generators, check_gravity, span
@@ -37,10 +37,12 @@ _BAD_COM = 6
 _MAX_PIVOTS = 500
 
 
-def decide(points, normals, tangents, given, mu, sin, cos, cos_m, l1_max, coms, shift_scale, tolerance, max_pivots):
+def decide(points, normals, tangents, given, mu_values, mu0, cone, coms, shift_scale, max_pivots):
     """Kernel: contacts checked, frames, span form, then LP (8) for each CoM.
 
-    ``shift_scale`` is ``e_max / (m g)`` (1/N * N: the scaled apex shift). Returns
+    ``mu_values`` (k,) per contact, or empty for ``mu0`` everywhere; ``cone`` the
+    constants of :func:`problem._cone_constants` packed as ``(sin (m), cos (m), cos(pi/m),
+    l1_max)``; ``shift_scale`` is ``e_max / (m g)`` (the scaled apex shift). Returns
     ``(status, index, value, verdicts, undecided)``: a non-zero status names the first
     bad row as :func:`contacts.frames` does (``_BAD_COM``: ``coms[index]``); verdicts
     are those of ``_simplex.feasible`` (1, 0, -1 undecided).
@@ -49,12 +51,14 @@ def decide(points, normals, tangents, given, mu, sin, cos, cos_m, l1_max, coms, 
         for d in range(coms.shape[1]):
             if not np.isfinite(coms[i, d]):
                 return _BAD_COM, i, 0.0, np.zeros(0, np.int8), 0
+    mu = mu_values if mu_values.shape[0] else np.full(points.shape[0], mu0)
     status, index, value, n, t1, t2 = frames(points, normals, tangents, given, mu)
     if status != 0:
         return status, index, value, np.zeros(0, np.int8), 0
-    _, V_w, _, origin, unit_shift = span(points, n, t1, t2, mu, sin, cos, cos_m, l1_max)
+    m = (cone.shape[0] - 2) // 2
+    _, V_w, _, origin, unit_shift = span(points, n, t1, t2, mu, cone[:m], cone[m : 2 * m], cone[2 * m], cone[2 * m + 1])
     shift = unit_shift * shift_scale
-    verdicts, undecided = feasible(V_w, coms, origin, shift, tolerance, max_pivots)
+    verdicts, undecided = feasible(V_w, coms, origin, shift, FEASIBILITY_TOLERANCE, max_pivots)
     return 0, -1, 0.0, verdicts, undecided
 
 
@@ -68,9 +72,20 @@ def _kernels() -> types.SimpleNamespace:
     return jit(globals(), ("decide",), helpers)
 
 
+_F64 = np.dtype(np.float64)
+_NO_MU = np.zeros(0)
+
+
+@functools.lru_cache(maxsize=64)
+def _cone(generators: int) -> np.ndarray:
+    """The kernel's packed cone constants for ``generators`` (those of the object path)."""
+    sin, cos, cos_m, l1_max, _ = _cone_constants(generators)
+    return readonly(np.concatenate([sin, cos, [cos_m, l1_max]]))
+
+
 def _rows(name: str, value) -> np.ndarray:
     """``value`` as a C-contiguous float64 (n, 3) array (finiteness: in the kernel)."""
-    if type(value) is np.ndarray and value.dtype == np.float64 and value.ndim == 2 and value.shape[1] == 3:
+    if type(value) is np.ndarray and value.dtype is _F64 and value.ndim == 2 and value.shape[1] == 3:
         return value if value.flags.c_contiguous else np.ascontiguousarray(value)
     return float_array(name, value, 2, 3, finite=False)
 
@@ -105,35 +120,27 @@ def are_stable(
     k = points.shape[0]
     normals = _rows("normals", normals)
     coms = _rows("coms", coms)
-    if k == 0 or normals.shape[0] != k or (tangents is not None and np.shape(tangents) != (k, 3)):
+    if k == 0 or normals.shape[0] != k:
         # the contact set's own checks name the argument and the expected shape
         ContactSet(points, normals, mu, tangents=tangents)
     given = tangents is not None
-    tangents = _rows("tangents", tangents) if given else normals
+    if given:
+        tangents = _rows("tangents", tangents)
+        if tangents.shape[0] != k:
+            ContactSet(points, normals, mu, tangents=tangents)  # names the argument and the shape
+    else:
+        tangents = normals
     # mu's range is checked by the kernel; an array goes through the contact set's checks
     if type(mu) is float:
-        mu_arr = np.full(k, mu)
+        mu_values, mu0 = _NO_MU, mu
     else:
-        mu_arr = ContactSet(points, normals, mu, tangents=tangents if given else None).mu
+        mu_values, mu0 = ContactSet(points, normals, mu, tangents=tangents if given else None).mu, 0.0
     generators = check_generators(generators)
     mass = positive_float("mass", mass)
     e_max = positive_float("e_max", e_max, allow_zero=True)
     gravity, g0 = check_gravity(gravity)
-    sin, cos, cos_m, l1_max, _ = _cone_constants(generators)
     status, index, value, verdicts, undecided = _kernels().decide(
-        points,
-        normals,
-        tangents,
-        given,
-        mu_arr,
-        sin,
-        cos,
-        cos_m,
-        l1_max,
-        coms,
-        e_max / (mass * g0),
-        FEASIBILITY_TOLERANCE,
-        _MAX_PIVOTS,
+        points, normals, tangents, given, mu_values, mu0, _cone(generators), coms, e_max / (mass * g0), _MAX_PIVOTS
     )
     if status == _BAD_COM:
         raise ValueError(f"coms must be finite (no NaN or inf); coms[{index}] is not")
@@ -142,7 +149,7 @@ def are_stable(
     if undecided:  # the phase-1 pivot limit or an uncertified tableau: the object path decides
         from .registry import make_test
 
-        contacts = ContactSet(points, normals, mu_arr, tangents=tangents if given else None)
+        contacts = ContactSet(points, normals, mu, tangents=tangents if given else None)
         test = make_test("lp", contacts, mass=mass, generators=generators, e_max=e_max, gravity=gravity)
         return test.are_stable(coms)
     return verdicts.view(np.bool_)

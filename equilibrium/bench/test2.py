@@ -111,6 +111,7 @@ def run(options: Test2Options) -> dict:
     methods = OURS + lib_algs
     times = {f"{n}/{m}": {meth: {k: [] for k in K_VALUES} for meth in methods} for n, m in GROUPS}
     lps = {f"{n}/{m}": {meth: {k: [] for k in K_VALUES} for meth in ("ip", "ipr")} for n, m in GROUPS}
+    lp_time = {f"{n}/{m}": {meth: {k: [] for k in K_VALUES} for meth in ("ip", "ipr")} for n, m in GROUPS}
     verdicts = {f"{n}/{m}": {"lp": [], "oneshot": [], "DLP": [], "PP": [], "robustness": []} for n, m in GROUPS}
     warm = sample(np.random.default_rng(12345), 2)
     for m in (4, 8):  # compile / load every kernel and solver before timing
@@ -132,6 +133,7 @@ def run(options: Test2Options) -> dict:
                             elapsed, test, v = _time_ours(meth, cfg, tangents, m, k, options.per_com)
                             if meth in ("ip", "ipr"):
                                 lps[group][meth][k].append(test.lp_count)
+                                lp_time[group][meth][k].append(test.lp_seconds)
                         times[group][meth][k].append(elapsed)
                         if k == max(K_VALUES) and meth in verdicts[group]:
                             verdicts[group][meth].append(v.astype(int).tolist())
@@ -146,6 +148,9 @@ def run(options: Test2Options) -> dict:
         "k_values": list(K_VALUES),
         "times": {g: {meth: {str(k): v for k, v in d.items()} for meth, d in t.items()} for g, t in times.items()},
         "lp_counts": {g: {meth: {str(k): v for k, v in d.items()} for meth, d in t.items()} for g, t in lps.items()},
+        "lp_seconds": {
+            g: {meth: {str(k): v for k, v in d.items()} for meth, d in t.items()} for g, t in lp_time.items()
+        },
         "verdicts": verdicts,
     }
 
@@ -181,6 +186,26 @@ def summarise(result: dict) -> dict:
             ip, ipr = float(np.mean(c["ip"][k])), float(np.mean(c["ipr"][k]))
             counts[f"{group}@{k}"] = {"ip": ip, "ipr": ipr, "ratio": ipr / ip if ip else float("nan")}
     out["lp_counts"] = counts
+    if "lp_seconds" in result:  # IPR against IP: whole time and the time in their LPs (Fig. 5 claim)
+        versus = {}
+        for group, t in times.items():
+            lp_t = result["lp_seconds"][group]
+            for k in map(str, result["k_values"]):
+                ip_t, ipr_t = np.array(t["ip"][k]), np.array(t["ipr"][k])
+                ip_lp, ipr_lp = np.array(lp_t["ip"][k]), np.array(lp_t["ipr"][k])
+                n_ip, n_ipr = (
+                    np.array(result["lp_counts"][group]["ip"][k]),
+                    np.array(result["lp_counts"][group]["ipr"][k]),
+                )
+                versus[f"{group}@{k}"] = {
+                    "time_ratio": float(np.median(ipr_t / ip_t)),  # > 1: IPR slower
+                    "lp_time_ratio": float(np.median(ipr_lp / ip_lp)),
+                    "ip_lp_share": float(np.sum(ip_lp) / np.sum(ip_t)),
+                    "ipr_lp_share": float(np.sum(ipr_lp) / np.sum(ipr_t)),
+                    "ip_us_per_lp": float(1e6 * np.sum(ip_lp) / np.sum(n_ip)),
+                    "ipr_us_per_lp": float(1e6 * np.sum(ipr_lp) / np.sum(n_ipr)),
+                }
+        out["ip_vs_ipr"] = versus
     fn = {}
     for n in (2, 4):
         v4 = np.array(result["verdicts"][f"{n}/4"]["lp"], dtype=bool)
@@ -243,6 +268,22 @@ def tables(result: dict, summary: dict) -> str:
     for group in result["times"]:
         cells = [summary["lp_counts"][f"{group}@{k}"] for k in TABLE_K]
         lines.append(f"{group:>8} " + " ".join(f"{c['ip']:6.1f} {c['ipr']:6.1f} {c['ratio']:6.2f}x" for c in cells))
+    if "ip_vs_ipr" in summary:
+        lines.append(
+            "\nIPR vs IP (paper, Fig. 5: IPR faster from about k = 8, up to 3x): median per-configuration ratio "
+            "IPR / IP of the whole time and of the time in LPs, and microseconds per LP (IP | IPR)"
+        )
+        lines.append(f"{'group':>8} " + " ".join(f"{'k=' + str(k):>30}" for k in TABLE_K))
+        for group in result["times"]:
+            cells = [summary["ip_vs_ipr"][f"{group}@{k}"] for k in TABLE_K]
+            lines.append(
+                f"{group:>8} "
+                + " ".join(
+                    f"{c['time_ratio']:5.2f}x {c['lp_time_ratio']:5.2f}x "
+                    f"{c['ip_us_per_lp']:6.1f} | {c['ipr_us_per_lp']:5.1f}"
+                    for c in cells
+                )
+            )
     lines.append("\nFalse negatives of 4 vs 8 generators (% of the CoMs stable with 8)")
     for n, f in summary["false_negatives_4_vs_8"].items():
         lines.append(
@@ -300,6 +341,22 @@ def figures(result: dict, summary: dict, out: Path) -> list[Path]:
         ax.legend(fontsize=8)
     fig.suptitle("Test 2 (Fig. 6): LPs solved by IP and IPR")
     paths.append(save_figure_atomic(fig, out / "test2_fig6.png"))
+    if "ip_vs_ipr" in summary:
+        fig, axes = plt.subplots(1, 2, figsize=(11, 4), sharey=True)
+        for ax, what, title in (
+            (axes[0], "time_ratio", "whole test (new contacts + k CoMs)"),
+            (axes[1], "lp_time_ratio", "time in LPs only"),
+        ):
+            for group in result["times"]:
+                ax.plot(ks, [summary["ip_vs_ipr"][f"{group}@{k}"][what] for k in ks], "-o", ms=3, label=group)
+            ax.axhline(1.0, color="k", lw=0.8)
+            ax.axhline(1.0 / 3.0, color="tab:red", lw=0.8, ls=":", label="paper: IPR up to 3x faster")
+            ax.axvline(8, color="tab:red", lw=0.8, ls="--", label="paper: IPR faster from k = 8")
+            ax.set(title=title, xscale="log", yscale="log", xlabel="CoMs tested k", ylabel="IPR / IP (median)")
+            ax.grid(True, which="both", alpha=0.3)
+        axes[0].legend(fontsize=8, title="contacts / generators")
+        fig.suptitle("IPR against IP, both on the compiled simplex (< 1: IPR faster)")
+        paths.append(save_figure_atomic(fig, out / "test2_ip_ipr.png"))
     return paths
 
 
