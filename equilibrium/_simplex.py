@@ -230,7 +230,115 @@ def feasible(V, coms, origin, shift, tolerance, max_pivots):
     return out, undecided
 
 
-KERNELS = ("pivot", "ratio_row", "maximise", "drive_out", "certify", "feasible")
+#: Statuses of :func:`minimise`.
+LP_OPTIMAL, LP_INFEASIBLE, LP_UNDECIDED = 0, 1, 2
+
+
+def minimise(A, b, c, tolerance, max_pivots):
+    """``min c . x`` s.t. ``A x = b``, ``x >= 0`` for a few rows, every answer certified on the data.
+
+    Phase 1 (artificials, rows signed so that ``b >= 0``), artificials driven out, then
+    phase 2 from that basis (Dantzig, Bland after degenerate runs, Harris's ratio test).
+    The answer is not read off the tableau: the basis is refactorised from the original
+    columns, ``x_B = B^-1 b`` must be non-negative and satisfy ``A x = b`` to
+    ``CERTIFICATE_TOLERANCE`` (a feasible point: ``up = c . x``), the duals
+    ``y = B^-T c_B`` must satisfy ``c - A^T y >= -CERTIFICATE_TOLERANCE`` (a bound
+    ``low = y . b``, exact when the reduced costs are, and below the optimum by at most
+    the tolerance times the size of ``x`` otherwise), and ``up - low`` must be at most
+    ``tolerance``. Infeasibility needs a Farkas plane, as in :func:`certify`.
+
+    Returns ``(status, x, low, up)``: ``LP_OPTIMAL``; ``LP_INFEASIBLE``;
+    ``LP_UNDECIDED`` when the LP looks unbounded (a ray is not certified here), the
+    pivot limit is reached, the basis is singular or a certificate does not close: the
+    caller then asks another solver.
+    """
+    rows, n = A.shape
+    rhs = n + rows
+    T = np.zeros((rows + 2, n + rows + 1))
+    basis = np.empty(rows, np.int64)
+    signs = np.empty(rows)
+    x = np.zeros(n)
+    for i in range(rows):
+        s = -1.0 if b[i] < 0 else 1.0
+        signs[i] = s
+        for j in range(n):
+            T[i, j] = s * A[i, j]
+            T[rows + 1, j] += T[i, j]  # phase 1: max -sum(artificials)
+        T[i, n + i] = 1.0
+        T[i, rhs] = s * b[i]
+        T[rows + 1, rhs] += s * b[i]
+        basis[i] = n + i
+    for j in range(n):
+        T[rows, j] = -c[j]  # phase 2: max -c . x, reduced costs at the artificial basis
+    if maximise(T, basis, rows, rows + 1, n, max_pivots) < 0:
+        return LP_UNDECIDED, x, -np.inf, np.inf
+    if T[rows + 1, rhs] > FARKAS_MARGIN:
+        y = np.empty(rows)
+        size = 0.0
+        for i in range(rows):
+            y[i] = signs[i] * (1.0 + T[rows + 1, n + i])
+            size = max(size, abs(y[i]))
+        if size == 0.0:
+            return LP_UNDECIDED, x, -np.inf, np.inf
+        gap = 0.0
+        for i in range(rows):
+            y[i] /= size
+            gap += y[i] * b[i]
+        if gap <= FARKAS_MARGIN:
+            return LP_UNDECIDED, x, -np.inf, np.inf
+        for j in range(n):
+            d = 0.0
+            for i in range(rows):
+                d += y[i] * A[i, j]
+            if d > CERTIFICATE_TOLERANCE:
+                return LP_UNDECIDED, x, -np.inf, np.inf
+        return LP_INFEASIBLE, x, np.inf, np.inf
+    drive_out(T, basis, rows, n)
+    if maximise(T, basis, rows, rows, n, max_pivots) < 0:  # unbounded or the pivot limit
+        return LP_UNDECIDED, x, -np.inf, np.inf
+    B = np.zeros((rows, rows))
+    cB = np.zeros(rows)
+    for r in range(rows):
+        j = basis[r]
+        if j < n:
+            for i in range(rows):
+                B[i, r] = A[i, j]
+            cB[r] = c[j]
+        else:  # an artificial kept basic at zero on a redundant row
+            B[j - n, r] = 1.0
+    if abs(np.linalg.det(B)) < 1e-300:
+        return LP_UNDECIDED, x, -np.inf, np.inf
+    xB = np.linalg.solve(B, b)
+    y = np.linalg.solve(np.ascontiguousarray(B.T), cB)
+    for r in range(rows):
+        if xB[r] < -CERTIFICATE_TOLERANCE:
+            return LP_UNDECIDED, x, -np.inf, np.inf
+        if basis[r] < n:
+            x[basis[r]] = max(xB[r], 0.0)
+    up = 0.0
+    for j in range(n):
+        up += c[j] * x[j]
+    for i in range(rows):
+        r = -b[i]
+        for j in range(n):
+            r += A[i, j] * x[j]
+        if abs(r) > CERTIFICATE_TOLERANCE:
+            return LP_UNDECIDED, x, -np.inf, np.inf
+    low = 0.0
+    for i in range(rows):
+        low += y[i] * b[i]
+    for j in range(n):
+        d = c[j]
+        for i in range(rows):
+            d -= y[i] * A[i, j]
+        if d < -CERTIFICATE_TOLERANCE:
+            return LP_UNDECIDED, x, low, up
+    if up - low > tolerance:
+        return LP_UNDECIDED, x, low, up
+    return LP_OPTIMAL, x, low, up
+
+
+KERNELS = ("pivot", "ratio_row", "maximise", "drive_out", "certify", "feasible", "minimise")
 
 
 @functools.lru_cache(maxsize=1)
