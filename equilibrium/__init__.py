@@ -24,6 +24,7 @@ from .qf import QFTest, is_quasi_flat
 from .registry import available_methods, make_test, register_method
 from .socp import SOCPTest
 from .sv import SVTest
+from .warmup import warm_up
 
 for _cls in (LPTest, PPTest, IPTest, IPRTest, QFTest, SOCPTest, SVTest):
     register_method(_cls.name, _cls)
@@ -43,4 +44,5 @@ __all__ = [
     "most_robust_forces",
     "make_test",
     "register_method",
+    "warm_up",
 ]

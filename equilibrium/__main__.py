@@ -1,4 +1,4 @@
-"""Command line: ``python -m equilibrium demo [--out DIR] [--e-max N] [--generators M]``."""
+"""Command line: ``python -m equilibrium demo [--out DIR] [--e-max N] [--generators M]`` and ``compile``."""
 
 from __future__ import annotations
 
@@ -18,7 +18,15 @@ def main(argv: list[str] | None = None) -> int:
     demo.add_argument(
         "--generators", type=at_least(3), default=4, help="generators per friction cone, >= 3 (default 4)"
     )
+    sub.add_parser(
+        "compile", help="compile (once per checkout) or load every numba kernel now, and say how long it took"
+    )
     args = parser.parse_args(argv)
+    if args.command == "compile":
+        from .warmup import warm_up
+
+        print(f"kernels ready ({warm_up():.1f} s)")
+        return 0
     check_output(args.out, "--out", directory=True)
     if args.command == "demo":
         from .demo import run

@@ -18,6 +18,7 @@ import time
 import numpy as np
 import pinocchio as pin
 
+import equilibrium as eq
 from robots import CollisionChecker, Humanoid
 from scenarios import Scenario
 
@@ -121,6 +122,8 @@ def plan(
 def _plan(scenario, robot, method, e_max, seed, options, tests) -> Plan:
     t_start = time.perf_counter()
     timers = Timers()
+    with timers("kernels"):  # load (or, once per checkout, compile) the equilibrium kernels
+        eq.warm_up()
     rng = np.random.default_rng(seed)
     generators = int(scenario.parameters.get("generators", 4))
     stability = Stability(method, e_max, generators, robot.mass)
