@@ -17,17 +17,37 @@ HULL_SLACK = 1e-10
 EDGE_TOLERANCE = 1e-7
 
 
+def merged(vertices, tol):
+    """Kernel: ``vertices`` (v, 2) without the consecutive (cyclic) ones closer than ``tol``.
+
+    A vertex is kept when it is farther than ``tol`` from the last one kept; the last one
+    kept is dropped when it is within ``tol`` of the first.
+    """
+    nv = vertices.shape[0]
+    keep = np.empty(nv, np.int64)
+    k = 0
+    for i in range(nv):
+        if k > 0:
+            dx, dy = vertices[i, 0] - vertices[keep[k - 1], 0], vertices[i, 1] - vertices[keep[k - 1], 1]
+            if np.sqrt(dx * dx + dy * dy) <= tol:
+                continue
+        keep[k] = i
+        k += 1
+    if k > 1:
+        dx, dy = vertices[keep[k - 1], 0] - vertices[keep[0], 0], vertices[keep[k - 1], 1] - vertices[keep[0], 1]
+        if np.sqrt(dx * dx + dy * dy) <= tol:
+            k -= 1
+    out = np.empty((k, 2))
+    for i in range(k):
+        out[i, 0], out[i, 1] = vertices[keep[i], 0], vertices[keep[i], 1]
+    return out
+
+
 def dedupe(vertices: np.ndarray, tol: float = MERGE_TOLERANCE) -> np.ndarray:
-    """Drop consecutive (cyclic) vertices closer than ``tol``."""
+    """Drop consecutive (cyclic) vertices closer than ``tol`` (:func:`merged`)."""
     if len(vertices) <= 1:
         return vertices
-    keep = [0]
-    for i in range(1, len(vertices)):
-        if np.linalg.norm(vertices[i] - vertices[keep[-1]]) > tol:
-            keep.append(i)
-    if len(keep) > 1 and np.linalg.norm(vertices[keep[-1]] - vertices[keep[0]]) <= tol:
-        keep.pop()
-    return vertices[keep]
+    return compiled().merged(_polygon(vertices), float(tol))
 
 
 def hull(points, tol):
@@ -111,7 +131,7 @@ def convex_hull(points: np.ndarray, tol: float = MERGE_TOLERANCE) -> np.ndarray:
 @functools.lru_cache(maxsize=1)
 def compiled() -> types.SimpleNamespace:
     """The compiled kernels of this module (the first call compiles or loads them)."""
-    return jit(globals(), ("hull", "distances", "cut"))
+    return jit(globals(), ("hull", "merged", "distances", "cut"))
 
 
 def cut(vertices, A, b, order, tol, merge):
@@ -150,22 +170,7 @@ def cut(vertices, A, b, order, tol, merge):
                 out[m, 0] = poly[v, 0] + t * (poly[w, 0] - poly[v, 0])
                 out[m, 1] = poly[v, 1] + t * (poly[w, 1] - poly[v, 1])
                 m += 1
-        keep = np.empty(m, np.int64)  # merge near-coincident consecutive vertices
-        k = 0
-        for v in range(m):
-            if k > 0:
-                dx, dy = out[v, 0] - out[keep[k - 1], 0], out[v, 1] - out[keep[k - 1], 1]
-                if np.sqrt(dx * dx + dy * dy) <= merge:
-                    continue
-            keep[k] = v
-            k += 1
-        if k > 1:
-            dx, dy = out[keep[k - 1], 0] - out[keep[0], 0], out[keep[k - 1], 1] - out[keep[0], 1]
-            if np.sqrt(dx * dx + dy * dy) <= merge:
-                k -= 1
-        poly = np.empty((k, 2))
-        for v in range(k):
-            poly[v, 0], poly[v, 1] = out[keep[v], 0], out[keep[v], 1]
+        poly = merged(out[:m], merge)  # near-coincident consecutive vertices merged
     return poly
 
 
@@ -208,28 +213,12 @@ def distances(vertices, points, edge_tol):
     Consecutive (cyclic) vertices closer than ``edge_tol`` are merged first (as
     :func:`dedupe`).
     """
-    nv = vertices.shape[0]
-    keep = np.empty(nv, np.int64)
-    m = 0
-    for i in range(nv):
-        if m == 0:
-            keep[0], m = i, 1
-            continue
-        dx, dy = vertices[i, 0] - vertices[keep[m - 1], 0], vertices[i, 1] - vertices[keep[m - 1], 1]
-        if np.sqrt(dx * dx + dy * dy) > edge_tol:
-            keep[m] = i
-            m += 1
-    if m > 1:
-        dx, dy = vertices[keep[m - 1], 0] - vertices[keep[0], 0], vertices[keep[m - 1], 1] - vertices[keep[0], 1]
-        if np.sqrt(dx * dx + dy * dy) <= edge_tol:
-            m -= 1
+    V = merged(vertices, edge_tol)
+    m = V.shape[0]
     out = np.empty(points.shape[0])
     if m == 0:
         out[:] = np.inf
         return out
-    V = np.empty((m, 2))
-    for i in range(m):
-        V[i, 0], V[i, 1] = vertices[keep[i], 0], vertices[keep[i], 1]
     edges = m if m >= 3 else m - 1  # a segment: its one edge; a point: none
     A = np.empty((m, 2))
     b = np.empty(m)

@@ -69,6 +69,13 @@ def test_test2_command_writes_tables_json_csv_and_figures(tmp_path):
     assert all(c["ipr"] >= 1 and c["ip"] >= 1 for c in counts.values())
     assert (tmp_path / "test2_fig5.csv").read_text().startswith("group,method,k,mean_ms,median_ms")
     assert (tmp_path / "test2_fig5.png").exists() and (tmp_path / "test2_fig6.png").exists()
+    assert (tmp_path / "test2_ip_ipr.png").exists()
+    tables = (tmp_path / "test2.md").read_text()
+    assert tables.count("| 2 / 4 |") == 5 + ("agreement" in data["summary"])  # 3 k rows, then one per table
+    for cell in data["summary"]["ip_vs_ipr"].values():  # IPR against IP, both on the compiled simplex
+        assert cell["time_ratio"] > 0 and cell["lp_time_ratio"] > 0 and 0 < cell["ip_lp_share"] <= 1
+    lp_seconds = data["result"]["lp_seconds"]
+    assert all(v[0] > 0 for g in lp_seconds.values() for m in g.values() for v in m.values())
     if "agreement" in data["summary"]:  # the library is installed (the bench extra)
         assert all(a["lp_vs_DLP_mismatches"] == 0 for a in data["summary"]["agreement"].values())
         assert all(a["oneshot_vs_lp_mismatches"] == 0 for a in data["summary"]["agreement"].values())

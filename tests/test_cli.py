@@ -16,6 +16,11 @@ def test_equilibrium_demo(tmp_path):
     assert (tmp_path / "support_regions.png").stat().st_size > 10_000
 
 
+def test_equilibrium_compile_loads_every_kernel():
+    out = run("equilibrium", "compile")
+    assert out.startswith("kernels ready (") and out.rstrip().endswith(" s)")
+
+
 def test_robots_info():
     out = run("robots", "info")
     assert "mass 58.0" in out and "height 1.53" in out or "height 1.54" in out

@@ -46,6 +46,8 @@ def test_rubble_plan_is_valid_and_robust(rubble_plan, robot):
     feet = [s.contacts[s.moving].surface for s in rubble_plan.states if s.kind == "place" and "leg" in s.moving]
     assert feet and all(scenario.surface(f).inclination_deg < 17.5 for f in feet)
     assert any(f.startswith("block") for f in feet)  # it crossed the blocks, not around them
+    # the kernels are loaded under their own timer, before the stages that use them
+    assert set(rubble_plan.stats["timers"]) >= {"kernels", "equilibrium", "measures", "search"}
 
 
 def test_same_seed_same_plan(robot):

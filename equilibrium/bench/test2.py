@@ -360,8 +360,56 @@ def figures(result: dict, summary: dict, out: Path) -> list[Path]:
     return paths
 
 
+def markdown(result: dict, summary: dict) -> str:
+    """The README's tables (medians in ms, speed ratios, IPR vs IP, Fig. 6) as Markdown."""
+    cells, groups = summary["cells"], list(result["times"])
+    methods = list(next(iter(result["times"].values())).keys())
+    names = {"DLP": "library DLP", "PP": "library PP"}
+    out = ["| group (contacts / generators) | k | " + " | ".join(names.get(m, m) for m in methods) + " |"]
+    out.append("|---|---|" + "---|" * len(methods))
+    for group in groups:
+        for k in TABLE_K:
+            med = cells[f"{group}@{k}"]["median"]
+            ours = {m: med[m] for m in OURS if m in med}
+            best = min(ours, key=ours.get)
+            row = [f"**{_ms(med[m])}**" if m == best else _ms(med[m]) for m in methods]
+            out.append(f"| {group.replace('/', ' / ')} | {k} | " + " | ".join(row) + " |")
+    if "agreement" in summary:
+        out += ["", "| group | " + " | ".join(f"k = {k}" for k in TABLE_K) + " |", "|---|" + "---|" * len(TABLE_K)]
+        for group in groups:
+            row = []
+            for k in TABLE_K:
+                c = cells[f"{group}@{k}"]
+                row.append(f"{c['ratio']:.1f}x ({c['fastest_library']} / {c['fastest_ours']})")
+            out.append(f"| {group.replace('/', ' / ')} | " + " | ".join(row) + " |")
+    if "ip_vs_ipr" in summary:
+        out += ["", "| group | " + " | ".join(f"k = {k}" for k in TABLE_K) + " |", "|---|" + "---|" * len(TABLE_K)]
+        for group in groups:
+            row = []
+            for k in TABLE_K:
+                c = summary["ip_vs_ipr"][f"{group}@{k}"]
+                row.append(
+                    f"{c['time_ratio']:.2f}x / {c['lp_time_ratio']:.2f}x "
+                    f"({c['ip_us_per_lp']:.0f} / {c['ipr_us_per_lp']:.0f} µs per LP)"
+                )
+            out.append(f"| {group.replace('/', ' / ')} | " + " | ".join(row) + " |")
+    out += ["", "| group | " + " | ".join(f"k = {k}" for k in TABLE_K) + " |", "|---|" + "---|" * len(TABLE_K)]
+    for group in groups:
+        row = []
+        for k in TABLE_K:
+            c = summary["lp_counts"][f"{group}@{k}"]
+            row.append(f"{c['ip']:.1f} / {c['ipr']:.1f} ({c['ratio']:.2f}x)")
+        out.append(f"| {group.replace('/', ' / ')} | " + " | ".join(row) + " |")
+    return "\n".join(out) + "\n"
+
+
+def _ms(seconds: float) -> str:
+    ms = 1e3 * seconds
+    return f"{ms:.3f}" if ms < 1 else f"{ms:.3g}" if ms < 100 else f"{ms:.0f}"
+
+
 def save(result: dict, summary: dict, out: Path) -> list[Path]:
-    """JSON of every figure and configuration time, CSV of Fig. 5 (written atomically)."""
+    """JSON of every figure and configuration time, CSV of Fig. 5, the README's tables (atomic)."""
     payload = {"result": result, "summary": summary}
     paths = [write_text_atomic(out / "test2.json", json.dumps(payload, indent=1))]
     rows = ["group,method,k,mean_ms,median_ms"]
@@ -370,4 +418,5 @@ def save(result: dict, summary: dict, out: Path) -> list[Path]:
             for k, v in d.items():
                 rows.append(f"{group},{meth},{k},{1e3 * np.mean(v):.6f},{1e3 * np.median(v):.6f}")
     paths.append(write_text_atomic(out / "test2_fig5.csv", "\n".join(rows) + "\n"))
+    paths.append(write_text_atomic(out / "test2.md", markdown(result, summary)))
     return paths
