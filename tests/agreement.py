@@ -18,6 +18,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 from cases import battery  # noqa: E402
 from reference import near_boundary, reference_stable  # noqa: E402
+from structured import ONESHOT  # noqa: E402
 
 import equilibrium as eq  # noqa: E402
 
@@ -44,12 +45,24 @@ def compare(method: str, seed: int = 1, per_group: int = 60) -> dict:
     for index, (_, case) in enumerate(cases(seed, per_group)):
         for m in GENERATORS:
             for e in E_MAX:
-                try:
-                    test = eq.make_test(method, case.contacts(), mass=case.mass, generators=m, e_max=e)
-                except eq.NotQuasiFlatError:
-                    out["skipped_cases"] += 1
-                    continue
-                got = test.are_stable(case.coms)
+                if method == ONESHOT:  # the lean path, from the raw arrays
+                    got = eq.are_stable(
+                        case.points,
+                        case.normals,
+                        case.mu,
+                        case.coms,
+                        mass=case.mass,
+                        generators=m,
+                        e_max=e,
+                        tangents=case.t1,
+                    )
+                else:
+                    try:
+                        test = eq.make_test(method, case.contacts(), mass=case.mass, generators=m, e_max=e)
+                    except eq.NotQuasiFlatError:
+                        out["skipped_cases"] += 1
+                        continue
+                    got = test.are_stable(case.coms)
                 ref = reference(seed, per_group, index, m, e)
                 if method == "socp":  # exact cones: must accept what the inscribed pyramid accepts
                     wrong = ref & ~got
@@ -73,7 +86,7 @@ def main() -> None:
     parser.add_argument("--seed", type=int, default=1)
     args = parser.parse_args()
     print(f"{'method':8s} {'verdicts':>9s} {'mismatch':>9s} {'near bd':>8s} {'far':>5s} {'skipped':>8s}")
-    for method in eq.available_methods():
+    for method in (*eq.available_methods(), ONESHOT):
         r = compare(method, args.seed, args.per_group)
         far = r["mismatches"] - r["near_boundary"]
         print(

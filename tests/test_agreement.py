@@ -2,13 +2,14 @@
 
 import pytest
 from agreement import BOUNDARY_DELTA, compare
+from structured import ONESHOT
 
 import equilibrium as eq
 
 PER_GROUP = 60  # random 2-contact and 4-contact configurations each; x 2 generator counts x 2 e_max
 
 
-@pytest.mark.parametrize("method", eq.available_methods())
+@pytest.mark.parametrize("method", (*eq.available_methods(), ONESHOT))
 def test_verdicts_agree_with_reference_lp(method):
     r = compare(method, seed=1, per_group=PER_GROUP)
     assert r["verdicts"] > 0
