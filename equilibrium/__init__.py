@@ -11,24 +11,36 @@ Robust Static Equilibrium for Legged Robots" (ICRA 2016) behind one protocol::
 World frame, z up, gravity along -z; metres, kilograms, newtons.
 """
 
+from . import polygon
 from .base import EquilibriumTest
 from .contacts import ContactSet
 from .errors import EquilibriumError, NotQuasiFlatError, SolverError, UnknownMethodError
-from .ip import IPTest
-from .ipr import IPRTest
-from .lp import LPTest, most_robust_forces
+from .lp import most_robust_forces
 from .oneshot import are_stable
-from .pp import PPTest
-from .problem import EquilibriumProblem
-from .qf import QFTest, is_quasi_flat
-from .registry import available_methods, make_test, register_method
-from .socp import SOCPTest
-from .sv import SVTest
+from .problem import EquilibriumProblem, cone_generators
+from .qf import is_quasi_flat
+from .registry import (
+    available_methods,
+    make_test,
+    method_supports,
+    register_builtin,
+    register_method,
+    unavailable_methods,
+    unregister_method,
+)
 from .warmup import warm_up
 
-for _cls in (LPTest, PPTest, IPTest, IPRTest, QFTest, SOCPTest, SVTest):
-    register_method(_cls.name, _cls)
-del _cls
+for _module, _cls in (
+    ("lp", "LPTest"),
+    ("pp", "PPTest"),
+    ("ip", "IPTest"),
+    ("ipr", "IPRTest"),
+    ("qf", "QFTest"),
+    ("socp", "SOCPTest"),
+    ("sv", "SVTest"),
+):
+    register_builtin(_module, _cls)
+del _module, _cls
 
 __all__ = [
     "ContactSet",
@@ -40,9 +52,14 @@ __all__ = [
     "UnknownMethodError",
     "are_stable",
     "available_methods",
+    "cone_generators",
     "is_quasi_flat",
     "most_robust_forces",
+    "polygon",
     "make_test",
+    "method_supports",
     "register_method",
+    "unavailable_methods",
+    "unregister_method",
     "warm_up",
 ]

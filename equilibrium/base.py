@@ -22,10 +22,9 @@ REGION_TOLERANCE = 1e-9
 #: Pivot limit of one phase-1 feasibility solve (a CoM beyond it is decided by NNLS).
 _MAX_PIVOTS = 500
 _NO_SHIFT = readonly(np.zeros(3))
-#: Methods that implement ``robustness``; named in the NotImplementedError of the others.
-ROBUSTNESS_METHODS = ("lp", "pp", "socp", "sv")
-#: Methods that build a support polygon.
-POLYGON_METHODS = ("pp", "ip", "ipr", "qf", "sv")
+#: What a backend may support beyond verdicts and forces (which every backend gives); each
+#: backend class lists its own in ``supports``, and the registry derives the lists from it.
+CAPABILITIES = ("robustness", "support_polygon")
 
 
 @runtime_checkable
@@ -53,6 +52,10 @@ class BaseTest:
     """
 
     name = "base"
+    #: The capabilities of :data:`CAPABILITIES` this backend implements.
+    supports: frozenset[str] = frozenset()
+    #: Modules the backend imports beyond the core ones, with their install hints.
+    requires: dict[str, str] = {}
 
     def __init__(self, problem: EquilibriumProblem) -> None:
         if not isinstance(problem, EquilibriumProblem):
@@ -74,9 +77,7 @@ class BaseTest:
 
     def robustness(self, com) -> float:
         """Largest ``e_max`` (N) for which ``com`` is robustly stable (< 0: unstable)."""
-        raise NotImplementedError(
-            f"method {self.name!r} does not compute robustness; methods that do: {', '.join(ROBUSTNESS_METHODS)}"
-        )
+        raise NotImplementedError(f"method {self.name!r} does not compute robustness; {_those_that('robustness')}")
 
     def forces(self, com) -> np.ndarray | None:
         """(k, 3) contact forces (N) realising the equilibrium at ``com``, or None.
@@ -92,7 +93,7 @@ class BaseTest:
     def support_polygon(self) -> np.ndarray:
         """(v, 2) counter-clockwise vertices of the (robust) support section."""
         raise NotImplementedError(
-            f"method {self.name!r} does not build a support polygon; methods that do: {', '.join(POLYGON_METHODS)}"
+            f"method {self.name!r} does not build a support polygon; {_those_that('support_polygon')}"
         )
 
     def __repr__(self) -> str:
@@ -124,6 +125,12 @@ class BaseTest:
 
     def _decide(self, rel_xy: np.ndarray) -> np.ndarray:  # pragma: no cover - abstract
         raise NotImplementedError
+
+
+def _those_that(capability: str) -> str:
+    from .registry import available_methods  # (the registry builds on this module)
+
+    return f"methods that do: {', '.join(available_methods(supports=capability))}"
 
 
 def outside_region_box(rel_xy: np.ndarray) -> np.ndarray:

@@ -31,6 +31,7 @@ class IPTest(IncrementalTest):
     """Bretl and Lall's adaptive test; ``lp_count`` counts the LPs (10) solved."""
 
     name = "ip"
+    supports = frozenset({"support_polygon"})
 
     def __init__(self, problem: EquilibriumProblem) -> None:
         super().__init__(problem)

@@ -53,6 +53,7 @@ class IPRTest(IncrementalTest):
     """The paper's IPR; ``lp_count`` counts the 4-D LPs (12) solved."""
 
     name = "ipr"
+    supports = frozenset({"support_polygon"})
 
     def __init__(self, problem: EquilibriumProblem) -> None:
         super().__init__(problem)

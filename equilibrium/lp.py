@@ -21,6 +21,7 @@ class LPTest(BaseTest):
     """Static equilibrium by the LP (8); robustness by the LP ``max e`` below."""
 
     name = "lp"
+    supports = frozenset({"robustness"})
 
     def _decide(self, rel_xy: np.ndarray) -> np.ndarray:
         return self._lp_decide(rel_xy)

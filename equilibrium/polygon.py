@@ -1,4 +1,11 @@
-"""Small exact-enough 2-D convex geometry used by the region methods (metres)."""
+"""Small exact-enough 2-D convex geometry of support sections (metres, world xy).
+
+Public (``equilibrium.polygon``): what the region methods build on and what the planner
+and the viewer use on their sections: :func:`convex_hull`, :func:`signed_distance`,
+:func:`contains`, :func:`nearest_point`, :func:`centroid`, :func:`clip`,
+:func:`from_halfplanes`, :func:`edge_halfplanes`, :func:`box`, :func:`dedupe`. Polygons are
+(v, 2) counter-clockwise vertex arrays; (0, 2) is empty, 1 vertex a point, 2 a segment.
+"""
 
 from __future__ import annotations
 
@@ -8,6 +15,19 @@ import types
 import numpy as np
 
 from ._jit import jit
+
+__all__ = [
+    "box",
+    "centroid",
+    "clip",
+    "contains",
+    "convex_hull",
+    "dedupe",
+    "edge_halfplanes",
+    "from_halfplanes",
+    "nearest_point",
+    "signed_distance",
+]
 
 #: Vertices closer than this (m) are merged.
 MERGE_TOLERANCE = 1e-10

@@ -19,7 +19,6 @@ Tests are then one matrix product over the polygon's edges.
 
 from __future__ import annotations
 
-import cdd
 import numpy as np
 
 from ._validate import float_array
@@ -39,6 +38,8 @@ def face_form(V: np.ndarray) -> np.ndarray:
 
     Equalities of a lower-dimensional cone appear as two opposite rows.
     """
+    import cdd  # the method's optional dependency (``PPTest.requires``)
+
     rows = np.hstack([np.zeros((V.shape[1], 1)), V.T])
     rows = np.vstack([np.eye(1, V.shape[0] + 1), rows])  # the apex (origin) as a vertex
     mat = cdd.matrix_from_array(rows.tolist(), rep_type=cdd.RepType.GENERATOR)
@@ -55,6 +56,8 @@ class PPTest(BaseTest):
     """Support section from the face form of the wrench cone (certified)."""
 
     name = "pp"
+    supports = frozenset({"robustness", "support_polygon"})
+    requires = {"cdd": "pycddlib (pip install pycddlib-standalone)"}
 
     def __init__(self, problem: EquilibriumProblem) -> None:
         super().__init__(problem)

@@ -103,6 +103,20 @@ def _kernels() -> types.SimpleNamespace:
     return jit(globals(), ("span",))
 
 
+def cone_generators(contacts: ContactSet, generators: int = 4) -> np.ndarray:
+    """(k, m, 3) unit generators of each contact's linearised friction cone (world frame).
+
+    ``(n + mu (sin(theta_j) t1 + cos(theta_j) t2)) / sqrt(1 + mu^2)`` with
+    ``theta_j = pi/4 + 2 pi j / m`` (section II-E; ``m = 4`` is eq. (6)), the edges of the
+    pyramid inscribed in the true cone: what a viewer draws as the cone of each point.
+    """
+    if not isinstance(contacts, ContactSet):
+        raise TypeError(f"contacts must be an equilibrium.ContactSet, got {type(contacts).__name__}")
+    sin, cos, cos_m, l1_max, _ = _cone_constants(check_generators(generators))
+    c = contacts
+    return freeze(_kernels().span(c.points, c.normals, c.t1, c.t2, c.mu, sin, cos, cos_m, l1_max)[0])
+
+
 def check_gravity(value) -> tuple[tuple[float, float, float], float]:
     """``value`` (m/s^2) as a float 3-tuple along -z and its norm; ``ValueError`` otherwise."""
     if value is GRAVITY:  # the default is not re-validated

@@ -45,6 +45,7 @@ class QFTest(BaseTest):
     """Convex hull of the contact points (robustly shrunk for e_max > 0)."""
 
     name = "qf"
+    supports = frozenset({"support_polygon"})
 
     def __init__(self, problem: EquilibriumProblem) -> None:
         super().__init__(problem)

@@ -42,6 +42,8 @@ class SOCPTest(BaseTest):
     """Exact circular-cone test (and its exact box-robust form)."""
 
     name = "socp"
+    supports = frozenset({"robustness"})
+    requires = {"clarabel": "clarabel (pip install clarabel)"}
 
     def __init__(self, problem: EquilibriumProblem) -> None:
         super().__init__(problem)

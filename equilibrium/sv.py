@@ -779,6 +779,7 @@ class SVTest(BaseTest):
     """
 
     name = "sv"
+    supports = frozenset({"robustness", "support_polygon"})
 
     def __init__(self, problem: EquilibriumProblem) -> None:
         super().__init__(problem)

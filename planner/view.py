@@ -206,7 +206,8 @@ class PlanScene:
                 _polygon(g, node["region"][name]["ground"], poly, ground + dz, color, opacity)
                 _polygon(g, node["region"][name]["com"], poly, float(state.com[2]) + dz, color, opacity * 0.6)
             _points(g, node["points"], cs.points, 0.014, 0x000000)
-            _cones(g, node["cones"], cs.points, robust.problem.generator_dirs, self.options.cone_height, CONE_COLOR)
+            gens = eq.cone_generators(cs, robust.problem.generators)
+            _cones(g, node["cones"], cs.points, gens, self.options.cone_height, CONE_COLOR)
             for j, p in enumerate(cs.points):
                 if forces is not None and np.linalg.norm(forces[j]) > 1e-3:
                     tip = p + self.options.force_scale * forces[j]

@@ -410,7 +410,7 @@ def compare_with(stance: Stance, ref: Reference, methods: tuple[str, ...], polyg
                     )
                 else:
                     t.near += 1
-            if polygons and method in eq.base.POLYGON_METHODS:
+            if polygons and method in eq.available_methods(supports="support_polygon"):
                 check_polygon(stance, method, test, m, e, ref, t)
 
 

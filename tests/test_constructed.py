@@ -93,7 +93,7 @@ def test_empty_region_single_wall(method):
     test = eq.make_test(method, cs, mass=MASS)
     coms = np.array([[0.0, 0.0, 1.0], [0.5, 0.1, 1.0], [0.4, 0.1, 0.0]])
     assert not test.are_stable(coms).any()
-    if method in eq.base.POLYGON_METHODS:
+    if method in eq.available_methods(supports="support_polygon"):
         assert test.support_polygon().shape == (0, 2)
 
 
@@ -136,7 +136,7 @@ def test_planner_double_support_regression(method):
     test = eq.make_test(method, cs, mass=58.045019456000006, generators=8, e_max=12.0)
     com = [-0.4028759851132072, 0.0011247823207041897, 0.7968869534127027]
     assert test.is_stable(com)
-    if method in eq.base.POLYGON_METHODS:
+    if method in eq.available_methods(supports="support_polygon"):
         poly = test.support_polygon()
         assert eq.polygon.signed_distance(poly, np.array([com[:2]]))[0] < -0.03
 
@@ -158,3 +158,19 @@ def test_lp_solver_failure_falls_back_to_the_exact_lp(method, monkeypatch):
     assert test.solver_failed
     assert test.are_stable(coms).tolist() == [True, False, True]
     assert test.fallbacks == 3
+
+
+def test_cone_generators_by_construction():
+    """A flat contact, t1 = x: generator j is (mu sin(theta_j), mu cos(theta_j), 1) / sqrt(1 + mu^2)."""
+    cs = eq.ContactSet([[0.0, 0.0, 0.0], [1.0, 0.0, 0.0]], np.tile([0.0, 0.0, 1.0], (2, 1)), [0.5, 1.0])
+    for m in (3, 4, 8):
+        gens = eq.cone_generators(cs, m)
+        theta = np.pi / 4 + 2 * np.pi * np.arange(m) / m
+        for i, mu in enumerate((0.5, 1.0)):
+            want = np.column_stack([mu * np.sin(theta), mu * np.cos(theta), np.ones(m)]) / np.hypot(1.0, mu)
+            np.testing.assert_allclose(gens[i], want, atol=1e-15)
+        np.testing.assert_array_equal(gens, eq.EquilibriumProblem(cs, mass=1.0, generators=m).generator_dirs)
+    with pytest.raises(TypeError, match="contacts"):
+        eq.cone_generators(cs.points, 4)
+    with pytest.raises(ValueError, match="generators"):
+        eq.cone_generators(cs, 2)

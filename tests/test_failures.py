@@ -78,7 +78,7 @@ def test_failure_case_is_now_right(case):
         assert abs(expected - case["reference_robustness_N"]) < 1e-3
         assert abs(test.robustness(com) - expected) < 1e-3 * max(1.0, abs(expected))
     # every case: the polygon (where the method has one) passes the nudged-vertex check
-    if case["method"] in eq.base.POLYGON_METHODS:
+    if case["method"] in eq.available_methods(supports="support_polygon"):
         stance = Stance("case", ids(case), cs.points, cs.normals, cs.t1, cs.mu, ((m, e),))
         tally = Tally()
         check_polygon(stance, case["method"], test, m, e, Reference(stance, mass), tally)

@@ -109,7 +109,10 @@ def test_bad_com(method, call, arg, exc, match):
 @pytest.mark.parametrize("method", eq.available_methods())
 def test_unsupported_operations_name_the_methods_that_can(method):
     test = eq.make_test(method, good(), mass=58.0)
-    for call, names in (("robustness", eq.base.ROBUSTNESS_METHODS), ("support_polygon", eq.base.POLYGON_METHODS)):
+    for call, names in (
+        ("robustness", eq.available_methods(supports="robustness")),
+        ("support_polygon", eq.available_methods(supports="support_polygon")),
+    ):
         if method in names:
             continue
         with pytest.raises(NotImplementedError, match=", ".join(names)):

@@ -8,7 +8,7 @@ from reference import reference_stable
 
 import equilibrium as eq
 
-ROBUSTNESS = eq.base.ROBUSTNESS_METHODS
+ROBUSTNESS = eq.available_methods(supports="robustness")
 
 
 def cases(n=8, seed=5):

@@ -21,7 +21,7 @@ def battery():
 def test_structured_battery(method):
     tallies = {}
     for stance, ref in battery():
-        compare_with(stance, ref, (method,), method in eq.base.POLYGON_METHODS, tallies)
+        compare_with(stance, ref, (method,), method in eq.available_methods(supports="support_polygon"), tallies)
     checked = sum(t.verdicts for t in tallies.values())
     assert checked > 1000
     bad = {k: t.examples[:5] for k, t in tallies.items() if t.wrong or t.wrong_vertices or t.errors}
@@ -43,7 +43,7 @@ def planner_battery():
 def test_planner_states_replayed(method):
     tallies = {}
     for stance, ref in planner_battery():
-        compare_with(stance, ref, (method,), method in eq.base.POLYGON_METHODS, tallies)
+        compare_with(stance, ref, (method,), method in eq.available_methods(supports="support_polygon"), tallies)
     assert sum(t.verdicts for t in tallies.values()) > 100
     bad = {k: t.examples[:5] for k, t in tallies.items() if t.wrong or t.wrong_vertices or t.errors}
     assert not bad, bad
