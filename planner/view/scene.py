@@ -6,12 +6,14 @@ What is drawn (world frame, z up, metres; forces in newtons):
   inclination; stairs; handrail);
 - the robot (its visual meshes, pinocchio placements) at every state, with
   ``frames_per_state`` interpolated frames between states (``pin.interpolate``);
-- for the current state: contact points (black), linearised friction cones (pyramids
-  with the plan's generator count, height ``cone_height``), the contact forces of the
-  ``lp`` test at the plan's ``e_max`` (arrows, ``force_scale`` m/N), the support
-  sections of ``sv`` (robust: orange, nominal: grey) at ground level and at CoM height,
-  the CoM (green when the state is robust, red otherwise) with its vertical projection,
-  and a yellow marker on the limb that moves next.
+- for the current state, what :func:`planner.view.overlay.state_overlay` computes:
+  contact points (black), linearised friction cones (pyramids with the plan's generator
+  count, height ``cone_height``), the planned contact forces with the largest robustness
+  margin (arrows, ``force_scale`` m/N), the support sections of the plan's own method
+  (``sv`` where that method builds none; robust: orange, nominal: grey) just above the
+  highest contact and at CoM height, the CoM (green when the state is robust, red
+  otherwise) with its vertical projection onto the sections, and a yellow marker on the
+  limb that moves next.
 
 Each state's overlay is a group whose visibility is animated, so a static page (meshcat's
 ``static_html``) replays the whole plan without Python. Node layout:
@@ -26,10 +28,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-import equilibrium as eq
-
-from .plan import Plan, State
-from .stability import Stability
+from ..plan import Plan, State
+from .overlay import state_overlay
 
 ROBUST_COLOR = 0x2CA02C
 NOT_ROBUST_COLOR = 0xD62728
@@ -188,37 +188,27 @@ class PlanScene:
     def _draw_state(self, i: int, state: State, next_limb: str | None) -> None:
         g, node = self.g, self.root["states"][str(i)]
         node.set_property("visible", False)
+        o = state_overlay(self.plan, i, self.robot.mass)
         if state.contacts:
-            cs = Stability.contact_set(state.contacts)
-            kwargs = dict(mass=self.robot.mass, generators=self.generators)
-            robust = eq.make_test("sv", cs, e_max=self.e_max, **kwargs)
-            nominal = eq.make_test("sv", cs, **kwargs)
-            forces = eq.make_test("lp", cs, e_max=self.e_max, **kwargs).forces(state.com)
-            if forces is None:
-                forces = eq.make_test("lp", cs, **kwargs).forces(state.com)
-            ground = float(cs.points[:, 2].min()) + 0.003
-            for name, test, color, opacity in (
-                ("nominal", nominal, NOMINAL_REGION_COLOR, 0.35),
-                ("robust", robust, ROBUST_REGION_COLOR, 0.6),
+            for name, poly, color, opacity in (
+                ("nominal", o.nominal_section, NOMINAL_REGION_COLOR, 0.35),
+                ("robust", o.robust_section, ROBUST_REGION_COLOR, 0.6),
             ):
-                poly = test.support_polygon()
                 dz = 0.002 if name == "robust" else 0.0
-                _polygon(g, node["region"][name]["ground"], poly, ground + dz, color, opacity)
+                _polygon(g, node["region"][name]["ground"], poly, o.section_height + dz, color, opacity)
                 _polygon(g, node["region"][name]["com"], poly, float(state.com[2]) + dz, color, opacity * 0.6)
-            _points(g, node["points"], cs.points, 0.014, 0x000000)
-            gens = eq.cone_generators(cs, robust.problem.generators)
-            _cones(g, node["cones"], cs.points, gens, self.options.cone_height, CONE_COLOR)
-            for j, p in enumerate(cs.points):
-                if forces is not None and np.linalg.norm(forces[j]) > 1e-3:
-                    tip = p + self.options.force_scale * forces[j]
+            _points(g, node["points"], o.points, 0.014, 0x000000)
+            _cones(g, node["cones"], o.points, o.generators, self.options.cone_height, CONE_COLOR)
+            for j, p in enumerate(o.points):
+                if o.forces is not None and np.linalg.norm(o.forces[j]) > 1e-3:
+                    tip = p + self.options.force_scale * o.forces[j]
                     _segment(g, node["forces"][str(j)], p, tip, 0.007, FORCE_COLOR)
         color = ROBUST_COLOR if state.robust else NOT_ROBUST_COLOR
         node["com"].set_object(g.Sphere(0.035), _material(g, color))
         node["com"].set_transform(self.tf.translation_matrix(state.com))
-        floor = min((c.points[:, 2].min() for c in state.contacts.values()), default=0.0)
-        _segment(g, node["com_line"], state.com, np.array([*state.com[:2], floor]), 0.004, color)
+        _segment(g, node["com_line"], state.com, o.com_on_section, 0.004, color)
         node["com_ground"].set_object(g.Sphere(0.025), _material(g, color))
-        node["com_ground"].set_transform(self.tf.translation_matrix([*state.com[:2], floor + 0.01]))
+        node["com_ground"].set_transform(self.tf.translation_matrix(o.com_on_section))
         if next_limb is not None and next_limb in self.robot.limbs:
             M = self.robot.frame_placement(next_limb, state.q)
             node["next_limb"].set_object(g.Sphere(0.06), _material(g, NEXT_LIMB_COLOR, 0.5))
@@ -346,8 +336,8 @@ def static_page(plans: list[Plan], robot, options: ViewOptions = ViewOptions(), 
 def drawn_page(draw) -> str:
     """The static meshcat page of what ``draw(vis)`` draws (instrumented for
     :mod:`planner.browser`), through a short-lived loopback server."""
-    from .browser import instrument
-    from .meshcat_server import LocalServer
+    from ..browser import instrument
+    from ..meshcat_server import LocalServer
 
     with LocalServer() as server:
         vis = server.visualizer(quiet=True)
@@ -368,7 +358,7 @@ def serve(plans: list[Plan], robot, options: ViewOptions = ViewOptions(), progre
     ``wait()`` returns (default: until Ctrl-C), then stop the server. Returns the URL."""
     import time
 
-    from .meshcat_server import LocalServer
+    from ..meshcat_server import LocalServer
 
     with LocalServer() as server:
         vis = server.visualizer()

@@ -1,0 +1,35 @@
+"""The posture review: a plan's states with what makes them robust, in meshcat and as numbers.
+
+- :mod:`planner.view.overlay`: what to draw for one state (points, cones, forces,
+  sections, CoM, caption), numbers only, no meshcat;
+- :mod:`planner.view.scene`: the meshcat scene of one or two plans, animated; the static
+  page and the live session.
+"""
+
+from .overlay import DEFAULT_SECTION_METHOD, StateOverlay, state_overlay
+from .scene import (
+    PlanScene,
+    ViewOptions,
+    build,
+    build_replay,
+    drawn_page,
+    serve,
+    state_time,
+    static_page,
+    write_page,
+)
+
+__all__ = [
+    "DEFAULT_SECTION_METHOD",
+    "PlanScene",
+    "StateOverlay",
+    "ViewOptions",
+    "build",
+    "build_replay",
+    "drawn_page",
+    "serve",
+    "state_overlay",
+    "state_time",
+    "static_page",
+    "write_page",
+]

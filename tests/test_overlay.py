@@ -1,0 +1,72 @@
+"""What the review draws per state, as numbers (``planner.view.overlay``): no meshcat, no browser."""
+
+import numpy as np
+import pytest
+
+import equilibrium as eq
+import planner
+import scenarios as sc
+from planner.plan import Plan
+from planner.view.overlay import DEFAULT_SECTION_METHOD, SECTION_LIFT, state_overlay
+from robots import load_humanoid
+
+SMALL = planner.PlannerOptions(db_samples=3000, candidates=15, search_budget=30)
+
+
+@pytest.fixture(scope="module")
+def robot():
+    return load_humanoid()
+
+
+@pytest.fixture(scope="module")
+def plan(robot):
+    """A short rubble plan made with ``lp`` (which builds no sections)."""
+    p = planner.plan(sc.rubble(0), robot, method="lp", e_max=12.0, seed=0, options=SMALL)
+    assert len(p.states) >= 6, p.reason
+    return Plan(p.status, p.reason, p.states[:8], p.scenario, p.settings, p.stats)
+
+
+def test_overlay_numbers_match_the_state(plan, robot):
+    for i, state in enumerate(plan.states):
+        o = state_overlay(plan, i, robot.mass, name="walk")
+        assert (o.index, o.total, o.kind, o.moving) == (i, len(plan.states), state.kind, state.moving)
+        assert o.next_limb == (plan.states[i + 1].moving if i + 1 < len(plan.states) else None)
+        k = sum(len(c.points) for c in state.contacts.values())
+        assert o.points.shape == (k, 3) and o.generators.shape == (k, plan.settings["generators"], 3)
+        np.testing.assert_allclose(np.linalg.norm(o.generators, axis=2), 1.0)
+        # sections just above the highest contact, the CoM projected onto them
+        assert o.section_height == pytest.approx(o.points[:, 2].max() + SECTION_LIFT)
+        np.testing.assert_array_equal(o.com_on_section, [*state.com[:2], o.section_height])
+        # the robust section lies inside the nominal one, and a robust state's CoM inside the robust one
+        assert len(o.nominal_section) >= 3
+        if len(o.robust_section):
+            assert np.all(eq.polygon.signed_distance(o.nominal_section, o.robust_section) <= 1e-9)
+        if state.robust:
+            assert eq.polygon.signed_distance(o.robust_section, state.com[None, :2])[0] <= 1e-6
+        # the planned forces balance the weight (eq. 3) and stay in their shifted cones
+        assert o.forces is not None
+        np.testing.assert_allclose(o.forces.sum(axis=0), [0.0, 0.0, robot.mass * 9.81], atol=1e-6)
+        text = "\n".join(o.caption())
+        assert f"state {i + 1} / {len(plan.states)}" in text and f"{state.robustness:.2f} N" in text
+        assert ("NOT robust" in text) != state.robust
+        assert o.method == o.section_method == "lp" or o.section_method == DEFAULT_SECTION_METHOD
+
+
+def test_sections_use_the_plans_own_method(plan, robot):
+    """The same state drawn for a plan made with ``pp`` uses ``pp``'s sections; ``lp`` has
+    none, so its plans are drawn with the documented default, and the caption says so."""
+    i = len(plan.states) // 2
+    as_pp = Plan(plan.status, plan.reason, plan.states, plan.scenario, {**plan.settings, "method": "pp"}, plan.stats)
+    o_pp, o_lp = state_overlay(as_pp, i, robot.mass), state_overlay(plan, i, robot.mass)
+    assert o_pp.section_method == "pp" and o_lp.section_method == DEFAULT_SECTION_METHOD == "sv"
+    assert "(sections: sv)" in o_lp.caption()[-1] and "sections" not in o_pp.caption()[-1]
+    # both exact for 8 generators, and equal for 4 up to the vertex tolerance
+    d = eq.polygon.signed_distance(o_pp.robust_section, o_lp.robust_section)
+    assert np.all(np.abs(d) <= 1e-6)
+
+
+def test_bad_index_and_plan(plan, robot):
+    with pytest.raises(ValueError, match="index must be a state"):
+        state_overlay(plan, len(plan.states), robot.mass)
+    with pytest.raises(TypeError, match="planner.Plan"):
+        state_overlay("plan.json", 0, robot.mass)
