@@ -296,15 +296,18 @@ def _view(args, load_humanoid) -> int:
     _stderr("loading the robot ...")
     robot = load_humanoid()
     plans = [Plan.load(p, nq=robot.model.nq, limbs=tuple(robot.limbs)) for p in paths]
+    names = [Path(p).stem for p in paths]
+    if len(set(names)) < len(names):  # same file name in two folders: say which is which
+        names = [f"{n} ({'ab'[k]})" for k, n in enumerate(names)]
     if args.html is None and args.png is None:
         view.serve(plans, robot, progress=_stderr)
         return 0
     if args.html is not None:
-        page = view.write_page(plans, robot, args.html, progress=_stderr)
+        page = view.write_page(plans, robot, args.html, progress=_stderr, names=names)
         print(f"wrote {page}")
     if args.png is not None:
         with tempfile.TemporaryDirectory() as tmp:
-            page = args.html or view.write_page(plans, robot, Path(tmp) / "review.html", progress=_stderr)
+            page = args.html or view.write_page(plans, robot, Path(tmp) / "review.html", progress=_stderr, names=names)
             png, times = browser.screenshot(page, args.png, view.state_time(args.state))
         print(f"wrote {png} (state {args.state}; " + ", ".join(f"{k} {v:.1f} s" for k, v in times.items()) + ")")
     return 0

@@ -172,6 +172,44 @@ def test_what_a_person_sees(page, plans):
 
 
 @needs_browser
+def test_caption_follows_the_state_and_the_legend_is_there(page, plans):
+    """The caption box names the state on screen, its kind, moving limb, contacts and
+    robustness against e_max, and changes with the animation; the legend lists every colour."""
+    plan = plans[0]
+    with browser.Browser() as b:
+        tab = b.open(page)
+        legend = tab.inner_text("#review-legend")
+        for what in ("contact points", "friction cones", "forces", "robust support section", "nominal", "moves next"):
+            assert what in legend
+        seen = set()
+        for i in (0, 7, len(plan.states) - 1):
+            b.seek(tab, view.state_time(i))
+            text = tab.inner_text("#review-caption")
+            state = plan.states[i]
+            assert tab.get_attribute("#review-caption", "data-state") == str(i)
+            assert f"state {i + 1} / {len(plan.states)} ({state.kind}" in text
+            assert f"robustness {state.robustness:.2f} N against e_max 12 N" in text
+            for limb, contact in state.contacts.items():
+                assert f"{limb} on {contact.surface}" in text
+            seen.add(text)
+        assert len(seen) == 3
+
+
+def test_caption_text_is_escaped_and_needs_a_page():
+    from types import SimpleNamespace
+
+    from planner.view.page import with_caption
+
+    overlay = SimpleNamespace(caption=lambda: ["<script>alert(1)</script>: state 1 / 1", "x & y"], robust=True)
+    scene = SimpleNamespace(name="<b>a</b>", overlays=[overlay])
+    out = with_caption("<html><body>meshcat</body></html>", [scene], 20, 8)
+    assert "<script>alert(1)</script>" not in out and "&lt;script&gt;alert(1)&lt;/script&gt;" in out
+    assert "x &amp; y" in out and "&lt;b&gt;a&lt;/b&gt;" in out
+    with pytest.raises(ValueError, match="</body>"):
+        with_caption("no page", [scene], 20, 8)
+
+
+@needs_browser
 def test_png_command_and_compare_page(tmp_path, plans, robot):
     a, b = tmp_path / "robust.json", tmp_path / "nominal.json"
     plans[0].save(a)

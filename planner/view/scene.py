@@ -149,7 +149,9 @@ def _points(g, node, points: np.ndarray, size: float, color: int) -> None:
 class PlanScene:
     """One plan drawn under ``/plans/<tag>``; :meth:`animate` adds its frames."""
 
-    def __init__(self, vis, plan: Plan, robot, tag: str, offset: np.ndarray, options: ViewOptions) -> None:
+    def __init__(
+        self, vis, plan: Plan, robot, tag: str, offset: np.ndarray, options: ViewOptions, name: str | None = None
+    ) -> None:
         import pinocchio as pin
         from pinocchio.visualize import MeshcatVisualizer
 
@@ -157,6 +159,9 @@ class PlanScene:
 
         self.meshcat, self.g, self.tf, _ = _meshcat()
         self.vis, self.plan, self.robot, self.tag, self.options = vis, plan, robot, tag, options
+        self.name = f"plan {tag}" if name is None else str(name)
+        #: what each state shows (:class:`~planner.view.overlay.StateOverlay`), in order
+        self.overlays = []
         self.root = vis[f"plans/{tag}"]
         self.offset = np.asarray(offset, dtype=float)
         self.root.set_transform(self.tf.translation_matrix(self.offset))
@@ -188,7 +193,8 @@ class PlanScene:
     def _draw_state(self, i: int, state: State, next_limb: str | None) -> None:
         g, node = self.g, self.root["states"][str(i)]
         node.set_property("visible", False)
-        o = state_overlay(self.plan, i, self.robot.mass)
+        o = state_overlay(self.plan, i, self.robot.mass, name=self.name)
+        self.overlays.append(o)
         if state.contacts:
             for name, poly, color, opacity in (
                 ("nominal", o.nominal_section, NOMINAL_REGION_COLOR, 0.35),
@@ -257,8 +263,12 @@ class PlanScene:
                         frame[f"plans/{self.tag}/states/{j}"].set_property("visible", "boolean", j == i)
 
 
-def build(vis, plans: list[Plan], robot, options: ViewOptions = ViewOptions(), progress=None) -> list[PlanScene]:
-    """Draw one or two plans (the second shifted along y) and set the animation."""
+def build(
+    vis, plans: list[Plan], robot, options: ViewOptions = ViewOptions(), progress=None, names=None
+) -> list[PlanScene]:
+    """Draw one or two plans (the second shifted along y) and set the animation.
+
+    ``names``: a label per plan for the captions (default "plan a", "plan b")."""
     _, _, tf, Animation = _meshcat()
     if not 1 <= len(plans) <= 2:
         raise ValueError(f"plans must hold one or two plans, got {len(plans)}")
@@ -274,7 +284,9 @@ def build(vis, plans: list[Plan], robot, options: ViewOptions = ViewOptions(), p
             raise ValueError(f"plans[{k}] has no states to show")
         if progress:
             progress(f"drawing plan {k + 1}/{len(plans)} ({len(plan.states)} states) ...")
-        scenes.append(PlanScene(vis, plan, robot, "ab"[k], np.array([0.0, k * options.compare_offset, 0.0]), options))
+        name = None if names is None else names[k]
+        offset = np.array([0.0, k * options.compare_offset, 0.0])
+        scenes.append(PlanScene(vis, plan, robot, "ab"[k], offset, options, name))
     n_frames = (max(len(p.states) for p in plans) - 1) * options.frames_per_state
     animation = Animation(default_framerate=options.fps)
     if progress:
@@ -327,10 +339,15 @@ def build_replay(
 
 
 # -- pages and the live session ----------------------------------------------------------------
-def static_page(plans: list[Plan], robot, options: ViewOptions = ViewOptions(), progress=None) -> str:
+def static_page(plans: list[Plan], robot, options: ViewOptions = ViewOptions(), progress=None, names=None) -> str:
     """A self-contained HTML page of the plans (meshcat static page with its animation),
+    with the caption of the state on screen and a legend (:mod:`planner.view.page`),
     instrumented for :mod:`planner.browser`; drawn through a short-lived loopback server."""
-    return drawn_page(lambda vis: build(vis, plans, robot, options, progress))
+    from .page import with_caption
+
+    scenes: list[PlanScene] = []
+    page = drawn_page(lambda vis: scenes.extend(build(vis, plans, robot, options, progress, names)))
+    return with_caption(page, scenes, options.fps, options.frames_per_state)
 
 
 def drawn_page(draw) -> str:
@@ -346,11 +363,11 @@ def drawn_page(draw) -> str:
     return instrument(html)[0]
 
 
-def write_page(plans: list[Plan], robot, path, options: ViewOptions = ViewOptions(), progress=None):
+def write_page(plans: list[Plan], robot, path, options: ViewOptions = ViewOptions(), progress=None, names=None):
     """Write :func:`static_page` to ``path`` atomically; the path."""
     from equilibrium.files import write_text_atomic
 
-    return write_text_atomic(path, static_page(plans, robot, options, progress))
+    return write_text_atomic(path, static_page(plans, robot, options, progress, names))
 
 
 def serve(plans: list[Plan], robot, options: ViewOptions = ViewOptions(), progress=None, wait=None) -> str:

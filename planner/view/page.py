@@ -1,0 +1,88 @@
+"""The static review page's caption and legend: HTML beside the meshcat canvas.
+
+:func:`with_caption` adds to a static meshcat page (:func:`planner.view.scene.drawn_page`)
+a caption box that follows the animation: each plan's :meth:`StateOverlay.caption` lines
+for the state on screen (state ``i`` from animation time ``t``: ``floor(t fps / F)``, with
+``F`` frames per state), a note when a compared plan is shorter (it stays at its last
+state), and a legend of every colour and glyph. The captions are data in the page (no
+Python at view time); PNGs taken from the page show them.
+"""
+
+from __future__ import annotations
+
+import html
+import json
+
+#: (colour, what it marks) of the legend, in the order shown.
+LEGEND = (
+    ("#000000", "contact points"),
+    ("#17becf", "friction cones (linearised)"),
+    ("#1f77b4", "planned contact forces (most robust)"),
+    ("#ff7f0e", "robust support section (e_max)"),
+    ("#7f7f7f", "nominal support section"),
+    ("#2ca02c", "CoM, robust state (and its vertical)"),
+    ("#d62728", "CoM, state not robust"),
+    ("#ffd700", "the limb that moves next"),
+)
+
+_BOX = (
+    "position:absolute;left:8px;z-index:10;pointer-events:none;background:rgba(255,255,255,0.88);"
+    "font:13px/1.35 sans-serif;color:#111;padding:6px 9px;border-radius:4px;max-width:46%"
+)
+
+
+def caption_html(scenes, fps: int, frames_per_state: int) -> str:
+    """The caption and legend elements and the script that keeps the caption current."""
+    plans = []
+    for scene in scenes:
+        label = html.escape(scene.name)
+        lines = []
+        for o in scene.overlays:
+            first, *rest = (html.escape(t) for t in o.caption())
+            lines.append("<br>".join([f"<b>{first}</b>", *rest]))
+        plans.append({"label": label, "lines": lines, "robust": [bool(o.robust) for o in scene.overlays]})
+    legend = "".join(
+        f'<div><span style="display:inline-block;width:11px;height:11px;background:{c};'
+        f'margin-right:6px;vertical-align:-1px"></span>{html.escape(t)}</div>'
+        for c, t in LEGEND
+    )
+    data = json.dumps({"plans": plans, "fps": fps, "F": frames_per_state})
+    return f"""
+<div id="review-caption" style="{_BOX};top:8px"></div>
+<div id="review-legend" style="{_BOX};bottom:8px">{legend}</div>
+<script>
+(function () {{
+  const D = {data};
+  const box = document.getElementById("review-caption");
+  let shown = null;
+  function now() {{
+    const a = (window.viewer && viewer.animator) ? viewer.animator.actions : [];
+    return a.reduce((m, x) => Math.max(m, x.time), 0);
+  }}
+  function update() {{
+    const i = Math.floor(now() * D.fps / D.F + 1e-6);
+    if (i !== shown) {{
+      shown = i;
+      box.innerHTML = D.plans.map((p) => {{
+        const n = p.lines.length, j = Math.min(i, n - 1);
+        const head = i >= n ? "<i>" + p.label + " has " + n + " states: held at its last</i><br>" : "";
+        const colour = p.robust[j] ? "#2ca02c" : "#d62728";
+        const style = "border-left:4px solid " + colour + ";padding-left:6px;margin:2px 0";
+        return '<div style="' + style + '">' + head + p.lines[j] + "</div>";
+      }}).join("");
+      box.dataset.state = String(i);
+    }}
+    requestAnimationFrame(update);
+  }}
+  update();
+}})();
+</script>
+"""
+
+
+def with_caption(page: str, scenes, fps: int, frames_per_state: int) -> str:
+    """``page`` (a static meshcat page) with :func:`caption_html` before ``</body>``."""
+    at = page.rfind("</body>")
+    if at < 0:
+        raise ValueError("page is not an HTML page with a </body> tag")
+    return page[:at] + caption_html(scenes, fps, frames_per_state) + page[at:]
