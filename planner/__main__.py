@@ -98,6 +98,13 @@ def main(argv: list[str] | None = None) -> int:
     v.add_argument("--html", type=Path, default=None, help="write a self-contained page instead of serving")
     v.add_argument("--png", type=Path, default=None, help="render a picture in headless Chromium")
     v.add_argument("--state", type=at_least(0), default=0, help="state shown by --png (default 0)")
+    v.add_argument(
+        "--camera",
+        choices=("follow", "side", "front", "top"),
+        default="follow",
+        help="follow: beside the robot, the scene moving with it (default); side, front, top: the whole plan",
+    )
+    v.add_argument("--hide-robot", action="store_true", help="draw only the scenario and the overlays")
     w = sub.add_parser("sweep", help="plans over a grid: scenarios x seeds x e_max x mu x methods (resumable)")
     w.add_argument("scenarios", nargs="+", help="built-in names or scenario files")
     w.add_argument("--seeds", default="0-9", help="seeds, e.g. 0-99 or 0,3,7-9 (default 0-9)")
@@ -297,17 +304,20 @@ def _view(args, load_humanoid) -> int:
     robot = load_humanoid()
     plans = [Plan.load(p, nq=robot.model.nq, limbs=tuple(robot.limbs)) for p in paths]
     names = [Path(p).stem for p in paths]
+    options = view.ViewOptions(camera=args.camera, show_robot=not args.hide_robot)
     if len(set(names)) < len(names):  # same file name in two folders: say which is which
         names = [f"{n} ({'ab'[k]})" for k, n in enumerate(names)]
     if args.html is None and args.png is None:
-        view.serve(plans, robot, progress=_stderr)
+        view.serve(plans, robot, options, progress=_stderr)
         return 0
     if args.html is not None:
-        page = view.write_page(plans, robot, args.html, progress=_stderr, names=names)
+        page = view.write_page(plans, robot, args.html, options, progress=_stderr, names=names)
         print(f"wrote {page}")
     if args.png is not None:
         with tempfile.TemporaryDirectory() as tmp:
-            page = args.html or view.write_page(plans, robot, Path(tmp) / "review.html", progress=_stderr, names=names)
+            page = args.html or view.write_page(
+                plans, robot, Path(tmp) / "review.html", options, progress=_stderr, names=names
+            )
             png, times = browser.screenshot(page, args.png, view.state_time(args.state))
         print(f"wrote {png} (state {args.state}; " + ", ".join(f"{k} {v:.1f} s" for k, v in times.items()) + ")")
     return 0

@@ -195,6 +195,32 @@ def test_caption_follows_the_state_and_the_legend_is_there(page, plans):
         assert len(seen) == 3
 
 
+@needs_browser
+def test_camera_presets_and_a_hidden_robot_give_other_pictures(tmp_path, plans, robot):
+    """Two presets, two pictures; ``show_robot=False`` hides the robot (showing it changes the picture)."""
+    short = Plan(plans[0].status, plans[0].reason, plans[0].states[:6], plans[0].scenario, plans[0].settings, {})
+    shots = {}
+    with browser.Browser() as b:
+        for camera, show in (("follow", True), ("top", False)):
+            options = view.ViewOptions(camera=camera, show_robot=show)
+            tab = b.open(view.write_page([short], robot, tmp_path / f"{camera}.html", options))
+            b.seek(tab, view.state_time(3))
+            shots[camera] = _png(b.capture(tab))
+        b.set_visible(tab, "/plans/a/robot", True)  # the top page's robot, hidden by the option
+        shown = _png(b.capture(tab))
+    assert _changed(shots["follow"], shots["top"]) > 0.05
+    assert _changed(shots["top"], shown) > 0.005
+
+
+def test_view_options_are_checked():
+    with pytest.raises(ValueError, match="camera must be one of follow, side, front, top"):
+        view.ViewOptions(camera="drone")
+    with pytest.raises(TypeError, match="show_robot"):
+        view.ViewOptions(show_robot="no")
+    with pytest.raises(ValueError, match="point_size"):
+        view.ViewOptions(point_size=-1.0)
+
+
 def test_caption_text_is_escaped_and_needs_a_page():
     from types import SimpleNamespace
 

@@ -8,6 +8,7 @@
 
 from .overlay import DEFAULT_SECTION_METHOD, StateOverlay, state_overlay
 from .scene import (
+    CAMERAS,
     PlanScene,
     ViewOptions,
     build,
@@ -20,6 +21,7 @@ from .scene import (
 )
 
 __all__ = [
+    "CAMERAS",
     "DEFAULT_SECTION_METHOD",
     "PlanScene",
     "StateOverlay",

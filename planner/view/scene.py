@@ -40,30 +40,52 @@ CONE_COLOR = 0x17BECF
 NEXT_LIMB_COLOR = 0xFFD700
 
 
+#: Camera presets: ``follow`` (beside and above the first robot, the scene moving with it),
+#: ``top`` (straight above it, close, moving with it: the CoM against the sections), and
+#: fixed views of the whole plan from the ``side`` (-y) and the ``front`` (+x).
+CAMERAS = ("follow", "side", "front", "top")
+#: The presets whose scene moves with the first robot.
+FOLLOWING = ("follow", "top")
+
+
 @dataclass(frozen=True)
 class ViewOptions:
-    """Drawing and animation settings.
+    """Drawing and animation settings (sizes for a robot of about 1.5 m).
 
     Attributes:
         fps: animation frame rate (frames per second), default 20.
         frames_per_state: animation frames from one state to the next (interpolated), 8.
         force_scale: arrow length per newton of contact force (m/N), 0.002.
-        cone_height: height of the friction-cone pyramids (m), 0.06.
+        cone_height: height of the friction-cone pyramids (m), 0.08.
+        point_size: half size of the contact-point markers (m), 0.02.
+        force_radius: radius of the force arrows (m), 0.01.
+        com_radius: radius of the CoM sphere (m), 0.045; it is drawn on top of the robot.
         compare_offset: shift along world y of the compared plan (m), 2.5.
+        camera: one of :data:`CAMERAS`, default ``follow``.
+        show_robot: draw the robot (False: only the overlays and the scenario), True.
     """
 
     fps: int = 20
     frames_per_state: int = 8
     force_scale: float = 0.002
-    cone_height: float = 0.06
+    cone_height: float = 0.08
+    point_size: float = 0.02
+    force_radius: float = 0.01
+    com_radius: float = 0.045
     compare_offset: float = 2.5
+    camera: str = "follow"
+    show_robot: bool = True
 
     def __post_init__(self) -> None:
+        if self.camera not in CAMERAS:
+            raise ValueError(f"camera must be one of {', '.join(CAMERAS)}, got {self.camera!r}")
+        if not isinstance(self.show_robot, bool):
+            raise TypeError(f"show_robot must be a bool, got {self.show_robot!r}")
         for name in ("fps", "frames_per_state"):
             v = getattr(self, name)
             if isinstance(v, bool) or not isinstance(v, int) or v < 1:
                 raise ValueError(f"{name} must be an integer >= 1, got {v!r}")
-        for name in ("force_scale", "cone_height", "compare_offset"):
+        for name in ("force_scale", "cone_height", "point_size", "force_radius", "com_radius", "compare_offset"):
             v = getattr(self, name)
             if not isinstance(v, (int, float)) or not np.isfinite(v) or v < 0:
                 raise ValueError(f"{name} must be a finite number >= 0, got {v!r}")
@@ -85,7 +107,11 @@ def _meshcat():
     return meshcat, g, tf, Animation
 
 
-def _material(g, color: int, opacity: float = 1.0):
+def _material(g, color: int, opacity: float = 1.0, on_top: bool = False):
+    """Lambert material; ``on_top``: drawn over everything (no depth test, in the
+    transparent pass, which three.js renders after the opaque robot)."""
+    if on_top:
+        return g.MeshLambertMaterial(color=color, opacity=opacity, transparent=True, depthTest=False)
     return g.MeshLambertMaterial(color=color, opacity=opacity, transparent=opacity < 1.0)
 
 
@@ -203,17 +229,17 @@ class PlanScene:
                 dz = 0.002 if name == "robust" else 0.0
                 _polygon(g, node["region"][name]["ground"], poly, o.section_height + dz, color, opacity)
                 _polygon(g, node["region"][name]["com"], poly, float(state.com[2]) + dz, color, opacity * 0.6)
-            _points(g, node["points"], o.points, 0.014, 0x000000)
+            _points(g, node["points"], o.points, self.options.point_size, 0x000000)
             _cones(g, node["cones"], o.points, o.generators, self.options.cone_height, CONE_COLOR)
             for j, p in enumerate(o.points):
                 if o.forces is not None and np.linalg.norm(o.forces[j]) > 1e-3:
                     tip = p + self.options.force_scale * o.forces[j]
-                    _segment(g, node["forces"][str(j)], p, tip, 0.007, FORCE_COLOR)
+                    _segment(g, node["forces"][str(j)], p, tip, self.options.force_radius, FORCE_COLOR)
         color = ROBUST_COLOR if state.robust else NOT_ROBUST_COLOR
-        node["com"].set_object(g.Sphere(0.035), _material(g, color))
+        node["com"].set_object(g.Sphere(self.options.com_radius), _material(g, color, 0.95, on_top=True))
         node["com"].set_transform(self.tf.translation_matrix(state.com))
         _segment(g, node["com_line"], state.com, o.com_on_section, 0.004, color)
-        node["com_ground"].set_object(g.Sphere(0.025), _material(g, color))
+        node["com_ground"].set_object(g.Sphere(0.6 * self.options.com_radius), _material(g, color))
         node["com_ground"].set_transform(self.tf.translation_matrix(o.com_on_section))
         if next_limb is not None and next_limb in self.robot.limbs:
             M = self.robot.frame_placement(next_limb, state.q)
@@ -292,7 +318,7 @@ def build(
     if progress:
         progress(f"animating {n_frames + 1} frames ...")
     for k, scene in enumerate(scenes):
-        scene.animate(animation, n_frames, follow=k == 0)
+        scene.animate(animation, n_frames, follow=k == 0 and options.camera in FOLLOWING)
     _camera(vis, tf, scenes[0], len(plans), options)
     vis.set_animation(animation, play=False)
     vis["plans"].set_property("visible", True)
@@ -300,13 +326,36 @@ def build(
 
 
 def _camera(vis, tf, scene: PlanScene, n_plans: int, options: ViewOptions) -> None:
-    """The orbit camera looks at the origin: the first robot's root is kept there (the scene
-    follows it, see :meth:`PlanScene.animate`); the camera stands to the side (-y), above."""
-    q = scene.plan.states[0].q
-    vis["plans"].set_transform(tf.translation_matrix([-q[0], -q[1], -0.5]))
-    d = 2.6 + 0.8 * (n_plans - 1) * options.compare_offset
-    # camera node "rotated" is y-up: (a, b, c) there is (a, -c, b) in the world
-    vis["/Cameras/default/rotated/<object>"].set_property("position", [0.35 * d, 0.75 * d, 0.85 * d])
+    """Place the orbit camera, which looks at the origin.
+
+    ``follow`` and ``top``: the first robot's root is kept at the origin (the scene
+    follows it, see :meth:`PlanScene.animate`); the camera stands to the side (-y) and
+    above, or straight above. ``side`` and ``front`` centre the first plan's root path (and
+    the compared plan beside it) and look from -y or +x, far enough to see the whole path.
+    """
+    roots = np.array([s.q[:3] for s in scene.plan.states])
+    if options.camera in FOLLOWING:
+        centre = np.array([roots[0, 0], roots[0, 1], 0.5])
+        d = (2.6 if options.camera == "follow" else 1.1) + 0.8 * (n_plans - 1) * options.compare_offset
+    else:
+        lo, hi = roots.min(axis=0), roots.max(axis=0)
+        centre = np.array(
+            [0.5 * (lo[0] + hi[0]), 0.5 * (lo[1] + hi[1]) + 0.5 * (n_plans - 1) * options.compare_offset, 0.5]
+        )
+        span = max(float(hi[0] - lo[0]), float(hi[1] - lo[1]) + (n_plans - 1) * options.compare_offset, 1.0)
+        d = 0.55 * span + 1.0
+    vis["plans"].set_transform(tf.translation_matrix(-centre))
+    world = {  # camera position in the world (x forward, z up)
+        "follow": (0.35 * d, -0.85 * d, 0.75 * d),
+        "side": (0.0, -d, 0.45 * d),
+        "front": (d, 0.0, 0.45 * d),
+        "top": (0.0, -0.02 * d, 1.1 * d),
+    }[options.camera]
+    # camera node "rotated" is y-up: the world's (x, y, z) is (x, z, -y) there
+    vis["/Cameras/default/rotated/<object>"].set_property("position", [world[0], world[2], -world[1]])
+    if not options.show_robot:
+        for k in range(n_plans):
+            vis[f"plans/{'ab'[k]}/robot"].set_property("visible", False)
 
 
 def build_replay(
