@@ -105,6 +105,11 @@ def main(argv: list[str] | None = None) -> int:
         help="follow: beside the robot, the scene moving with it (default); side, front, top: the whole plan",
     )
     v.add_argument("--hide-robot", action="store_true", help="draw only the scenario and the overlays")
+    v.add_argument("--panel", type=Path, default=None, help="also write the 2-D panel of --state (PNG)")
+    r = sub.add_parser("report", help="a plan's report: contact timeline, robustness, border distance, times")
+    r.add_argument("plan", type=Path)
+    r.add_argument("--compare", type=Path, default=None, help="a second plan, side by side")
+    r.add_argument("-o", "--output", type=Path, default=Path("out/report.html"), help="page (and .png beside it)")
     w = sub.add_parser("sweep", help="plans over a grid: scenarios x seeds x e_max x mu x methods (resumable)")
     w.add_argument("scenarios", nargs="+", help="built-in names or scenario files")
     w.add_argument("--seeds", default="0-9", help="seeds, e.g. 0-99 or 0,3,7-9 (default 0-9)")
@@ -221,6 +226,16 @@ def main(argv: list[str] | None = None) -> int:
         return 0 if report.ok else 1
     if args.command == "view":
         return _view(args, load_humanoid)
+    if args.command == "report":
+        from .plan import Plan
+        from .view.report import write_report
+
+        paths = [p for p in [args.plan, args.compare] if p is not None]
+        check_output(args.output, "-o")
+        written = write_report([Plan.load(p) for p in paths], _plan_names(paths), args.output)
+        for path in written:
+            print(f"wrote {path}")
+        return 0
     if args.command == "survey":
         from .survey import KINDS, run_survey
 
@@ -286,6 +301,14 @@ def _stderr(msg: str) -> None:
     print(msg, file=sys.stderr, flush=True)
 
 
+def _plan_names(paths) -> list[str]:
+    """Labels of plan files: their names, told apart when two share one."""
+    names = [Path(p).stem for p in paths]
+    if len(set(names)) < len(names):  # same file name in two folders: say which is which
+        names = [f"{n} ({'ab'[k]})" for k, n in enumerate(names)]
+    return names
+
+
 def _view(args, load_humanoid) -> int:
     import tempfile
 
@@ -303,10 +326,12 @@ def _view(args, load_humanoid) -> int:
     _stderr("loading the robot ...")
     robot = load_humanoid()
     plans = [Plan.load(p, nq=robot.model.nq, limbs=tuple(robot.limbs)) for p in paths]
-    names = [Path(p).stem for p in paths]
+    names = _plan_names(paths)
     options = view.ViewOptions(camera=args.camera, show_robot=not args.hide_robot)
-    if len(set(names)) < len(names):  # same file name in two folders: say which is which
-        names = [f"{n} ({'ab'[k]})" for k, n in enumerate(names)]
+    if args.panel is not None:
+        from .view.panel import panel_png
+
+        print(f"wrote {panel_png(view.state_overlay(plans[0], args.state, robot.mass, names[0]), args.panel)}")
     if args.html is None and args.png is None:
         view.serve(plans, robot, options, progress=_stderr)
         return 0

@@ -10,6 +10,7 @@ import sys
 import time
 
 import pytest
+from conftest import default_sigint
 
 
 def cli(*args, cwd=None, timeout=300):
@@ -106,6 +107,7 @@ def test_ctrl_c_exits_130_with_one_line_and_no_file(tmp_path):
         stdout=subprocess.DEVNULL,
         stderr=subprocess.PIPE,
         text=True,
+        preexec_fn=default_sigint,
     )
     deadline = time.monotonic() + 120
     line = ""

@@ -70,3 +70,24 @@ def test_bad_index_and_plan(plan, robot):
         state_overlay(plan, len(plan.states), robot.mass)
     with pytest.raises(TypeError, match="planner.Plan"):
         state_overlay("plan.json", 0, robot.mass)
+
+
+def test_panel_and_report_pictures(tmp_path, plan, robot):
+    """The 2-D panel of a state and the plan report (PNG and page), for one plan and two."""
+    from planner.view.panel import panel_png
+    from planner.view.report import write_report
+
+    o = state_overlay(plan, 3, robot.mass, name="walk")
+    png = panel_png(o, tmp_path / "panel.png")
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and png.stat().st_size > 10_000
+    other = Plan(plan.status, plan.reason, plan.states[:5], plan.scenario, plan.settings, plan.stats)
+    pic, page = write_report([plan, other], ["walk", "<short>"], tmp_path / "report.html")
+    assert pic == tmp_path / "report.png" and pic.stat().st_size > 30_000
+    text = page.read_text()
+    assert "<td>walk</td>" in text and "&lt;short&gt;" in text and "report.png" in text
+    assert f"<td>{len(plan.states)}</td>" in text and "<td>5</td>" in text
+    with pytest.raises(ValueError, match="one or two"):
+        write_report([plan] * 3, ["a", "b", "c"], tmp_path / "r.html")
+    empty = Plan("failure", "no root path", (), plan.scenario, plan.settings, {})
+    with pytest.raises(ValueError, match="no states"):
+        write_report([empty], ["empty"], tmp_path / "r.html")

@@ -11,6 +11,7 @@ import sys
 import time
 
 import pytest
+from conftest import default_sigint
 
 from planner.errors import SweepError, SweepFileError
 from planner.survey import survey_row
@@ -211,7 +212,10 @@ def test_an_interrupted_sweep_resumed_gives_the_uninterrupted_table(tmp_path):
     assert whole.returncode == 0, whole.stderr
     cut = tmp_path / "cut"
     proc = subprocess.Popen(
-        [sys.executable, "-m", "planner", *args, "--out", str(cut)], stdout=subprocess.PIPE, stderr=subprocess.PIPE
+        [sys.executable, "-m", "planner", *args, "--out", str(cut)],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        preexec_fn=default_sigint,
     )
     deadline = time.monotonic() + 240
     while not list((cut / "rows").glob("*.json")) and time.monotonic() < deadline and proc.poll() is None:

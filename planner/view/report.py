@@ -1,0 +1,114 @@
+"""The plan report: a plan (or two) over its states, as one picture and a page.
+
+Per plan, against the state index: the contact timeline (which limb is on which surface,
+a bar per limb; contacts on red blocks, steeper than ``sweep.cell.RED_DEG``, marked), the
+``lp`` robustness of each state with e_max drawn, and the CoM-to-border distance; below,
+the time per key pose. For two plans the columns stand side by side. :func:`write_report`
+writes the PNG and an HTML page around it (atomic).
+"""
+
+from __future__ import annotations
+
+import html
+from pathlib import Path
+
+import numpy as np
+
+from equilibrium.files import save_figure_atomic, write_text_atomic
+
+from ..plan import Plan
+from ..sweep.figures import _pyplot
+
+
+def _red_surfaces(plan: Plan) -> set[str]:
+    """Surfaces steeper than the sweep's red-block threshold (``sweep.cell.RED_DEG``)."""
+    import scenarios
+
+    from ..sweep.cell import RED_DEG
+
+    scenario = scenarios.from_dict(plan.scenario)
+    return {s.label for s in scenario.surfaces if s.inclination_deg > RED_DEG}
+
+
+def report_figure(plans: list[Plan], names: list[str]):
+    """The report's matplotlib figure for one or two plans."""
+    if not 1 <= len(plans) <= 2:
+        raise ValueError(f"plans must hold one or two plans, got {len(plans)}")
+    plt = _pyplot()
+    fig, axes = plt.subplots(4, len(plans), figsize=(7.5 * len(plans), 11), squeeze=False)
+    for col, (plan, name) in enumerate(zip(plans, names, strict=True)):
+        if not plan.states:
+            raise ValueError(f"{name}: the plan has no states ({plan.status}: {plan.reason})")
+        red = _red_surfaces(plan)
+        e_max = float(plan.settings.get("e_max", 0.0))
+        idx = np.arange(len(plan.states))
+        limbs = sorted({limb for s in plan.states for limb in s.contacts} | {s.moving for s in plan.states if s.moving})
+        ax = axes[0, col]
+        surfaces = sorted({c.surface for s in plan.states for c in s.contacts.values()})
+        cmap = plt.get_cmap("tab20c")  # no pure red: red marks the red blocks
+        colour = {sf: cmap(k % 20) for k, sf in enumerate(surfaces)}
+        for row, limb in enumerate(limbs):
+            for i, s in enumerate(plan.states):
+                c = s.contacts.get(limb)
+                if c is None:
+                    continue
+                ax.barh(row, 1.0, left=i - 0.5, color=colour[c.surface], edgecolor="none")
+                if c.surface in red:
+                    ax.plot(i, row, "x", color="#d62728", ms=6, mew=2)
+        ax.set(yticks=range(len(limbs)), yticklabels=limbs, xlim=(-0.5, len(idx) - 0.5), xlabel="state")
+        handles = [plt.Rectangle((0, 0), 1, 1, color=colour[sf]) for sf in surfaces]
+        ax.legend(
+            handles, surfaces, fontsize=6, ncol=1 + len(surfaces) // 8, loc="center left", bbox_to_anchor=(1.0, 0.5)
+        )
+        n_red = sum(c.surface in red for s in plan.states if s.kind == "place" for c in [s.contacts.get(s.moving)] if c)
+        ax.set_title(f"{name}: {plan.status}, {len(plan.states)} states; contacts (x: on a red block, {n_red} placed)")
+        rob = np.array([s.robustness for s in plan.states], dtype=float)
+        ax = axes[1, col]
+        ok = np.array([s.robust for s in plan.states])
+        ax.plot(idx, rob, "-", color="#555555", lw=0.8)
+        ax.plot(idx[ok], rob[ok], "o", color="#2ca02c", ms=4, label="robust")
+        ax.plot(idx[~ok], rob[~ok], "o", color="#d62728", ms=4, label="not robust")
+        ax.axhline(e_max, color="#ff7f0e", ls="--", label=f"e_max {e_max:g} N")
+        ax.set(ylabel="robustness (N)", xlabel="state", title=f"lp robustness: min {np.min(rob):.2f} N")
+        ax.legend(fontsize=7)
+        ax.grid(True, alpha=0.3)
+        border = np.array([s.border_distance for s in plan.states], dtype=float)
+        ax = axes[2, col]
+        ax.plot(idx, 100 * border, "o-", ms=3, color="#1f77b4")
+        ax.axhline(0.0, color="k", lw=0.8)
+        ax.set(ylabel="CoM to border (cm)", xlabel="state", title="CoM to the robust section's border")
+        ax.grid(True, alpha=0.3)
+        ax = axes[3, col]
+        times = list(plan.stats.get("key_pose_seconds", []))
+        ax.bar(range(1, len(times) + 1), times, color="#7f7f7f")
+        total = plan.stats.get("seconds")
+        ax.set(
+            xlabel="key pose",
+            ylabel="seconds",
+            title=f"time per key pose (plan {total:.1f} s)" if total else "time per key pose",
+        )
+        ax.grid(True, axis="y", alpha=0.3)
+    fig.tight_layout()
+    return fig
+
+
+def write_report(plans: list[Plan], names: list[str], out) -> tuple[Path, Path]:
+    """Write ``<out>.png`` and ``<out>.html`` (``out`` with or without its suffix); both paths."""
+    out = Path(out)
+    base = out.with_suffix("") if out.suffix in (".html", ".png") else out
+    png = save_figure_atomic(report_figure(plans, names), base.with_suffix(".png"))
+    rows = "".join(
+        f"<tr><td>{html.escape(n)}</td><td>{html.escape(p.status)}</td><td>{len(p.states)}</td>"
+        f"<td>{min((s.robustness for s in p.states), default=float('nan')):.2f}</td>"
+        f"<td>{sum(not s.robust for s in p.states)}</td>"
+        f"<td>{html.escape(str(p.settings.get('method')))}</td><td>{p.settings.get('e_max')}</td></tr>"
+        for p, n in zip(plans, names, strict=True)
+    )
+    page = (
+        "<!doctype html><meta charset='utf-8'><title>plan report</title>"
+        "<body style='font:14px sans-serif'><h2>Plan report</h2><table border=1 cellpadding=4>"
+        "<tr><th>plan</th><th>status</th><th>states</th><th>min robustness (N)</th><th>states not robust</th>"
+        f"<th>method</th><th>e_max (N)</th></tr>{rows}</table>"
+        f"<p><img src='{html.escape(png.name)}' style='max-width:100%'></p></body>"
+    )
+    return png, write_text_atomic(base.with_suffix(".html"), page)
