@@ -169,28 +169,20 @@ def test_what_a_person_sees(page, plans):
         # seeking the animation to another state gives another picture
         b.seek(tab, view.state_time(20))
         assert _changed(shot, _png(b.capture(tab))) > 0.01
-
-
-@needs_browser
-def test_caption_follows_the_state_and_the_legend_is_there(page, plans):
-    """The caption box names the state on screen, its kind, moving limb, contacts and
-    robustness against e_max, and changes with the animation; the legend lists every colour."""
-    plan = plans[0]
-    with browser.Browser() as b:
-        tab = b.open(page)
+        # the caption names the state on screen, its kind, moving limb, contacts and robustness
+        # against e_max, and follows the animation; the legend lists every colour
         legend = tab.inner_text("#review-legend")
         for what in ("contact points", "friction cones", "forces", "robust support section", "nominal", "moves next"):
             assert what in legend
-        seen = set()
-        for i in (0, 7, len(plan.states) - 1):
+        plan, seen = plans[0], set()
+        for i in (0, 7, len(plans[0].states) - 1):
             b.seek(tab, view.state_time(i))
             text = tab.inner_text("#review-caption")
-            state = plan.states[i]
+            s = plan.states[i]
             assert tab.get_attribute("#review-caption", "data-state") == str(i)
-            assert f"state {i + 1} / {len(plan.states)} ({state.kind}" in text
-            assert f"robustness {state.robustness:.2f} N against e_max 12 N" in text
-            for limb, contact in state.contacts.items():
-                assert f"{limb} on {contact.surface}" in text
+            assert f"state {i + 1} / {len(plan.states)} ({s.kind}" in text
+            assert f"robustness {s.robustness:.2f} N against e_max 12 N" in text
+            assert all(f"{limb} on {c.surface}" in text for limb, c in s.contacts.items())
             seen.add(text)
         assert len(seen) == 3
 
