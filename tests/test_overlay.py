@@ -91,3 +91,20 @@ def test_panel_and_report_pictures(tmp_path, plan, robot):
     empty = Plan("failure", "no root path", (), plan.scenario, plan.settings, {})
     with pytest.raises(ValueError, match="no states"):
         write_report([empty], ["empty"], tmp_path / "r.html")
+
+
+def test_panel_svg_draws_the_state_to_scale(plan, robot):
+    """The page's panel: both sections, every contact point, the CoM coloured by the verdict."""
+    from planner.view.page import PANEL_PX, panel_svg
+
+    o = state_overlay(plan, 3, robot.mass)
+    svg = panel_svg(o)
+    assert svg.startswith("<svg") and f'width="{PANEL_PX}"' in svg
+    assert svg.count("<polygon") == 2 and svg.count("<rect") == len(o.points)
+    assert ('fill="#2ca02c"' in svg) == o.robust and "10 cm" in svg
+    # every coordinate inside the picture
+    import re
+
+    values = [float(v) for v in re.findall(r'(?:cx|cy|x|y)="(-?[0-9.]+)"', svg)]
+    values += [float(v) for pair in re.findall(r'points="([^"]+)"', svg) for xy in pair.split() for v in xy.split(",")]
+    assert values and min(values) >= -5 and max(values) <= PANEL_PX + 5

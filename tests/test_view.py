@@ -185,6 +185,7 @@ def test_what_a_person_sees(page, plans):
             assert all(f"{limb} on {c.surface}" in text for limb, c in s.contacts.items())
             seen.add(text)
         assert len(seen) == 3
+        assert tab.locator("#review-caption svg.review-panel polygon").count() == 2  # both sections, to scale
 
 
 @needs_browser
@@ -218,7 +219,9 @@ def test_caption_text_is_escaped_and_needs_a_page():
 
     from planner.view.page import with_caption
 
-    overlay = SimpleNamespace(caption=lambda: ["<script>alert(1)</script>: state 1 / 1", "x & y"], robust=True)
+    overlay = SimpleNamespace(
+        caption=lambda: ["<script>alert(1)</script>: state 1 / 1", "x & y"], robust=True, points=np.zeros((0, 3))
+    )
     scene = SimpleNamespace(name="<b>a</b>", overlays=[overlay])
     out = with_caption("<html><body>meshcat</body></html>", [scene], 20, 8)
     assert "<script>alert(1)</script>" not in out and "&lt;script&gt;alert(1)&lt;/script&gt;" in out

@@ -2,7 +2,8 @@
 
 :func:`with_caption` adds to a static meshcat page (:func:`planner.view.scene.drawn_page`)
 a caption box that follows the animation: each plan's :meth:`StateOverlay.caption` lines
-for the state on screen (state ``i`` from animation time ``t``: ``floor(t fps / F)``, with
+and its 2-D panel (:func:`panel_svg`: sections, contact points and CoM to scale) for the
+state on screen (state ``i`` from animation time ``t``: ``floor(t fps / F)``, with
 ``F`` frames per state), a note when a compared plan is shorter (it stays at its last
 state), and a legend of every colour and glyph. The captions are data in the page (no
 Python at view time); PNGs taken from the page show them.
@@ -12,6 +13,8 @@ from __future__ import annotations
 
 import html
 import json
+
+import numpy as np
 
 #: (colour, what it marks) of the legend, in the order shown.
 LEGEND = (
@@ -31,6 +34,46 @@ _BOX = (
 )
 
 
+#: Side (px) of the 2-D panel drawn under each caption.
+PANEL_PX = 200
+
+
+def panel_svg(o, size: int = PANEL_PX) -> str:
+    """The state's 2-D panel as inline SVG: to scale, world x right and y up, the nominal
+    (grey) and robust (orange) sections, the contact points, the CoM's projection and a
+    10 cm scale bar. Empty for a state without contacts."""
+    if not len(o.points):
+        return ""
+    parts = [p for p in (o.nominal_section, o.points[:, :2], o.com[None, :2]) if len(p)]
+    pts = np.vstack(parts)
+    lo, hi = pts.min(axis=0), pts.max(axis=0)
+    span = max(float(np.max(hi - lo)), 0.05) * 1.15
+    centre = 0.5 * (lo + hi)
+    scale = size / span
+
+    def xy(p) -> tuple[float, float]:
+        return size / 2 + scale * (p[0] - centre[0]), size / 2 - scale * (p[1] - centre[1])
+
+    def polygon(poly, colour: str, opacity: float) -> str:
+        if len(poly) < 3:
+            return ""
+        coords = " ".join(f"{x:.1f},{y:.1f}" for x, y in map(xy, poly))
+        return f'<polygon points="{coords}" fill="{colour}" fill-opacity="{opacity}" stroke="{colour}"/>'
+
+    body = [polygon(o.nominal_section, "#7f7f7f", 0.35), polygon(o.robust_section, "#ff7f0e", 0.55)]
+    body += [f'<rect x="{x - 2:.1f}" y="{y - 2:.1f}" width="4" height="4" fill="#000"/>' for x, y in map(xy, o.points)]
+    cx, cy = xy(o.com)
+    colour = "#2ca02c" if o.robust else "#d62728"
+    body.append(f'<circle cx="{cx:.1f}" cy="{cy:.1f}" r="5" fill="{colour}" stroke="#000"/>')
+    bar = 0.1 * scale
+    body.append(f'<line x1="6" y1="{size - 6}" x2="{6 + bar:.1f}" y2="{size - 6}" stroke="#000" stroke-width="2"/>')
+    body.append(f'<text x="8" y="{size - 10}" font-size="10">10 cm</text>')
+    return (
+        f'<svg class="review-panel" width="{size}" height="{size}" viewBox="0 0 {size} {size}" '
+        f'style="background:#fff;border:1px solid #ccc;margin-top:4px">{"".join(body)}</svg>'
+    )
+
+
 def caption_html(scenes, fps: int, frames_per_state: int) -> str:
     """The caption and legend elements and the script that keeps the caption current."""
     plans = []
@@ -39,7 +82,7 @@ def caption_html(scenes, fps: int, frames_per_state: int) -> str:
         lines = []
         for o in scene.overlays:
             first, *rest = (html.escape(t) for t in o.caption())
-            lines.append("<br>".join([f"<b>{first}</b>", *rest]))
+            lines.append("<br>".join([f"<b>{first}</b>", *rest]) + "<br>" + panel_svg(o))
         plans.append({"label": label, "lines": lines, "robust": [bool(o.robust) for o in scene.overlays]})
     legend = "".join(
         f'<div><span style="display:inline-block;width:11px;height:11px;background:{c};'
