@@ -165,26 +165,38 @@ def certify(V, T, basis, w, signs, tolerance):
                 r += V[i, c] * x[c]
             worst = max(worst, abs(r))
         return 1 if worst <= CERTIFICATE_TOLERANCE else -1
+    return 0 if farkas(V, T, rows, w, signs) else -1
+
+
+def farkas(A, T, cost_row, b, signs):
+    """Does the phase-1 tableau ``T`` prove ``A x = b, x >= 0`` infeasible, on the data?
+
+    The duals of the phase-1 cost row ``cost_row`` give ``y_i = s_i (1 + T[cost_row, n+i])``
+    (``s_i`` the row signs that made ``b >= 0``), normalised to ``max |y_i| = 1``; they
+    certify infeasibility when ``A^T y <= CERTIFICATE_TOLERANCE`` and
+    ``y . b > FARKAS_MARGIN`` (a plane separating ``b`` from the cone of ``A``'s columns).
+    """
+    rows, n = A.shape
     y = np.empty(rows)
     size = 0.0
     for i in range(rows):
-        y[i] = signs[i] * (1.0 + T[rows, n + i])
+        y[i] = signs[i] * (1.0 + T[cost_row, n + i])
         size = max(size, abs(y[i]))
     if size == 0.0:
-        return -1
+        return False
     gap = 0.0
     for i in range(rows):
         y[i] /= size
-        gap += y[i] * w[i]
+        gap += y[i] * b[i]
     if gap <= FARKAS_MARGIN:
-        return -1
+        return False
     for c in range(n):
         d = 0.0
         for i in range(rows):
-            d += y[i] * V[i, c]
+            d += y[i] * A[i, c]
         if d > CERTIFICATE_TOLERANCE:
-            return -1
-    return 0
+            return False
+    return True
 
 
 def feasible(V, coms, origin, shift, tolerance, max_pivots):
@@ -245,7 +257,7 @@ def minimise(A, b, c, tolerance, max_pivots):
     ``y = B^-T c_B`` must satisfy ``c - A^T y >= -CERTIFICATE_TOLERANCE`` (a bound
     ``low = y . b``, exact when the reduced costs are, and below the optimum by at most
     the tolerance times the size of ``x`` otherwise), and ``up - low`` must be at most
-    ``tolerance``. Infeasibility needs a Farkas plane, as in :func:`certify`.
+    ``tolerance``. Infeasibility needs a Farkas plane (:func:`farkas`).
 
     Returns ``(status, x, low, up)``: ``LP_OPTIMAL``; ``LP_INFEASIBLE``;
     ``LP_UNDECIDED`` when the LP looks unbounded (a ray is not certified here), the
@@ -273,26 +285,9 @@ def minimise(A, b, c, tolerance, max_pivots):
     if maximise(T, basis, rows, rows + 1, n, max_pivots) < 0:
         return LP_UNDECIDED, x, -np.inf, np.inf
     if T[rows + 1, rhs] > FARKAS_MARGIN:
-        y = np.empty(rows)
-        size = 0.0
-        for i in range(rows):
-            y[i] = signs[i] * (1.0 + T[rows + 1, n + i])
-            size = max(size, abs(y[i]))
-        if size == 0.0:
-            return LP_UNDECIDED, x, -np.inf, np.inf
-        gap = 0.0
-        for i in range(rows):
-            y[i] /= size
-            gap += y[i] * b[i]
-        if gap <= FARKAS_MARGIN:
-            return LP_UNDECIDED, x, -np.inf, np.inf
-        for j in range(n):
-            d = 0.0
-            for i in range(rows):
-                d += y[i] * A[i, j]
-            if d > CERTIFICATE_TOLERANCE:
-                return LP_UNDECIDED, x, -np.inf, np.inf
-        return LP_INFEASIBLE, x, np.inf, np.inf
+        if farkas(A, T, rows + 1, b, signs):
+            return LP_INFEASIBLE, x, np.inf, np.inf
+        return LP_UNDECIDED, x, -np.inf, np.inf
     drive_out(T, basis, rows, n)
     if maximise(T, basis, rows, rows, n, max_pivots) < 0:  # unbounded or the pivot limit
         return LP_UNDECIDED, x, -np.inf, np.inf
@@ -338,7 +333,7 @@ def minimise(A, b, c, tolerance, max_pivots):
     return LP_OPTIMAL, x, low, up
 
 
-KERNELS = ("pivot", "ratio_row", "maximise", "drive_out", "certify", "feasible", "minimise")
+KERNELS = ("pivot", "ratio_row", "maximise", "drive_out", "farkas", "certify", "feasible", "minimise")
 
 
 @functools.lru_cache(maxsize=1)

@@ -72,14 +72,20 @@ def lp_robustness(problem, com: np.ndarray) -> float:
     return _highs_robustness(problem, w)
 
 
-def _highs_robustness(problem, w: np.ndarray) -> float:
-    """The robustness LP by HiGHS (the compiled one could not certify its answer)."""
+def _highs_max_e(problem, w: np.ndarray, cap: float | None) -> tuple[str, np.ndarray | None]:
+    """HiGHS on ``max e`` s.t. ``V_w beta + e u / (m g) = w``, ``beta >= 0``, ``e <= cap`` (N);
+    returns the status and ``(beta, e)``."""
     n = problem.V_w.shape[1]
     A_eq = np.hstack([problem.V_w, problem.unit_shift_wrench[:, None] / problem.weight])
     cost = np.zeros(n + 1)
     cost[-1] = -1.0
-    bounds = [(0, None)] * n + [(None, None)]
-    status, x, _ = solve_lp(cost, A_eq=A_eq, b_eq=w, bounds=bounds)
+    status, x, _ = solve_lp(cost, A_eq=A_eq, b_eq=w, bounds=[(0, None)] * n + [(None, cap)])
+    return status, x
+
+
+def _highs_robustness(problem, w: np.ndarray) -> float:
+    """The robustness LP by HiGHS (the compiled one could not certify its answer)."""
+    status, x = _highs_max_e(problem, w, None)
     if status == OPTIMAL:
         return float(x[-1])
     return float("inf") if status == UNBOUNDED else float("-inf")
@@ -101,11 +107,7 @@ def most_robust_forces(problem, com, cap: float | None = None) -> tuple[float, n
     c = float_array("com", com, 1, 3)
     cap = problem.weight if cap is None else float(cap)
     w = problem.wrench(problem.relative_xy(c[None]), e_max=0.0)[0]
-    n = problem.V_w.shape[1]
-    A_eq = np.hstack([problem.V_w, problem.unit_shift_wrench[:, None] / problem.weight])
-    cost = np.zeros(n + 1)
-    cost[-1] = -1.0
-    status, x, _ = solve_lp(cost, A_eq=A_eq, b_eq=w, bounds=[(0, None)] * n + [(None, cap)])
+    status, x = _highs_max_e(problem, w, cap)
     if status != OPTIMAL:
         return None
     e = float(x[-1])

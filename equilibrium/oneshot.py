@@ -26,6 +26,7 @@ from . import _simplex
 from ._jit import jit
 from ._simplex import feasible
 from ._validate import float_array, positive_float, readonly
+from .base import _MAX_PIVOTS  # lp's pivot limit of one phase-1 solve (beyond it: the object path)
 from .contacts import ContactSet, frame_error, frames
 from .contacts import _kernels as _contact_kernels
 from .problem import FEASIBILITY_TOLERANCE, GRAVITY, _cone_constants, check_generators, check_gravity, span
@@ -33,8 +34,6 @@ from .problem import _kernels as _problem_kernels
 
 #: Status of a CoM that is not finite (the contacts' statuses are those of ``contacts``).
 _BAD_COM = 6
-#: Pivot limit of one phase-1 solve, as in ``lp`` (beyond it: NNLS on the object path).
-_MAX_PIVOTS = 500
 
 
 def decide(points, normals, tangents, given, mu_values, mu0, cone, coms, shift_scale, max_pivots):

@@ -281,9 +281,8 @@ def signed_distance(vertices: np.ndarray, points: np.ndarray) -> np.ndarray:
     distance, >= 0. An empty set gives +inf. Edges shorter than ``EDGE_TOLERANCE`` are
     merged first. Compiled (:func:`distances`).
     """
-    v = np.ascontiguousarray(np.asarray(vertices, dtype=float).reshape(-1, 2))
-    p = np.ascontiguousarray(np.atleast_2d(np.asarray(points, dtype=float))[..., :2].reshape(-1, 2))
-    return compiled().distances(v, p, float(EDGE_TOLERANCE))
+    xy = np.atleast_2d(np.asarray(points, dtype=float))[..., :2]
+    return compiled().distances(_polygon(vertices), _polygon(xy), float(EDGE_TOLERANCE))
 
 
 def centroid(vertices: np.ndarray) -> np.ndarray:
