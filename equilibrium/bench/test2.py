@@ -375,32 +375,38 @@ def markdown(result: dict, summary: dict) -> str:
             row = [f"**{_ms(med[m])}**" if m == best else _ms(med[m]) for m in methods]
             out.append(f"| {group.replace('/', ' / ')} | {k} | " + " | ".join(row) + " |")
     if "agreement" in summary:
-        out += ["", "| group | " + " | ".join(f"k = {k}" for k in TABLE_K) + " |", "|---|" + "---|" * len(TABLE_K)]
-        for group in groups:
-            row = []
-            for k in TABLE_K:
-                c = cells[f"{group}@{k}"]
-                row.append(f"{c['ratio']:.1f}x ({c['fastest_library']} / {c['fastest_ours']})")
-            out.append(f"| {group.replace('/', ' / ')} | " + " | ".join(row) + " |")
+
+        def ratio(g: str, k: int) -> str:
+            c = cells[f"{g}@{k}"]
+            return f"{c['ratio']:.1f}x ({c['fastest_library']} / {c['fastest_ours']})"
+
+        out += _group_table(groups, ratio)
     if "ip_vs_ipr" in summary:
-        out += ["", "| group | " + " | ".join(f"k = {k}" for k in TABLE_K) + " |", "|---|" + "---|" * len(TABLE_K)]
-        for group in groups:
-            row = []
-            for k in TABLE_K:
-                c = summary["ip_vs_ipr"][f"{group}@{k}"]
-                row.append(
-                    f"{c['time_ratio']:.2f}x / {c['lp_time_ratio']:.2f}x "
-                    f"({c['ip_us_per_lp']:.0f} / {c['ipr_us_per_lp']:.0f} µs per LP)"
-                )
-            out.append(f"| {group.replace('/', ' / ')} | " + " | ".join(row) + " |")
-    out += ["", "| group | " + " | ".join(f"k = {k}" for k in TABLE_K) + " |", "|---|" + "---|" * len(TABLE_K)]
-    for group in groups:
-        row = []
-        for k in TABLE_K:
-            c = summary["lp_counts"][f"{group}@{k}"]
-            row.append(f"{c['ip']:.1f} / {c['ipr']:.1f} ({c['ratio']:.2f}x)")
-        out.append(f"| {group.replace('/', ' / ')} | " + " | ".join(row) + " |")
+
+        def versus(g: str, k: int) -> str:
+            c = summary["ip_vs_ipr"][f"{g}@{k}"]
+            return (
+                f"{c['time_ratio']:.2f}x / {c['lp_time_ratio']:.2f}x "
+                f"({c['ip_us_per_lp']:.0f} / {c['ipr_us_per_lp']:.0f} µs per LP)"
+            )
+
+        out += _group_table(groups, versus)
+
+    def counts(g: str, k: int) -> str:
+        c = summary["lp_counts"][f"{g}@{k}"]
+        return f"{c['ip']:.1f} / {c['ipr']:.1f} ({c['ratio']:.2f}x)"
+
+    out += _group_table(groups, counts)
     return "\n".join(out) + "\n"
+
+
+def _group_table(groups, cell) -> list[str]:
+    """A blank line, then a Markdown table: a row per group, a column per k of ``TABLE_K``,
+    ``cell(group, k)`` in each."""
+    out = ["", "| group | " + " | ".join(f"k = {k}" for k in TABLE_K) + " |", "|---|" + "---|" * len(TABLE_K)]
+    for g in groups:
+        out.append(f"| {g.replace('/', ' / ')} | " + " | ".join(cell(g, k) for k in TABLE_K) + " |")
+    return out
 
 
 def _ms(seconds: float) -> str:
