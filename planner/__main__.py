@@ -13,6 +13,7 @@ from equilibrium.errors import UsageError
 from scenarios.model import HAND_POLICIES
 
 from .sweep.grid import OWN
+from .view.scene import CAMERAS
 
 
 def _summary(plan, scenario, robot) -> str:
@@ -100,7 +101,7 @@ def main(argv: list[str] | None = None) -> int:
     v.add_argument("--state", type=at_least(0), default=0, help="state shown by --png (default 0)")
     v.add_argument(
         "--camera",
-        choices=("follow", "side", "front", "top"),
+        choices=CAMERAS,
         default="follow",
         help="follow: beside the robot, the scene moving with it (default); side, front, top: the whole plan",
     )

@@ -98,27 +98,26 @@ def state_overlay(plan: Plan, index: int, mass: float, name: str = "plan") -> St
     e_max = float(plan.settings.get("e_max", 0.0))
     contacts = tuple((limb, c.surface, len(c.points)) for limb, c in sorted(state.contacts.items()))
     com = np.asarray(state.com, dtype=float)
-    empty3, empty2 = np.zeros((0, 3)), np.zeros((0, 2))
-    if not state.contacts:
-        height = float(com[2]) - 1.0
-        return StateOverlay(
-            name, index, len(plan.states), state.kind, state.moving, nxt, contacts, method, method, e_max,
-            float(state.robustness), float(state.border_distance), bool(state.robust), empty3,
-            np.zeros((0, generators, 3)), None, empty2, empty2, height, com, np.array([*com[:2], height]),
-        )  # fmt: skip
-    cs = contact_set(state.contacts)
-    section_method = method if method in eq.available_methods(supports="support_polygon") else DEFAULT_SECTION_METHOD
-    robust = _section(section_method, cs, mass, generators, e_max)
-    nominal = _section(section_method, cs, mass, generators, 0.0)
-    if robust is None or nominal is None:  # the plan's method refuses this set (qf: not quasi-flat)
-        section_method = DEFAULT_SECTION_METHOD
+    empty2 = np.zeros((0, 2))
+    section_method, robust, nominal, forces = method, empty2, empty2, None
+    if state.contacts:
+        cs = contact_set(state.contacts)
+        points, gens = cs.points, eq.cone_generators(cs, generators)
+        height = float(points[:, 2].max()) + SECTION_LIFT
+        if method not in eq.available_methods(supports="support_polygon"):
+            section_method = DEFAULT_SECTION_METHOD
         robust = _section(section_method, cs, mass, generators, e_max)
         nominal = _section(section_method, cs, mass, generators, 0.0)
-    robust = empty2 if robust is None else robust
-    nominal = empty2 if nominal is None else nominal
-    problem = eq.EquilibriumProblem(cs, mass=mass, generators=generators)
-    best = eq.most_robust_forces(problem, com)
-    height = float(cs.points[:, 2].max()) + SECTION_LIFT
+        if robust is None or nominal is None:  # the plan's method refuses this set (qf: not quasi-flat)
+            section_method = DEFAULT_SECTION_METHOD
+            robust = _section(section_method, cs, mass, generators, e_max)
+            nominal = _section(section_method, cs, mass, generators, 0.0)
+        robust = empty2 if robust is None else robust
+        nominal = empty2 if nominal is None else nominal
+        best = eq.most_robust_forces(eq.EquilibriumProblem(cs, mass=mass, generators=generators), com)
+        forces = None if best is None else best[1]
+    else:  # no contacts: nothing to draw but the CoM
+        points, gens, height = np.zeros((0, 3)), np.zeros((0, generators, 3)), float(com[2]) - 1.0
     return StateOverlay(
         plan_name=name,
         index=index,
@@ -133,9 +132,9 @@ def state_overlay(plan: Plan, index: int, mass: float, name: str = "plan") -> St
         robustness=float(state.robustness),
         border_distance=float(state.border_distance),
         robust=bool(state.robust),
-        points=cs.points,
-        generators=eq.cone_generators(cs, generators),
-        forces=None if best is None else best[1],
+        points=points,
+        generators=gens,
+        forces=forces,
         robust_section=robust,
         nominal_section=nominal,
         section_height=height,

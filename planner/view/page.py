@@ -16,16 +16,14 @@ import json
 
 import numpy as np
 
-#: (colour, what it marks) of the legend, in the order shown.
-LEGEND = (
-    ("#000000", "contact points"),
-    ("#17becf", "friction cones (linearised)"),
-    ("#1f77b4", "planned contact forces (most robust)"),
-    ("#ff7f0e", "robust support section (e_max)"),
-    ("#7f7f7f", "nominal support section"),
-    ("#2ca02c", "CoM, robust state (and its vertical)"),
-    ("#d62728", "CoM, state not robust"),
-    ("#ffd700", "the limb that moves next"),
+from .palette import (
+    LEGEND,
+    NOMINAL_REGION_COLOR,
+    NOT_ROBUST_COLOR,
+    ROBUST_COLOR,
+    ROBUST_REGION_COLOR,
+    css,
+    verdict_color,
 )
 
 _BOX = (
@@ -60,10 +58,13 @@ def panel_svg(o, size: int = PANEL_PX) -> str:
         coords = " ".join(f"{x:.1f},{y:.1f}" for x, y in map(xy, poly))
         return f'<polygon points="{coords}" fill="{colour}" fill-opacity="{opacity}" stroke="{colour}"/>'
 
-    body = [polygon(o.nominal_section, "#7f7f7f", 0.35), polygon(o.robust_section, "#ff7f0e", 0.55)]
+    body = [
+        polygon(o.nominal_section, css(NOMINAL_REGION_COLOR), 0.35),
+        polygon(o.robust_section, css(ROBUST_REGION_COLOR), 0.55),
+    ]
     body += [f'<rect x="{x - 2:.1f}" y="{y - 2:.1f}" width="4" height="4" fill="#000"/>' for x, y in map(xy, o.points)]
     cx, cy = xy(o.com)
-    colour = "#2ca02c" if o.robust else "#d62728"
+    colour = css(verdict_color(o.robust))
     body.append(f'<circle cx="{cx:.1f}" cy="{cy:.1f}" r="5" fill="{colour}" stroke="#000"/>')
     bar = 0.1 * scale
     body.append(f'<line x1="6" y1="{size - 6}" x2="{6 + bar:.1f}" y2="{size - 6}" stroke="#000" stroke-width="2"/>')
@@ -85,11 +86,12 @@ def caption_html(scenes, fps: int, frames_per_state: int) -> str:
             lines.append("<br>".join([f"<b>{first}</b>", *rest]) + "<br>" + panel_svg(o))
         plans.append({"label": label, "lines": lines, "robust": [bool(o.robust) for o in scene.overlays]})
     legend = "".join(
-        f'<div><span style="display:inline-block;width:11px;height:11px;background:{c};'
+        f'<div><span style="display:inline-block;width:11px;height:11px;background:{css(c)};'
         f'margin-right:6px;vertical-align:-1px"></span>{html.escape(t)}</div>'
         for c, t in LEGEND
     )
-    data = json.dumps({"plans": plans, "fps": fps, "F": frames_per_state})
+    colours = {"robust": css(ROBUST_COLOR), "not": css(NOT_ROBUST_COLOR)}
+    data = json.dumps({"plans": plans, "fps": fps, "F": frames_per_state, "colours": colours})
     return f"""
 <div id="review-caption" style="{_BOX};top:8px"></div>
 <div id="review-legend" style="{_BOX};bottom:8px">{legend}</div>
@@ -109,7 +111,7 @@ def caption_html(scenes, fps: int, frames_per_state: int) -> str:
       box.innerHTML = D.plans.map((p) => {{
         const n = p.lines.length, j = Math.min(i, n - 1);
         const head = i >= n ? "<i>" + p.label + " has " + n + " states: held at its last</i><br>" : "";
-        const colour = p.robust[j] ? "#2ca02c" : "#d62728";
+        const colour = p.robust[j] ? D.colours.robust : D.colours.not;
         const style = "border-left:4px solid " + colour + ";padding-left:6px;margin:2px 0";
         return '<div style="' + style + '">' + head + p.lines[j] + "</div>";
       }}).join("");

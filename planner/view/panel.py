@@ -16,9 +16,7 @@ from equilibrium.files import save_figure_atomic
 
 from ..sweep.figures import _pyplot
 from .overlay import StateOverlay
-from .page import LEGEND
-
-_COLOURS = dict((what, colour) for colour, what in LEGEND)
+from .palette import NOMINAL_REGION_COLOR, POINT_COLOR, ROBUST_REGION_COLOR, css, verdict_color
 
 
 def draw_panel(ax, o: StateOverlay) -> None:
@@ -26,16 +24,16 @@ def draw_panel(ax, o: StateOverlay) -> None:
     from matplotlib.patches import Polygon
 
     for poly, colour, label in (
-        (o.nominal_section, _COLOURS["nominal support section"], "nominal section"),
-        (o.robust_section, _COLOURS["robust support section (e_max)"], f"robust section (e_max {o.e_max:g} N)"),
+        (o.nominal_section, css(NOMINAL_REGION_COLOR), "nominal section"),
+        (o.robust_section, css(ROBUST_REGION_COLOR), f"robust section (e_max {o.e_max:g} N)"),
     ):
         if len(poly) >= 3:
             ax.add_patch(Polygon(poly, closed=True, facecolor=colour, edgecolor=colour, alpha=0.45, label=label))
         elif len(poly):
             ax.plot(poly[:, 0], poly[:, 1], "-o", color=colour, label=label)
     if len(o.points):
-        ax.plot(o.points[:, 0], o.points[:, 1], "ks", ms=3, label="contact points")
-    colour = _COLOURS["CoM, robust state (and its vertical)"] if o.robust else _COLOURS["CoM, state not robust"]
+        ax.plot(o.points[:, 0], o.points[:, 1], "s", color=css(POINT_COLOR), ms=3, label="contact points")
+    colour = css(verdict_color(o.robust))
     ax.plot(*o.com[:2], "o", color=colour, ms=9, mec="k", label="CoM (projection)")
     ax.set_aspect("equal")
     pts = np.vstack([p for p in (o.nominal_section, o.points[:, :2], o.com[None, :2]) if len(p)])

@@ -18,6 +18,7 @@ from equilibrium.files import save_figure_atomic, write_text_atomic
 
 from ..plan import Plan
 from ..sweep.figures import _pyplot
+from .palette import NOT_ROBUST_COLOR, ROBUST_COLOR, ROBUST_REGION_COLOR, css
 
 
 def _red_surfaces(plan: Plan) -> set[str]:
@@ -54,7 +55,7 @@ def report_figure(plans: list[Plan], names: list[str]):
                     continue
                 ax.barh(row, 1.0, left=i - 0.5, color=colour[c.surface], edgecolor="none")
                 if c.surface in red:
-                    ax.plot(i, row, "x", color="#d62728", ms=6, mew=2)
+                    ax.plot(i, row, "x", color=css(NOT_ROBUST_COLOR), ms=6, mew=2)
         ax.set(yticks=range(len(limbs)), yticklabels=limbs, xlim=(-0.5, len(idx) - 0.5), xlabel="state")
         handles = [plt.Rectangle((0, 0), 1, 1, color=colour[sf]) for sf in surfaces]
         ax.legend(
@@ -66,9 +67,9 @@ def report_figure(plans: list[Plan], names: list[str]):
         ax = axes[1, col]
         ok = np.array([s.robust for s in plan.states])
         ax.plot(idx, rob, "-", color="#555555", lw=0.8)
-        ax.plot(idx[ok], rob[ok], "o", color="#2ca02c", ms=4, label="robust")
-        ax.plot(idx[~ok], rob[~ok], "o", color="#d62728", ms=4, label="not robust")
-        ax.axhline(e_max, color="#ff7f0e", ls="--", label=f"e_max {e_max:g} N")
+        ax.plot(idx[ok], rob[ok], "o", color=css(ROBUST_COLOR), ms=4, label="robust")
+        ax.plot(idx[~ok], rob[~ok], "o", color=css(NOT_ROBUST_COLOR), ms=4, label="not robust")
+        ax.axhline(e_max, color=css(ROBUST_REGION_COLOR), ls="--", label=f"e_max {e_max:g} N")
         ax.set(ylabel="robustness (N)", xlabel="state", title=f"lp robustness: min {np.min(rob):.2f} N")
         ax.legend(fontsize=7)
         ax.grid(True, alpha=0.3)

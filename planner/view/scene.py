@@ -30,15 +30,15 @@ import numpy as np
 
 from ..plan import Plan, State
 from .overlay import state_overlay
-
-ROBUST_COLOR = 0x2CA02C
-NOT_ROBUST_COLOR = 0xD62728
-ROBUST_REGION_COLOR = 0xFF7F0E
-NOMINAL_REGION_COLOR = 0x7F7F7F
-FORCE_COLOR = 0x1F77B4
-CONE_COLOR = 0x17BECF
-NEXT_LIMB_COLOR = 0xFFD700
-
+from .palette import (
+    CONE_COLOR,
+    FORCE_COLOR,
+    NEXT_LIMB_COLOR,
+    NOMINAL_REGION_COLOR,
+    POINT_COLOR,
+    ROBUST_REGION_COLOR,
+    verdict_color,
+)
 
 #: Camera presets: ``follow`` (beside and above the first robot, the scene moving with it),
 #: ``top`` (straight above it, close, moving with it: the CoM against the sections), and
@@ -203,8 +203,7 @@ class PlanScene:
         self.data = robot.model.createData()
         self.gdata = pin.GeometryData(robot.visual_model)
         for i, state in enumerate(plan.states):
-            nxt = plan.states[i + 1].moving if i + 1 < len(plan.states) else None
-            self._draw_state(i, state, nxt)
+            self._draw_state(i, state)
         self.show_state(0)
 
     # -- static parts ------------------------------------------------------------------
@@ -216,7 +215,7 @@ class PlanScene:
             node.set_object(g.Box(s["size"]), _material(g, color))
             node.set_transform(np.asarray(s["transform"], dtype=float))
 
-    def _draw_state(self, i: int, state: State, next_limb: str | None) -> None:
+    def _draw_state(self, i: int, state: State) -> None:
         g, node = self.g, self.root["states"][str(i)]
         node.set_property("visible", False)
         o = state_overlay(self.plan, i, self.robot.mass, name=self.name)
@@ -229,20 +228,20 @@ class PlanScene:
                 dz = 0.002 if name == "robust" else 0.0
                 _polygon(g, node["region"][name]["ground"], poly, o.section_height + dz, color, opacity)
                 _polygon(g, node["region"][name]["com"], poly, float(state.com[2]) + dz, color, opacity * 0.6)
-            _points(g, node["points"], o.points, self.options.point_size, 0x000000)
+            _points(g, node["points"], o.points, self.options.point_size, POINT_COLOR)
             _cones(g, node["cones"], o.points, o.generators, self.options.cone_height, CONE_COLOR)
             for j, p in enumerate(o.points):
                 if o.forces is not None and np.linalg.norm(o.forces[j]) > 1e-3:
                     tip = p + self.options.force_scale * o.forces[j]
                     _segment(g, node["forces"][str(j)], p, tip, self.options.force_radius, FORCE_COLOR)
-        color = ROBUST_COLOR if state.robust else NOT_ROBUST_COLOR
+        color = verdict_color(state.robust)
         node["com"].set_object(g.Sphere(self.options.com_radius), _material(g, color, 0.95, on_top=True))
         node["com"].set_transform(self.tf.translation_matrix(state.com))
         _segment(g, node["com_line"], state.com, o.com_on_section, 0.004, color)
         node["com_ground"].set_object(g.Sphere(0.6 * self.options.com_radius), _material(g, color))
         node["com_ground"].set_transform(self.tf.translation_matrix(o.com_on_section))
-        if next_limb is not None and next_limb in self.robot.limbs:
-            M = self.robot.frame_placement(next_limb, state.q)
+        if o.next_limb is not None and o.next_limb in self.robot.limbs:
+            M = self.robot.frame_placement(o.next_limb, state.q)
             node["next_limb"].set_object(g.Sphere(0.06), _material(g, NEXT_LIMB_COLOR, 0.5))
             node["next_limb"].set_transform(self.tf.translation_matrix(M.translation))
 
