@@ -1,12 +1,13 @@
-"""Atomic file writes shared by every package (results, plans, scenarios, figures).
+"""Atomic writes of the library's own outputs (benchmark tables and figures, the demo).
 
 A file is written to a temporary file in the same folder, made readable (0644), then
-renamed over the target, so a reader never sees a half-written file.
+renamed over the target, so a reader never sees a half-written file. The library keeps
+only what it uses so that it depends on nothing else of ours; the planner and the
+scenarios use :mod:`scenarios.files`, which also reads documents.
 """
 
 from __future__ import annotations
 
-import json
 import os
 import tempfile
 from collections.abc import Callable
@@ -27,28 +28,6 @@ def write_atomic(path: str | os.PathLike, write: Callable[[str], None]) -> Path:
         Path(tmp).unlink(missing_ok=True)
         raise
     return path
-
-
-def read_json(path: str | os.PathLike, error: type[Exception]):
-    """The JSON document in ``path``; ``error("<path>: ...")`` when it is missing, a folder,
-    unreadable, not UTF-8, not JSON or nested too deeply."""
-    path = Path(path)
-    try:
-        text = path.read_bytes().decode("utf-8")
-    except FileNotFoundError:
-        raise error(f"{path}: no such file") from None
-    except IsADirectoryError:
-        raise error(f"{path}: is a directory, expected a JSON file") from None
-    except OSError as exc:
-        raise error(f"{path}: cannot be read ({exc.strerror or exc})") from None
-    except UnicodeDecodeError:
-        raise error(f"{path}: not a text (UTF-8) file, expected JSON") from None
-    try:
-        return json.loads(text)
-    except json.JSONDecodeError as exc:
-        raise error(f"{path}: not valid JSON ({exc})") from None
-    except RecursionError:
-        raise error(f"{path}: JSON nested too deeply to be a plan or scenario") from None
 
 
 def write_text_atomic(path: str | os.PathLike, text: str) -> Path:

@@ -16,7 +16,7 @@ import tempfile
 import time
 from pathlib import Path
 
-from equilibrium.files import write_atomic
+from scenarios.files import write_atomic
 
 CHROMIUM_FLAGS = (
     "--headless",

@@ -28,7 +28,6 @@ import numpy as np
 
 import equilibrium as eq
 from robots import CollisionChecker, Humanoid
-from scenarios import from_dict
 
 from .contacts import patch_obstructions
 from .goal import goal_miss
@@ -55,7 +54,7 @@ class CheckReport:
 
 def check_plan(plan: Plan, robot: Humanoid) -> CheckReport:
     """Validate ``plan`` for ``robot`` (module docstring); the report lists every problem."""
-    scenario = from_dict(plan.scenario, source="plan scenario")
+    scenario = plan.scenario
     cc = CollisionChecker(robot, scenario.obstacles())
     e_max = float(plan.settings["e_max"])
     m = int(plan.settings["generators"])

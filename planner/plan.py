@@ -13,11 +13,13 @@ File (``format = "robust-equilibrium-plan"``, ``version = 1``)::
                                       "rotation": [[..]x3], "mu": 0.5, "points": [[..]x4]}},
                  "robustness": N, "border_distance": m, "robust": bool}],
      "stats": {...}}
+
+The format is declared once (:data:`PLAN_FORMAT`, rules of :mod:`scenarios.rules`): the
+same rules check a file read from disk and a :class:`Plan` built in code.
 """
 
 from __future__ import annotations
 
-import json
 import math
 import os
 from collections.abc import Sequence
@@ -26,14 +28,81 @@ from pathlib import Path
 
 import numpy as np
 
-from equilibrium.files import read_json, write_text_atomic
+from scenarios import Scenario
+from scenarios.model import SCENARIO_FORMAT, build_scenario
+from scenarios.rules import (
+    Anything,
+    Array,
+    Boolean,
+    Choice,
+    Document,
+    Field,
+    Invalid,
+    ListOf,
+    MapOf,
+    Nullable,
+    Number,
+    Object,
+    String,
+)
 
 from .errors import PlanFileError
 from .ranking import HAND_POLICIES
 
 FORMAT = "robust-equilibrium-plan"
 VERSION = 1
-ROBOT_NAME = "hrp2-like-talos"
+KINDS = ("start", "lift", "place")
+
+CONTACT_RULE = Object(
+    {
+        "surface": Field(String(description="label of the scenario surface touched")),
+        "position": Field(Array((3,), description="contact frame origin, m (world)")),
+        "normal": Field(Array((3,), description="contact normal (the rotation's z axis), world")),
+        "rotation": Field(Array((3, 3), description="contact frame orientation, world")),
+        "mu": Field(Number(lo=0, lo_open=True, noun="a finite friction coefficient")),
+        "points": Field(Array((4, 3), description="contact points, m (world)")),
+    }
+)
+STATE_RULE = Object(
+    {
+        "kind": Field(Choice(KINDS)),
+        "moving": Field(Nullable(String(), description="the limb that changed in this state")),
+        "q": Field(Array((-1,), description="configuration (pinocchio, free-flyer root)")),
+        "com": Field(Array((3,), description="centre of mass, m (world)")),
+        "contacts": Field(MapOf(CONTACT_RULE, key="limb")),
+        "robustness": Field(Number(infinite=True, description="lp robustness, N (< 0: unstable)")),
+        "border_distance": Field(Number(infinite=True, description="CoM to section border, m, > 0 inside")),
+        "robust": Field(Boolean()),
+    }
+)
+SETTINGS_RULE = Object(
+    {
+        "method": Field(String(description="registered equilibrium method")),
+        "e_max": Field(Number(lo=0.0, description="robust force-error bound, N")),
+        "generators": Field(Number(lo=3, integer=True)),
+        "seed": Field(Number(integer=True)),
+        "hand_policy": Field(Choice(HAND_POLICIES), required=False),
+        "accept_non_robust": Field(Boolean(), required=False),
+    }
+)
+_BODY = {
+    "status": Field(Choice(("success", "failure"))),
+    "reason": Field(String(empty=True)),
+    "robot": Field(Object({"name": Field(String()), "nq": Field(Nullable(Number(lo=1, integer=True)))})),
+    "settings": Field(SETTINGS_RULE),
+    "states": Field(ListOf(STATE_RULE, noun="states")),
+    "stats": Field(Anything()),
+}
+#: The plan file format (the scenario is the scenario format's document, nested).
+PLAN_FORMAT = Document(
+    FORMAT,
+    VERSION,
+    Object({**_BODY, "scenario": Field(SCENARIO_FORMAT.rule)}),
+    PlanFileError,
+    description="a contact plan: states (configurations, contacts, equilibrium measures) in its scenario",
+)
+#: The fields of a plan built in code (its scenario is a :class:`~scenarios.Scenario`).
+_VALUE_RULE = Object(_BODY)
 
 
 @dataclass(frozen=True)
@@ -104,14 +173,33 @@ def _num(x: float):
 
 @dataclass(frozen=True)
 class Plan:
-    """A contact plan: status, reason, states, settings, statistics, and its scenario."""
+    """A contact plan: status, reason, states, its scenario, settings, statistics, robot.
+
+    Checked at construction by the plan format's rules (:data:`PLAN_FORMAT`), and for
+    consistency: every contact on a surface of ``scenario``, every ``q`` of the same
+    size, rotations orthonormal with the normal as their z axis. ``robot``: the name of
+    the robot description the plan was made for (keyword).
+    """
 
     status: str
     reason: str
     states: tuple[State, ...]
-    scenario: dict
+    scenario: Scenario
     settings: dict
     stats: dict = field(default_factory=dict)
+    robot: str = field(kw_only=True)
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.scenario, Scenario):
+            raise PlanFileError(f"plan: scenario: expected a scenarios.Scenario, got {type(self.scenario).__name__}")
+        if not isinstance(self.states, (tuple, list)) or not all(isinstance(s, State) for s in self.states):
+            raise PlanFileError("plan: states: expected a tuple of planner.State")
+        object.__setattr__(self, "states", tuple(self.states))
+        doc = {k: v for k, v in self.to_dict().items() if k not in ("format", "version", "scenario")}
+        try:
+            _consistent(_VALUE_RULE.check(doc), {s.label for s in self.scenario.surfaces})
+        except Invalid as exc:
+            raise PlanFileError(f"plan: {exc}") from None
 
     @property
     def success(self) -> bool:
@@ -119,12 +207,11 @@ class Plan:
 
     def to_dict(self) -> dict:
         return {
-            "format": FORMAT,
-            "version": VERSION,
+            **PLAN_FORMAT.header(),
             "status": self.status,
             "reason": self.reason,
-            "robot": {"name": ROBOT_NAME, "nq": len(self.states[0].q) if self.states else None},
-            "scenario": self.scenario,
+            "robot": {"name": self.robot, "nq": len(self.states[0].q) if self.states else None},
+            "scenario": self.scenario.to_dict(),
             "settings": self.settings,
             "states": [s.to_dict() for s in self.states],
             "stats": self.stats,
@@ -132,150 +219,84 @@ class Plan:
 
     def save(self, path: str | os.PathLike) -> Path:
         """Write the plan as JSON atomically (temporary file, then rename)."""
-        return write_text_atomic(path, json.dumps(self.to_dict()) + "\n")
+        doc = self.to_dict()
+        return PLAN_FORMAT.write(path, {k: v for k, v in doc.items() if k not in ("format", "version")})
 
     @staticmethod
-    def load(path: str | os.PathLike, nq: int | None = None, limbs: Sequence[str] | None = None) -> Plan:
-        """Read and validate a plan file; ``nq`` (if given) must match the robot's, and
-        every limb named (contacts, moving) must be one of ``limbs`` (if given)."""
-        return from_dict(read_json(path, PlanFileError), str(path), nq, limbs)
+    def load(
+        path: str | os.PathLike,
+        nq: int | None = None,
+        limbs: Sequence[str] | None = None,
+        robot: str | None = None,
+    ) -> Plan:
+        """Read and validate a plan file; ``nq`` (if given) must match the robot's, every
+        limb named (contacts, moving) must be one of ``limbs`` (if given), and the plan's
+        robot must be ``robot`` (a robot description's name, if given)."""
+        return _from_checked(PLAN_FORMAT.read(path), str(path), nq, limbs, robot)
 
 
-def _fail(src: str, where: str, what: str):
-    raise PlanFileError(f"{src}: {where}: {what}")
-
-
-def _array(src, where, value, shape) -> np.ndarray:
-    try:
-        arr = np.array(value, dtype=float)
-    except (TypeError, ValueError):
-        _fail(src, where, f"expected numbers of shape {shape}")
-    if arr.shape != shape or not np.all(np.isfinite(arr)):
-        _fail(src, where, f"expected finite numbers of shape {shape}, got shape {arr.shape}")
-    return arr
-
-
-def _float(src, where, value) -> float:
-    if value in ("inf", "-inf"):
-        return float(value)
-    if isinstance(value, bool) or not isinstance(value, (int, float)) or math.isnan(value):
-        _fail(src, where, f"expected a number, got {value!r}")
-    return float(value)
-
-
-def _positive(src, where, value) -> float:
-    x = _float(src, where, value)
-    if not (0.0 < x < math.inf):
-        _fail(src, where, f"expected a finite friction coefficient > 0, got {value!r}")
-    return x
-
-
-def _keys(src, where, obj, required: set[str], optional: set[str] = frozenset()) -> dict:
-    if not isinstance(obj, dict):
-        _fail(src, where, "expected an object")
-    missing, unknown = required - obj.keys(), obj.keys() - required - optional
-    if missing:
-        _fail(src, where, f"missing field(s) {sorted(missing)}")
-    if unknown:
-        _fail(src, where, f"unknown key(s) {sorted(unknown)}")
-    return obj
-
-
-def from_dict(doc, src: str = "<plan>", nq: int | None = None, limbs: Sequence[str] | None = None) -> Plan:
-    """Validate a parsed plan document (``nq``, ``limbs``: the robot's, when given)."""
-    from scenarios import ScenarioError
-    from scenarios import from_dict as scenario_from_dict
-
-    top = _keys(
-        src,
-        "top level",
-        doc,
-        {"format", "version", "status", "reason", "robot", "scenario", "settings", "states", "stats"},
-    )
-    if top["format"] != FORMAT:
-        _fail(src, "format", f"expected {FORMAT!r}, got {top['format']!r}")
-    if top["version"] != VERSION:
-        _fail(src, "version", f"expected {VERSION}, got {top['version']!r}")
-    if top["status"] not in ("success", "failure"):
-        _fail(src, "status", f"expected 'success' or 'failure', got {top['status']!r}")
-    robot = _keys(src, "robot", top["robot"], {"name", "nq"})
-    if robot["name"] != ROBOT_NAME:
-        _fail(src, "robot.name", f"expected {ROBOT_NAME!r}, got {robot['name']!r}")
-    if robot["nq"] is None and top["states"]:
-        _fail(src, "robot.nq", "missing for a plan with states")
-    if nq is not None and robot["nq"] is not None and robot["nq"] != nq:
-        _fail(src, "robot.nq", f"plan was made for nq = {robot['nq']}, this robot has nq = {nq}")
-    try:
-        scenario_from_dict(top["scenario"], source=f"{src}: scenario")
-    except ScenarioError as exc:
-        raise PlanFileError(str(exc)) from None
-    labels = {s["label"] for s in top["scenario"]["surfaces"]}
-    settings = _keys(
-        src,
-        "settings",
-        top["settings"],
-        {"method", "e_max", "generators", "seed"},
-        {"hand_policy", "accept_non_robust"},
-    )
-    if settings.get("hand_policy", "needed") not in HAND_POLICIES:
-        _fail(src, "settings.hand_policy", f"expected one of {HAND_POLICIES}, got {settings['hand_policy']!r}")
-    if not isinstance(settings.get("accept_non_robust", False), bool):
-        _fail(src, "settings.accept_non_robust", f"expected true or false, got {settings['accept_non_robust']!r}")
-    if not isinstance(settings["method"], str):
-        _fail(src, "settings.method", "expected a method name")
-    if _float(src, "settings.e_max", settings["e_max"]) < 0:
-        _fail(src, "settings.e_max", "expected >= 0")
-    if not isinstance(settings["generators"], int) or settings["generators"] < 3:
-        _fail(src, "settings.generators", "expected an integer >= 3")
-    if not isinstance(top["states"], list):
-        _fail(src, "states", "expected a list")
-    n = robot["nq"]
-    states = []
-    for i, s in enumerate(top["states"]):
+def _consistent(doc: dict, labels: set[str], nq=None, limbs=None, robot=None) -> None:
+    """The rules across fields of a checked plan document (raise :class:`Invalid`)."""
+    n = doc["robot"]["nq"]
+    if robot is not None and doc["robot"]["name"] != robot:
+        raise Invalid("robot.name", f"plan was made for robot {doc['robot']['name']!r}, this robot is {robot!r}")
+    if n is None and doc["states"]:
+        raise Invalid("robot.nq", "missing for a plan with states")
+    if nq is not None and n is not None and n != nq:
+        raise Invalid("robot.nq", f"plan was made for nq = {n}, this robot has nq = {nq}")
+    for i, s in enumerate(doc["states"]):
         w = f"states[{i}]"
-        _keys(src, w, s, {"kind", "moving", "q", "com", "contacts", "robustness", "border_distance", "robust"})
-        if s["kind"] not in ("start", "lift", "place"):
-            _fail(src, f"{w}.kind", f"expected start/lift/place, got {s['kind']!r}")
-        if not isinstance(s["contacts"], dict):
-            _fail(src, f"{w}.contacts", "expected an object limb -> contact")
-        if s["moving"] is not None and not isinstance(s["moving"], str):
-            _fail(src, f"{w}.moving", f"expected a limb name or null, got {s['moving']!r}")
+        if s["q"].shape != (n,):
+            raise Invalid(f"{w}.q", f"expected finite numbers of shape ({n},), got shape {s['q'].shape}")
         for limb in [*s["contacts"], *([s["moving"]] if s["moving"] else [])]:
             if limbs is not None and limb not in limbs:
-                _fail(src, f"{w}", f"unknown limb {limb!r}; the robot's limbs: {', '.join(limbs)}")
-        contacts = {}
+                raise Invalid(w, f"unknown limb {limb!r}; the robot's limbs: {', '.join(limbs)}")
         for limb, c in s["contacts"].items():
             cw = f"{w}.contacts.{limb}"
-            _keys(src, cw, c, {"surface", "position", "normal", "rotation", "mu", "points"})
             if c["surface"] not in labels:
-                _fail(src, f"{cw}.surface", f"no surface {c['surface']!r} in the plan's scenario")
-            R = _array(src, f"{cw}.rotation", c["rotation"], (3, 3))
-            if not np.allclose(R.T @ R, np.eye(3), atol=1e-6):
-                _fail(src, f"{cw}.rotation", "expected a rotation matrix")
-            normal = _array(src, f"{cw}.normal", c["normal"], (3,))
-            if not np.allclose(normal, R[:, 2], atol=1e-9):
-                _fail(src, f"{cw}.normal", "does not match the rotation's z axis")
-            contacts[limb] = Contact(
-                c["surface"],
-                _array(src, f"{cw}.position", c["position"], (3,)),
-                R,
-                _positive(src, f"{cw}.mu", c["mu"]),
-                _array(src, f"{cw}.points", c["points"], (4, 3)),
-            )
-        if not isinstance(s["robust"], bool):
-            _fail(src, f"{w}.robust", "expected true or false")
-        states.append(
-            State(
-                s["kind"],
-                s["moving"],
-                _array(src, f"{w}.q", s["q"], (n,)),
-                _array(src, f"{w}.com", s["com"], (3,)),
-                contacts,
-                _float(src, f"{w}.robustness", s["robustness"]),
-                _float(src, f"{w}.border_distance", s["border_distance"]),
-                s["robust"],
-            )
+                raise Invalid(f"{cw}.surface", f"no surface {c['surface']!r} in the plan's scenario")
+            R = c["rotation"]
+            if not np.allclose(R.T @ R, np.eye(3), atol=1e-6) or np.linalg.det(R) <= 0:
+                raise Invalid(f"{cw}.rotation", "expected a rotation matrix")
+            if not np.allclose(c["normal"], R[:, 2], atol=1e-9):
+                raise Invalid(f"{cw}.normal", "does not match the rotation's z axis")
+
+
+def from_dict(
+    doc, src: str = "<plan>", nq: int | None = None, limbs: Sequence[str] | None = None, robot: str | None = None
+) -> Plan:
+    """Validate a parsed plan document (``nq``, ``limbs``, ``robot``: the robot's, when given)."""
+    return _from_checked(PLAN_FORMAT.check(doc, src), src, nq, limbs, robot)
+
+
+def _from_checked(top: dict, src: str, nq, limbs, robot) -> Plan:
+    labels = {s["label"] for s in top["scenario"]["surfaces"]}
+    try:
+        _consistent(top, labels, nq, limbs, robot)
+    except Invalid as exc:
+        raise PlanFileError(f"{src}: {exc}") from None
+    states = tuple(
+        State(
+            s["kind"],
+            s["moving"],
+            s["q"],
+            s["com"],
+            {
+                limb: Contact(c["surface"], c["position"], c["rotation"], c["mu"], c["points"])
+                for limb, c in s["contacts"].items()
+            },
+            s["robustness"],
+            s["border_distance"],
+            s["robust"],
         )
-    if not isinstance(top["reason"], str) or not isinstance(top["stats"], dict):
-        _fail(src, "reason/stats", "expected a string and an object")
-    return Plan(top["status"], top["reason"], tuple(states), top["scenario"], dict(settings), top["stats"])
+        for s in top["states"]
+    )
+    return Plan(
+        top["status"],
+        top["reason"],
+        states,
+        build_scenario(top["scenario"]),
+        dict(top["settings"]),
+        dict(top["stats"]),
+        robot=top["robot"]["name"],
+    )

@@ -13,7 +13,7 @@ import os
 
 import numpy as np
 
-from equilibrium.files import write_text_atomic
+from scenarios.files import write_text_atomic
 
 FORMAT = "planner-equilibrium-tests"
 

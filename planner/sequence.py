@@ -136,7 +136,6 @@ def _plan(scenario, robot, method, e_max, seed, options, tests) -> Plan:
         "hand_policy": options.hand_policy,
         "accept_non_robust": options.accept_non_robust,
     }
-    doc = scenario.to_dict()
     extra: dict = {}
 
     def finish(status: str, reason: str, states) -> Plan:
@@ -151,7 +150,7 @@ def _plan(scenario, robot, method, e_max, seed, options, tests) -> Plan:
             "key_pose_seconds": list(extra.get("key_pose_seconds", [])),
             "non_robust_states": sum(not s.robust for s in states),
         }
-        return Plan(status, reason, tuple(states), doc, settings, stats)
+        return Plan(status, reason, tuple(states), scenario, settings, stats, robot=robot.name)
 
     validity = RootValidity(scenario, options)
     why = unreachable_goal(scenario, validity)

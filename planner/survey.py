@@ -17,7 +17,7 @@ from pathlib import Path
 
 import numpy as np
 
-from equilibrium.files import write_text_atomic
+from scenarios.files import write_text_atomic
 
 from .sweep import OWN, group_records, make_grid, run_sweep
 

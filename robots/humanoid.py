@@ -111,6 +111,7 @@ class Humanoid:
             ),
         }
         self.height = self._height(q)
+        self.name = "hrp2-like-talos"
 
     @staticmethod
     def _add_hand_frames(model: pin.Model) -> None:

@@ -1,11 +1,11 @@
-"""``python -m scenarios list | show NAME [--seed S] [--out DIR] | export NAME -o FILE``."""
+"""``python -m scenarios list | show NAME [--seed S] [--out DIR] | export NAME -o FILE | schema``."""
 
 from __future__ import annotations
 
 from pathlib import Path
 
 from equilibrium.cli import Parser, at_least, check_output, run, safe_file_name
-from equilibrium.files import save_figure_atomic
+from scenarios.files import save_figure_atomic
 
 PROG = "python -m scenarios"
 
@@ -54,7 +54,15 @@ def main(argv: list[str] | None = None) -> int:
     export.add_argument("name")
     export.add_argument("--seed", type=at_least(0), default=None)
     export.add_argument("-o", "--output", type=Path, required=True)
+    sub.add_parser("schema", help="print the JSON Schema of scenario files (for editors and validators)")
     args = parser.parse_args(argv)
+    if args.command == "schema":
+        import json
+
+        from .model import SCENARIO_FORMAT
+
+        print(json.dumps(SCENARIO_FORMAT.schema(), indent=1))
+        return 0
     if args.command == "export":
         check_output(args.output, "-o")
     if args.command == "show":

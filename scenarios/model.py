@@ -24,7 +24,6 @@ from __future__ import annotations
 
 import dataclasses
 import functools
-import json
 import math
 import os
 from dataclasses import dataclass, field
@@ -33,9 +32,8 @@ from typing import Any
 
 import numpy as np
 
-from equilibrium.files import read_json, write_text_atomic
-
 from .errors import ScenarioError
+from .rules import Choice, Document, Field, Invalid, ListOf, Number, Object, String, Vector, check_value, unique
 
 FORMAT = "robust-equilibrium-scenario"
 VERSION = 1
@@ -46,10 +44,63 @@ HAND_POLICIES = ("never", "needed", "reachable")
 PARAMETERS = {
     "generators": "generators per linearised friction cone (integer >= 3)",
     "e_max": "robust contact-force error bound, N (>= 0)",
-    "root_height": "nominal root height above the support surface, m",
+    "root_height": "height of the start and goal poses above the support surface under them, m",
     "hand_policy": f"when the hands make contacts, one of {', '.join(HAND_POLICIES)}",
     "hand_min_normal_z": "hands may touch faces whose normal has z >= this, in [-1, 1] (0 or less: walls too)",
 }
+#: The ``root_height`` of a scenario that gives none (m).
+DEFAULT_ROOT_HEIGHT = 0.9
+
+# -- the format, declared once: files read from disk and values built in code ---------------
+_POSITIVE = Number(lo=0, lo_open=True)
+_UNIQUE_LABELS = unique("surfaces", "label")
+SURFACE_RULE = Object(
+    {
+        "label": Field(String(description="unique name of the surface")),
+        "kind": Field(Choice(KINDS)),
+        "center": Field(Vector(3, description="box centre, m (world)")),
+        "size": Field(Vector(3, _POSITIVE, description="full extents along the box axes, m")),
+        "rpy_deg": Field(Vector(3, description="roll, pitch, yaw, degrees: R = Rz(yaw) Ry(pitch) Rx(roll)")),
+        "mu": Field(Number(lo=0, lo_open=True, description="friction coefficient of the top face")),
+        "color": Field(Vector(3, Number(0.0, 1.0), description="RGB in [0, 1]")),
+    },
+    description="an oriented box whose top face (local +z) supports contacts",
+)
+POSE_RULE = Object(
+    {
+        "position": Field(Vector(3, description="root position, m (world)")),
+        "yaw_deg": Field(Number(description="heading about z, degrees"), required=False, default=0.0),
+    }
+)
+_PARAMETER_RULES = {
+    "generators": Number(lo=3, integer=True),
+    "e_max": Number(lo=0.0),
+    "root_height": Number(lo=0.0),
+    "hand_policy": Choice(HAND_POLICIES),
+    "hand_min_normal_z": Number(-1.0, 1.0),
+}
+PARAMETERS_RULE = Object(
+    {k: Field(dataclasses.replace(r, description=PARAMETERS[k]), required=False) for k, r in _PARAMETER_RULES.items()},
+    unknown="parameter",
+    description="suggested planner and equilibrium settings",
+)
+SCENARIO_FORMAT = Document(
+    FORMAT,
+    VERSION,
+    Object(
+        {
+            "name": Field(String()),
+            "description": Field(String(empty=True), required=False, default=""),
+            "parameters": Field(PARAMETERS_RULE, required=False),
+            "start": Field(POSE_RULE),
+            "goal": Field(POSE_RULE),
+            "surfaces": Field(ListOf(SURFACE_RULE, nonempty=True, noun="surfaces")),
+        },
+        checks=(_UNIQUE_LABELS,),
+    ),
+    ScenarioError,
+    description="an environment for the planner: oriented-box surfaces, start and goal root poses",
+)
 
 
 def rotation_rpy_deg(rpy_deg) -> np.ndarray:
@@ -103,25 +154,9 @@ class Surface:
     color: tuple[float, float, float]
 
     def __post_init__(self) -> None:
-        if not isinstance(self.label, str) or not self.label:
-            raise ScenarioError(f"surface label must be a non-empty string, got {self.label!r}")
-        if self.kind not in KINDS:
-            raise ScenarioError(f"surface {self.label}: kind must be one of {list(KINDS)}, got {self.kind!r}")
-        for name in ("center", "size", "rpy_deg", "color"):
-            v = np.asarray(getattr(self, name), dtype=float)
-            if v.shape != (3,) or not np.all(np.isfinite(v)):
-                raise ScenarioError(
-                    f"surface {self.label}: {name} must be 3 finite numbers, got {getattr(self, name)!r}"
-                )
-            object.__setattr__(self, name, tuple(float(x) for x in v))
-        if min(self.size) <= 0:
-            raise ScenarioError(f"surface {self.label}: size must be > 0, got {self.size}")
-        if not (0 <= min(self.color) and max(self.color) <= 1):
-            raise ScenarioError(f"surface {self.label}: color must be in [0, 1], got {self.color}")
-        mu = float(self.mu)
-        if not (np.isfinite(mu) and mu > 0):
-            raise ScenarioError(f"surface {self.label}: mu must be > 0, got {self.mu!r}")
-        object.__setattr__(self, "mu", mu)
+        values = {f.name: getattr(self, f.name) for f in dataclasses.fields(self)}
+        for name, value in check_value(SURFACE_RULE, values, ScenarioError, f"surface {self.label!r}").items():
+            object.__setattr__(self, name, value)
 
     @functools.cached_property
     def rotation(self) -> np.ndarray:
@@ -202,6 +237,11 @@ class Pose:
     position: tuple[float, float, float]
     yaw_deg: float = 0.0
 
+    def __post_init__(self) -> None:
+        values = check_value(POSE_RULE, {"position": self.position, "yaw_deg": self.yaw_deg}, ScenarioError, "pose")
+        object.__setattr__(self, "position", values["position"])
+        object.__setattr__(self, "yaw_deg", values["yaw_deg"])
+
     def to_dict(self) -> dict:
         return {"position": list(self.position), "yaw_deg": self.yaw_deg}
 
@@ -218,28 +258,27 @@ class Scenario:
     description: str = ""
 
     def __post_init__(self) -> None:
-        params = {}
-        for key, value in dict(self.parameters).items():
-            if key not in PARAMETERS:
-                raise ScenarioError(f"parameters.{key}: unknown parameter; expected one of {sorted(PARAMETERS)}")
-            if key == "hand_policy":
-                if value not in HAND_POLICIES:
-                    raise ScenarioError(f"parameters.hand_policy: expected one of {HAND_POLICIES}, got {value!r}")
-                params[key] = value
-                continue
-            v = float(value)
-            if key == "hand_min_normal_z" and not -1.0 <= v <= 1.0:
-                raise ScenarioError(f"parameters.hand_min_normal_z: expected a number in [-1, 1], got {value!r}")
-            if key == "generators":
-                if v != int(v) or v < 3:
-                    raise ScenarioError(f"parameters.generators: expected an integer >= 3, got {value!r}")
-                v = int(v)
-            params[key] = v
+        what = f"scenario {self.name!r}"
+        check_value(String(), self.name, ScenarioError, what, "name")
+        check_value(String(empty=True), self.description, ScenarioError, what, "description")
+        if not isinstance(self.surfaces, (tuple, list)) or not self.surfaces:
+            raise ScenarioError(f"{what}: surfaces: expected a non-empty tuple of Surface")
+        for name, value in (("start", self.start), ("goal", self.goal), *(("surfaces", s) for s in self.surfaces)):
+            if not isinstance(value, Surface if name == "surfaces" else Pose):
+                raise ScenarioError(f"{what}: {name}: expected a {'Surface' if name == 'surfaces' else 'Pose'}")
+        object.__setattr__(self, "surfaces", tuple(self.surfaces))
+        params = check_value(PARAMETERS_RULE, self.parameters, ScenarioError, what, "parameters")
         object.__setattr__(self, "parameters", params)
-        labels = [s.label for s in self.surfaces]
-        if len(set(labels)) != len(labels):
-            dup = sorted({x for x in labels if labels.count(x) > 1})
-            raise ScenarioError(f"surfaces: labels must be unique, repeated: {dup}")
+        try:
+            _UNIQUE_LABELS({"surfaces": [{"label": s.label} for s in self.surfaces]})
+        except Invalid as exc:
+            raise ScenarioError(f"{what}: {exc}") from None
+
+    @property
+    def root_height(self) -> float:
+        """Height (m) of the start and goal poses above the surface under them
+        (``parameters["root_height"]``, :data:`DEFAULT_ROOT_HEIGHT` when not given)."""
+        return float(self.parameters.get("root_height", DEFAULT_ROOT_HEIGHT))
 
     # -- queries the planner needs -----------------------------------------------------------
     def surface(self, label: str) -> Surface:
@@ -305,8 +344,7 @@ class Scenario:
     # -- files --------------------------------------------------------------------------------
     def to_dict(self) -> dict:
         return {
-            "format": FORMAT,
-            "version": VERSION,
+            **SCENARIO_FORMAT.header(),
             "name": self.name,
             "description": self.description,
             "parameters": dict(self.parameters),
@@ -317,108 +355,26 @@ class Scenario:
 
     def save(self, path: str | os.PathLike) -> Path:
         """Write the scenario as JSON, atomically (temporary file, then rename)."""
-        return write_text_atomic(path, json.dumps(self.to_dict(), indent=1) + "\n")
+        return SCENARIO_FORMAT.write(path, self.to_dict(), indent=1)
 
     @staticmethod
     def load(path: str | os.PathLike) -> Scenario:
         """Read and validate a scenario file (``ScenarioError`` names file, field, expectation)."""
-        return from_dict(read_json(path, ScenarioError), source=str(path))
-
-
-# -- validation ------------------------------------------------------------------------------
-class _Checker:
-    def __init__(self, source: str) -> None:
-        self.source = source
-
-    def fail(self, where: str, what: str):
-        raise ScenarioError(f"{self.source}: {where}: {what}")
-
-    def obj(self, value, where: str, required: set[str], optional: set[str] = frozenset()) -> dict:
-        if not isinstance(value, dict):
-            self.fail(where, f"expected an object, got {type(value).__name__}")
-        missing = required - value.keys()
-        if missing:
-            self.fail(where, f"missing field(s) {sorted(missing)}")
-        unknown = value.keys() - required - optional
-        if unknown:
-            self.fail(where, f"unknown key(s) {sorted(unknown)}; expected {sorted(required | optional)}")
-        return value
-
-    def number(self, value, where: str, lo: float = -math.inf, hi: float = math.inf, strict_lo=False) -> float:
-        if isinstance(value, bool) or not isinstance(value, (int, float)):
-            self.fail(where, f"expected a number, got {value!r}")
-        v = float(value)
-        if not math.isfinite(v):
-            self.fail(where, f"expected a finite number, got {value!r}")
-        if v < lo or (strict_lo and v <= lo) or v > hi:
-            bound = f"> {lo}" if strict_lo else f">= {lo}"
-            self.fail(where, f"expected a number {bound}{'' if hi == math.inf else f' and <= {hi}'}, got {value!r}")
-        return v
-
-    def vector(self, value, where: str, n: int = 3, **bounds) -> tuple[float, ...]:
-        if not isinstance(value, list) or len(value) != n:
-            self.fail(where, f"expected a list of {n} numbers, got {value!r}")
-        return tuple(self.number(v, f"{where}[{i}]", **bounds) for i, v in enumerate(value))
-
-    def string(self, value, where: str) -> str:
-        if not isinstance(value, str) or not value:
-            self.fail(where, f"expected a non-empty string, got {value!r}")
-        return value
+        return build_scenario(SCENARIO_FORMAT.read(path))
 
 
 def from_dict(data: Any, source: str = "<scenario>") -> Scenario:
     """Validate a parsed scenario document and build the :class:`Scenario`."""
-    c = _Checker(source)
-    top = c.obj(
-        data, "top level", {"format", "version", "name", "start", "goal", "surfaces"}, {"description", "parameters"}
+    return build_scenario(SCENARIO_FORMAT.check(data, source))
+
+
+def build_scenario(doc: dict) -> Scenario:
+    """The :class:`Scenario` of a document checked by :data:`SCENARIO_FORMAT`."""
+    return Scenario(
+        doc["name"],
+        tuple(Surface(**s) for s in doc["surfaces"]),
+        Pose(**doc["start"]),
+        Pose(**doc["goal"]),
+        doc.get("parameters", {}),
+        doc["description"],
     )
-    if top["format"] != FORMAT:
-        c.fail("format", f"expected {FORMAT!r}, got {top['format']!r}")
-    if top["version"] != VERSION:
-        c.fail("version", f"expected {VERSION}, got {top['version']!r}")
-    name = c.string(top["name"], "name")
-    description = top.get("description", "")
-    if not isinstance(description, str):
-        c.fail("description", "expected a string")
-    params_in = top.get("parameters", {})
-    params = {}
-    if not isinstance(params_in, dict):
-        c.fail("parameters", "expected an object")
-    for key, value in params_in.items():
-        if key not in PARAMETERS:
-            c.fail(f"parameters.{key}", f"unknown parameter; expected one of {sorted(PARAMETERS)}")
-        if key == "hand_policy":
-            if value not in HAND_POLICIES:
-                c.fail("parameters.hand_policy", f"expected one of {HAND_POLICIES}, got {value!r}")
-            params[key] = value
-            continue
-        lo, hi = (-1.0, 1.0) if key == "hand_min_normal_z" else (0.0, math.inf)
-        params[key] = c.number(value, f"parameters.{key}", lo=lo, hi=hi)
-    poses = {}
-    for key in ("start", "goal"):
-        p = c.obj(top[key], key, {"position"}, {"yaw_deg"})
-        poses[key] = Pose(c.vector(p["position"], f"{key}.position"), c.number(p.get("yaw_deg", 0.0), f"{key}.yaw_deg"))
-    if not isinstance(top["surfaces"], list) or not top["surfaces"]:
-        c.fail("surfaces", "expected a non-empty list of surfaces")
-    surfaces = []
-    fields = {"label", "kind", "center", "size", "rpy_deg", "mu", "color"}
-    for i, s in enumerate(top["surfaces"]):
-        w = f"surfaces[{i}]"
-        c.obj(s, w, fields)
-        if s["kind"] not in KINDS:
-            c.fail(f"{w}.kind", f"expected one of {list(KINDS)}, got {s['kind']!r}")
-        surfaces.append(
-            Surface(
-                label=c.string(s["label"], f"{w}.label"),
-                kind=s["kind"],
-                center=c.vector(s["center"], f"{w}.center"),
-                size=c.vector(s["size"], f"{w}.size", lo=0.0, strict_lo=True),
-                rpy_deg=c.vector(s["rpy_deg"], f"{w}.rpy_deg"),
-                mu=c.number(s["mu"], f"{w}.mu", lo=0.0, strict_lo=True),
-                color=c.vector(s["color"], f"{w}.color", lo=0.0, hi=1.0),
-            )
-        )
-    try:
-        return Scenario(name, tuple(surfaces), poses["start"], poses["goal"], params, description)
-    except ScenarioError as exc:
-        raise ScenarioError(f"{source}: {exc}") from None

@@ -1,12 +1,13 @@
 """What the review draws per state, as numbers (``planner.view.overlay``): no meshcat, no browser."""
 
+import dataclasses
+
 import numpy as np
 import pytest
 
 import equilibrium as eq
 import planner
 import scenarios as sc
-from planner.plan import Plan
 from planner.view.overlay import DEFAULT_SECTION_METHOD, SECTION_LIFT, state_overlay
 from robots import load_humanoid
 
@@ -23,7 +24,7 @@ def plan(robot):
     """A short rubble plan made with ``lp`` (which builds no sections)."""
     p = planner.plan(sc.rubble(0), robot, method="lp", e_max=12.0, seed=0, options=SMALL)
     assert len(p.states) >= 6, p.reason
-    return Plan(p.status, p.reason, p.states[:8], p.scenario, p.settings, p.stats)
+    return dataclasses.replace(p, states=p.states[:8])
 
 
 def test_overlay_numbers_match_the_state(plan, robot):
@@ -56,7 +57,7 @@ def test_sections_use_the_plans_own_method(plan, robot):
     """The same state drawn for a plan made with ``pp`` uses ``pp``'s sections; ``lp`` has
     none, so its plans are drawn with the documented default, and the caption says so."""
     i = len(plan.states) // 2
-    as_pp = Plan(plan.status, plan.reason, plan.states, plan.scenario, {**plan.settings, "method": "pp"}, plan.stats)
+    as_pp = dataclasses.replace(plan, settings={**plan.settings, "method": "pp"})
     o_pp, o_lp = state_overlay(as_pp, i, robot.mass), state_overlay(plan, i, robot.mass)
     assert o_pp.section_method == "pp" and o_lp.section_method == DEFAULT_SECTION_METHOD == "sv"
     assert "(sections: sv)" in o_lp.caption()[-1] and "sections" not in o_pp.caption()[-1]
@@ -80,7 +81,7 @@ def test_panel_and_report_pictures(tmp_path, plan, robot):
     o = state_overlay(plan, 3, robot.mass, name="walk")
     png = panel_png(o, tmp_path / "panel.png")
     assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and png.stat().st_size > 10_000
-    other = Plan(plan.status, plan.reason, plan.states[:5], plan.scenario, plan.settings, plan.stats)
+    other = dataclasses.replace(plan, states=plan.states[:5])
     pic, page = write_report([plan, other], ["walk", "<short>"], tmp_path / "report.html")
     assert pic == tmp_path / "report.png" and pic.stat().st_size > 30_000
     text = page.read_text()
@@ -88,7 +89,7 @@ def test_panel_and_report_pictures(tmp_path, plan, robot):
     assert f"<td>{len(plan.states)}</td>" in text and "<td>5</td>" in text
     with pytest.raises(ValueError, match="one or two"):
         write_report([plan] * 3, ["a", "b", "c"], tmp_path / "r.html")
-    empty = Plan("failure", "no root path", (), plan.scenario, plan.settings, {})
+    empty = dataclasses.replace(plan, status="failure", reason="no root path", states=(), stats={})
     with pytest.raises(ValueError, match="no states"):
         write_report([empty], ["empty"], tmp_path / "r.html")
 

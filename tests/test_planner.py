@@ -1,5 +1,6 @@
 """The contact planner: valid plans, determinism, every method, plan files, failures."""
 
+import dataclasses
 import json
 
 import pytest
@@ -127,6 +128,7 @@ def test_check_detects_a_broken_plan(rubble_plan, robot):
         rubble_plan.scenario,
         rubble_plan.settings,
         rubble_plan.stats,
+        robot=rubble_plan.robot,
     )
     report = check_plan(broken, robot)
     assert not report.ok
@@ -150,3 +152,28 @@ def test_stairs_plans_are_valid(robot, e_max):
     assert p.success, p.reason
     assert check_plan(p, robot).ok
     assert p.states[-1].contacts["left_leg"].surface == "landing"
+
+
+def test_a_plan_built_in_code_is_checked_like_a_file(rubble_plan):
+    """One set of rules for plan files and Plan values (scenario surfaces, sizes, names)."""
+    state = rubble_plan.states[1]
+    limb = next(iter(state.contacts))
+    lava = dataclasses.replace(state.contacts[limb], surface="lava")
+    bad = dataclasses.replace(state, contacts={**state.contacts, limb: lava})
+    with pytest.raises(planner.PlanFileError, match=rf"states\[1\].contacts.{limb}.surface: no surface 'lava'"):
+        dataclasses.replace(rubble_plan, states=(rubble_plan.states[0], bad))
+    short = dataclasses.replace(state, q=state.q[:-1])
+    with pytest.raises(planner.PlanFileError, match=r"states\[1\].q: expected finite numbers of shape"):
+        dataclasses.replace(rubble_plan, states=(rubble_plan.states[0], short))
+    with pytest.raises(planner.PlanFileError, match=r"settings.generators: expected an integer >= 3"):
+        dataclasses.replace(rubble_plan, settings={**rubble_plan.settings, "generators": 2})
+    with pytest.raises(planner.PlanFileError, match=r"scenario: expected a scenarios.Scenario"):
+        dataclasses.replace(rubble_plan, scenario=rubble_plan.scenario.to_dict())
+    with pytest.raises(planner.PlanFileError, match=r"robot.name: expected a non-empty string"):
+        dataclasses.replace(rubble_plan, robot="")
+
+
+def test_a_plan_for_another_robot_is_refused(tmp_path, rubble_plan, robot):
+    path = dataclasses.replace(rubble_plan, robot="another-robot").save(tmp_path / "other.json")
+    with pytest.raises(planner.PlanFileError, match=r"robot.name: plan was made for robot 'another-robot'"):
+        planner.Plan.load(path, robot=robot.name)

@@ -1,6 +1,9 @@
 """Scenarios: built geometry matches the specification, files round-trip, errors are specific."""
 
+import dataclasses
 import json
+import subprocess
+import sys
 
 import numpy as np
 import pytest
@@ -301,3 +304,53 @@ def test_boxes_overlap_agrees_with_point_sampling():
         if inside == sat:
             agree += 1
     assert agree >= 290  # sampling misses only thin overlaps
+
+
+@pytest.mark.parametrize(
+    "build, match",
+    [
+        (lambda s: dataclasses.replace(s, mu=0.0), r"surface '.*': mu: expected a number > 0"),
+        (lambda s: dataclasses.replace(s, size=(0.3, -1.0, 0.1)), r"size\[1\]: expected a number > 0"),
+        (lambda s: dataclasses.replace(s, color=(1.5, 0.0, 0.0)), r"color\[0\]: expected a number >= 0.0 and <= 1.0"),
+        (lambda s: dataclasses.replace(s, kind="lava"), r"kind: expected one of"),
+        (lambda s: dataclasses.replace(s, rpy_deg=(0.0, 0.0)), r"rpy_deg: expected a list of 3 numbers"),
+    ],
+)
+def test_values_built_in_code_follow_the_file_rules(build, match):
+    """One set of rules: a Surface built in code is refused with the file's message."""
+    with pytest.raises(sc.ScenarioError, match=match):
+        build(sc.stairs().surfaces[0])
+
+
+def test_a_scenario_built_in_code_is_checked_like_a_file():
+    s = sc.stairs()
+    with pytest.raises(sc.ScenarioError, match=r"parameters.gravity: unknown parameter"):
+        dataclasses.replace(s, parameters={"gravity": 9.8})
+    with pytest.raises(sc.ScenarioError, match=r"labels must be unique"):
+        dataclasses.replace(s, surfaces=(s.surfaces[0], s.surfaces[0]))
+    with pytest.raises(sc.ScenarioError, match=r"parameters.generators: expected an integer >= 3"):
+        dataclasses.replace(s, parameters={"generators": 2})
+    with pytest.raises(sc.ScenarioError, match=r"pose: position\[2\]: expected a finite number"):
+        sc.Pose((0.0, 0.0, float("inf")))
+
+
+def test_schema_command_describes_every_field():
+    """``python -m scenarios schema``: JSON Schema whose fields are the format's (checked
+    against the dataclasses and the parameter table, not against the rules)."""
+    out = subprocess.run([sys.executable, "-m", "scenarios", "schema"], capture_output=True, text=True, check=True)
+    schema = json.loads(out.stdout)
+    assert schema["$schema"].startswith("https://json-schema.org/")
+    top = schema["properties"]
+    assert top["format"] == {"const": "robust-equilibrium-scenario"} and top["version"] == {"const": 1}
+    assert set(schema["required"]) == {"format", "version", "name", "start", "goal", "surfaces"}
+    surface = top["surfaces"]["items"]
+    assert set(surface["required"]) == {f.name for f in dataclasses.fields(sc.Surface)}
+    assert surface["additionalProperties"] is False
+    assert surface["properties"]["kind"]["enum"] == list(sc.model.KINDS)
+    assert surface["properties"]["mu"]["exclusiveMinimum"] == 0
+    assert set(top["parameters"]["properties"]) == set(sc.model.PARAMETERS)
+    # every built-in document satisfies the schema's required fields and enums
+    for name in sc.BUILTINS:
+        doc = sc.load(name).to_dict()
+        assert set(schema["required"]) <= doc.keys() <= set(top)
+        assert all(s["kind"] in surface["properties"]["kind"]["enum"] for s in doc["surfaces"])

@@ -70,9 +70,9 @@ def _state(robot, q: np.ndarray, limbs: tuple[str, ...], surface: str) -> State:
     return State("start", None, q, com, contacts, rob, 0.0, rob >= 0)
 
 
-def _plan(scenario, states) -> Plan:
+def _plan(scenario, states, robot) -> Plan:
     settings = {"method": "sv", "e_max": 0.0, "generators": GENERATORS, "seed": 0}
-    return Plan("success", "constructed", tuple(states), scenario.to_dict(), settings, {})
+    return Plan("success", "constructed", tuple(states), scenario, settings, {}, robot=robot.name)
 
 
 @pytest.fixture(scope="module")
@@ -172,7 +172,7 @@ def test_survival_falls_with_the_error_level_and_holds_within_the_margin(robot, 
     margin = state.robustness
     assert 10 < margin < 100
     levels = (0.0, 0.9 * margin, 2 * margin, 4 * margin)
-    plan = _plan(scenario, [state])
+    plan = _plan(scenario, [state], robot)
     res = trial_plan(plan, "standing", levels=levels, trials=6, seed=3)
     surv = res.survival()[0]
     assert surv[0] == 1.0 and surv[1] == 1.0  # the paper's claim, on a state built by construction
@@ -186,7 +186,7 @@ def test_survival_falls_with_the_error_level_and_holds_within_the_margin(robot, 
 
 def test_worker_processes_give_the_same_outcomes(robot, standing):
     scenario, state = standing
-    plan = _plan(scenario, [state, state])
+    plan = _plan(scenario, [state, state], robot)
     levels = (0.0, 3 * state.robustness)
     one = trial_plan(plan, "p", levels=levels, trials=2, seed=1)
     two = trial_plan(plan, "p", levels=levels, trials=2, seed=1, jobs=2)  # fresh (spawned) processes
@@ -195,7 +195,7 @@ def test_worker_processes_give_the_same_outcomes(robot, standing):
 
 def test_bad_input_is_refused(robot, standing):
     scenario, state = standing
-    plan = _plan(scenario, [state])
+    plan = _plan(scenario, [state], robot)
     with pytest.raises(TrialError, match="states"):
         parse_states("0,7", 3)
     with pytest.raises(TrialError, match="not an integer"):
@@ -215,7 +215,7 @@ def test_bad_input_is_refused(robot, standing):
 
 def test_results_file_round_trip_and_validation(tmp_path, robot, standing):
     scenario, state = standing
-    res = trial_plan(_plan(scenario, [state]), "standing", levels=(0.0, 200.0), trials=2, seed=0)
+    res = trial_plan(_plan(scenario, [state], robot), "standing", levels=(0.0, 200.0), trials=2, seed=0)
     path = results_file.save([res], tmp_path / "trials.json")
     back = results_file.load(path)
     assert back[0].states[0].outcomes == res.states[0].outcomes and back[0].options == res.options
@@ -233,7 +233,7 @@ def test_results_file_round_trip_and_validation(tmp_path, robot, standing):
 
 def test_trial_command_writes_results_figure_and_replay(tmp_path, robot, standing, capsys):
     scenario, state = standing
-    plan_file = _plan(scenario, [state]).save(tmp_path / "standing.json")
+    plan_file = _plan(scenario, [state], robot).save(tmp_path / "standing.json")
     out = tmp_path / "out"
     code = main(["trial", str(plan_file), "--errors", "0,250", "--trials", "2", "--seconds", "1", "--out", str(out)])
     assert code == 0
@@ -256,7 +256,7 @@ def test_a_recorded_trial_has_the_unrecorded_outcome(robot, standing):
     from planner.trial.replay import REPLAY_FPS, record_trial
 
     scenario, state = standing
-    plan = _plan(scenario, [state])
+    plan = _plan(scenario, [state], robot)
     opts = TrialOptions(seconds=1.0)
     res = trial_plan(plan, "standing", levels=(250.0,), trials=2, seed=5, options=opts)
     outcome, traj = record_trial(plan, 0, 250.0, 1, 5, opts, robot)

@@ -1,6 +1,7 @@
 """The meshcat review: loopback-only server, static pages, and what a person would see in a
 real (headless Chromium) browser."""
 
+import dataclasses
 import io
 import os
 import socket
@@ -14,7 +15,6 @@ import planner.__main__
 import scenarios as sc
 from planner import browser, view
 from planner.meshcat_server import LocalServer
-from planner.plan import Plan
 from robots import load_humanoid
 
 #: set by .ci/run: the browser tests must run there, never skip
@@ -87,7 +87,7 @@ def plans(robot):
     for e_max in (12.0, 0.0):
         p = planner.plan(sc.rubble(0), robot, method="sv", e_max=e_max, seed=0)
         assert p.success, p.reason
-        out.append(Plan(p.status, p.reason, p.states[:24], p.scenario, p.settings, p.stats))
+        out.append(dataclasses.replace(p, states=p.states[:24]))
     return out
 
 
@@ -148,7 +148,7 @@ def test_what_a_person_sees(page, plans):
         b.seek(tab, view.state_time(state))
         shot = _png(b.capture(tab))
         # the rubble blocks, in their colours (green 0 deg, blue 15 deg, red 20 deg)
-        scenario = sc.from_dict(plans[0].scenario)
+        scenario = plans[0].scenario
         colours = {tuple(round(c, 2) for c in s.color) for s in scenario.surfaces if s.kind == "block"}
         assert len(colours) == 3
         for rgb in colours:
@@ -191,7 +191,7 @@ def test_what_a_person_sees(page, plans):
 @needs_browser
 def test_camera_presets_and_a_hidden_robot_give_other_pictures(tmp_path, plans, robot):
     """Two presets, two pictures; ``show_robot=False`` hides the robot (showing it changes the picture)."""
-    short = Plan(plans[0].status, plans[0].reason, plans[0].states[:6], plans[0].scenario, plans[0].settings, {})
+    short = dataclasses.replace(plans[0], states=plans[0].states[:6], stats={})
     shots = {}
     with browser.Browser() as b:
         for camera, show in (("follow", True), ("top", False)):

@@ -14,7 +14,7 @@ import json
 import math
 from pathlib import Path
 
-from equilibrium.files import write_text_atomic
+from scenarios.files import write_text_atomic
 
 from .grid import OWN, Cell, make_grid, parse_seeds, parse_values
 from .run import RunStats, execute

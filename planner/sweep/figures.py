@@ -16,7 +16,7 @@ from pathlib import Path
 
 import numpy as np
 
-from equilibrium.files import save_figure_atomic
+from scenarios.files import save_figure_atomic
 
 
 def _pyplot():

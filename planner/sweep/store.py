@@ -22,7 +22,7 @@ import json
 import math
 from pathlib import Path
 
-from equilibrium.files import read_json, write_text_atomic
+from scenarios.files import read_json, write_text_atomic
 
 from ..errors import SweepFileError
 from .cell import COLUMNS, TRIAL_COLUMNS
@@ -122,7 +122,7 @@ class Store:
             import pyarrow.parquet as pq
         except ImportError:
             return paths
-        from equilibrium.files import write_atomic
+        from scenarios.files import write_atomic
 
         columns = {k: [row[k] for row in rows] for k in COLUMNS}
         columns["mu"] = [str(v) for v in columns["mu"]]  # a number or "scenario"

@@ -14,7 +14,7 @@ from pathlib import Path
 
 import numpy as np
 
-from equilibrium.files import save_figure_atomic
+from scenarios.files import save_figure_atomic
 
 from ..sweep.figures import _pyplot
 from ..sweep.stats import wilson

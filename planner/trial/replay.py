@@ -9,7 +9,7 @@ from pathlib import Path
 
 import numpy as np
 
-from equilibrium.files import write_text_atomic
+from scenarios.files import write_text_atomic
 
 from ..plan import Plan
 from .control import setpoint
@@ -26,9 +26,7 @@ def record_trial(
 ) -> tuple[TrialOutcome, np.ndarray]:
     """Rerun trial ``trial`` of state ``index`` at ``level`` (N), recording the pinocchio
     configurations at ``REPLAY_FPS``; the outcome equals the unrecorded run's."""
-    import scenarios
-
-    sim = build_model(robot, scenarios.from_dict(plan.scenario), options)
+    sim = build_model(robot, plan.scenario, options)
     sp = setpoint(robot, sim, plan.states[index], int(plan.settings["generators"]))
     draws = unit_draws(seed, index, trial, len(sp.points), options)
     every = max(1, int(round(1.0 / (REPLAY_FPS * options.timestep))))

@@ -22,7 +22,7 @@ from pathlib import Path
 
 import numpy as np
 
-from equilibrium.files import read_json, write_text_atomic
+from scenarios.files import read_json, write_text_atomic
 
 from ..errors import TrialError
 from ..plan import _num

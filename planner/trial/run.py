@@ -120,7 +120,7 @@ def check_levels(levels: Sequence[float]) -> tuple[float, ...]:
 def default_levels(plan: Plan) -> tuple[float, ...]:
     """0, e/2, e, 1.5 e for the plan scenario's own e_max ``e`` (N): the same levels for a
     robust plan and for the non-robust plan of the same scenario."""
-    e = float(plan.scenario.get("parameters", {}).get("e_max", plan.settings["e_max"]))
+    e = float(plan.scenario.parameters.get("e_max", plan.settings["e_max"]))
     if e <= 0:
         e = float(plan.settings["e_max"])
     return tuple(f * e for f in LEVEL_FACTORS) if e > 0 else (0.0,)
@@ -131,7 +131,6 @@ _WORKER: dict = {}
 
 def _state_trials(args) -> StateTrials:
     plan_doc, index, levels, trials, seed, options = args
-    import scenarios
     from robots.humanoid import load_humanoid
 
     from ..plan import from_dict
@@ -140,11 +139,11 @@ def _state_trials(args) -> StateTrials:
 
     plan = plan_doc if isinstance(plan_doc, Plan) else from_dict(plan_doc)
     robot = load_humanoid()
-    cache_key = (json.dumps(plan.scenario, sort_keys=True), options)
+    cache_key = (json.dumps(plan.scenario.to_dict(), sort_keys=True), options)
     sim = _WORKER.get(cache_key)
     if sim is None:
         _WORKER.clear()
-        sim = _WORKER[cache_key] = build_model(robot, scenarios.from_dict(plan.scenario), options)
+        sim = _WORKER[cache_key] = build_model(robot, plan.scenario, options)
     state = plan.states[index]
     t0 = time.perf_counter()
     sp = setpoint(robot, sim, state, int(plan.settings["generators"]))

@@ -14,7 +14,7 @@ from pathlib import Path
 
 import numpy as np
 
-from equilibrium.files import save_figure_atomic, write_text_atomic
+from scenarios.files import save_figure_atomic, write_text_atomic
 
 from ..plan import Plan
 from ..sweep.figures import _pyplot
@@ -23,12 +23,9 @@ from .palette import NOT_ROBUST_COLOR, ROBUST_COLOR, ROBUST_REGION_COLOR, css
 
 def _red_surfaces(plan: Plan) -> set[str]:
     """Surfaces steeper than the sweep's red-block threshold (``sweep.cell.RED_DEG``)."""
-    import scenarios
-
     from ..sweep.cell import RED_DEG
 
-    scenario = scenarios.from_dict(plan.scenario)
-    return {s.label for s in scenario.surfaces if s.inclination_deg > RED_DEG}
+    return {s.label for s in plan.scenario.surfaces if s.inclination_deg > RED_DEG}
 
 
 def report_figure(plans: list[Plan], names: list[str]):

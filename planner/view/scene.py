@@ -24,6 +24,7 @@ plan, shifted by ``compare_offset`` along y). The animation time of state ``i`` 
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 
 import numpy as np
@@ -181,8 +182,6 @@ class PlanScene:
         import pinocchio as pin
         from pinocchio.visualize import MeshcatVisualizer
 
-        import scenarios
-
         self.meshcat, self.g, self.tf, _ = _meshcat()
         self.vis, self.plan, self.robot, self.tag, self.options = vis, plan, robot, tag, options
         self.name = f"plan {tag}" if name is None else str(name)
@@ -191,7 +190,7 @@ class PlanScene:
         self.root = vis[f"plans/{tag}"]
         self.offset = np.asarray(offset, dtype=float)
         self.root.set_transform(self.tf.translation_matrix(self.offset))
-        self.scenario = scenarios.from_dict(plan.scenario)
+        self.scenario = plan.scenario
         self.generators = int(plan.settings.get("generators", 4))
         self.e_max = float(plan.settings.get("e_max", 0.0))
         self._draw_surfaces()
@@ -369,7 +368,7 @@ def build_replay(
     traj = np.asarray(trajectory, dtype=float)
     if traj.ndim != 2 or traj.shape[1] != robot.model.nq or len(traj) < 1:
         raise ValueError(f"trajectory must have shape (n >= 1, {robot.model.nq}), got {traj.shape}")
-    one = Plan(plan.status, plan.reason, (plan.states[index],), plan.scenario, plan.settings, plan.stats)
+    one = dataclasses.replace(plan, states=(plan.states[index],))
     vis.delete()
     vis["plans"].set_property("visible", False)
     vis["/Grid"].set_property("visible", False)
@@ -413,7 +412,7 @@ def drawn_page(draw) -> str:
 
 def write_page(plans: list[Plan], robot, path, options: ViewOptions = ViewOptions(), progress=None, names=None):
     """Write :func:`static_page` to ``path`` atomically; the path."""
-    from equilibrium.files import write_text_atomic
+    from scenarios.files import write_text_atomic
 
     return write_text_atomic(path, static_page(plans, robot, options, progress, names))
 
