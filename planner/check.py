@@ -34,6 +34,7 @@ from .goal import goal_miss
 from .options import PlannerOptions
 from .plan import Contact, Plan
 from .stability import Stability
+from .world import World
 
 POSITION_TOLERANCE = 1e-3  # m
 ANGLE_TOLERANCE_DEG = 1.0
@@ -55,7 +56,7 @@ class CheckReport:
 def check_plan(plan: Plan, robot: Humanoid) -> CheckReport:
     """Validate ``plan`` for ``robot`` (module docstring); the report lists every problem."""
     scenario = plan.scenario
-    cc = CollisionChecker(robot, scenario.obstacles())
+    cc = CollisionChecker(robot, World.of(scenario).obstacles)
     e_max = float(plan.settings["e_max"])
     m = int(plan.settings["generators"])
     problems = []

@@ -21,6 +21,7 @@ from scenarios import Scenario
 
 from .headings import wrap_angle, yaw_rotation
 from .options import PlannerOptions
+from .world import World
 
 TRUNK_SIZE = (0.30, 0.40, 0.65)  # m, box around torso and head
 TRUNK_OFFSET = 0.33  # m above the root
@@ -71,9 +72,10 @@ def with_turns(
 
 
 class RootValidity:
-    """The reachability condition for root positions in one scenario."""
+    """The reachability condition for root positions in one scenario (``world``: its
+    coal boxes, built here when not given)."""
 
-    def __init__(self, scenario: Scenario, options: PlannerOptions) -> None:
+    def __init__(self, scenario: Scenario, options: PlannerOptions, world: World | None = None) -> None:
         self.scenario = scenario
         self.options = options
         self.supports = scenario.contact_surfaces(options.min_normal_z)
@@ -84,10 +86,7 @@ class RootValidity:
         self._face_lo, self._face_hi = faces.min(axis=1), faces.max(axis=1)
         self._env_lo, self._env_hi = boxes.min(axis=1), boxes.max(axis=1)
         self._trunk = coal.CollisionObject(coal.Box(*TRUNK_SIZE))
-        self._env = [
-            coal.CollisionObject(coal.Box(*s.size), coal.Transform3s(s.rotation, np.asarray(s.center)))
-            for s in scenario.surfaces
-        ]
+        self._env = (world or World.of(scenario)).collision_objects()
 
     def height(self, xy: np.ndarray) -> float | None:
         """Support height under ``xy`` (highest top face within 0.25 m horizontally), or None."""

@@ -33,6 +33,7 @@ from .root_path import RootValidity, plan_root_path, with_turns
 from .search import Search
 from .stability import Stability
 from .timing import Timers
+from .world import World
 
 log = logging.getLogger("planner")
 
@@ -152,7 +153,8 @@ def _plan(scenario, robot, method, e_max, seed, options, tests) -> Plan:
         }
         return Plan(status, reason, tuple(states), scenario, settings, stats, robot=robot.name)
 
-    validity = RootValidity(scenario, options)
+    world = World.of(scenario)  # coal boxes, once: the root path's and the collision checker's
+    validity = RootValidity(scenario, options, world)
     why = unreachable_goal(scenario, validity)
     if why:
         return finish("failure", why, ())
@@ -174,7 +176,7 @@ def _plan(scenario, robot, method, e_max, seed, options, tests) -> Plan:
             return finish("failure", f"the start pose does not put {leg} on a surface", ())
         contacts[leg] = contact_of(robot, leg, q, surface)
     deadline = Deadline(options.search_budget, options.time_budget, options.work_budget)
-    collisions = CollisionChecker(robot, scenario.obstacles())
+    collisions = CollisionChecker(robot, world.obstacles)
     supports = {
         "foot": scenario.contact_surfaces(options.min_normal_z),
         "hand": scenario.contact_surfaces(options.hand_min_normal_z),

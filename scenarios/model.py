@@ -322,25 +322,6 @@ class Scenario:
             raise ScenarioError(f"with_friction: mu must be a finite number > 0, got {mu!r}")
         return dataclasses.replace(self, surfaces=tuple(dataclasses.replace(s, mu=float(mu)) for s in self.surfaces))
 
-    def obstacles(self):
-        """Collision objects for :class:`robots.CollisionChecker` (coal boxes)."""
-        import coal
-        import pinocchio as pin
-
-        from robots.collision import Obstacle
-
-        return [
-            Obstacle(s.label, coal.Box(*s.size), pin.SE3(s.rotation, np.asarray(s.center, float)))
-            for s in self.surfaces
-        ]
-
-    def visual_description(self) -> list[dict]:
-        """What a viewer draws: per surface a box with size, 4x4 transform, RGB colour."""
-        return [
-            {"name": s.label, "kind": s.kind, "size": list(s.size), "transform": s.transform(), "color": list(s.color)}
-            for s in self.surfaces
-        ]
-
     # -- files --------------------------------------------------------------------------------
     def to_dict(self) -> dict:
         return {

@@ -14,6 +14,7 @@ from planner.moves import Deadline, Moves, Rejections
 from planner.stability import Stability
 from planner.stance import stance_key
 from planner.timing import Timers
+from planner.world import World
 from robots import CollisionChecker, load_humanoid
 
 FLAT = sc.Surface("ground", "ground", (0.5, 0.0, -0.05), (3.0, 2.0, 0.1), (0, 0, 0), 0.6, (0.6, 0.6, 0.6))
@@ -29,7 +30,7 @@ def make_moves(robot, options=OPTIONS, e_max=0.0, seconds=60.0, work=10**6):
     stability = Stability("lp", e_max, 4, robot.mass)
     rng = np.random.default_rng(0)
     dbs = {limb: LimbDatabase(robot, limb, options.db_samples, rng) for limb in options.limbs}
-    obstacles = sc.Scenario("flat", (FLAT,), sc.Pose((0, 0, 0.9265)), sc.Pose((1, 0, 0.9265))).obstacles()
+    obstacles = World.of(sc.Scenario("flat", (FLAT,), sc.Pose((0, 0, 0.9265)), sc.Pose((1, 0, 0.9265)))).obstacles
     return Moves(
         robot,
         stability,

@@ -175,13 +175,16 @@ def test_round_trip_is_lossless(tmp_path):
         assert sc.load(str(p1)).to_dict() == s.to_dict()
 
 
-def test_obstacles_and_visual_description():
+def test_world_boxes_and_transforms():
+    from planner.world import World
+
     s = sc.rubble(0)
-    obs = s.obstacles()
+    obs = World.of(s).obstacles
     assert [o.name for o in obs] == [x.label for x in s.surfaces]
-    vis = s.visual_description()
-    assert {tuple(v["color"]) for v in vis} >= {GREEN, BLUE, RED}
-    assert all(np.allclose(v["transform"][:3, :3] @ v["transform"][:3, :3].T, np.eye(3)) for v in vis)
+    for o, x in zip(obs, s.surfaces, strict=True):
+        assert np.allclose(2 * o.geometry.halfSide, x.size) and np.allclose(o.placement.homogeneous, x.transform())
+    assert {x.color for x in s.surfaces} >= {GREEN, BLUE, RED}
+    assert all(np.allclose(x.rotation @ x.rotation.T, np.eye(3)) for x in s.surfaces)
 
 
 def good_doc():
@@ -261,13 +264,14 @@ def test_not_json_and_missing_file(tmp_path):
 
 @pytest.mark.parametrize("name, ground", [("rubble", "ground_start"), ("stairs", "ground")])
 def test_robot_stands_collision_free_at_start(name, ground):
+    from planner.world import World
     from robots import CollisionChecker, load_humanoid
 
     s = sc.load(name)
     robot = load_humanoid()
     q = robot.q_ref.copy()
     q[:2] = s.start.position[:2]
-    cc = CollisionChecker(robot, s.obstacles())
+    cc = CollisionChecker(robot, World.of(s).obstacles)
     assert cc.colliding_pairs(q, ignore=[("left_leg", ground), ("right_leg", ground)]) == []
     q[:2] = (1.0, -0.7) if name == "stairs" else (0.55, 0.0)  # feet sunk into a step / a block
     hits = cc.colliding_pairs(q, ignore=[("left_leg", ground), ("right_leg", ground)])

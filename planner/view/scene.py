@@ -208,11 +208,11 @@ class PlanScene:
     # -- static parts ------------------------------------------------------------------
     def _draw_surfaces(self) -> None:
         g = self.g
-        for s in self.scenario.visual_description():
-            color = int(255 * s["color"][0]) << 16 | int(255 * s["color"][1]) << 8 | int(255 * s["color"][2])
-            node = self.root["surfaces"][s["name"]]
-            node.set_object(g.Box(s["size"]), _material(g, color))
-            node.set_transform(np.asarray(s["transform"], dtype=float))
+        for s in self.scenario.surfaces:
+            color = int(255 * s.color[0]) << 16 | int(255 * s.color[1]) << 8 | int(255 * s.color[2])
+            node = self.root["surfaces"][s.label]
+            node.set_object(g.Box(list(s.size)), _material(g, color))
+            node.set_transform(s.transform())
 
     def _draw_state(self, i: int, state: State) -> None:
         g, node = self.g, self.root["states"][str(i)]
