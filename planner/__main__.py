@@ -10,6 +10,7 @@ import numpy as np
 
 from equilibrium.cli import Parser, at_least, check_output, non_negative_float, positive_float, run, safe_file_name
 from equilibrium.errors import UsageError
+from robots.registry import DEFAULT_ROBOT, robot_names
 from scenarios.model import HAND_POLICIES
 
 from .sweep.grid import OWN
@@ -90,7 +91,10 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument(
         "--time-budget", type=positive_float, default=None, help="wall-clock guard on the contact search, s (90)"
     )
-    p.add_argument("--limbs", default=None, help="comma-separated limbs the planner may move (default: all four)")
+    p.add_argument("--limbs", default=None, help="comma-separated limbs the planner may move (default: every limb)")
+    p.add_argument(
+        "--robot", default=None, help=f"robot to plan for, one of {', '.join(robot_names())} (default {DEFAULT_ROBOT})"
+    )
     c = sub.add_parser("check", help="re-validate a plan file independently")
     c.add_argument("plan", type=Path)
     v = sub.add_parser("view", help="review a plan in meshcat (live, as a static page, or as a PNG)")
@@ -166,7 +170,7 @@ def main(argv: list[str] | None = None) -> int:
         return _sweep(args, cells)
 
     import scenarios
-    from robots import load_humanoid
+    from robots import load_robot
 
     if args.command == "plan":
         from .options import suggested_options
@@ -175,8 +179,11 @@ def main(argv: list[str] | None = None) -> int:
         scenario = scenarios.load(args.scenario, seed=args.seed)
         e_max = float(scenario.parameters.get("e_max", 0.0)) if args.e_max is None else args.e_max
         out = args.output or check_output(Path("out") / f"{safe_file_name(scenario.name)}_plan.json", "-o")
-        print("loading the robot ...", file=sys.stderr, flush=True)
-        robot = load_humanoid()
+        name = args.robot or DEFAULT_ROBOT
+        if name not in robot_names():
+            raise UsageError(f"--robot: expected one of {', '.join(robot_names())}, got {name!r}")
+        print(f"loading the robot {name} ...", file=sys.stderr, flush=True)
+        robot = load_robot(name)
         tests = [] if args.dump_tests else None
         overrides = {"accept_non_robust": args.accept_non_robust}
         if args.hands is not None:
@@ -188,8 +195,11 @@ def main(argv: list[str] | None = None) -> int:
         if args.limbs is not None:
             limbs = tuple(x.strip() for x in args.limbs.split(",") if x.strip())
             unknown = [x for x in limbs if x not in robot.limbs]
-            if unknown or not all(f in limbs for f in ("left_leg", "right_leg")):
-                raise UsageError(f"--limbs: expected both legs and any of {', '.join(robot.limbs)}, got {args.limbs!r}")
+            if unknown or not all(f in limbs for f in robot.feet):
+                raise UsageError(
+                    f"--limbs: expected the feet {', '.join(robot.feet)} and any of {', '.join(robot.limbs)}, "
+                    f"got {args.limbs!r}"
+                )
             overrides["limbs"] = limbs
         options = suggested_options(scenario, **overrides)
         result = plan(
@@ -217,16 +227,16 @@ def main(argv: list[str] | None = None) -> int:
         return 0 if result.success else 1
     if args.command == "check":
         from .check import check_plan
-        from .plan import Plan
+        from .plan import load_plans
 
-        robot = load_humanoid()
-        report = check_plan(Plan.load(args.plan, nq=robot.model.nq, limbs=tuple(robot.limbs)), robot)
+        (checked,), robot = load_plans([args.plan])
+        report = check_plan(checked, robot)
         for problem in report.problems:
             print(problem)
         print(f"{args.plan}: {report.states} states, {'valid' if report.ok else f'{len(report.problems)} problem(s)'}")
         return 0 if report.ok else 1
     if args.command == "view":
-        return _view(args, load_humanoid)
+        return _view(args)
     if args.command == "report":
         from .plan import Plan
         from .view.report import write_report
@@ -310,11 +320,11 @@ def _plan_names(paths) -> list[str]:
     return names
 
 
-def _view(args, load_humanoid) -> int:
+def _view(args) -> int:
     import tempfile
 
     from . import browser, view
-    from .plan import Plan
+    from .plan import Plan, load_plans
 
     paths = [p for p in [args.plan, args.compare] if p is not None]
     plans = [Plan.load(p) for p in paths]  # file errors before the robot loads
@@ -324,9 +334,7 @@ def _view(args, load_humanoid) -> int:
     n = len(plans[0].states)
     if not 0 <= args.state < n:
         raise UsageError(f"--state must be in [0, {n - 1}] for {args.plan} ({n} states), got {args.state}")
-    _stderr("loading the robot ...")
-    robot = load_humanoid()
-    plans = [Plan.load(p, nq=robot.model.nq, limbs=tuple(robot.limbs)) for p in paths]
+    plans, robot = load_plans(paths, progress=_stderr)
     names = _plan_names(paths)
     options = view.ViewOptions(camera=args.camera, show_robot=not args.hide_robot)
     if args.panel is not None:

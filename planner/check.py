@@ -27,7 +27,7 @@ from dataclasses import dataclass
 import numpy as np
 
 import equilibrium as eq
-from robots import CollisionChecker, Humanoid
+from robots import CollisionChecker, Robot
 
 from .contacts import patch_obstructions
 from .goal import goal_miss
@@ -53,7 +53,7 @@ class CheckReport:
         return not self.problems
 
 
-def check_plan(plan: Plan, robot: Humanoid) -> CheckReport:
+def check_plan(plan: Plan, robot: Robot) -> CheckReport:
     """Validate ``plan`` for ``robot`` (module docstring); the report lists every problem."""
     scenario = plan.scenario
     cc = CollisionChecker(robot, World.of(scenario).obstacles)
@@ -73,13 +73,13 @@ def check_plan(plan: Plan, robot: Humanoid) -> CheckReport:
         else:
             problems += [f"{tag}: {p}" for p in _transition_problems(plan.states[i - 1], s)]
     if plan.success and plan.states:
-        miss = goal_miss(plan.states[-1].contacts, scenario, PlannerOptions().goal_tolerance)
+        miss = goal_miss(plan.states[-1].contacts, scenario, PlannerOptions().goal_tolerance, robot.feet)
         if miss:
             problems.append(f"plan says success but its last state is not at the goal: {miss}")
     return CheckReport(tuple(problems), len(plan.states))
 
 
-def _state_problems(s, robot: Humanoid, scenario, cc, m: int, e_max: float) -> list[str]:
+def _state_problems(s, robot: Robot, scenario, cc, m: int, e_max: float) -> list[str]:
     model = robot.model
     q = s.q
     out = []

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from robots import Humanoid, Target
+from robots import Robot, Target
 from scenarios import Surface
 
 from .headings import heading as heading_vectors
@@ -32,7 +32,7 @@ def oriented_frame(normal: np.ndarray, heading: float) -> np.ndarray:
     return np.column_stack([x, np.cross(normal, x), normal])
 
 
-def _patch_extent(robot: Humanoid, limb: str, surface: Surface, frame: np.ndarray) -> np.ndarray:
+def _patch_extent(robot: Robot, limb: str, surface: Surface, frame: np.ndarray) -> np.ndarray:
     """Half-extent (2,) of the limb's contact patch along the surface's face axes, m."""
     L = robot.limbs[limb]
     if L.kind == "foot":
@@ -51,7 +51,7 @@ def _clip_to_face(surface: Surface, points: np.ndarray, extent: np.ndarray) -> n
     return local @ R.T + surface.top_center
 
 
-def project(robot: Humanoid, limb: str, surface: Surface, point: np.ndarray, heading: float) -> tuple[Target, Contact]:
+def project(robot: Robot, limb: str, surface: Surface, point: np.ndarray, heading: float) -> tuple[Target, Contact]:
     """Target and contact of ``limb`` on ``surface`` nearest ``point``, whole patch on the face."""
     L = robot.limbs[limb]
     n = surface.normal
@@ -61,7 +61,7 @@ def project(robot: Humanoid, limb: str, surface: Surface, point: np.ndarray, hea
     return target, Contact(surface.label, p, frame, surface.mu, L.contact_points @ frame.T + p)
 
 
-def project_positions(robot: Humanoid, limb: str, surfaces, points: np.ndarray, heading: float) -> np.ndarray:
+def project_positions(robot: Robot, limb: str, surfaces, points: np.ndarray, heading: float) -> np.ndarray:
     """The target positions (n, 3) :func:`project` gives for ``points`` (n, 3) on their
     ``surfaces`` (n), vectorised per surface (the patch extent is one per surface)."""
     points = np.asarray(points, float)
@@ -81,7 +81,7 @@ def project_positions(robot: Humanoid, limb: str, surfaces, points: np.ndarray, 
 SNAP_ANGLE = 1e-4
 
 
-def contact_of(robot: Humanoid, limb: str, q: np.ndarray, surface: Surface) -> Contact:
+def contact_of(robot: Robot, limb: str, q: np.ndarray, surface: Surface) -> Contact:
     """The contact realised by ``limb`` at configuration ``q`` on ``surface``.
 
     The frame is the limb's by forward kinematics, turned (by the IK's residual, at most

@@ -1,8 +1,8 @@
 """When a plan has reached its goal: one definition for the planner and for ``planner check``.
 
 The scenario's goal is a root pose ``(x, y, z)``, ``z`` being the root height above the
-support there (``root_height`` of the scenario's parameters above the surface). Both
-feet must be in contact within ``tolerance`` (m) of the goal's xy, and at the height the
+support there (the scenario's ``root_height`` above the surface). Every foot of the
+robot must be in contact within ``tolerance`` (m) of the goal's xy, and at the height the
 goal implies: ``goal z - root_height`` to within ``HEIGHT_TOLERANCE`` (a goal floating
 10 m above the floor is never reached).
 """
@@ -13,16 +13,13 @@ import numpy as np
 
 #: Feet must be within this (m) of the height the goal implies.
 HEIGHT_TOLERANCE = 0.25
-FEET = ("left_leg", "right_leg")
-#: The root height assumed when a scenario does not give one (m).
-DEFAULT_ROOT_HEIGHT = 0.9
 
 
-def goal_miss(contacts: dict, scenario, tolerance: float) -> str | None:
-    """None when both feet are at the goal, else why not (one line)."""
+def goal_miss(contacts: dict, scenario, tolerance: float, feet: tuple[str, ...]) -> str | None:
+    """None when every foot (``feet``: the robot's) is at the goal, else why not (one line)."""
     goal = np.asarray(scenario.goal.position, float)
-    floor = goal[2] - float(scenario.parameters.get("root_height", DEFAULT_ROOT_HEIGHT))
-    for foot in FEET:
+    floor = goal[2] - scenario.root_height
+    for foot in feet:
         if foot not in contacts:
             return f"{foot} is not in contact"
         p = np.asarray(contacts[foot].position, float)

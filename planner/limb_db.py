@@ -15,7 +15,7 @@ from dataclasses import dataclass
 import numpy as np
 import pinocchio as pin
 
-from robots import Humanoid
+from robots import Robot
 from scenarios import Surface
 
 
@@ -33,7 +33,7 @@ class Candidates:
 class LimbDatabase:
     """``n`` seeded samples of one limb's joints and its effector placement (root frame)."""
 
-    def __init__(self, robot: Humanoid, limb: str, n: int, rng: np.random.Generator) -> None:
+    def __init__(self, robot: Robot, limb: str, n: int, rng: np.random.Generator) -> None:
         L = robot.limbs[limb]
         self.limb = limb
         span = L.upper - L.lower

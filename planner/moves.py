@@ -25,10 +25,9 @@ from collections import Counter
 from collections.abc import Iterator
 
 import numpy as np
-import pinocchio as pin
 
 import equilibrium as eq
-from robots import CollisionChecker, Humanoid, IKOptions, Target, solve_ik
+from robots import CollisionChecker, IKOptions, Robot, Target, solve_ik
 
 from .contacts import contact_of, on_surface, patch_obstructions, project, project_positions
 from .headings import frame_yaw, heading, mean_yaw, yaw_rotation
@@ -122,7 +121,7 @@ class Moves:
 
     def __init__(
         self,
-        robot: Humanoid,
+        robot: Robot,
         stability: Stability,
         collisions: CollisionChecker,
         supports: dict[str, tuple],
@@ -139,12 +138,8 @@ class Moves:
         self.ik = IKOptions(move_root=True, max_iterations=60)
         self.counts: Counter = Counter()
         self._lifts: dict[bytes, tuple | None] = {}
-        q = robot.q_ref
-        R0 = pin.Quaternion(q[3:7]).normalized().toRotationMatrix()
-        #: each limb's lateral offset from the root at the reference posture (m, root frame)
-        self.lateral = {
-            limb: float((R0.T @ (robot.frame_placement(limb, q).translation - q[:3]))[1]) for limb in robot.limbs
-        }
+        #: each limb's nominal lateral offset from the root (m, root frame)
+        self.lateral = robot.nominal_lateral
 
     def kind(self, limb: str) -> str:
         return self.robot.limbs[limb].kind

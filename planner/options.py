@@ -43,7 +43,8 @@ class PlannerOptions:
             machine as fast as the one of the README the work budget ends a search first;
             a search the guard ends is the one result that depends on the machine, and its
             reason says so.
-        limbs: the limbs the planner may move.
+        limbs: the limbs the planner may move (ties keep this order); None (default): every
+            limb of the robot, in its description's order (:meth:`limbs_of`).
         hand_policy: when the hands make contacts: "never"; "needed" (default: a free hand
             grasps only when no foot can step at a key pose. Under the paper's per-point
             error model each added contact point must carry at least e_max kappa, so a hand
@@ -80,7 +81,7 @@ class PlannerOptions:
     search_budget: int = 300
     work_budget: int = 3000
     time_budget: float = 90.0
-    limbs: tuple[str, ...] = ("left_leg", "right_leg", "left_arm", "right_arm")
+    limbs: tuple[str, ...] | None = None
     hand_policy: str = "needed"
     accept_non_robust: bool = False
     min_replace_distance: float = 0.02
@@ -120,8 +121,10 @@ class PlannerOptions:
             v = getattr(self, name)
             if not (isinstance(v, (int, float)) and -1.0 <= v <= 1.0):
                 raise ValueError(f"{name} must be a number in [-1, 1], got {v!r}")
-        if not isinstance(self.limbs, tuple) or not self.limbs or len(set(self.limbs)) != len(self.limbs):
-            raise ValueError(f"limbs must be a non-empty tuple of distinct names, got {self.limbs!r}")
+        if self.limbs is not None and (
+            not isinstance(self.limbs, tuple) or not self.limbs or len(set(self.limbs)) != len(self.limbs)
+        ):
+            raise ValueError(f"limbs must be None or a non-empty tuple of distinct names, got {self.limbs!r}")
         if self.hand_policy not in HAND_POLICIES:
             raise ValueError(f"hand_policy must be one of {', '.join(HAND_POLICIES)}, got {self.hand_policy!r}")
         if not isinstance(self.accept_non_robust, bool):
@@ -130,6 +133,10 @@ class PlannerOptions:
             raise TypeError(f"weights must be a RankingWeights, got {type(self.weights).__name__}")
         if self.max_turn_deg > 90:
             raise ValueError(f"max_turn_deg must be in (0, 90] degrees, got {self.max_turn_deg!r}")
+
+    def limbs_of(self, robot) -> tuple[str, ...]:
+        """The limbs planned for ``robot``: ``limbs``, or every limb of the robot."""
+        return tuple(robot.limbs) if self.limbs is None else self.limbs
 
 
 def suggested_options(scenario, base: PlannerOptions | None = None, **overrides) -> PlannerOptions:

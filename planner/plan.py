@@ -300,3 +300,20 @@ def _from_checked(top: dict, src: str, nq, limbs, robot) -> Plan:
         dict(top["stats"]),
         robot=top["robot"]["name"],
     )
+
+
+def load_plans(paths: Sequence[str | os.PathLike], progress=None) -> tuple[list[Plan], object]:
+    """Read plan files, then load their robot (``robots.load_robot`` of the first plan's
+    ``robot``) and check every plan against it (robot name, ``nq``, limb names).
+
+    File errors come before the robot loads. ``progress``: called with one line before the
+    robot is built (it takes about a second). Returns the plans and the :class:`robots.Robot`.
+    """
+    from robots import load_robot
+
+    plans = [Plan.load(p) for p in paths]
+    if progress is not None:
+        progress(f"loading the robot {plans[0].robot} ...")
+    robot = load_robot(plans[0].robot)
+    limbs = tuple(robot.limbs)
+    return [Plan.load(p, nq=robot.model.nq, limbs=limbs, robot=robot.name) for p in paths], robot

@@ -1,7 +1,7 @@
 """Stage 1: a collision-free root path under the reachability condition (seeded RRT).
 
 A root configuration is ``(x, y)``; its height is the highest supporting surface under
-it plus the scenario's ``root_height`` and its heading points towards the goal. It is
+it plus the robot's root height and its heading points towards the goal. It is
 valid when (i) the trunk volume (a box around torso and head) does not collide with the
 environment and (ii) the reachable volume of each leg (a sphere around its hip) meets a
 surface that can support it (normal z >= ``min_normal_z``), as in Tonneau et al. The
@@ -17,16 +17,12 @@ from dataclasses import dataclass
 import coal
 import numpy as np
 
+from robots import Reachability
 from scenarios import Scenario
 
 from .headings import wrap_angle, yaw_rotation
 from .options import PlannerOptions
 from .world import World
-
-TRUNK_SIZE = (0.30, 0.40, 0.65)  # m, box around torso and head
-TRUNK_OFFSET = 0.33  # m above the root
-HIP_OFFSET = (0.0, 0.085, -0.08)  # m, left hip from the root (mirrored for the right)
-LEG_REACH = 0.90  # m, radius of a leg's reachable volume from its hip
 
 
 @dataclass(frozen=True)
@@ -72,20 +68,29 @@ def with_turns(
 
 
 class RootValidity:
-    """The reachability condition for root positions in one scenario (``world``: its
-    coal boxes, built here when not given)."""
+    """The reachability condition for root positions in one scenario, for a robot's
+    volumes (``reach``, its :class:`robots.Reachability`) and ``root_height`` (m, above
+    the support). ``world``: the scenario's coal boxes, built here when not given."""
 
-    def __init__(self, scenario: Scenario, options: PlannerOptions, world: World | None = None) -> None:
+    def __init__(
+        self,
+        scenario: Scenario,
+        options: PlannerOptions,
+        reach: Reachability,
+        root_height: float,
+        world: World | None = None,
+    ) -> None:
         self.scenario = scenario
         self.options = options
+        self.reach = reach
         self.supports = scenario.contact_surfaces(options.min_normal_z)
-        self.root_height = float(scenario.parameters.get("root_height", 0.9))
+        self.root_height = float(root_height)
         # world boxes of the support faces and of the surfaces: broad phases of the queries
         faces = np.array([s.top_corners for s in self.supports]).reshape(-1, 4, 3)
         boxes = np.array([s.corners for s in scenario.surfaces]).reshape(-1, 8, 3)
         self._face_lo, self._face_hi = faces.min(axis=1), faces.max(axis=1)
         self._env_lo, self._env_hi = boxes.min(axis=1), boxes.max(axis=1)
-        self._trunk = coal.CollisionObject(coal.Box(*TRUNK_SIZE))
+        self._trunk = coal.CollisionObject(coal.Box(*reach.trunk_size))
         self._env = (world or World.of(scenario)).collision_objects()
 
     def height(self, xy: np.ndarray) -> float | None:
@@ -109,9 +114,10 @@ class RootValidity:
         if root is None:
             return False
         R = yaw_rotation(yaw)
-        centre = root + [0.0, 0.0, TRUNK_OFFSET]
+        reach = self.reach
+        centre = root + [0.0, 0.0, reach.trunk_offset]
         self._trunk.setTransform(coal.Transform3s(R, centre))
-        half = np.abs(R) @ (np.array(TRUNK_SIZE) / 2) + 1e-6
+        half = np.abs(R) @ (np.array(reach.trunk_size) / 2) + 1e-6
         req = coal.CollisionRequest()
         touching = np.all((self._env_lo <= centre + half) & (self._env_hi >= centre - half), axis=1)
         for k in np.flatnonzero(touching).tolist():
@@ -119,9 +125,10 @@ class RootValidity:
             if coal.collide(self._trunk, self._env[k], req, res):
                 return False
         for side in (1.0, -1.0):
-            hip = root + R @ (np.array(HIP_OFFSET) * [1.0, side, 1.0])
-            reach = np.all((self._face_lo - LEG_REACH <= hip) & (hip <= self._face_hi + LEG_REACH), axis=1)
-            if not any(self.supports[k].distance(hip) <= LEG_REACH for k in np.flatnonzero(reach).tolist()):
+            hip = root + R @ (np.array(reach.hip_offset) * [1.0, side, 1.0])
+            r = reach.leg_reach
+            near = np.all((self._face_lo - r <= hip) & (hip <= self._face_hi + r), axis=1)
+            if not any(self.supports[k].distance(hip) <= r for k in np.flatnonzero(near).tolist()):
                 return False
         return True
 
@@ -143,15 +150,14 @@ def plan_root_path(
     scenario: Scenario,
     options: PlannerOptions,
     rng: np.random.Generator,
+    validity: RootValidity,
     log: Callable[[str], None] | None = None,
-    validity: RootValidity | None = None,
 ) -> RootPath | None:
     """RRT from start to goal xy (goal bias 0.2), then shortcuts; None when not found.
 
-    ``log``, when given, receives a line every ``_LOG_EVERY`` s of search. ``validity``:
-    the scenario's reachability condition when the caller has built it already.
+    ``validity``: the scenario's reachability condition for the robot. ``log``, when
+    given, receives a line every ``_LOG_EVERY`` s of search.
     """
-    validity = validity or RootValidity(scenario, options)
     start = np.array(scenario.start.position[:2], float)
     goal = np.array(scenario.goal.position[:2], float)
     lo = np.min([np.asarray(s.top_center[:2]) - max(s.size[:2]) / 2 for s in scenario.surfaces], axis=0)

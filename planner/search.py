@@ -51,7 +51,7 @@ class Search:
     ) -> None:
         self.moves, self.schedule, self.n_poses = moves, schedule, n_poses
         self.at_goal, self.deadline, self.options = at_goal, deadline, options
-        self.kinds = {x: moves.kind(x) for x in options.limbs if x in moves.robot.limbs}
+        self.kinds = {x: moves.kind(x) for x in options.limbs_of(moves.robot) if x in moves.robot.limbs}
         self.limbs = tuple(self.kinds)
         #: the longest branch of states met, and the key pose of its last move
         self.deepest: list[State] = []

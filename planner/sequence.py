@@ -12,6 +12,7 @@ logger (INFO), one line per contact change.
 
 from __future__ import annotations
 
+import dataclasses
 import logging
 import time
 
@@ -19,7 +20,7 @@ import numpy as np
 import pinocchio as pin
 
 import equilibrium as eq
-from robots import CollisionChecker, Humanoid
+from robots import CollisionChecker, Robot
 from scenarios import Scenario
 
 from .contacts import contact_of
@@ -37,20 +38,18 @@ from .world import World
 
 log = logging.getLogger("planner")
 
-FEET = ("left_leg", "right_leg")
-
 
 def unreachable_goal(scenario: Scenario, validity: RootValidity) -> str | None:
     """Why no plan can reach the goal whatever the search does (its height), or None."""
     goal = np.asarray(scenario.goal.position, float)
-    floor = goal[2] - validity.root_height
+    floor = goal[2] - scenario.root_height
     h = validity.height(goal[:2])
     if h is None:
         return f"the goal {goal.round(3).tolist()} has no support surface under it"
     if abs(h - floor) > HEIGHT_TOLERANCE:
         return (
             f"the goal {goal.round(3).tolist()} is {goal[2] - h:.2f} m above the surface under it; "
-            f"its root height is {validity.root_height:g} m (tolerance {HEIGHT_TOLERANCE:g} m)"
+            f"its root height is {scenario.root_height:g} m (tolerance {HEIGHT_TOLERANCE:g} m)"
         )
     return None
 
@@ -71,7 +70,7 @@ def _failure_reason(search: Search, stability: Stability, why: str, n_states: in
 
 def plan(
     scenario: Scenario,
-    robot: Humanoid,
+    robot: Robot,
     *,
     method: str = "sv",
     e_max: float = 0.0,
@@ -102,11 +101,15 @@ def plan(
     options = options or PlannerOptions()
     if not isinstance(options, PlannerOptions):
         raise TypeError(f"options must be a PlannerOptions, got {type(options).__name__}")
-    unknown = [x for x in options.limbs if x not in robot.limbs]
+    if not isinstance(robot, Robot):
+        raise TypeError(f"robot must be a robots.Robot, got {type(robot).__name__}")
+    limbs = options.limbs_of(robot)
+    unknown = [x for x in limbs if x not in robot.limbs]
     if unknown:
         raise ValueError(f"options.limbs: unknown limb(s) {unknown}; the robot has {', '.join(robot.limbs)}")
-    if not all(f in options.limbs for f in FEET):
-        raise ValueError(f"options.limbs must include both feet {FEET}, got {options.limbs}")
+    if not all(f in limbs for f in robot.feet):
+        raise ValueError(f"options.limbs must include every foot {robot.feet}, got {limbs}")
+    options = dataclasses.replace(options, limbs=limbs)
     if progress and not log.handlers and not logging.getLogger().handlers:
         handler = logging.StreamHandler()
         handler.setFormatter(logging.Formatter("%(message)s"))
@@ -154,22 +157,24 @@ def _plan(scenario, robot, method, e_max, seed, options, tests) -> Plan:
         return Plan(status, reason, tuple(states), scenario, settings, stats, robot=robot.name)
 
     world = World.of(scenario)  # coal boxes, once: the root path's and the collision checker's
-    validity = RootValidity(scenario, options, world)
+    validity = RootValidity(scenario, options, robot.reachability, robot.root_height, world)
     why = unreachable_goal(scenario, validity)
     if why:
         return finish("failure", why, ())
     with timers("root_path"):
-        path = plan_root_path(scenario, options, rng, log=log.info, validity=validity)
+        path = plan_root_path(scenario, options, rng, validity, log=log.info)
     if path is None:
         return finish("failure", "no root path from start to goal", ())
     with timers("database"):
         dbs = {limb: LimbDatabase(robot, limb, options.db_samples, rng) for limb in options.limbs}
     q = robot.q_ref.copy()
-    q[:3] = scenario.start.position
+    # the scenario's poses stand scenario.root_height above its ground; the robot stands
+    # at its own root height above that ground
+    q[:3] = np.asarray(scenario.start.position) + [0.0, 0.0, robot.root_height - scenario.root_height]
     start_yaw = np.deg2rad(scenario.start.yaw_deg)
     q[3:7] = pin.Quaternion(yaw_rotation(start_yaw)).coeffs()
     contacts = {}
-    for leg in FEET:
+    for leg in robot.feet:
         centre = robot.contact_points_world(leg, q).mean(axis=0)
         surface = scenario.surface_at(centre, tol=5e-3)
         if surface is None:
@@ -193,9 +198,11 @@ def _plan(scenario, robot, method, e_max, seed, options, tests) -> Plan:
     poses.append((poses[-1][0], np.deg2rad(scenario.goal.yaw_deg)))  # end facing the goal's heading
     poses = with_turns(poses, path.points[0], start_yaw, np.deg2rad(options.max_turn_deg))
     schedule = poses + [poses[-1]] * options.max_key_pose_attempts
-    search = Search(
-        moves, schedule, len(poses), lambda c: goal_miss(c, scenario, options.goal_tolerance) is None, deadline, options
-    )
+
+    def at_goal(c) -> bool:
+        return goal_miss(c, scenario, options.goal_tolerance, robot.feet) is None
+
+    search = Search(moves, schedule, len(poses), at_goal, deadline, options)
     with timers("search"):
         rest = search.run(q, contacts)
     extra["counts"] = dict(moves.counts, key_poses=search.key_poses, backtracks=search.backtracks)

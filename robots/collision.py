@@ -15,7 +15,7 @@ import coal
 import numpy as np
 import pinocchio as pin
 
-from .humanoid import Humanoid
+from .robot import Robot
 
 
 @dataclass(frozen=True)
@@ -38,7 +38,7 @@ class CollisionChecker:
     million pairs).
     """
 
-    def __init__(self, robot: Humanoid, obstacles: Sequence[Obstacle] = ()) -> None:
+    def __init__(self, robot: Robot, obstacles: Sequence[Obstacle] = ()) -> None:
         self.robot = robot
         gm = pin.GeometryModel()
         for obj in robot.collision_model.geometryObjects:

@@ -31,7 +31,7 @@ import numpy as np
 import pinocchio as pin
 
 from .box_qp import BoxQP
-from .humanoid import Humanoid
+from .robot import Robot
 
 #: IK gives up when the error fell by less than this fraction over the last window
 _STALL_RATE = 0.02
@@ -137,7 +137,7 @@ def _skew(v: np.ndarray) -> np.ndarray:
     return np.array([[0.0, -v[2], v[1]], [v[2], 0.0, -v[0]], [-v[1], v[0], 0.0]])
 
 
-def _tasks_error(robot: Humanoid, q: np.ndarray, tasks, with_jacobian: bool, com_xy=None, root_rotation=None):
+def _tasks_error(robot: Robot, q: np.ndarray, tasks, with_jacobian: bool, com_xy=None, root_rotation=None):
     model, data = robot.model, robot.data
     pin.forwardKinematics(model, data, q)
     pin.updateFramePlacements(model, data)
@@ -183,7 +183,7 @@ def _tasks_error(robot: Humanoid, q: np.ndarray, tasks, with_jacobian: bool, com
 
 
 def solve_ik(
-    robot: Humanoid,
+    robot: Robot,
     q0: np.ndarray,
     targets: Mapping[str, Target],
     fixed: Sequence[str] = (),

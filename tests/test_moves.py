@@ -29,7 +29,7 @@ def robot():
 def make_moves(robot, options=OPTIONS, e_max=0.0, seconds=60.0, work=10**6):
     stability = Stability("lp", e_max, 4, robot.mass)
     rng = np.random.default_rng(0)
-    dbs = {limb: LimbDatabase(robot, limb, options.db_samples, rng) for limb in options.limbs}
+    dbs = {limb: LimbDatabase(robot, limb, options.db_samples, rng) for limb in options.limbs_of(robot)}
     obstacles = World.of(sc.Scenario("flat", (FLAT,), sc.Pose((0, 0, 0.9265)), sc.Pose((1, 0, 0.9265)))).obstacles
     return Moves(
         robot,

@@ -75,9 +75,7 @@ def first_failure(result) -> tuple[int, float, int] | None:
 
 
 def run(args, check_output) -> int:
-    from robots import load_humanoid
-
-    from ..plan import Plan
+    from ..plan import load_plans
     from . import results as results_file
     from .figures import plot_survival
     from .model import mujoco
@@ -89,10 +87,9 @@ def run(args, check_output) -> int:
     replay = _replay_choice(args.replay)
     options = TrialOptions(seconds=args.seconds)
     out = check_output(args.out or Path("out") / "trial" / args.plan.stem, "--out", directory=True)
-    robot = load_humanoid()
-    plans = [(args.plan, Plan.load(args.plan, nq=robot.model.nq, limbs=tuple(robot.limbs)))]
-    if args.compare is not None:
-        plans.append((args.compare, Plan.load(args.compare, nq=robot.model.nq, limbs=tuple(robot.limbs))))
+    paths = [p for p in (args.plan, args.compare) if p is not None]
+    loaded, robot = load_plans(paths)
+    plans = list(zip(paths, loaded, strict=True))
     levels = _levels(args.errors) or default_levels(plans[0][1])
     names = [p.stem for p, _ in plans]
     if len(set(names)) < len(names):

@@ -39,8 +39,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from robots import Robot
 from robots.assets import share_dir
-from robots.humanoid import Humanoid, scaled_urdf_text
 
 from ..errors import TrialError
 from .options import TrialOptions
@@ -104,18 +104,18 @@ class SimModel:
         return q
 
 
-def _urdf_text() -> str:
-    text = scaled_urdf_text().replace("package://", f"{share_dir()}/")
+def _urdf_text(robot: Robot) -> str:
+    text = robot.description.urdf().replace("package://", f"{share_dir()}/")
     compiler = '<mujoco><compiler discardvisual="true" fusestatic="false" balanceinertia="true"/></mujoco>'
     return text.replace("</robot>", f"{compiler}</robot>", 1)
 
 
-def build_model(robot: Humanoid, scenario, options: TrialOptions) -> SimModel:
+def build_model(robot: Robot, scenario, options: TrialOptions) -> SimModel:
     """The MuJoCo model of ``robot`` among the boxes of ``scenario`` (see the module text)."""
     import pinocchio as pin
 
     mj = mujoco()
-    spec = mj.MjSpec.from_string(_urdf_text())
+    spec = mj.MjSpec.from_string(_urdf_text(robot))
     spec.option.timestep = options.timestep
     spec.option.integrator = mj.mjtIntegrator.mjINT_IMPLICITFAST
     spec.option.cone = mj.mjtCone.mjCONE_ELLIPTIC

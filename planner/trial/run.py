@@ -131,14 +131,14 @@ _WORKER: dict = {}
 
 def _state_trials(args) -> StateTrials:
     plan_doc, index, levels, trials, seed, options = args
-    from robots.humanoid import load_humanoid
+    from robots import load_robot
 
     from ..plan import from_dict
     from .control import setpoint
     from .model import build_model
 
     plan = plan_doc if isinstance(plan_doc, Plan) else from_dict(plan_doc)
-    robot = load_humanoid()
+    robot = load_robot(plan.robot)
     cache_key = (json.dumps(plan.scenario.to_dict(), sort_keys=True), options)
     sim = _WORKER.get(cache_key)
     if sim is None:
