@@ -323,8 +323,9 @@ def _plan_names(paths) -> list[str]:
 def _view(args) -> int:
     import tempfile
 
-    from . import browser, view
+    from . import view
     from .plan import Plan, load_plans
+    from .view import browser
 
     paths = [p for p in [args.plan, args.compare] if p is not None]
     plans = [Plan.load(p) for p in paths]  # file errors before the robot loads

@@ -13,8 +13,9 @@ import equilibrium as eq
 import planner
 import planner.__main__
 import scenarios as sc
-from planner import browser, view
-from planner.meshcat_server import LocalServer
+from planner import view
+from planner.view import browser
+from planner.view.meshcat_server import LocalServer
 from robots import load_humanoid
 
 #: set by .ci/run: the browser tests must run there, never skip

@@ -76,11 +76,12 @@ def first_failure(result) -> tuple[int, float, int] | None:
 
 def run(args, check_output) -> int:
     from ..plan import load_plans
+    from ..view import write_replay
     from . import results as results_file
     from .figures import plot_survival
     from .model import mujoco
     from .options import TrialOptions
-    from .replay import record_trial, write_replay
+    from .replay import REPLAY_FPS, record_trial
     from .run import default_levels, parse_states, trial_plan
 
     mujoco()  # the install hint before any work
@@ -130,7 +131,7 @@ def run(args, check_output) -> int:
         if not 0 <= index < len(plan.states) or not plan.states[index].contacts:
             raise TrialError(f"--replay: state {index} is not a state with contacts of {names[which]}")
         outcome, traj = record_trial(plan, index, level, trial, args.seed, options, robot)
-        page = write_replay(plan, index, traj, robot, out / "replay.html")
+        page = write_replay(plan, index, traj, robot, out / "replay.html", REPLAY_FPS)
         print(
             f"wrote {page}: {names[which]}, state {index}, error {level:g} N, trial {trial}: {outcome.outcome}"
             + (f" at {outcome.time:.2f} s ({outcome.limb or 'CoM'})" if outcome.time is not None else "")

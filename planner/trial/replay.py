@@ -1,15 +1,10 @@
-"""A simulated trial replayed in meshcat: the state's planned overlay and the robot's
-simulated motion, as a self-contained HTML page (meshcat's static page with its
-animation; open it in a browser, press play in the animation controls)."""
+"""A simulated trial recorded for its replay: the robot's simulated configurations at
+``REPLAY_FPS`` (the page that shows them with the state's planned overlay is
+:func:`planner.view.write_replay`)."""
 
 from __future__ import annotations
 
-import os
-from pathlib import Path
-
 import numpy as np
-
-from scenarios.files import write_text_atomic
 
 from ..plan import Plan
 from .control import setpoint
@@ -32,11 +27,3 @@ def record_trial(
     every = max(1, int(round(1.0 / (REPLAY_FPS * options.timestep))))
     outcome, qpos = simulate(sim, sp, level, draws, options, record=every)
     return outcome, np.array([sim.pinocchio_q(x) for x in qpos])
-
-
-def write_replay(plan: Plan, index: int, trajectory: np.ndarray, robot, path: str | os.PathLike) -> Path:
-    """Write the replay page of ``trajectory`` (configurations at ``REPLAY_FPS``) to ``path``."""
-    from ..view import build_replay, drawn_page
-
-    html = drawn_page(lambda vis: build_replay(vis, plan, index, trajectory, robot, REPLAY_FPS))
-    return write_text_atomic(path, html)

@@ -3,7 +3,11 @@
 - :mod:`planner.view.overlay`: what to draw for one state (points, cones, forces,
   sections, CoM, caption), numbers only, no meshcat;
 - :mod:`planner.view.scene`: the meshcat scene of one or two plans, animated; the static
-  page and the live session.
+  page and the live session; the replay page of a simulated trial;
+- :mod:`planner.view.page`, :mod:`planner.view.panel`, :mod:`planner.view.report`: the
+  caption and legend, the 2-D panel of a state, the plan report;
+- :mod:`planner.view.meshcat_server`, :mod:`planner.view.browser`: the live server and the
+  headless-browser capture.
 """
 
 from .overlay import DEFAULT_SECTION_METHOD, StateOverlay, state_overlay
@@ -18,6 +22,7 @@ from .scene import (
     state_time,
     static_page,
     write_page,
+    write_replay,
 )
 
 __all__ = [
@@ -34,4 +39,5 @@ __all__ = [
     "state_time",
     "static_page",
     "write_page",
+    "write_replay",
 ]

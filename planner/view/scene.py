@@ -385,11 +385,20 @@ def build_replay(
     return scene
 
 
+def write_replay(plan: Plan, index: int, trajectory: np.ndarray, robot, path, fps: int):
+    """Write the replay page of a simulated trial (:func:`build_replay`; ``trajectory`` at
+    ``fps`` frames per second) to ``path`` atomically; the path."""
+    from scenarios.files import write_text_atomic
+
+    html = drawn_page(lambda vis: build_replay(vis, plan, index, trajectory, robot, fps))
+    return write_text_atomic(path, html)
+
+
 # -- pages and the live session ----------------------------------------------------------------
 def static_page(plans: list[Plan], robot, options: ViewOptions = ViewOptions(), progress=None, names=None) -> str:
     """A self-contained HTML page of the plans (meshcat static page with its animation),
     with the caption of the state on screen and a legend (:mod:`planner.view.page`),
-    instrumented for :mod:`planner.browser`; drawn through a short-lived loopback server."""
+    instrumented for :mod:`planner.view.browser`; drawn through a short-lived loopback server."""
     from .page import with_caption
 
     scenes: list[PlanScene] = []
@@ -399,9 +408,9 @@ def static_page(plans: list[Plan], robot, options: ViewOptions = ViewOptions(), 
 
 def drawn_page(draw) -> str:
     """The static meshcat page of what ``draw(vis)`` draws (instrumented for
-    :mod:`planner.browser`), through a short-lived loopback server."""
-    from ..browser import instrument
-    from ..meshcat_server import LocalServer
+    :mod:`planner.view.browser`), through a short-lived loopback server."""
+    from .browser import instrument
+    from .meshcat_server import LocalServer
 
     with LocalServer() as server:
         vis = server.visualizer(quiet=True)
@@ -422,7 +431,7 @@ def serve(plans: list[Plan], robot, options: ViewOptions = ViewOptions(), progre
     ``wait()`` returns (default: until Ctrl-C), then stop the server. Returns the URL."""
     import time
 
-    from ..meshcat_server import LocalServer
+    from .meshcat_server import LocalServer
 
     with LocalServer() as server:
         vis = server.visualizer()

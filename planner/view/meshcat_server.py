@@ -3,7 +3,7 @@
 meshcat 0.3.2's server binds its ZeroMQ socket to 127.0.0.1 but its web port to every
 interface (tornado's ``listen(port)`` without an address: 0.0.0.0 and [::]). This module
 runs the same server with the web port on the loopback interface, as a child process
-(``python -m planner.meshcat_server``), and :class:`LocalServer` owns that process: it is
+(``python -m planner.view.meshcat_server``), and :class:`LocalServer` owns that process: it is
 terminated on exit, Ctrl-C included (meshcat's own ``close()`` raises in 0.3.2).
 """
 
@@ -52,7 +52,7 @@ class LocalServer:
 
     def __enter__(self) -> LocalServer:
         self.process = subprocess.Popen(
-            [sys.executable, "-u", "-m", "planner.meshcat_server"],
+            [sys.executable, "-u", "-m", "planner.view.meshcat_server"],
             stdout=subprocess.PIPE,
             stderr=subprocess.DEVNULL,
             start_new_session=True,  # Ctrl-C in the terminal reaches us, not the server
