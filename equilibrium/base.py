@@ -76,7 +76,22 @@ class BaseTest:
         return np.asarray(self._decide(self.problem.relative_xy(c)), dtype=bool)
 
     def robustness(self, com) -> float:
-        """Largest ``e_max`` (N) for which ``com`` is robustly stable (< 0: unstable)."""
+        """The signed robustness margin ``e`` (N) of ``com``: one definition for every method.
+
+        - ``e >= 0``: the largest ``e_max`` for which the method's robust test passes at
+          ``com`` (every contact-force error with ``|R_i e_i| <= e`` componentwise is
+          tolerated, section V).
+        - ``e < 0``: the CoM fails even at ``e_max = 0``; ``-e`` is the smallest outward
+          move of the cones' apexes, ``-e kappa_i`` along ``n_i`` (``kappa_i``: the
+          method's robust shift per newton of error, ``(l1_max + mu cos(pi/m)) /
+          (mu cos(pi/m))`` for the linearised cones, ``1 + sqrt(2) / mu`` for the exact
+          ones; the two agree for 4 and 8 generators), that balances it: the continuation
+          of the inward shift of section V-B.
+        - ``+inf`` when no error breaks the equilibrium (squeezed between opposing walls),
+          ``-inf`` when no move of the apexes balances the CoM.
+
+        The verdict at ``e_max = E`` is ``robustness >= E`` (to the solver's tolerance).
+        """
         raise NotImplementedError(f"method {self.name!r} does not compute robustness; {_those_that('robustness')}")
 
     def forces(self, com) -> np.ndarray | None:

@@ -151,17 +151,52 @@ class SOCPTest(BaseTest):
         return np.array(sol.x[: 3 * k]).reshape(k, 3) * self.problem.weight
 
     def robustness(self, com) -> float:
-        """Largest E (N) for which the exact robust cones admit equilibrium at ``com``.
+        """The signed robustness margin (N) of ``com`` with the exact cones (the library's
+        one definition: :meth:`equilibrium.base.BaseTest.robustness`).
 
-        ``-inf`` when the CoM is not stable even nominally, ``+inf`` when no E breaks it.
+        ``E >= 0``: the largest E for which the exact robust cones admit equilibrium (every
+        error with ``|R e| <= E`` componentwise tolerated). ``E < 0``: the CoM is not
+        stable even nominally, and ``-E`` is the smallest outward move of the cones'
+        apexes, ``-E * kappa_i`` along ``n_i`` with the exact cone's robust shift per
+        newton ``kappa_i = 1 + sqrt(2) / mu_i``, that balances it. ``+inf`` when no E
+        breaks it.
         """
         c = float_array("com", com, 1, 3)
-        sol = self._solve(self.problem.relative_xy(c[None])[0], maximise_e=True)
+        rel = self.problem.relative_xy(c[None])[0]
+        sol = self._solve(rel, maximise_e=True)
         status = self._status(sol)
         if status in ("Solved", "AlmostSolved"):
             return float(sol.x[-1]) * self.problem.weight
-        if status in ("PrimalInfeasible", "AlmostPrimalInfeasible"):
-            return float("-inf")
         if status in ("DualInfeasible", "AlmostDualInfeasible"):
             return float("inf")
+        if status in ("PrimalInfeasible", "AlmostPrimalInfeasible"):
+            return -self._outward_shift(rel)
         raise SolverError(f"socp: Clarabel returned {status}")
+
+    def _outward_shift(self, rel_xy: np.ndarray) -> float:
+        """Smallest s (N) with ``A (g - s kappa n) = w0``, each ``g_i`` in its exact cone:
+        the apexes moved outwards by ``s kappa_i`` (always feasible when the contacts span
+        the wrench space)."""
+        cl = _clarabel()
+        p, c = self.problem, self.problem.contacts
+        n = 3 * len(c)
+        kappa = 1.0 + np.sqrt(2.0) / c.mu
+        Aeq = np.zeros((6, n + 1))
+        Aeq[:, :n] = self._Aeq
+        Aeq[:, n] = -self._Aeq @ (kappa[:, None] * c.normals).ravel()
+        G, h, ncones = self._cone_rows(0.0)
+        G = np.hstack([G, np.zeros((len(G), 1))])
+        w = np.array([0.0, 0.0, 1.0, rel_xy[1], -rel_xy[0], 0.0])
+        q = np.zeros(n + 1)
+        q[-1] = 1.0
+        cones = [cl.ZeroConeT(6)] + [cl.SecondOrderConeT(3)] * ncones
+        A = sparse.csc_matrix(np.vstack([Aeq, G]))
+        settings = cl.DefaultSettings()
+        settings.verbose = False
+        sol = cl.DefaultSolver(sparse.csc_matrix((n + 1, n + 1)), q, A, np.concatenate([w, h]), cones, settings).solve()
+        status = self._status(sol)
+        if status in ("PrimalInfeasible", "AlmostPrimalInfeasible"):
+            return float("inf")  # no move of the apexes balances the CoM
+        if status not in ("Solved", "AlmostSolved"):
+            raise SolverError(f"socp: Clarabel returned {status} for the outward shift of an unstable CoM")
+        return float(sol.x[-1]) * p.weight

@@ -64,6 +64,42 @@ def test_robustness_matches_robust_tests(method, m):
     assert checked > 20
 
 
+@pytest.mark.parametrize("method", ROBUSTNESS)
+@pytest.mark.parametrize("m", [4, 8])
+@pytest.mark.parametrize("x", [0.0, 0.05, 0.099, 0.101, 0.13, 0.3])
+def test_one_robustness_definition_on_a_square_sole(method, m, x):
+    """Every method gives the same signed margin, built by hand: a flat 0.2 m square of
+    four points, CoM at (x, 0). Statics put ``mg (1 - x / a) / 4`` (a = 0.1 m) on each
+    back point; the apex shift per newton of error is ``kappa = 1 + sqrt(2) / mu`` (for
+    4 and 8 generators as for the exact cone), so the margin is ``mg (1 - x / a) / (4 kappa)``,
+    positive inside (errors tolerated), negative outside (the outward apex move needed),
+    never -inf."""
+    a, mu = 0.1, 0.5
+    pts = np.array([[a, a, 0], [-a, a, 0], [-a, -a, 0], [a, -a, 0]], float)
+    cs = eq.ContactSet(pts, np.tile([0.0, 0.0, 1.0], (4, 1)), mu)
+    mg = MASS * 9.81
+    expected = mg * (1 - x / a) / (4 * (1 + np.sqrt(2) / mu))
+    r = eq.make_test(method, cs, mass=MASS, generators=m).robustness(np.array([x, 0.0, 0.9]))
+    assert r == pytest.approx(expected, rel=1e-5, abs=1e-5), (method, r, expected)
+
+
+def test_socp_margin_of_unstable_coms_is_finite_and_signed_like_lp():
+    """Random tilted contacts: where lp says unstable, socp's margin is a finite negative
+    number too (no -inf), unless the exact cone holds what the pyramid cannot."""
+    seen = 0
+    for c in cases(6):
+        lp = eq.make_test("lp", c.contacts(), mass=MASS, generators=8)
+        socp = eq.make_test("socp", c.contacts(), mass=MASS, generators=8)
+        for com in c.coms:
+            a, b = lp.robustness(com), socp.robustness(com)
+            if np.isfinite(a) and a < -1e-3:
+                assert np.isfinite(b), (a, b)
+                seen += b < 0
+            if a >= 0:
+                assert b >= a - 1e-5  # the exact cone contains the pyramid: never less robust
+    assert seen > 5
+
+
 def test_lp_and_pp_robustness_agree():
     for c in cases(6):
         lp = eq.make_test("lp", c.contacts(), mass=MASS, generators=8)
