@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import contextlib
+import logging
 import sys
 from pathlib import Path
 
@@ -140,6 +141,7 @@ def main(argv: list[str] | None = None) -> int:
 
     add_trial_parser(sub)
     args = parser.parse_args(argv)
+    _show_progress()
     if getattr(args, "method", None) is not None:
         import equilibrium as eq
 
@@ -223,7 +225,7 @@ def main(argv: list[str] | None = None) -> int:
         if args.view:
             from . import view
 
-            view.serve([result], robot, progress=_stderr)
+            view.serve([result], robot)
         return 0 if result.success else 1
     if args.command == "check":
         from .check import check_plan
@@ -308,6 +310,14 @@ def _sweep(args, cells) -> int:
     return 0
 
 
+def _show_progress() -> None:
+    """The progress lines of the review, the trials and the plan files (INFO on their
+    loggers) on stderr; the search's own lines are switched by ``plan(progress=...)``."""
+    logging.basicConfig(format="%(message)s", stream=sys.stderr)
+    for name in ("planner.view", "planner.trial", "planner.plan"):
+        logging.getLogger(name).setLevel(logging.INFO)
+
+
 def _stderr(msg: str) -> None:
     print(msg, file=sys.stderr, flush=True)
 
@@ -335,7 +345,7 @@ def _view(args) -> int:
     n = len(plans[0].states)
     if not 0 <= args.state < n:
         raise UsageError(f"--state must be in [0, {n - 1}] for {args.plan} ({n} states), got {args.state}")
-    plans, robot = load_plans(paths, progress=_stderr)
+    plans, robot = load_plans(paths)
     names = _plan_names(paths)
     options = view.ViewOptions(camera=args.camera, show_robot=not args.hide_robot)
     if args.panel is not None:
@@ -343,16 +353,14 @@ def _view(args) -> int:
 
         print(f"wrote {panel_png(view.state_overlay(plans[0], args.state, robot.mass, names[0]), args.panel)}")
     if args.html is None and args.png is None:
-        view.serve(plans, robot, options, progress=_stderr)
+        view.serve(plans, robot, options)
         return 0
     if args.html is not None:
-        page = view.write_page(plans, robot, args.html, options, progress=_stderr, names=names)
+        page = view.write_page(plans, robot, args.html, options, names=names)
         print(f"wrote {page}")
     if args.png is not None:
         with tempfile.TemporaryDirectory() as tmp:
-            page = args.html or view.write_page(
-                plans, robot, Path(tmp) / "review.html", options, progress=_stderr, names=names
-            )
+            page = args.html or view.write_page(plans, robot, Path(tmp) / "review.html", options, names=names)
             png, times = browser.screenshot(page, args.png, view.state_time(args.state))
         print(f"wrote {png} (state {args.state}; " + ", ".join(f"{k} {v:.1f} s" for k, v in times.items()) + ")")
     return 0

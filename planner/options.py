@@ -4,6 +4,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
+from scenarios.rules import Number, check_fields
+
 from .ranking import HAND_POLICIES, RankingWeights
 
 
@@ -89,38 +91,11 @@ class PlannerOptions:
     weights: RankingWeights = field(default_factory=RankingWeights)
 
     def __post_init__(self) -> None:
-        for name in (
-            "step_length",
-            "rrt_step",
-            "contact_distance",
-            "lift_height",
-            "hand_lift_height",
-            "goal_tolerance",
-            "max_foot_distance",
-            "time_budget",
-            "min_replace_distance",
-            "max_turn_deg",
-        ):
-            v = getattr(self, name)
-            if not (isinstance(v, (int, float)) and v > 0):
-                raise ValueError(f"{name} must be a number > 0 (m), got {v!r}")
-        for name in (
-            "rrt_iterations",
-            "shortcut_tries",
-            "db_samples",
-            "candidates",
-            "hand_candidates",
-            "max_key_pose_attempts",
-            "search_budget",
-            "work_budget",
-        ):
-            v = getattr(self, name)
-            if not isinstance(v, int) or isinstance(v, bool) or v < 1:
-                raise ValueError(f"{name} must be an integer >= 1, got {v!r}")
-        for name in ("min_normal_z", "hand_min_normal_z"):
-            v = getattr(self, name)
-            if not (isinstance(v, (int, float)) and -1.0 <= v <= 1.0):
-                raise ValueError(f"{name} must be a number in [-1, 1], got {v!r}")
+        positive, count, normal_z = Number(lo=0, lo_open=True), Number(lo=1, integer=True), Number(-1.0, 1.0)
+        rules = dict.fromkeys(_LENGTHS, positive) | dict.fromkeys(_COUNTS, count)
+        check_fields(
+            self, rules | dict.fromkeys(("min_normal_z", "hand_min_normal_z"), normal_z), ValueError, "options"
+        )
         if self.limbs is not None and (
             not isinstance(self.limbs, tuple) or not self.limbs or len(set(self.limbs)) != len(self.limbs)
         ):
@@ -137,6 +112,31 @@ class PlannerOptions:
     def limbs_of(self, robot) -> tuple[str, ...]:
         """The limbs planned for ``robot``: ``limbs``, or every limb of the robot."""
         return tuple(robot.limbs) if self.limbs is None else self.limbs
+
+
+#: The option fields that are positive numbers (m, s or degrees) and counts (>= 1).
+_LENGTHS = (
+    "step_length",
+    "rrt_step",
+    "contact_distance",
+    "lift_height",
+    "hand_lift_height",
+    "goal_tolerance",
+    "max_foot_distance",
+    "time_budget",
+    "min_replace_distance",
+    "max_turn_deg",
+)
+_COUNTS = (
+    "rrt_iterations",
+    "shortcut_tries",
+    "db_samples",
+    "candidates",
+    "hand_candidates",
+    "max_key_pose_attempts",
+    "search_budget",
+    "work_budget",
+)
 
 
 def suggested_options(scenario, base: PlannerOptions | None = None, **overrides) -> PlannerOptions:

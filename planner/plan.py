@@ -302,18 +302,19 @@ def _from_checked(top: dict, src: str, nq, limbs, robot) -> Plan:
     )
 
 
-def load_plans(paths: Sequence[str | os.PathLike], progress=None) -> tuple[list[Plan], object]:
+def load_plans(paths: Sequence[str | os.PathLike]) -> tuple[list[Plan], object]:
     """Read plan files, then load their robot (``robots.load_robot`` of the first plan's
     ``robot``) and check every plan against it (robot name, ``nq``, limb names).
 
-    File errors come before the robot loads. ``progress``: called with one line before the
-    robot is built (it takes about a second). Returns the plans and the :class:`robots.Robot`.
+    File errors come before the robot loads (about a second; an INFO line on the
+    ``planner.plan`` logger says so). Returns the plans and the :class:`robots.Robot`.
     """
+    import logging
+
     from robots import load_robot
 
     plans = [Plan.load(p) for p in paths]
-    if progress is not None:
-        progress(f"loading the robot {plans[0].robot} ...")
+    logging.getLogger(__name__).info("loading the robot %s ...", plans[0].robot)
     robot = load_robot(plans[0].robot)
     limbs = tuple(robot.limbs)
     return [Plan.load(p, nq=robot.model.nq, limbs=limbs, robot=robot.name) for p in paths], robot

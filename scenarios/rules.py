@@ -406,6 +406,14 @@ def check_value(rule: Rule, value: Any, error: type[Exception], what: str, path:
         raise error(f"{what}: {exc}") from None
 
 
+def check_fields(obj: Any, rules: Mapping[str, Rule], error: type[Exception], what: str) -> None:
+    """Check the attributes of an options dataclass ``obj`` named by ``rules`` (one rule
+    each) and store their normalised values (integers as ``int``); ``error("<what>:
+    <name>: expected ..., got ...")`` on the first that breaks its rule."""
+    for name, rule in rules.items():
+        object.__setattr__(obj, name, check_value(rule, getattr(obj, name), error, what, name))
+
+
 def unique(key: str, label: str) -> Callable[[dict], None]:
     """A cross-field check: the ``label`` of every item of list ``key`` is unique."""
 
@@ -435,6 +443,7 @@ __all__ = [
     "Rule",
     "String",
     "Vector",
+    "check_fields",
     "check_value",
     "unique",
 ]

@@ -109,7 +109,6 @@ def run(args, check_output) -> int:
                 seed=args.seed,
                 options=options,
                 jobs=args.jobs,
-                progress=lambda m: print(m, file=sys.stderr, flush=True),
             )
         )
     path = results_file.save(results, out / "trials.json")

@@ -2,8 +2,9 @@
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
+
+from scenarios.rules import Number, check_fields
 
 from ..errors import TrialError
 
@@ -64,16 +65,11 @@ class TrialOptions:
     settle: float = 0.2
 
     def __post_init__(self) -> None:
-        for name in ("seconds", "timestep", "kp", "kd", "impratio", "error_period", "slip", "lift", "fall"):
-            value = getattr(self, name)
-            if isinstance(value, bool) or not isinstance(value, (int, float)) or not (0 < value < math.inf):
-                raise TrialError(f"TrialOptions.{name} must be a finite number > 0, got {value!r}")
-        for name in ("armature", "settle", "follow", "force_gain"):
-            value = getattr(self, name)
-            if isinstance(value, bool) or not isinstance(value, (int, float)) or not (0 <= value < math.inf):
-                raise TrialError(f"TrialOptions.{name} must be a finite number >= 0, got {value!r}")
-        if not isinstance(self.noslip_iterations, int) or self.noslip_iterations < 0:
-            raise TrialError(f"TrialOptions.noslip_iterations must be an integer >= 0, got {self.noslip_iterations!r}")
+        positive, non_negative = Number(lo=0, lo_open=True), Number(lo=0.0)
+        rules = dict.fromkeys(("seconds", "timestep", "kp", "kd", "impratio", "error_period", "slip", "lift"), positive)
+        rules |= dict.fromkeys(("fall",), positive) | dict.fromkeys(("armature", "settle", "follow"), non_negative)
+        rules |= {"force_gain": non_negative, "noslip_iterations": Number(lo=0, integer=True)}
+        check_fields(self, rules, TrialError, "TrialOptions")
         if self.error_draw not in ERROR_DRAWS:
             raise TrialError(f"TrialOptions.error_draw must be one of {ERROR_DRAWS}, got {self.error_draw!r}")
         if self.timestep > 0.01 or self.seconds < 10 * self.timestep:

@@ -9,9 +9,10 @@ and reads it.
 from __future__ import annotations
 
 import json
+import logging
 import math
 import time
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass
 
@@ -21,6 +22,8 @@ from ..errors import TrialError
 from ..plan import Plan
 from .options import LEVEL_FACTORS, TrialOptions
 from .simulate import OUTCOMES, TrialOutcome, simulate, unit_draws
+
+log = logging.getLogger(__name__)
 
 
 @dataclass(frozen=True)
@@ -174,13 +177,13 @@ def trial_plan(
     seed: int = 0,
     options: TrialOptions | None = None,
     jobs: int = 1,
-    progress: Callable[[str], None] | None = None,
 ) -> PlanTrials:
     """Simulate ``trials`` trials per error level (N) of each chosen state of ``plan``.
 
     ``states``: indices (default all); ``levels``: default :func:`default_levels`;
     ``options``: default :class:`TrialOptions`; ``jobs``: worker processes (states are
-    independent; the result does not depend on it).
+    independent; the result does not depend on it). Progress: a line every 5 s at INFO on
+    the ``planner.trial.run`` logger.
     """
     if not isinstance(plan, Plan):
         raise TypeError(f"plan must be a planner.Plan, got {type(plan).__name__}")
@@ -209,12 +212,12 @@ def trial_plan(
         nonlocal last
         results.append(st)
         now = time.monotonic()
-        if progress and (now - last > 5 or len(results) == len(tasks)):
+        if now - last > 5 or len(results) == len(tasks):
             last = now
             surv = " ".join(f"{x:.2f}" for x in st.survival())
-            progress(
-                f"{name}: {len(results)}/{len(tasks)} states ({now - t0:.0f} s); state {st.index} "
-                f"({st.kind}, robustness {st.robustness:.1f} N) survival {surv}"
+            log.info(
+                "%s: %d/%d states (%.0f s); state %d (%s, robustness %.1f N) survival %s",
+                *(name, len(results), len(tasks), now - t0, st.index, st.kind, st.robustness, surv),
             )
 
     if jobs == 1:

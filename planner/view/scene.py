@@ -25,9 +25,12 @@ plan, shifted by ``compare_offset`` along y). The animation time of state ``i`` 
 from __future__ import annotations
 
 import dataclasses
+import logging
 from dataclasses import dataclass
 
 import numpy as np
+
+from scenarios.rules import Number, check_fields
 
 from ..plan import Plan, State
 from .overlay import state_overlay
@@ -45,6 +48,8 @@ from .palette import (
 #: ``top`` (straight above it, close, moving with it: the CoM against the sections), and
 #: fixed views of the whole plan from the ``side`` (-y) and the ``front`` (+x).
 CAMERAS = ("follow", "side", "front", "top")
+#: Progress lines (INFO): what is being drawn. The command line shows them on stderr.
+log = logging.getLogger(__name__)
 #: The presets whose scene moves with the first robot.
 FOLLOWING = ("follow", "top")
 
@@ -82,14 +87,10 @@ class ViewOptions:
             raise ValueError(f"camera must be one of {', '.join(CAMERAS)}, got {self.camera!r}")
         if not isinstance(self.show_robot, bool):
             raise TypeError(f"show_robot must be a bool, got {self.show_robot!r}")
-        for name in ("fps", "frames_per_state"):
-            v = getattr(self, name)
-            if isinstance(v, bool) or not isinstance(v, int) or v < 1:
-                raise ValueError(f"{name} must be an integer >= 1, got {v!r}")
-        for name in ("force_scale", "cone_height", "point_size", "force_radius", "com_radius", "compare_offset"):
-            v = getattr(self, name)
-            if not isinstance(v, (int, float)) or not np.isfinite(v) or v < 0:
-                raise ValueError(f"{name} must be a finite number >= 0, got {v!r}")
+        count, size = Number(lo=1, integer=True), Number(lo=0.0)
+        rules = {"fps": count, "frames_per_state": count}
+        rules |= dict.fromkeys(("force_scale", "cone_height", "point_size", "force_radius", "com_radius"), size)
+        check_fields(self, {**rules, "compare_offset": size}, ValueError, "ViewOptions")
 
 
 def state_time(index: int, options: ViewOptions = ViewOptions()) -> float:
@@ -287,9 +288,7 @@ class PlanScene:
                         frame[f"plans/{self.tag}/states/{j}"].set_property("visible", "boolean", j == i)
 
 
-def build(
-    vis, plans: list[Plan], robot, options: ViewOptions = ViewOptions(), progress=None, names=None
-) -> list[PlanScene]:
+def build(vis, plans: list[Plan], robot, options: ViewOptions = ViewOptions(), names=None) -> list[PlanScene]:
     """Draw one or two plans (the second shifted along y) and set the animation.
 
     ``names``: a label per plan for the captions (default "plan a", "plan b")."""
@@ -306,15 +305,13 @@ def build(
             raise TypeError(f"plans[{k}] must be a planner.Plan, got {type(plan).__name__}")
         if not plan.states:
             raise ValueError(f"plans[{k}] has no states to show")
-        if progress:
-            progress(f"drawing plan {k + 1}/{len(plans)} ({len(plan.states)} states) ...")
+        log.info("drawing plan %d/%d (%d states) ...", k + 1, len(plans), len(plan.states))
         name = None if names is None else names[k]
         offset = np.array([0.0, k * options.compare_offset, 0.0])
         scenes.append(PlanScene(vis, plan, robot, "ab"[k], offset, options, name))
     n_frames = (max(len(p.states) for p in plans) - 1) * options.frames_per_state
     animation = Animation(default_framerate=options.fps)
-    if progress:
-        progress(f"animating {n_frames + 1} frames ...")
+    log.info("animating %d frames ...", n_frames + 1)
     for k, scene in enumerate(scenes):
         scene.animate(animation, n_frames, follow=k == 0 and options.camera in FOLLOWING)
     _camera(vis, tf, scenes[0], len(plans), options)
@@ -395,14 +392,14 @@ def write_replay(plan: Plan, index: int, trajectory: np.ndarray, robot, path, fp
 
 
 # -- pages and the live session ----------------------------------------------------------------
-def static_page(plans: list[Plan], robot, options: ViewOptions = ViewOptions(), progress=None, names=None) -> str:
+def static_page(plans: list[Plan], robot, options: ViewOptions = ViewOptions(), names=None) -> str:
     """A self-contained HTML page of the plans (meshcat static page with its animation),
     with the caption of the state on screen and a legend (:mod:`planner.view.page`),
     instrumented for :mod:`planner.view.browser`; drawn through a short-lived loopback server."""
     from .page import with_caption
 
     scenes: list[PlanScene] = []
-    page = drawn_page(lambda vis: scenes.extend(build(vis, plans, robot, options, progress, names)))
+    page = drawn_page(lambda vis: scenes.extend(build(vis, plans, robot, options, names)))
     return with_caption(page, scenes, options.fps, options.frames_per_state)
 
 
@@ -419,14 +416,14 @@ def drawn_page(draw) -> str:
     return instrument(html)[0]
 
 
-def write_page(plans: list[Plan], robot, path, options: ViewOptions = ViewOptions(), progress=None, names=None):
+def write_page(plans: list[Plan], robot, path, options: ViewOptions = ViewOptions(), names=None):
     """Write :func:`static_page` to ``path`` atomically; the path."""
     from scenarios.files import write_text_atomic
 
-    return write_text_atomic(path, static_page(plans, robot, options, progress, names))
+    return write_text_atomic(path, static_page(plans, robot, options, names))
 
 
-def serve(plans: list[Plan], robot, options: ViewOptions = ViewOptions(), progress=None, wait=None) -> str:
+def serve(plans: list[Plan], robot, options: ViewOptions = ViewOptions(), wait=None) -> str:
     """Live review: start a loopback meshcat server, draw, print its URL, keep it until
     ``wait()`` returns (default: until Ctrl-C), then stop the server. Returns the URL."""
     import time
@@ -435,7 +432,7 @@ def serve(plans: list[Plan], robot, options: ViewOptions = ViewOptions(), progre
 
     with LocalServer() as server:
         vis = server.visualizer()
-        build(vis, plans, robot, options, progress)
+        build(vis, plans, robot, options)
         url = server.web_url
         print(f"meshcat viewer: {url}  (animation controls top right; Ctrl-C to stop)", flush=True)
         try:
