@@ -35,7 +35,10 @@ STONE = (0.8, 0.75, 0.65)
 ORANGE = (0.9, 0.5, 0.1)
 INCLINATION_COLORS = {0: GREEN, 15: BLUE, 20: RED}
 RUBBLE_MU = 0.5
-ROOT_HEIGHT = 0.9265  # the humanoid's reference root height above its soles, m
+#: Height (m) of the built-ins' start and goal poses above their ground (their
+#: ``root_height``). It is the default robot's root height, so that the poses are its own;
+#: the planner stands any other robot at that robot's root height above the same ground.
+ROOT_HEIGHT = 0.9265
 
 
 def _rpy_deg(R: np.ndarray) -> tuple[float, float, float]:
