@@ -353,7 +353,7 @@ def _view(args) -> int:
 
         print(f"wrote {panel_png(view.state_overlay(plans[0], args.state, robot.mass, names[0]), args.panel)}")
     if args.html is None and args.png is None:
-        view.serve(plans, robot, options)
+        view.serve(plans, robot, options, names=names)
         return 0
     if args.html is not None:
         page = view.write_page(plans, robot, args.html, options, names=names)

@@ -5,6 +5,7 @@ import dataclasses
 import io
 import os
 import socket
+import urllib.request
 
 import numpy as np
 import pytest
@@ -172,6 +173,7 @@ def test_what_a_person_sees(page, plans):
         assert _changed(shot, _png(b.capture(tab))) > 0.01
         # the caption names the state on screen, its kind, moving limb, contacts and robustness
         # against e_max, and follows the animation; the legend lists every colour
+        assert tab.locator("#review-loading").count() == 0  # the loading note left once the scene was drawn
         legend = tab.inner_text("#review-legend")
         for what in ("contact points", "friction cones", "forces", "robust support section", "nominal", "moves next"):
             assert what in legend
@@ -247,9 +249,17 @@ def test_live_session_serves_on_loopback_and_stops(robot, plans):
 
     out, seen = io.StringIO(), {}
     with contextlib.redirect_stdout(out):  # wait() stands for the user's Ctrl-C
-        url = view.serve(plans[:1], robot, wait=lambda: seen.setdefault("listening", _listening(_port(out))))
+        def wait():
+            seen["listening"] = _listening(_port(out))
+            with urllib.request.urlopen(f"http://127.0.0.1:{_port(out)}/") as r:
+                seen["page"] = r.read().decode()
+
+        url = view.serve(plans[:1], robot, wait=wait)
     assert url.startswith("http://127.0.0.1:")
     assert seen["listening"] and all(a == "0100007F" for a in seen["listening"])
+    page = seen["page"]  # the captioned page: caption, legend, and a loading note until drawn
+    assert 'id="review-caption"' in page and 'id="review-legend"' in page and 'id="review-loading"' in page
+    assert page.index('id="review-loading"') < page.index("window.__handle(") < page.index('id="review-caption"')
     assert not _listening(_port(out))  # stopped
 
 

@@ -32,6 +32,8 @@ CHROMIUM_FLAGS = (
 )
 INSTALL_HINT = "apt-get install -y chromium && pip install playwright"
 _HOOK = "viewer.handle_command_bytearray(new Uint8Array(buffer))"
+#: What :func:`instrument` puts in place of each drawing command (counted by the page).
+HANDLED = "window.__handle(new Uint8Array(buffer))"
 _VIEWER = 'var viewer = new MeshCat.Viewer(document.getElementById("meshcat-pane"));'
 
 
@@ -49,7 +51,7 @@ def instrument(html: str) -> tuple[str, int]:
         _VIEWER + "\nwindow.__handled = 0;"
         " window.__handle = (b) => { viewer.handle_command_bytearray(b); window.__handled++; };"
     )
-    return html.replace(_VIEWER, counter, 1).replace(_HOOK, "window.__handle(new Uint8Array(buffer))"), n
+    return html.replace(_VIEWER, counter, 1).replace(_HOOK, HANDLED), n
 
 
 def _render(page) -> None:

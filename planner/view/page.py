@@ -75,7 +75,7 @@ def panel_svg(o, size: int = PANEL_PX) -> str:
     )
 
 
-def caption_html(scenes, fps: int, frames_per_state: int) -> str:
+def caption_html(scenes, fps: int, frames_per_state: int, commands: int = 0) -> str:
     """The caption and legend elements and the script that keeps the caption current."""
     plans = []
     for scene in scenes:
@@ -91,7 +91,7 @@ def caption_html(scenes, fps: int, frames_per_state: int) -> str:
         for c, t in LEGEND
     )
     colours = {"robust": css(ROBUST_COLOR), "not": css(NOT_ROBUST_COLOR)}
-    data = json.dumps({"plans": plans, "fps": fps, "F": frames_per_state, "colours": colours})
+    data = json.dumps({"plans": plans, "fps": fps, "F": frames_per_state, "colours": colours, "commands": commands})
     return f"""
 <div id="review-caption" style="{_BOX};top:8px"></div>
 <div id="review-legend" style="{_BOX};bottom:8px">{legend}</div>
@@ -99,12 +99,17 @@ def caption_html(scenes, fps: int, frames_per_state: int) -> str:
 (function () {{
   const D = {data};
   const box = document.getElementById("review-caption");
+  let loading = document.getElementById("review-loading");
   let shown = null;
   function now() {{
     const a = (window.viewer && viewer.animator) ? viewer.animator.actions : [];
     return a.reduce((m, x) => Math.max(m, x.time), 0);
   }}
   function update() {{
+    if (loading && (window.__handled || 0) >= D.commands) {{
+      loading.remove();
+      loading = null;
+    }}
     const i = Math.floor(now() * D.fps / D.F + 1e-6);
     if (i !== shown) {{
       shown = i;
@@ -125,9 +130,20 @@ def caption_html(scenes, fps: int, frames_per_state: int) -> str:
 """
 
 
+#: What the page shows until every drawing command has run (the scene stays hidden).
+LOADING = "loading the scene ..."
+
+
 def with_caption(page: str, scenes, fps: int, frames_per_state: int) -> str:
-    """``page`` (a static meshcat page) with :func:`caption_html` before ``</body>``."""
-    at = page.rfind("</body>")
-    if at < 0:
-        raise ValueError("page is not an HTML page with a </body> tag")
-    return page[:at] + caption_html(scenes, fps, frames_per_state) + page[at:]
+    """``page`` (a static meshcat page instrumented by :func:`planner.view.browser.instrument`)
+    with a "loading" note at the top of its body, removed once every drawing command has
+    run, and :func:`caption_html` before ``</body>``."""
+    from .browser import HANDLED
+
+    at, body = page.rfind("</body>"), page.find("<body")
+    if at < 0 or body < 0:
+        raise ValueError("page is not an HTML page with <body> and </body> tags")
+    start = page.index(">", body) + 1
+    note = f'<div id="review-loading" style="{_BOX};top:8px;z-index:20">{LOADING}</div>'
+    caption = caption_html(scenes, fps, frames_per_state, page.count(HANDLED))
+    return page[:start] + note + page[start:at] + caption + page[at:]

@@ -423,24 +423,43 @@ def write_page(plans: list[Plan], robot, path, options: ViewOptions = ViewOption
     return write_text_atomic(path, static_page(plans, robot, options, names))
 
 
-def serve(plans: list[Plan], robot, options: ViewOptions = ViewOptions(), wait=None) -> str:
-    """Live review: start a loopback meshcat server, draw, print its URL, keep it until
-    ``wait()`` returns (default: until Ctrl-C), then stop the server. Returns the URL."""
+def serve(plans: list[Plan], robot, options: ViewOptions = ViewOptions(), wait=None, names=None) -> str:
+    """Live review: the captioned page of :func:`static_page` (caption, legend, a "loading"
+    note until the scene is complete) served on 127.0.0.1 only; prints its URL, keeps it
+    until ``wait()`` returns (default: until Ctrl-C), then stops. Returns the URL."""
+    import http.server
+    import threading
     import time
 
-    from .meshcat_server import LocalServer
+    body = static_page(plans, robot, options, names).encode()
 
-    with LocalServer() as server:
-        vis = server.visualizer()
-        build(vis, plans, robot, options)
-        url = server.web_url
-        print(f"meshcat viewer: {url}  (animation controls top right; Ctrl-C to stop)", flush=True)
-        try:
-            if wait is None:
-                while True:
-                    time.sleep(3600)
-            else:
-                wait()
-        except KeyboardInterrupt:
+    class Page(http.server.BaseHTTPRequestHandler):
+        def do_GET(self) -> None:  # noqa: N802 - the http.server hook's name
+            if self.path.split("?")[0] not in ("/", "/index.html"):
+                self.send_error(404)
+                return
+            self.send_response(200)
+            self.send_header("Content-Type", "text/html; charset=utf-8")
+            self.send_header("Content-Length", str(len(body)))
+            self.end_headers()
+            self.wfile.write(body)
+
+        def log_message(self, *args) -> None:  # quiet: the URL line is the interface
             pass
+
+    server = http.server.ThreadingHTTPServer(("127.0.0.1", 0), Page)
+    threading.Thread(target=server.serve_forever, daemon=True).start()
+    url = f"http://127.0.0.1:{server.server_address[1]}/"
+    print(f"meshcat viewer: {url}  (animation controls top right; Ctrl-C to stop)", flush=True)
+    try:
+        if wait is None:
+            while True:
+                time.sleep(3600)
+        else:
+            wait()
+    except KeyboardInterrupt:
+        pass
+    finally:
+        server.shutdown()
+        server.server_close()
     return url
