@@ -10,6 +10,7 @@ import time
 from pathlib import Path
 
 import numpy as np
+from scipy.spatial.transform import Rotation
 
 from .contacts import ContactSet
 from .errors import NotQuasiFlatError
@@ -22,8 +23,7 @@ SOLE = np.array([[0.12, 0.07, 0.0], [-0.12, 0.07, 0.0], [-0.12, -0.07, 0.0], [0.
 
 def demo_contacts(tilt_deg: float = 15.0) -> ContactSet:
     """The built-in stance (world frame, metres)."""
-    a = np.deg2rad(tilt_deg)
-    R = np.array([[1.0, 0.0, 0.0], [0.0, np.cos(a), -np.sin(a)], [0.0, np.sin(a), np.cos(a)]])
+    R = Rotation.from_euler("x", tilt_deg, degrees=True).as_matrix()  # the right sole rolled
     left = SOLE + [0.0, 0.12, 0.0]
     right = SOLE @ R.T + [0.15, -0.14, 0.10]
     normals = np.vstack([np.tile([0.0, 0.0, 1.0], (4, 1)), np.tile(R[:, 2], (4, 1))])

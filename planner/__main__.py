@@ -352,7 +352,7 @@ def _view(args) -> int:
         from .view.panel import panel_png
 
         print(f"wrote {panel_png(view.state_overlay(plans[0], args.state, robot.mass, names[0]), args.panel)}")
-    if args.html is None and args.png is None:
+    if args.html is None and args.png is None and args.panel is None:
         view.serve(plans, robot, options, names=names)
         return 0
     if args.html is not None:

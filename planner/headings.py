@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import numpy as np
+import pinocchio as pin
 
 
 def heading(yaw: float) -> tuple[np.ndarray, np.ndarray]:
@@ -12,9 +13,8 @@ def heading(yaw: float) -> tuple[np.ndarray, np.ndarray]:
 
 
 def yaw_rotation(yaw: float) -> np.ndarray:
-    """Rotation by ``yaw`` (rad) about the world z axis."""
-    c, s = np.cos(yaw), np.sin(yaw)
-    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+    """Rotation by ``yaw`` (rad) about the world z axis (pinocchio's ``rpyToMatrix``)."""
+    return pin.rpy.rpyToMatrix(0.0, 0.0, float(yaw))
 
 
 def frame_yaw(R: np.ndarray) -> float:

@@ -249,6 +249,7 @@ def test_live_session_serves_on_loopback_and_stops(robot, plans):
 
     out, seen = io.StringIO(), {}
     with contextlib.redirect_stdout(out):  # wait() stands for the user's Ctrl-C
+
         def wait():
             seen["listening"] = _listening(_port(out))
             with urllib.request.urlopen(f"http://127.0.0.1:{_port(out)}/") as r:

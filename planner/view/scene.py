@@ -50,13 +50,19 @@ from .palette import (
 CAMERAS = ("follow", "side", "front", "top")
 #: Progress lines (INFO): what is being drawn. The command line shows them on stderr.
 log = logging.getLogger(__name__)
+#: The follow camera's distance factor (m, for a robot of ``REFERENCE_HEIGHT``).
+FOLLOW_DISTANCE = 1.8
 #: The presets whose scene moves with the first robot.
 FOLLOWING = ("follow", "top")
 
 
+#: The robot height (m) the glyph sizes and the follow camera are given for (HRP-2's).
+REFERENCE_HEIGHT = 1.54
+
+
 @dataclass(frozen=True)
 class ViewOptions:
-    """Drawing and animation settings (sizes for a robot of about 1.5 m).
+    """Drawing and animation settings (sizes for a robot of ``REFERENCE_HEIGHT`` m, scaled).
 
     Attributes:
         fps: animation frame rate (frames per second), default 20.
@@ -69,6 +75,9 @@ class ViewOptions:
         compare_offset: shift along world y of the compared plan (m), 2.5.
         camera: one of :data:`CAMERAS`, default ``follow``.
         show_robot: draw the robot (False: only the overlays and the scenario), True.
+        robot_scale: factor applied to the glyph sizes (points, cones, arrows and their
+            length per newton, CoM) and to the follow and top cameras' distance; None
+            (default): the robot's height over ``REFERENCE_HEIGHT``.
     """
 
     fps: int = 20
@@ -80,6 +89,7 @@ class ViewOptions:
     com_radius: float = 0.045
     compare_offset: float = 2.5
     camera: str = "follow"
+    robot_scale: float | None = None
     show_robot: bool = True
 
     def __post_init__(self) -> None:
@@ -91,6 +101,12 @@ class ViewOptions:
         rules = {"fps": count, "frames_per_state": count}
         rules |= dict.fromkeys(("force_scale", "cone_height", "point_size", "force_radius", "com_radius"), size)
         check_fields(self, {**rules, "compare_offset": size}, ValueError, "ViewOptions")
+        if self.robot_scale is not None:
+            check_fields(self, {"robot_scale": Number(lo=0, lo_open=True)}, ValueError, "ViewOptions")
+
+    def scale(self, robot) -> float:
+        """The factor of the glyph sizes for ``robot`` (:attr:`robot_scale`)."""
+        return self.robot_scale if self.robot_scale is not None else robot.height / REFERENCE_HEIGHT
 
 
 def state_time(index: int, options: ViewOptions = ViewOptions()) -> float:
@@ -128,32 +144,36 @@ def _align_y(direction: np.ndarray) -> np.ndarray:
     return np.eye(3) + K + K @ K / (1 + c)
 
 
-def _segment(g, node, a: np.ndarray, b: np.ndarray, radius: float, color: int, opacity: float = 1.0) -> None:
-    """A cylinder from ``a`` to ``b``."""
+def _segment(
+    g, node, a: np.ndarray, b: np.ndarray, radius: float, color: int, opacity: float = 1.0, on_top: bool = False
+) -> None:
+    """A cylinder from ``a`` to ``b`` (``on_top``: drawn over the robot)."""
     d = b - a
     length = float(np.linalg.norm(d))
     if length < 1e-6:
         return
-    node.set_object(g.Cylinder(length, radius), _material(g, color, opacity))
+    node.set_object(g.Cylinder(length, radius), _material(g, color, opacity, on_top))
     T = np.eye(4)
     T[:3, :3] = _align_y(d)
     T[:3, 3] = 0.5 * (a + b)
     node.set_transform(T)
 
 
-def _polygon(g, node, xy: np.ndarray, z: float, color: int, opacity: float) -> None:
-    """A filled convex polygon at height ``z`` (a triangle fan, both faces)."""
+def _polygon(g, node, xy: np.ndarray, z: float, color: int, opacity: float, on_top: bool = False) -> None:
+    """A filled convex polygon at height ``z`` (a triangle fan, both faces; ``on_top``:
+    drawn over the robot)."""
     if len(xy) < 3:
         return
     v = np.column_stack([xy, np.full(len(xy), z)])
     faces = [[0, i, i + 1] for i in range(1, len(xy) - 1)]
     faces += [[0, i + 1, i] for i in range(1, len(xy) - 1)]
-    node.set_object(g.TriangularMeshGeometry(v, np.array(faces)), _material(g, color, opacity))
+    node.set_object(g.TriangularMeshGeometry(v, np.array(faces)), _material(g, color, opacity, on_top))
 
 
 def _cones(g, node, apexes: np.ndarray, generators: np.ndarray, height: float, color: int) -> None:
     """One mesh of pyramids: apex ``apexes[i]``, edges along the unit ``generators[i]`` (m, 3),
-    ``height`` along their mean (one object per state keeps the live page fast)."""
+    ``height`` along their mean (one object per state keeps the page fast), drawn over the
+    robot (its soles would hide them)."""
     verts, faces = [], []
     for apex, gens in zip(apexes, generators, strict=True):
         axis = gens.mean(axis=0)
@@ -162,16 +182,16 @@ def _cones(g, node, apexes: np.ndarray, generators: np.ndarray, height: float, c
         k, m = sum(len(v) for v in verts), len(gens)
         verts.append(np.vstack([apex, base]))
         faces += [[k, k + 1 + j, k + 1 + (j + 1) % m] for j in range(m)]
-    node.set_object(g.TriangularMeshGeometry(np.vstack(verts), np.array(faces)), _material(g, color, 0.35))
+    node.set_object(g.TriangularMeshGeometry(np.vstack(verts), np.array(faces)), _material(g, color, 0.4, True))
 
 
 def _points(g, node, points: np.ndarray, size: float, color: int) -> None:
-    """One mesh of small octahedra at ``points``."""
+    """One mesh of small octahedra at ``points``, drawn over the robot."""
     d = size * np.array([[1, 0, 0], [-1, 0, 0], [0, 1, 0], [0, -1, 0], [0, 0, 1], [0, 0, -1.0]])
     octa = [[0, 2, 4], [2, 1, 4], [1, 3, 4], [3, 0, 4], [2, 0, 5], [1, 2, 5], [3, 1, 5], [0, 3, 5]]
     verts = np.vstack([p + d for p in points])
     faces = np.array([[6 * i + a for a in f] for i in range(len(points)) for f in octa])
-    node.set_object(g.TriangularMeshGeometry(verts, faces), _material(g, color))
+    node.set_object(g.TriangularMeshGeometry(verts, faces), _material(g, color, 1.0, True))
 
 
 class PlanScene:
@@ -185,6 +205,7 @@ class PlanScene:
 
         self.meshcat, self.g, self.tf, _ = _meshcat()
         self.vis, self.plan, self.robot, self.tag, self.options = vis, plan, robot, tag, options
+        self.k = options.scale(robot)  # glyph sizes for this robot
         self.name = f"plan {tag}" if name is None else str(name)
         #: what each state shows (:class:`~planner.view.overlay.StateOverlay`), in order
         self.overlays = []
@@ -226,23 +247,25 @@ class PlanScene:
                 ("robust", o.robust_section, ROBUST_REGION_COLOR, 0.6),
             ):
                 dz = 0.002 if name == "robust" else 0.0
-                _polygon(g, node["region"][name]["ground"], poly, o.section_height + dz, color, opacity)
-                _polygon(g, node["region"][name]["com"], poly, float(state.com[2]) + dz, color, opacity * 0.6)
-            _points(g, node["points"], o.points, self.options.point_size, POINT_COLOR)
-            _cones(g, node["cones"], o.points, o.generators, self.options.cone_height, CONE_COLOR)
+                # above the highest contact and over the robot: the feet would hide them
+                _polygon(g, node["region"][name]["ground"], poly, o.section_height + dz, color, opacity, True)
+                _polygon(g, node["region"][name]["com"], poly, float(state.com[2]) + dz, color, opacity, True)
+            _points(g, node["points"], o.points, self.k * self.options.point_size, POINT_COLOR)
+            _cones(g, node["cones"], o.points, o.generators, self.k * self.options.cone_height, CONE_COLOR)
             for j, p in enumerate(o.points):
                 if o.forces is not None and np.linalg.norm(o.forces[j]) > 1e-3:
-                    tip = p + self.options.force_scale * o.forces[j]
-                    _segment(g, node["forces"][str(j)], p, tip, self.options.force_radius, FORCE_COLOR)
+                    tip = p + self.k * self.options.force_scale * o.forces[j]
+                    r = self.k * self.options.force_radius
+                    _segment(g, node["forces"][str(j)], p, tip, r, FORCE_COLOR, on_top=True)  # the soles hide them
         color = verdict_color(state.robust)
-        node["com"].set_object(g.Sphere(self.options.com_radius), _material(g, color, 0.95, on_top=True))
+        node["com"].set_object(g.Sphere(self.k * self.options.com_radius), _material(g, color, 0.95, on_top=True))
         node["com"].set_transform(self.tf.translation_matrix(state.com))
         _segment(g, node["com_line"], state.com, o.com_on_section, 0.004, color)
-        node["com_ground"].set_object(g.Sphere(0.6 * self.options.com_radius), _material(g, color))
+        node["com_ground"].set_object(g.Sphere(0.6 * self.k * self.options.com_radius), _material(g, color))
         node["com_ground"].set_transform(self.tf.translation_matrix(o.com_on_section))
         if o.next_limb is not None and o.next_limb in self.robot.limbs:
             M = self.robot.frame_placement(o.next_limb, state.q)
-            node["next_limb"].set_object(g.Sphere(0.06), _material(g, NEXT_LIMB_COLOR, 0.5))
+            node["next_limb"].set_object(g.Sphere(0.06 * self.k), _material(g, NEXT_LIMB_COLOR, 0.5))
             node["next_limb"].set_transform(self.tf.translation_matrix(M.translation))
 
     # -- robot placements ----------------------------------------------------------------
@@ -330,8 +353,9 @@ def _camera(vis, tf, scene: PlanScene, n_plans: int, options: ViewOptions) -> No
     """
     roots = np.array([s.q[:3] for s in scene.plan.states])
     if options.camera in FOLLOWING:
-        centre = np.array([roots[0, 0], roots[0, 1], 0.5])
-        d = (2.6 if options.camera == "follow" else 1.1) + 0.8 * (n_plans - 1) * options.compare_offset
+        centre = np.array([roots[0, 0], roots[0, 1], 0.35 * scene.k])
+        d = (FOLLOW_DISTANCE if options.camera == "follow" else 1.1) * scene.k
+        d += 0.8 * (n_plans - 1) * options.compare_offset
     else:
         lo, hi = roots.min(axis=0), roots.max(axis=0)
         centre = np.array(
@@ -341,7 +365,7 @@ def _camera(vis, tf, scene: PlanScene, n_plans: int, options: ViewOptions) -> No
         d = 0.55 * span + 1.0
     vis["plans"].set_transform(tf.translation_matrix(-centre))
     world = {  # camera position in the world (x forward, z up)
-        "follow": (0.35 * d, -0.85 * d, 0.75 * d),
+        "follow": (0.3 * d, -0.75 * d, 1.0 * d),
         "side": (0.0, -d, 0.45 * d),
         "front": (d, 0.0, 0.45 * d),
         "top": (0.0, -0.02 * d, 1.1 * d),
