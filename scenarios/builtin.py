@@ -23,9 +23,10 @@ inclined 27 degrees from (0.40, -1.2, 0.815) to (2.02, -1.2, 1.641) m, on two po
 from __future__ import annotations
 
 import numpy as np
+from scipy.spatial.transform import Rotation
 
 from .errors import UnknownScenarioError
-from .model import Pose, Scenario, Surface, rotation_rpy_deg
+from .model import Pose, Scenario, Surface, rotation_rpy_deg, rpy_deg_of
 
 GREEN = (0.2, 0.7, 0.3)
 BLUE = (0.2, 0.4, 0.9)
@@ -41,19 +42,10 @@ RUBBLE_MU = 0.5
 ROOT_HEIGHT = 0.9265
 
 
-def _rpy_deg(R: np.ndarray) -> tuple[float, float, float]:
-    yaw = np.arctan2(R[1, 0], R[0, 0])
-    pitch = np.arcsin(-np.clip(R[2, 0], -1.0, 1.0))
-    roll = np.arctan2(R[2, 1], R[2, 2])
-    return tuple(float(v) for v in np.degrees([roll, pitch, yaw]))
-
-
 def _tilt(angle_deg: float, direction_rad: float) -> np.ndarray:
     """Rotation tilting +z by ``angle`` towards the horizontal direction ``direction``."""
-    a = np.deg2rad(angle_deg)
     axis = np.array([-np.sin(direction_rad), np.cos(direction_rad), 0.0])  # z tilts towards direction
-    K = np.array([[0, -axis[2], axis[1]], [axis[2], 0, -axis[0]], [-axis[1], axis[0], 0]])
-    return np.eye(3) + np.sin(a) * K + (1 - np.cos(a)) * K @ K
+    return Rotation.from_rotvec(np.deg2rad(angle_deg) * axis).as_matrix()
 
 
 def robust_route_exists(inclinations) -> bool:
@@ -106,7 +98,7 @@ def rubble(seed: int = 0, *, side: float = 0.50, rows: int = 2, cols: int = 5) -
                     "block",
                     tuple(float(v) for v in centre),
                     (side, side, thick),
-                    _rpy_deg(R) if inc else (0.0, 0.0, 0.0),
+                    rpy_deg_of(R) if inc else (0.0, 0.0, 0.0),
                     RUBBLE_MU,
                     INCLINATION_COLORS[inc],
                 )

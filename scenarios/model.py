@@ -31,6 +31,7 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+from scipy.spatial.transform import Rotation
 
 from .errors import ScenarioError
 from .rules import Choice, Document, Field, Invalid, ListOf, Number, Object, String, Vector, check_value, unique
@@ -104,13 +105,17 @@ SCENARIO_FORMAT = Document(
 
 
 def rotation_rpy_deg(rpy_deg) -> np.ndarray:
-    """``Rz(yaw) Ry(pitch) Rx(roll)`` from degrees."""
-    r, p, y = np.deg2rad(rpy_deg)
-    cr, sr, cp, sp, cy, sy = math.cos(r), math.sin(r), math.cos(p), math.sin(p), math.cos(y), math.sin(y)
-    Rx = np.array([[1, 0, 0], [0, cr, -sr], [0, sr, cr]])
-    Ry = np.array([[cp, 0, sp], [0, 1, 0], [-sp, 0, cp]])
-    Rz = np.array([[cy, -sy, 0], [sy, cy, 0], [0, 0, 1]])
-    return Rz @ Ry @ Rx
+    """``Rz(yaw) Ry(pitch) Rx(roll)`` from ``(roll, pitch, yaw)`` in degrees (scipy's
+    intrinsic z-y-x Euler angles)."""
+    roll, pitch, yaw = (float(v) for v in rpy_deg)
+    return Rotation.from_euler("ZYX", [yaw, pitch, roll], degrees=True).as_matrix()
+
+
+def rpy_deg_of(R) -> tuple[float, float, float]:
+    """``(roll, pitch, yaw)`` in degrees of a rotation matrix: the inverse of
+    :func:`rotation_rpy_deg`."""
+    yaw, pitch, roll = Rotation.from_matrix(np.asarray(R, float)).as_euler("ZYX", degrees=True)
+    return float(roll), float(pitch), float(yaw)
 
 
 def boxes_overlap(c1, R1, h1, c2, R2, h2, tol: float = 0.0) -> bool:

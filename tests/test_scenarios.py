@@ -11,6 +11,7 @@ import pytest
 import equilibrium as eq
 import scenarios as sc
 from scenarios.builtin import BLUE, GREEN, RED
+from scenarios.model import rotation_rpy_deg
 
 SOLE = np.array([[0.12, 0.07, 0.0], [-0.12, 0.07, 0.0], [-0.12, -0.07, 0.0], [0.12, -0.07, 0.0]])
 
@@ -54,8 +55,7 @@ def test_rubble_is_seeded():
 def foot_on(surface, yaw):
     """Sole rectangle lying on the surface's top face at its centre, yawed by ``yaw`` about the normal."""
     R = surface.rotation
-    c, s = np.cos(yaw), np.sin(yaw)
-    Rf = R @ np.array([[c, -s, 0], [s, c, 0], [0, 0, 1.0]])
+    Rf = R @ rotation_rpy_deg((0.0, 0.0, np.degrees(yaw)))
     pts = SOLE @ Rf.T + surface.top_center
     return eq.ContactSet(pts, np.tile(Rf[:, 2], (4, 1)), surface.mu, tangents=np.tile(Rf[:, 0], (4, 1)))
 
