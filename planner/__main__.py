@@ -314,7 +314,7 @@ def _show_progress() -> None:
     """The progress lines of the review, the trials and the plan files (INFO on their
     loggers) on stderr; the search's own lines are switched by ``plan(progress=...)``."""
     logging.basicConfig(format="%(message)s", stream=sys.stderr)
-    for name in ("planner.view", "planner.trial", "planner.plan"):
+    for name in ("planner.view", "planner.trial", "planner.plan", "planner.sweep"):
         logging.getLogger(name).setLevel(logging.INFO)
 
 

@@ -3,6 +3,7 @@ rows on every executor, crashes as rows, a killed worker or Ctrl-C loses only th
 flight, and a resumed sweep gives the uninterrupted one's table."""
 
 import json
+import logging
 import math
 import os
 import signal
@@ -144,12 +145,13 @@ def read_rows(folder):
     return [json.loads(p.read_text())["row"] for p in sorted((folder / "rows").glob("*.json"))]
 
 
-def test_a_task_that_raises_is_a_crashed_row_and_the_sweep_goes_on(tmp_path, local_rows, capsys):
+def test_a_task_that_raises_is_a_crashed_row_and_the_sweep_goes_on(tmp_path, local_rows, caplog):
     _, rows = local_rows
     cells = (Cell("turn", 0, 0.0, None, "no_such_method"), *make_grid(**GRID)[:1])
-    stats = execute(cells, SerialExecutor(), Store(tmp_path), progress=True)
+    with caplog.at_level(logging.INFO, logger="planner.sweep"):
+        stats = execute(cells, SerialExecutor(), Store(tmp_path), progress=True)
     assert (stats.ran, stats.crashed) == (2, 1)
-    err = capsys.readouterr().err.splitlines()  # not a terminal: plain log lines, no bar
+    err = [r.getMessage() for r in caplog.records if r.name.startswith("planner.sweep")]  # not a terminal: lines
     assert any(line.startswith(f"{cells[0].key}: crashed:") and "no_such_method" in line for line in err), err
     assert err[-1].startswith("sweep: 2/2 done, 0 running, 1 failed"), err
     store = Store(tmp_path)

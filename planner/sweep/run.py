@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import logging
 import math
 import sys
 import time
@@ -11,6 +12,8 @@ from dataclasses import dataclass
 from .cell import crashed_record, run_cell
 from .grid import Cell
 from .store import Store
+
+log = logging.getLogger(__name__)
 
 
 @dataclass(frozen=True)
@@ -44,8 +47,9 @@ class RunStats:
 
 
 class Progress:
-    """Done / running / failed over the grid, with an ETA, on stderr: a tqdm bar on a
-    terminal, a plain log line every ``LOG_SECONDS`` otherwise (a log file stays readable)."""
+    """Done / running / failed over the grid, with an ETA: a tqdm bar on a terminal's
+    stderr, otherwise a line every ``LOG_SECONDS`` at INFO on the ``planner.sweep.run``
+    logger (a log file stays readable; the command line shows them on stderr)."""
 
     LOG_SECONDS = 15.0
 
@@ -70,18 +74,16 @@ class Progress:
             self.last = now
             rate = (self.done - self.start_done) / now if now > 0 else 0.0
             eta = f"{(self.total - self.done) / rate:.0f} s" if rate > 0 else "?"
-            print(
-                f"sweep: {self.done}/{self.total} done, {running} running, {failed} failed; "
-                f"elapsed {now:.0f} s, ETA {eta}",
-                file=sys.stderr,
-                flush=True,
+            log.info(
+                "sweep: %d/%d done, %d running, %d failed; elapsed %.0f s, ETA %s",
+                *(self.done, self.total, running, failed, now, eta),
             )
 
     def say(self, message: str) -> None:
         if self.bar is not None:
             self.bar.write(message, file=sys.stderr)
         else:
-            print(message, file=sys.stderr, flush=True)
+            log.info(message)
 
     def close(self) -> None:
         if self.bar is not None:
