@@ -89,6 +89,15 @@ def test_panel_and_report_pictures(tmp_path, plan, robot):
     assert f"<td>{len(plan.states)}</td>" in text and "<td>5</td>" in text
     with pytest.raises(ValueError, match="one or two"):
         write_report([plan] * 3, ["a", "b", "c"], tmp_path / "r.html")
+    # a plan made below its scenario's e_max shows that bound and how many states miss it
+    from planner.view.report import report_figure
+
+    bound = float(np.median([s.robustness for s in plan.states]))
+    scenario = dataclasses.replace(plan.scenario, parameters={**plan.scenario.parameters, "e_max": bound})
+    below = dataclasses.replace(plan, scenario=scenario, settings={**plan.settings, "e_max": 0.0})
+    titles = [ax.get_title() for ax in report_figure([below], ["below"]).axes]
+    n = sum(s.robustness < bound for s in plan.states)
+    assert any(f"{n} states below the scenario's {bound:g} N" in t for t in titles), titles
     empty = dataclasses.replace(plan, status="failure", reason="no root path", states=(), stats={})
     with pytest.raises(ValueError, match="no states"):
         write_report([empty], ["empty"], tmp_path / "r.html")

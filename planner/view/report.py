@@ -67,7 +67,12 @@ def report_figure(plans: list[Plan], names: list[str]):
         ax.plot(idx[ok], rob[ok], "o", color=css(ROBUST_COLOR), ms=4, label="robust")
         ax.plot(idx[~ok], rob[~ok], "o", color=css(NOT_ROBUST_COLOR), ms=4, label="not robust")
         ax.axhline(e_max, color=css(ROBUST_REGION_COLOR), ls="--", label=f"e_max {e_max:g} N")
-        ax.set(ylabel="robustness (N)", xlabel="state", title=f"lp robustness: min {np.min(rob):.2f} N")
+        title = f"lp robustness: min {np.min(rob):.2f} N"
+        suggested = plan.scenario.parameters.get("e_max")
+        if suggested is not None and float(suggested) != e_max:  # the plan made below the scenario's bound
+            ax.axhline(float(suggested), color=css(NOT_ROBUST_COLOR), ls=":", label=f"scenario's e_max {suggested:g} N")
+            title += f"; {int(np.sum(rob < float(suggested)))} states below the scenario's {suggested:g} N"
+        ax.set(ylabel="robustness (N)", xlabel="state", title=title)
         ax.legend(fontsize=7)
         ax.grid(True, alpha=0.3)
         border = np.array([s.border_distance for s in plan.states], dtype=float)
