@@ -56,18 +56,14 @@ def reference_stable(points, normals, t1, t2, mu, mass, m, e_max, com) -> bool:
         A_eq[3:, 3 * i : 3 * i + 3] = np.array([np.cross(points[i], e) for e in np.eye(3)]).T
     g = np.array([0.0, 0.0, -G])
     w0 = np.concatenate([-mass * g, -mass * np.cross(com, g)])
-    res = linprog(
-        np.zeros(3 * k),
-        A_ub=np.vstack(A_ub),
-        b_ub=np.concatenate(b_ub),
-        A_eq=A_eq,
-        b_eq=w0,
-        bounds=[(None, None)] * (3 * k),
-        method="highs",
-    )
-    if res.status not in (0, 2):
-        raise RuntimeError(res.message)
-    return res.status == 0
+    problem = {"A_ub": np.vstack(A_ub), "b_ub": np.concatenate(b_ub), "A_eq": A_eq, "b_eq": w0}
+    # HiGHS' default (dual simplex after presolve) can end with "model status unknown" on a
+    # nearly degenerate draw; its interior point, then its simplex without presolve, decide it
+    for method, options in (("highs", {}), ("highs-ipm", {}), ("highs-ds", {"presolve": False})):
+        res = linprog(np.zeros(3 * k), **problem, bounds=[(None, None)] * (3 * k), method=method, options=options)
+        if res.status in (0, 2):
+            return res.status == 0
+    raise RuntimeError(res.message)
 
 
 def near_boundary(case, m, e_max, com, delta) -> bool:
