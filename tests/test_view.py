@@ -75,6 +75,19 @@ def test_view_options_are_validated():
     with pytest.raises(ValueError, match="force_scale"):
         view.ViewOptions(force_scale=-1.0)
     assert view.state_time(3, view.ViewOptions(fps=10, frames_per_state=5)) == 1.5
+    with pytest.raises(ValueError, match="robot_scale: expected a number > 0"):
+        view.ViewOptions(robot_scale=0.0)
+
+
+def test_glyphs_are_scaled_to_the_robot():
+    """Glyph sizes are given for a 1.54 m robot: the smaller G1 gets smaller ones."""
+    from robots import load_humanoid, load_robot
+
+    talos, g1 = load_humanoid(), load_robot("unitree-g1")
+    o = view.ViewOptions()
+    assert o.scale(talos) == pytest.approx(1.0, abs=0.01)  # HRP-2's height
+    assert o.scale(g1) == pytest.approx(g1.height / 1.54) and 0.8 < o.scale(g1) < 0.9
+    assert view.ViewOptions(robot_scale=2.0).scale(g1) == 2.0
 
 
 @pytest.fixture(scope="module")
