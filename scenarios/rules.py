@@ -281,6 +281,19 @@ class Anything(Rule):
 
 
 @dataclass(frozen=True)
+class Raw(Rule):
+    """Any JSON value, left to the class it is given to (which checks it itself)."""
+
+    description: str = ""
+
+    def check(self, value, path=""):
+        return value
+
+    def schema(self):
+        return self._described({})
+
+
+@dataclass(frozen=True)
 class Field:
     """A field of an :class:`Object`: its rule, whether it is required, and its default."""
 
@@ -440,6 +453,7 @@ __all__ = [
     "Nullable",
     "Number",
     "Object",
+    "Raw",
     "Rule",
     "String",
     "Vector",

@@ -15,14 +15,13 @@ File (``format = "robust-equilibrium-trials"``, ``version = 1``)::
 from __future__ import annotations
 
 import dataclasses
-import json
 import math
 import os
 from pathlib import Path
 
 import numpy as np
 
-from scenarios.files import read_json, write_text_atomic
+from scenarios.rules import Choice, Document, Field, Invalid, ListOf, Nullable, Number, Object, Raw, String
 
 from ..errors import TrialError
 from ..plan import _num
@@ -36,8 +35,7 @@ VERSION = 1
 
 def to_dict(results: list[PlanTrials]) -> dict:
     return {
-        "format": FORMAT,
-        "version": VERSION,
+        **TRIALS_FORMAT.header(),
         "plans": [
             {
                 "plan": r.plan,
@@ -69,130 +67,108 @@ def to_dict(results: list[PlanTrials]) -> dict:
 
 def save(results: list[PlanTrials], path: str | os.PathLike) -> Path:
     """Write the results atomically (temporary file, then rename)."""
-    return write_text_atomic(path, json.dumps(to_dict(results)) + "\n")
+    doc = to_dict(results)
+    return TRIALS_FORMAT.write(path, {"plans": doc["plans"]})
 
 
 def load(path: str | os.PathLike) -> list[PlanTrials]:
     """Read and validate a results file (``TrialError`` names the file and field)."""
-    return from_dict(read_json(path, TrialError), str(path))
-
-
-class _Reader:
-    def __init__(self, src: str) -> None:
-        self.src = src
-
-    def fail(self, where: str, what: str):
-        raise TrialError(f"{self.src}: {where}: {what}")
-
-    def obj(self, value, where: str, keys: set[str]) -> dict:
-        if not isinstance(value, dict):
-            self.fail(where, "expected an object")
-        if value.keys() != keys:
-            missing, unknown = sorted(keys - value.keys()), sorted(value.keys() - keys)
-            self.fail(where, f"missing field(s) {missing}, unknown field(s) {unknown}")
-        return value
-
-    def list(self, value, where: str, n: int | None = None) -> list:
-        if not isinstance(value, list) or (n is not None and len(value) != n):
-            self.fail(where, "expected a list" + (f" of {n} items" if n is not None else ""))
-        return value
-
-    def number(self, value, where: str, lo: float = -math.inf) -> float:
-        if value in ("inf", "-inf"):
-            return float(value)
-        if isinstance(value, bool) or not isinstance(value, (int, float)) or math.isnan(value) or value < lo:
-            self.fail(where, f"expected a number >= {lo}, got {value!r}")
-        return float(value)
-
-    def integer(self, value, where: str, lo: int = 0) -> int:
-        if isinstance(value, bool) or not isinstance(value, int) or value < lo:
-            self.fail(where, f"expected an integer >= {lo}, got {value!r}")
-        return value
-
-    def name(self, value, where: str, allow_none: bool = False) -> str | None:
-        if value is None and allow_none:
-            return None
-        if not isinstance(value, str) or not value:
-            self.fail(where, f"expected a name, got {value!r}")
-        return value
-
-
-_OUTCOME_KEYS = {f.name for f in dataclasses.fields(TrialOutcome)}
-_STATE_KEYS = {"index", "kind", "moving", "limbs", "robustness", "margin", "tracking", "seconds", "outcomes"}
-_PLAN_KEYS = {"plan", "method", "e_max", "levels", "trials", "seed", "options", "states"}
+    return _build(TRIALS_FORMAT.read(path), str(path))
 
 
 def from_dict(doc, src: str = "<trials>") -> list[PlanTrials]:
     """Validate a parsed results document."""
-    r = _Reader(src)
-    top = r.obj(doc, "top level", {"format", "version", "plans"})
-    if top["format"] != FORMAT or top["version"] != VERSION:
-        r.fail("format/version", f"expected {FORMAT!r} version {VERSION}, got {top['format']!r} {top['version']!r}")
+    return _build(TRIALS_FORMAT.check(doc, src), src)
+
+
+def _held_iff_no_time(o: dict) -> None:
+    if (o["outcome"] == "held") != (o["time"] is None):
+        raise Invalid("time", "expected null exactly when the trial held")
+
+
+def _shapes(p: dict) -> None:
+    """One row of outcomes per error level, one outcome per trial."""
+    for k, s in enumerate(p["states"]):
+        if len(s["outcomes"]) != len(p["levels"]):
+            raise Invalid(f"states[{k}].outcomes", f"expected a list of {len(p['levels'])} items")
+        for j, row in enumerate(s["outcomes"]):
+            if len(row) != p["trials"]:
+                raise Invalid(f"states[{k}].outcomes[{j}]", f"expected a list of {p['trials']} items")
+
+
+_OUTCOME = Object(
+    {
+        "outcome": Field(Choice(OUTCOMES)),
+        "time": Field(Nullable(Number(lo=0.0), description="when the first event happened, s (null when held)")),
+        "limb": Field(Nullable(String(), description="the limb of the first slipping or lifting point")),
+        "slip": Field(Number(lo=0.0, description="largest tangential motion of a contact point, m")),
+        "lift": Field(Number(description="largest motion of a contact point away from its surface, m")),
+        "drop": Field(Number(description="largest CoM drop, m")),
+        "tracking": Field(Number(lo=0.0, description="measured minus planned contact force when the errors start, N")),
+    },
+    checks=(_held_iff_no_time,),
+)
+_STATE = Object(
+    {
+        "index": Field(Number(lo=0, integer=True)),
+        "kind": Field(String()),
+        "moving": Field(Nullable(String())),
+        "limbs": Field(ListOf(String(), noun="limb names")),
+        "robustness": Field(Number(infinite=True, description="the plan's robustness of the state, N")),
+        "margin": Field(Number(infinite=True, description="robustness margin of the controller's planned forces, N")),
+        "tracking": Field(Number(lo=0.0)),
+        "seconds": Field(Number(lo=0.0)),
+        "outcomes": Field(ListOf(ListOf(_OUTCOME, noun="outcomes"), noun="rows of outcomes (one per level)")),
+    }
+)
+_PLAN = Object(
+    {
+        "plan": Field(String()),
+        "method": Field(String()),
+        "e_max": Field(Number(lo=0.0)),
+        "levels": Field(ListOf(Number(lo=0.0), noun="error levels (N)")),
+        "trials": Field(Number(lo=1, integer=True)),
+        "seed": Field(Number(lo=0, integer=True)),
+        "options": Field(Object({f.name: Field(Raw()) for f in dataclasses.fields(TrialOptions)})),
+        "states": Field(ListOf(_STATE, noun="states")),
+    },
+    checks=(_shapes,),
+)
+#: The trial results format, declared once (:mod:`scenarios.rules`).
+TRIALS_FORMAT = Document(
+    FORMAT,
+    VERSION,
+    Object({"plans": Field(ListOf(_PLAN, noun="plans"))}),
+    TrialError,
+    description="simulated trials of plans' states under contact-force errors (MuJoCo)",
+)
+
+
+def _build(doc: dict, src: str) -> list[PlanTrials]:
+    """The results of a document checked by :data:`TRIALS_FORMAT`."""
     out = []
-    for i, p in enumerate(r.list(top["plans"], "plans")):
-        w = f"plans[{i}]"
-        r.obj(p, w, _PLAN_KEYS)
-        levels = tuple(r.number(x, f"{w}.levels[{j}]", 0.0) for j, x in enumerate(r.list(p["levels"], f"{w}.levels")))
-        trials = r.integer(p["trials"], f"{w}.trials", 1)
+    for i, p in enumerate(doc["plans"]):
         try:
-            options = TrialOptions(
-                **r.obj(p["options"], f"{w}.options", {f.name for f in dataclasses.fields(TrialOptions)})
-            )
-        except TypeError as exc:
-            r.fail(f"{w}.options", str(exc))
-        states = []
-        for k, s in enumerate(r.list(p["states"], f"{w}.states")):
-            sw = f"{w}.states[{k}]"
-            r.obj(s, sw, _STATE_KEYS)
-            rows = []
-            for j, row in enumerate(r.list(s["outcomes"], f"{sw}.outcomes", len(levels))):
-                outs = []
-                for t, o in enumerate(r.list(row, f"{sw}.outcomes[{j}]", trials)):
-                    ow = f"{sw}.outcomes[{j}][{t}]"
-                    r.obj(o, ow, _OUTCOME_KEYS)
-                    if o["outcome"] not in OUTCOMES:
-                        r.fail(f"{ow}.outcome", f"expected one of {OUTCOMES}, got {o['outcome']!r}")
-                    held = o["outcome"] == "held"
-                    if held != (o["time"] is None):
-                        r.fail(f"{ow}.time", "expected null exactly when the trial held")
-                    outs.append(
-                        TrialOutcome(
-                            o["outcome"],
-                            None if held else r.number(o["time"], f"{ow}.time", 0.0),
-                            r.name(o["limb"], f"{ow}.limb", allow_none=True),
-                            r.number(o["slip"], f"{ow}.slip", 0.0),
-                            r.number(o["lift"], f"{ow}.lift"),
-                            r.number(o["drop"], f"{ow}.drop"),
-                            r.number(o["tracking"], f"{ow}.tracking", 0.0),
-                        )
-                    )
-                rows.append(tuple(outs))
-            states.append(
-                StateTrials(
-                    r.integer(s["index"], f"{sw}.index"),
-                    r.name(s["kind"], f"{sw}.kind"),
-                    r.name(s["moving"], f"{sw}.moving", allow_none=True),
-                    tuple(r.name(x, f"{sw}.limbs") for x in r.list(s["limbs"], f"{sw}.limbs")),
-                    r.number(s["robustness"], f"{sw}.robustness"),
-                    r.number(s["margin"], f"{sw}.margin"),
-                    r.number(s["tracking"], f"{sw}.tracking", 0.0),
-                    levels,
-                    tuple(rows),
-                    r.number(s["seconds"], f"{sw}.seconds", 0.0),
-                )
-            )
-        out.append(
-            PlanTrials(
-                r.name(p["plan"], f"{w}.plan"),
-                r.name(p["method"], f"{w}.method"),
-                r.number(p["e_max"], f"{w}.e_max", 0.0),
+            options = TrialOptions(**p["options"])
+        except (TrialError, TypeError) as exc:
+            raise TrialError(f"{src}: plans[{i}].options: {exc}") from None
+        levels = tuple(p["levels"])
+        states = tuple(
+            StateTrials(
+                s["index"],
+                s["kind"],
+                s["moving"],
+                tuple(s["limbs"]),
+                s["robustness"],
+                s["margin"],
+                s["tracking"],
                 levels,
-                trials,
-                r.integer(p["seed"], f"{w}.seed"),
-                options,
-                tuple(states),
+                tuple(tuple(TrialOutcome(**o) for o in row) for row in s["outcomes"]),
+                s["seconds"],
             )
+            for s in p["states"]
         )
+        out.append(PlanTrials(p["plan"], p["method"], p["e_max"], levels, p["trials"], p["seed"], options, states))
     return out
 
 
