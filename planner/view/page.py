@@ -38,7 +38,7 @@ PANEL_PX = 200
 
 def panel_svg(o, size: int = PANEL_PX) -> str:
     """The state's 2-D panel as inline SVG: to scale, world x right and y up, the nominal
-    (grey) and robust (orange) sections, the contact points, the CoM's projection and a
+    (purple) and robust (orange) sections, the contact points, the CoM's projection and a
     10 cm scale bar. Empty for a state without contacts."""
     if not len(o.points):
         return ""

@@ -10,7 +10,7 @@ What is drawn (world frame, z up, metres; forces in newtons):
   contact points (black), linearised friction cones (pyramids with the plan's generator
   count, height ``cone_height``), the planned contact forces with the largest robustness
   margin (arrows, ``force_scale`` m/N), the support sections of the plan's own method
-  (``sv`` where that method builds none; robust: orange, nominal: grey) just above the
+  (``sv`` where that method builds none; robust: orange, nominal: purple) just above the
   highest contact and at CoM height, the CoM (green when the state is robust, red
   otherwise) with its vertical projection onto the sections, and a yellow marker on the
   limb that moves next.
@@ -52,6 +52,9 @@ CAMERAS = ("follow", "side", "front", "top")
 log = logging.getLogger(__name__)
 #: The follow camera's distance factor (m, for a robot of ``REFERENCE_HEIGHT``).
 FOLLOW_DISTANCE = 1.8
+#: The top camera's height factor above the look-at point (m, same robot): above the head,
+#: so that the perspective does not blow the head up over the sections.
+TOP_DISTANCE = 2.0
 #: The presets whose scene moves with the first robot.
 FOLLOWING = ("follow", "top")
 
@@ -354,7 +357,7 @@ def _camera(vis, tf, scene: PlanScene, n_plans: int, options: ViewOptions) -> No
     roots = np.array([s.q[:3] for s in scene.plan.states])
     if options.camera in FOLLOWING:
         centre = np.array([roots[0, 0], roots[0, 1], 0.35 * scene.k])
-        d = (FOLLOW_DISTANCE if options.camera == "follow" else 1.1) * scene.k
+        d = (FOLLOW_DISTANCE if options.camera == "follow" else TOP_DISTANCE) * scene.k
         d += 0.8 * (n_plans - 1) * options.compare_offset
     else:
         lo, hi = roots.min(axis=0), roots.max(axis=0)
