@@ -23,11 +23,10 @@ def _summary(plan, scenario, robot) -> str:
 
     if not plan.states:
         return f"status: {plan.status} ({plan.reason})\nsettings: {plan.settings}\nstates: 0"
-    feet_limbs = {k for k, x in robot.limbs.items() if x.kind == "foot"}
     place = [s for s in plan.states if s.kind == "place"]
-    feet = [s.contacts[s.moving].surface for s in place if s.moving in feet_limbs]
+    feet = [s.contacts[s.moving].surface for s in place if s.moving in robot.feet]
     red = [f for f in feet if scenario.surface(f).inclination_deg > RED_DEG]
-    hands = sum(any(k not in feet_limbs for k in s.contacts) for s in plan.states)
+    hands = sum(any(k not in robot.feet for k in s.contacts) for s in plan.states)
     rob = np.array([s.robustness for s in plan.states])
     bor = np.array([s.border_distance for s in plan.states])
     t = plan.stats.get("timers", {})
@@ -334,7 +333,7 @@ def _view(args) -> int:
     import tempfile
 
     from . import view
-    from .plan import Plan, load_plans
+    from .plan import Plan, robot_of
     from .view import browser
 
     paths = [p for p in [args.plan, args.compare] if p is not None]
@@ -345,7 +344,7 @@ def _view(args) -> int:
     n = len(plans[0].states)
     if not 0 <= args.state < n:
         raise UsageError(f"--state must be in [0, {n - 1}] for {args.plan} ({n} states), got {args.state}")
-    plans, robot = load_plans(paths)
+    robot = robot_of(plans, paths)
     names = _plan_names(paths)
     options = view.ViewOptions(camera=args.camera, show_robot=not args.hide_robot)
     if args.panel is not None:

@@ -232,25 +232,38 @@ class Plan:
         """Read and validate a plan file; ``nq`` (if given) must match the robot's, every
         limb named (contacts, moving) must be one of ``limbs`` (if given), and the plan's
         robot must be ``robot`` (a robot description's name, if given)."""
-        return _from_checked(PLAN_FORMAT.read(path), str(path), nq, limbs, robot)
+        return _fitted(_from_checked(PLAN_FORMAT.read(path), str(path), nq, robot), str(path), limbs=limbs)
 
 
-def _consistent(doc: dict, labels: set[str], nq=None, limbs=None, robot=None) -> None:
+def _fitted(plan: Plan, src: str, nq=None, limbs=None, robot=None) -> Plan:
+    """``plan`` when it was made for a robot of that name, ``nq`` and ``limbs`` (each
+    checked when given); else :class:`PlanFileError` naming ``src`` and the field."""
+    _robot_fit(src, plan.robot, len(plan.states[0].q) if plan.states else None, nq, robot)
+    for i, s in enumerate(plan.states):
+        for limb in [*s.contacts, *([s.moving] if s.moving else [])]:
+            if limbs is not None and limb not in limbs:
+                raise PlanFileError(f"{src}: states[{i}]: unknown limb {limb!r}; the robot's limbs: {', '.join(limbs)}")
+    return plan
+
+
+def _robot_fit(src: str, name: str, n: int | None, nq: int | None, robot: str | None) -> None:
+    """A plan made for robot ``name`` with configurations of size ``n`` must fit the robot
+    called ``robot`` with ``nq`` (each compared when given)."""
+    if robot is not None and name != robot:
+        raise PlanFileError(f"{src}: robot.name: plan was made for robot {name!r}, this robot is {robot!r}")
+    if nq is not None and n is not None and n != nq:
+        raise PlanFileError(f"{src}: robot.nq: plan was made for nq = {n}, this robot has nq = {nq}")
+
+
+def _consistent(doc: dict, labels: set[str]) -> None:
     """The rules across fields of a checked plan document (raise :class:`Invalid`)."""
     n = doc["robot"]["nq"]
-    if robot is not None and doc["robot"]["name"] != robot:
-        raise Invalid("robot.name", f"plan was made for robot {doc['robot']['name']!r}, this robot is {robot!r}")
     if n is None and doc["states"]:
         raise Invalid("robot.nq", "missing for a plan with states")
-    if nq is not None and n is not None and n != nq:
-        raise Invalid("robot.nq", f"plan was made for nq = {n}, this robot has nq = {nq}")
     for i, s in enumerate(doc["states"]):
         w = f"states[{i}]"
         if s["q"].shape != (n,):
             raise Invalid(f"{w}.q", f"expected finite numbers of shape ({n},), got shape {s['q'].shape}")
-        for limb in [*s["contacts"], *([s["moving"]] if s["moving"] else [])]:
-            if limbs is not None and limb not in limbs:
-                raise Invalid(w, f"unknown limb {limb!r}; the robot's limbs: {', '.join(limbs)}")
         for limb, c in s["contacts"].items():
             cw = f"{w}.contacts.{limb}"
             if c["surface"] not in labels:
@@ -266,13 +279,16 @@ def from_dict(
     doc, src: str = "<plan>", nq: int | None = None, limbs: Sequence[str] | None = None, robot: str | None = None
 ) -> Plan:
     """Validate a parsed plan document (``nq``, ``limbs``, ``robot``: the robot's, when given)."""
-    return _from_checked(PLAN_FORMAT.check(doc, src), src, nq, limbs, robot)
+    return _fitted(_from_checked(PLAN_FORMAT.check(doc, src), src, nq, robot), src, limbs=limbs)
 
 
-def _from_checked(top: dict, src: str, nq, limbs, robot) -> Plan:
+def _from_checked(top: dict, src: str, nq: int | None = None, robot: str | None = None) -> Plan:
+    """The :class:`Plan` of a checked document; a robot's name and ``nq``, when given, are
+    compared with the document's first (the states' sizes follow its ``nq``)."""
+    _robot_fit(src, top["robot"]["name"], top["robot"]["nq"], nq, robot)
     labels = {s["label"] for s in top["scenario"]["surfaces"]}
     try:
-        _consistent(top, labels, nq, limbs, robot)
+        _consistent(top, labels)
     except Invalid as exc:
         raise PlanFileError(f"{src}: {exc}") from None
     states = tuple(
@@ -303,18 +319,23 @@ def _from_checked(top: dict, src: str, nq, limbs, robot) -> Plan:
 
 
 def load_plans(paths: Sequence[str | os.PathLike]) -> tuple[list[Plan], object]:
-    """Read plan files, then load their robot (``robots.load_robot`` of the first plan's
-    ``robot``) and check every plan against it (robot name, ``nq``, limb names).
+    """Read plan files (each once), then :func:`robot_of` them. File errors come before
+    the robot loads. Returns the plans and the :class:`robots.Robot`."""
+    plans = [Plan.load(p) for p in paths]
+    return plans, robot_of(plans, paths)
 
-    File errors come before the robot loads (about a second; an INFO line on the
-    ``planner.plan`` logger says so). Returns the plans and the :class:`robots.Robot`.
-    """
+
+def robot_of(plans: Sequence[Plan], sources: Sequence[str | os.PathLike]):
+    """Load the robot of the first plan (``robots.load_robot(plans[0].robot)``, about a
+    second; an INFO line on the ``planner.plan`` logger says so) and check that every plan
+    was made for it (robot name, ``nq``, limb names; the error names the plan's source)."""
     import logging
 
     from robots import load_robot
 
-    plans = [Plan.load(p) for p in paths]
     logging.getLogger(__name__).info("loading the robot %s ...", plans[0].robot)
     robot = load_robot(plans[0].robot)
     limbs = tuple(robot.limbs)
-    return [Plan.load(p, nq=robot.model.nq, limbs=limbs, robot=robot.name) for p in paths], robot
+    for plan, src in zip(plans, sources, strict=True):
+        _fitted(plan, str(src), robot.model.nq, limbs, robot.name)
+    return robot

@@ -154,9 +154,7 @@ def run_cell(cell: Cell) -> dict:
     p = plan(scenario, robot, method=cell.method, e_max=cell.e_max, seed=cell.seed, options=suggested_options(scenario))
     seconds = time.perf_counter() - t0
     doc = p.to_dict()
-    feet = {k for k, x in robot.limbs.items() if x.kind == "foot"}
-    hands = {k for k, x in robot.limbs.items() if x.kind == "hand"}
-    figures, per_state = plan_row(doc, scenario, feet, hands)
+    figures, per_state = plan_row(doc, scenario, set(robot.feet), set(robot.hands))
     checked = bool(check_plan(p, robot).ok) if p.success else False
     row = {
         **cell.settings(),
