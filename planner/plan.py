@@ -219,8 +219,7 @@ class Plan:
 
     def save(self, path: str | os.PathLike) -> Path:
         """Write the plan as JSON atomically (temporary file, then rename)."""
-        doc = self.to_dict()
-        return PLAN_FORMAT.write(path, {k: v for k, v in doc.items() if k not in ("format", "version")})
+        return PLAN_FORMAT.write(path, self.to_dict())
 
     @staticmethod
     def load(

@@ -266,11 +266,12 @@ class Scenario:
         what = f"scenario {self.name!r}"
         check_value(String(), self.name, ScenarioError, what, "name")
         check_value(String(empty=True), self.description, ScenarioError, what, "description")
-        if not isinstance(self.surfaces, (tuple, list)) or not self.surfaces:
+        surfaces = self.surfaces
+        if not isinstance(surfaces, (tuple, list)) or not surfaces or not all(isinstance(s, Surface) for s in surfaces):
             raise ScenarioError(f"{what}: surfaces: expected a non-empty tuple of Surface")
-        for name, value in (("start", self.start), ("goal", self.goal), *(("surfaces", s) for s in self.surfaces)):
-            if not isinstance(value, Surface if name == "surfaces" else Pose):
-                raise ScenarioError(f"{what}: {name}: expected a {'Surface' if name == 'surfaces' else 'Pose'}")
+        for name, pose in (("start", self.start), ("goal", self.goal)):
+            if not isinstance(pose, Pose):
+                raise ScenarioError(f"{what}: {name}: expected a Pose")
         object.__setattr__(self, "surfaces", tuple(self.surfaces))
         params = check_value(PARAMETERS_RULE, self.parameters, ScenarioError, what, "parameters")
         object.__setattr__(self, "parameters", params)

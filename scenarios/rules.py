@@ -398,7 +398,7 @@ class Document:
         return self.check(read_json(path, self.error), str(path))
 
     def write(self, path: str | os.PathLike, doc: dict, indent: int | None = None) -> os.PathLike:
-        """Write ``doc`` (with its header) as JSON, atomically."""
+        """Write ``doc`` as JSON, atomically, its header (``format``, ``version``) first."""
         import json
 
         return write_text_atomic(path, json.dumps({**self.header(), **doc}, indent=indent) + "\n")

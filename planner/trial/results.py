@@ -67,8 +67,7 @@ def to_dict(results: list[PlanTrials]) -> dict:
 
 def save(results: list[PlanTrials], path: str | os.PathLike) -> Path:
     """Write the results atomically (temporary file, then rename)."""
-    doc = to_dict(results)
-    return TRIALS_FORMAT.write(path, {"plans": doc["plans"]})
+    return TRIALS_FORMAT.write(path, to_dict(results))
 
 
 def load(path: str | os.PathLike) -> list[PlanTrials]:

@@ -87,7 +87,7 @@ class Browser:
     def open(self, page_file: Path):
         """Load an instrumented page and wait until every drawing command ran; the page."""
         text = Path(page_file).read_text()
-        expected = text.count("window.__handle(new Uint8Array(buffer))")
+        expected = text.count(HANDLED)
         page = self._context.new_page()
         page.goto(Path(page_file).resolve().as_uri())
         page.wait_for_function(

@@ -30,7 +30,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from scenarios.rules import Number, check_fields
+from scenarios.rules import Nullable, Number, check_fields
 
 from ..plan import Plan, State
 from .overlay import state_overlay
@@ -103,9 +103,8 @@ class ViewOptions:
         count, size = Number(lo=1, integer=True), Number(lo=0.0)
         rules = {"fps": count, "frames_per_state": count}
         rules |= dict.fromkeys(("force_scale", "cone_height", "point_size", "force_radius", "com_radius"), size)
-        check_fields(self, {**rules, "compare_offset": size}, ValueError, "ViewOptions")
-        if self.robot_scale is not None:
-            check_fields(self, {"robot_scale": Number(lo=0, lo_open=True)}, ValueError, "ViewOptions")
+        rules |= {"compare_offset": size, "robot_scale": Nullable(Number(lo=0, lo_open=True))}
+        check_fields(self, rules, ValueError, "ViewOptions")
 
     def scale(self, robot) -> float:
         """The factor of the glyph sizes for ``robot`` (:attr:`robot_scale`)."""
