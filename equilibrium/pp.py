@@ -25,7 +25,7 @@ from ._validate import float_array
 from .base import REGION_HALF_WIDTH, REGION_TOLERANCE, BaseTest, outside_region_box
 from .errors import SolverError
 from .lp import lp_robustness
-from .polygon import box, contains, from_halfplanes
+from .polygon import box, clip, contains, from_halfplanes
 from .problem import EquilibriumProblem
 
 #: A polygon vertex passes certification when its LP residual is at most this (m).
@@ -104,9 +104,16 @@ class PPTest(BaseTest):
         return from_halfplanes(A, b, box(np.zeros(2), REGION_HALF_WIDTH))
 
     def _certify(self) -> None:
+        """Check every vertex with the LP; cut the polygon by the plane of a vertex that fails.
+
+        The cut is applied to the current polygon (``clip``), not by rebuilding the polygon
+        from all rows: a vertex where two nearly parallel rows cross is ill-conditioned
+        along their lines, and a rebuild can put it back beyond the new row (seen on flat
+        soles at several heights, where a rebuild never converged).
+        """
         p = self.problem
+        poly = self._polygon_at(p.e_max)
         for _ in range(_MAX_CERTIFY_ROUNDS):
-            poly = self._polygon_at(p.e_max)
             bad = None
             for v in poly:
                 w = p.wrench(v[None])[0]
@@ -118,6 +125,8 @@ class PPTest(BaseTest):
                 self._poly = poly
                 return
             self._add_row(bad)
+            a, b = self._A[-1], self._b0[-1] + p.e_max * self._bU[-1]
+            poly = clip(poly, a, b) if np.linalg.norm(a) >= 1e-12 else (poly if b >= -1e-12 else poly[:0])
         raise SolverError(f"pp: support polygon not certified after {_MAX_CERTIFY_ROUNDS} rounds")
 
     def _decide(self, rel_xy: np.ndarray) -> np.ndarray:

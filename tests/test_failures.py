@@ -28,6 +28,10 @@ never with the library itself. Root causes, by method:
 - ``qf`` blow-up: a vertical margin of -5.6e-17 passed the quasi-flat tolerance and
   divided e_max into a hugely negative minimum vertical force (a 1e15 m hull). A margin
   that is not positive now gives an empty robust region (an infinite force is needed).
+- ``pp`` "support polygon not certified" on plain stances (the second set): a vertex where
+  two nearly parallel rows cross is ill-conditioned along them, and rebuilding the polygon
+  from every row after each new cut put it back beyond the cut, forever. The cut is now
+  applied to the current polygon.
 - ``pp.robustness``: the closed form over cdd's face rows is exact only where those
   rows were certified (the test's own e_max); elsewhere a dropped facet over-estimated
   it. The answer is now checked by the exact feasibility test and missing facets added.
@@ -44,7 +48,10 @@ from structured import Reference, Stance, Tally, check_polygon
 import equilibrium as eq
 
 DATA = json.loads((Path(__file__).parent / "data" / "equilibrium_failures.json").read_text())
-CASES = DATA["cases"]
+#: the second set (``../shared/cases/equilibrium_failures_2.json``): ``pp`` raised on plain
+#: stances (flat soles at several heights, coplanar, hand and wall stances)
+SECOND = json.loads((Path(__file__).parent / "data" / "equilibrium_failures_2.json").read_text())
+CASES = DATA["cases"] + SECOND["cases"]
 
 
 def contacts(case) -> eq.ContactSet:
@@ -72,6 +79,16 @@ def test_failure_case_is_now_right(case):
         assert expected == (case["reference_margin_N"] > 0)  # the file's margin, independently
         assert bool(test.are_stable(com[None])[0]) == expected
         assert test.is_stable(com) == expected
+    elif failure == "exception":  # it raised; now its verdicts agree with the reference off the border
+        rng = np.random.default_rng(0)
+        coms = np.column_stack(
+            [cs.points[:, :2].mean(0) + rng.uniform(-0.4, 0.4, (60, 2)), np.full(60, cs.points[:, 2].max() + 0.8)]
+        )
+        got = test.are_stable(coms)
+        args = reference_args(cs, mass)
+        for c, g in zip(coms, got, strict=True):
+            if g != shift_model_stable(*args, m, e, c):
+                assert abs(shift_model_robustness(*args, m, c) - e) <= 0.5, (c, g)
     elif failure == "robustness":
         com = np.array(case["com"])
         expected = shift_model_robustness(*reference_args(cs, mass), m, com)
@@ -187,3 +204,22 @@ def test_two_soles_one_tilted_by_1e_10_never_give_a_wrong_section(method):
     clear = np.abs(signed) > 1e-3
     assert np.array_equal(got[clear], signed[clear] < 0), method
     assert 0 < got.sum() < len(coms)
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_pp_certifies_flat_soles_at_several_heights(seed):
+    """The family of the second set, drawn by construction: two or three flat soles (all
+    normals +z, tangents along x) at different heights, turned about z; pp's polygon passes
+    the nudged-vertex check against the face-form reference."""
+    from structured import sole
+
+    rng = np.random.default_rng(seed)
+    k = 2 + seed % 2
+    centres = np.column_stack([rng.uniform(-0.5, 0.5, (k, 2)), 0.2 * rng.integers(0, 4, k)])
+    points, normals, t1 = (np.vstack(x) for x in zip(*(sole(c, int(rng.integers(4))) for c in centres), strict=True))
+    m, e = (4, 8, 16)[seed % 3], float(rng.choice([0.0, 2.0, 10.0]))
+    stance = Stance("flat", f"heights-{seed}", points, normals, t1, float(rng.choice([0.3, 0.5, 1.0])), ((m, e),))
+    test = eq.make_test("pp", stance.contacts(), mass=58.0, generators=m, e_max=e)
+    tally = Tally()
+    check_polygon(stance, "pp", test, m, e, Reference(stance, 58.0), tally)
+    assert tally.errors == 0 and tally.wrong_vertices == 0, tally.examples
