@@ -6,6 +6,8 @@
 - Ctrl-C prints ``<prog>: interrupted`` and exits 130; files are written atomically, so
   none is left half-written.
 - Output paths are checked before the work starts (:func:`check_output`).
+- A reader that goes away (``| head``) ends the command quietly: no message, exit 141
+  (128 + SIGPIPE, what a shell reports for a command stopped by a closed pipe).
 
 Bugs are not user mistakes: any other exception keeps its traceback (exit 1).
 """
@@ -103,7 +105,12 @@ def run(main: Callable[[list[str]], int], argv: Sequence[str] | None, prog: str)
     debug = "--debug" in args
     args = [a for a in args if a != "--debug"]
     try:
-        return main(args)
+        try:
+            return main(args)
+        finally:  # --help and short outputs sit in the buffer until here: a closed pipe shows now
+            sys.stdout.flush()
+    except BrokenPipeError:
+        return _closed_pipe()
     except KeyboardInterrupt:
         print(f"{prog}: interrupted", file=sys.stderr, flush=True)
         return 130
@@ -118,6 +125,20 @@ def run(main: Callable[[list[str]], int], argv: Sequence[str] | None, prog: str)
         text = " ".join(str(exc).split()) or type(exc).__name__
         print(f"{prog}: error: {text} (--debug for the traceback)", file=sys.stderr, flush=True)
         return 2
+
+
+#: exit code of a command whose reader closed the pipe (128 + SIGPIPE)
+CLOSED_PIPE = 141
+
+
+def _closed_pipe() -> int:
+    """Point stdout at /dev/null, so that the interpreter's last flush does not raise again."""
+    try:
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+    except (OSError, ValueError, AttributeError):  # stdout is not a file (a test's StringIO)
+        pass
+    return CLOSED_PIPE
 
 
 def _interrupted(exc: BaseException) -> bool:

@@ -3,6 +3,8 @@
 import subprocess
 import sys
 
+import pytest
+
 
 def run(*args, cwd=None):
     out = subprocess.run([sys.executable, "-m", *args], capture_output=True, text=True, cwd=cwd, timeout=300)
@@ -35,3 +37,35 @@ def test_scenarios_list_and_show(tmp_path):
     assert (tmp_path / "rubble_top.png").stat().st_size > 10_000
     run("scenarios", "export", "stairs", "-o", str(tmp_path / "stairs.json"))
     assert "handrail" in run("scenarios", "show", str(tmp_path / "stairs.json"), "--out", str(tmp_path))
+
+
+# every command line of the project, with an output that a reader may cut short
+PIPED = [
+    ("scenarios", "list"),
+    ("scenarios", "show", "rubble"),
+    ("scenarios", "schema"),
+    ("robots", "list"),
+    ("robots", "info"),
+    ("equilibrium", "--help"),
+    ("planner", "--help"),
+    ("planner", "plan", "--help"),
+    ("equilibrium.bench", "--help"),
+]
+
+
+@pytest.mark.parametrize("args", PIPED, ids=["-".join(a) for a in PIPED])
+def test_a_closed_pipe_ends_the_command_quietly(args, tmp_path):
+    """``cmd | head`` where head has gone before the command writes: no message, exit 141
+    (128 + SIGPIPE) or 0, never a traceback or 'error: [Errno 32] Broken pipe'."""
+    import os
+
+    read, write = os.pipe()
+    os.close(read)  # the reader is gone before the command starts: every write fails
+    try:
+        out = subprocess.run(
+            [sys.executable, "-m", *args], stdout=write, stderr=subprocess.PIPE, text=True, cwd=tmp_path, timeout=300
+        )
+    finally:
+        os.close(write)
+    assert out.returncode in (0, 141), (out.returncode, out.stderr)
+    assert out.stderr == "", out.stderr
