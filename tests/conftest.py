@@ -3,6 +3,8 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
+pytest_plugins = ["browser_guard"]
+
 
 def default_sigint() -> None:
     """``preexec_fn`` of a child that must react to Ctrl-C: a shell that started the suite

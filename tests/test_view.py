@@ -3,7 +3,6 @@ real (headless Chromium) browser."""
 
 import dataclasses
 import io
-import os
 import socket
 import urllib.request
 
@@ -18,25 +17,6 @@ from planner import view
 from planner.view import browser
 from planner.view.meshcat_server import LocalServer
 from robots import load_humanoid
-
-#: set by .ci/run: the browser tests must run there, never skip
-REQUIRE_BROWSER = os.environ.get("REQUIRE_BROWSER") == "1"
-
-
-def _browser_available() -> bool:
-    if browser.chromium_path() is None:
-        return False
-    try:
-        import playwright.sync_api  # noqa: F401
-    except ImportError:
-        return False
-    return True
-
-
-needs_browser = pytest.mark.skipif(
-    not REQUIRE_BROWSER and not _browser_available(), reason=f"no Chromium/Playwright ({browser.INSTALL_HINT})"
-)
-
 
 def _listening(port: int) -> list[str]:
     """Local addresses of the LISTEN sockets on ``port`` (from /proc/net/tcp and tcp6)."""
@@ -143,7 +123,6 @@ def _near(img: np.ndarray, rgb) -> int:
     return int(np.sum(np.abs(img - np.asarray(rgb)).max(axis=2) < 0.12))
 
 
-@needs_browser
 def _section_area(plan, i: int) -> float:
     from planner.stance import contact_set
 
@@ -155,6 +134,7 @@ def _section_area(plan, i: int) -> float:
     return 0.5 * abs(float(np.dot(xy[:, 0], np.roll(xy[:, 1], -1)) - np.dot(xy[:, 1], np.roll(xy[:, 0], -1))))
 
 
+@pytest.mark.browser
 def test_what_a_person_sees(page, plans):
     with browser.Browser() as b:
         tab = b.open(page)
@@ -204,7 +184,7 @@ def test_what_a_person_sees(page, plans):
         assert tab.locator("#review-caption svg.review-panel polygon").count() == 2  # both sections, to scale
 
 
-@needs_browser
+@pytest.mark.browser
 def test_camera_presets_and_a_hidden_robot_give_other_pictures(tmp_path, plans, robot):
     """Two presets, two pictures; ``show_robot=False`` hides the robot (showing it changes the picture)."""
     short = dataclasses.replace(plans[0], states=plans[0].states[:6], stats={})
@@ -246,7 +226,7 @@ def test_caption_text_is_escaped_and_needs_a_page():
         with_caption("no page", [scene], 20, 8)
 
 
-@needs_browser
+@pytest.mark.browser
 def test_png_command_and_compare_page(tmp_path, plans, robot):
     a, b = tmp_path / "robust.json", tmp_path / "nominal.json"
     plans[0].save(a)

@@ -67,8 +67,9 @@ class Browser:
 
     def __enter__(self) -> Browser:
         exe = chromium_path()
-        if exe is None:
-            raise RuntimeError(f"no Chromium found for the screenshot; install it: {INSTALL_HINT}")
+        if exe is None or shutil.which(exe) is None:
+            where = "" if exe is None else f" ({exe} is not an executable)"
+            raise RuntimeError(f"no Chromium found for the screenshot{where}; install it: {INSTALL_HINT}")
         try:
             from playwright.sync_api import sync_playwright
         except ImportError as exc:
