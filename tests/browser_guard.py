@@ -37,7 +37,8 @@ def browser_available() -> tuple[bool, str]:
 
 
 def pytest_configure(config) -> None:
-    config.addinivalue_line("markers", f"{MARK}: opens headless Chromium (skipped without it, unless REQUIRE_BROWSER=1)")
+    why = "opens headless Chromium (skipped without it, unless REQUIRE_BROWSER=1)"
+    config.addinivalue_line("markers", f"{MARK}: {why}")
 
 
 def pytest_collection_modifyitems(config, items) -> None:

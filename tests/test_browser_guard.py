@@ -6,8 +6,9 @@ import sys
 from pathlib import Path
 
 TESTS = Path(__file__).resolve().parent
+ARGS = ("-rs", "-q", "test_planted.py")
 
-PLANTED = '''
+PLANTED = """
 import pytest
 from planner.view import browser
 
@@ -21,7 +22,7 @@ def test_unmarked_opens_a_browser():
 def test_marked():
     with browser.Browser():
         pass
-'''
+"""
 
 
 def _pytest(tmp_path: Path, **env) -> subprocess.CompletedProcess:
@@ -30,7 +31,7 @@ def _pytest(tmp_path: Path, **env) -> subprocess.CompletedProcess:
     environ.pop("REQUIRE_BROWSER", None)
     environ.update(env)
     return subprocess.run(
-        [sys.executable, "-m", "pytest", "-p", "browser_guard", "-p", "no:cacheprovider", "-rs", "-q", "test_planted.py"],
+        [sys.executable, "-m", "pytest", "-p", "browser_guard", "-p", "no:cacheprovider", *ARGS],
         cwd=tmp_path,
         env=environ,
         capture_output=True,

@@ -18,6 +18,7 @@ from planner.view import browser
 from planner.view.meshcat_server import LocalServer
 from robots import load_humanoid
 
+
 def _listening(port: int) -> list[str]:
     """Local addresses of the LISTEN sockets on ``port`` (from /proc/net/tcp and tcp6)."""
     out = []
