@@ -2,18 +2,28 @@
 
 A kernel is an ordinary module-level function written with the numpy subset numba
 supports. :func:`jit` returns compiled copies whose global names resolve to the other
-compiled kernels, so kernels call each other; numba caches the machine code on disk
-(the first call in a fresh checkout compiles, later processes load it). Compiling takes
-about 20 s for all the kernels, once per checkout: the first time it happens in a
-process, one line on stderr says so (:func:`announce_compiling`).
+compiled kernels, so kernels call each other.
+
+The machine code is cached on disk outside the checkout (:func:`cache_dir`:
+``$NUMBA_CACHE_DIR``, else ``$XDG_CACHE_HOME/robust-equilibrium/numba``, else
+``~/.cache/robust-equilibrium/numba``), keyed by the content of the kernel's source file
+and a fingerprint of everything it reads (:func:`fingerprint`), never by a path or a file
+time. So a fresh clone, a new virtual environment or another checkout of the same code on
+the same machine loads the kernels (about half a second) instead of compiling them; numba
+itself keys each entry by its version and the CPU. Compiling every kernel takes about
+35 s on a 2-core machine, once per machine and version of the kernels: the first time it
+happens in a process, one line on stderr says so (:func:`announce_compiling`).
 """
 
 from __future__ import annotations
 
+import functools
 import hashlib
 import marshal
+import os
 import sys
 import types
+from pathlib import Path
 
 
 def jit(namespace: dict, names: tuple[str, ...], compiled_helpers: dict | None = None) -> types.SimpleNamespace:
@@ -33,13 +43,73 @@ def jit(namespace: dict, names: tuple[str, ...], compiled_helpers: dict | None =
         # changed constant imported from one, would load stale machine code. The
         # fingerprint of everything the kernel reads makes the key change with them.
         g.__qualname__ = f"{name}_{fingerprint(g)}"
-        out[name] = ns[name] = numba.njit(cache=True)(g)
+        dispatcher = numba.njit(g)
+        dispatcher._cache = _cache_class()(g)  # what njit(cache=True) does, with our locator
+        out[name] = ns[name] = dispatcher
     announce_compiling(out.values())
     return types.SimpleNamespace(**out)
 
 
+def cache_dir() -> Path:
+    """Folder of the compiled kernels: ``$NUMBA_CACHE_DIR``, else the user's cache folder."""
+    if os.environ.get("NUMBA_CACHE_DIR"):
+        return Path(os.environ["NUMBA_CACHE_DIR"])
+    base = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
+    return Path(base) / "robust-equilibrium" / "numba"
+
+
+@functools.lru_cache(maxsize=1)
+def _cache_class() -> type:
+    """numba's function cache with a locator keyed by file content, in :func:`cache_dir`.
+
+    Built on numba's documented cache-locator classes (``numba.core.caching``); when the
+    folder cannot be written, numba's own locators (``__pycache__`` beside the source, then
+    its user-wide folder) take over, as with ``cache=True``.
+    """
+    from numba.core.caching import CompileResultCacheImpl, FunctionCache, _CacheLocator
+
+    class ContentLocator(_CacheLocator):
+        def __init__(self, py_func, py_file: str) -> None:
+            self._lineno = py_func.__code__.co_firstlineno
+            self._stamp = hashlib.sha256(Path(py_file).read_bytes()).hexdigest()
+            package = os.path.basename(os.path.dirname(py_file))
+            module = os.path.splitext(os.path.basename(py_file))[0]
+            self._path = str(cache_dir() / f"{package}.{module}-{self._stamp[:16]}")
+
+        def get_cache_path(self) -> str:
+            return self._path
+
+        def get_source_stamp(self) -> str:
+            return self._stamp
+
+        def get_disambiguator(self) -> str:
+            return str(self._lineno)
+
+        @classmethod
+        def from_function(cls, py_func, py_file):
+            if not os.path.isfile(py_file):
+                return None
+            self = cls(py_func, py_file)
+            try:
+                self.ensure_cache_path()
+            except OSError:
+                return None
+            return self
+
+    class Impl(CompileResultCacheImpl):
+        _locator_classes = [ContentLocator, *CompileResultCacheImpl._locator_classes]
+
+    class Cache(FunctionCache):
+        _impl_class = Impl
+
+    return Cache
+
+
 #: The stderr line printed once per process when numba starts compiling one of our kernels.
-COMPILING_NOTICE = "equilibrium: compiling the numba kernels, once (about 20 s; later runs load them from the cache)"
+COMPILING_NOTICE = (
+    "equilibrium: compiling the numba kernels, once per machine (about 35 s on 2 cores; later runs, "
+    "fresh clones included, load them from the cache in about 0.5 s)"
+)
 _ours: set[int] = set()
 _announced = False
 _listening = False
@@ -82,7 +152,7 @@ def fingerprint(f: types.FunctionType) -> str:
         if id(func) in seen:
             return
         seen.add(id(func))
-        h.update(marshal.dumps(func.__code__))  # bytecode, constants, names: fast, unlike the source
+        h.update(marshal.dumps(_anywhere(func.__code__)))  # bytecode, constants, names: fast, unlike the source
         for global_name in func.__code__.co_names:
             value = func.__globals__.get(global_name)
             if isinstance(value, (bool, int, float)):
@@ -92,3 +162,9 @@ def fingerprint(f: types.FunctionType) -> str:
 
     add(f)
     return h.hexdigest()[:12]
+
+
+def _anywhere(code: types.CodeType) -> types.CodeType:
+    """``code`` without its file name (nested code too): the same kernel in any checkout."""
+    consts = tuple(_anywhere(c) if isinstance(c, types.CodeType) else c for c in code.co_consts)
+    return code.replace(co_filename="", co_consts=consts)

@@ -1,5 +1,8 @@
-"""The compiled kernels: one stderr line says when they are being compiled (once per process)."""
+"""The compiled kernels: one stderr line says when they are being compiled (once per process);
+the cache is keyed by content, so a fresh clone elsewhere loads what another compiled."""
 
+import os
+import shutil
 import subprocess
 import sys
 import textwrap
@@ -33,9 +36,10 @@ RUN = textwrap.dedent(
 )
 
 
-def _stderr(tmp_path, *calls: str) -> str:
+def _stderr(folder, *calls: str, cache=None) -> str:
+    env = {**os.environ, "NUMBA_CACHE_DIR": str(cache or folder / "cache")}
     done = subprocess.run(
-        [sys.executable, "-c", RUN, str(tmp_path / "kernels.py"), *calls], capture_output=True, text=True
+        [sys.executable, "-c", RUN, str(folder / "kernels.py"), *calls], capture_output=True, text=True, env=env
     )
     assert done.returncode == 0, done.stderr
     return done.stderr
@@ -47,6 +51,31 @@ def test_compiling_is_announced_once_per_process_and_never_from_the_cache(tmp_pa
     assert _stderr(tmp_path, "twice", "thrice") == f"built\n{_jit.COMPILING_NOTICE}\n"
     assert _stderr(tmp_path, "twice", "thrice") == "built\n"  # a later process loads both from the cache
     assert _stderr(tmp_path) == "built\n"
+
+
+def test_a_fresh_clone_elsewhere_loads_the_kernels_another_compiled(tmp_path):
+    """The cache key is the file's content and the kernels' fingerprint, not its path or mtime."""
+    cache = tmp_path / "cache"
+    first, clone = tmp_path / "a" / "pkg", tmp_path / "elsewhere" / "b" / "pkg"  # as equilibrium/ in two clones
+    first.mkdir(parents=True)
+    clone.mkdir(parents=True)
+    (first / "kernels.py").write_text(KERNELS)
+    assert _stderr(first, "twice", cache=cache) == f"built\n{_jit.COMPILING_NOTICE}\n"
+    shutil.copy(first / "kernels.py", clone / "kernels.py")  # another path, another mtime
+    os.utime(clone / "kernels.py", (1e9, 1e9))
+    assert _stderr(clone, "twice", cache=cache) == "built\n"
+    # changed code is a new key: compiled again, never the stale machine code
+    (clone / "kernels.py").write_text(KERNELS.replace("2.0 * x", "4.0 * x"))
+    assert _stderr(clone, "twice", cache=cache) == f"built\n{_jit.COMPILING_NOTICE}\n"
+    assert [p.name.split("-")[0] for p in cache.iterdir()] == ["pkg.kernels"] * 2  # both versions kept
+
+
+def test_the_cache_folder_is_outside_the_checkout(monkeypatch, tmp_path):
+    monkeypatch.delenv("NUMBA_CACHE_DIR", raising=False)
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path))
+    assert _jit.cache_dir() == tmp_path / "robust-equilibrium" / "numba"
+    monkeypatch.setenv("NUMBA_CACHE_DIR", str(tmp_path / "mine"))
+    assert _jit.cache_dir() == tmp_path / "mine"
 
 
 def test_a_process_with_every_kernel_cached_prints_nothing():
