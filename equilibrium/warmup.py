@@ -1,7 +1,7 @@
 """Load every compiled kernel now (compiling them first in a fresh checkout).
 
 numba compiles a kernel at its first call (about 35 s for all of them on 2 cores, once per
-checkout; the machine code is then cached) and a new process loads the cache at the first
+machine; the machine code is then cached) and a new process loads the cache at the first
 call (about half a second). :func:`warm_up` makes those first calls on a small stance,
 so that a program can pay for them where it chooses (the planner does it before it starts
 its clock per stage; ``python -m equilibrium compile`` does it right after installing).

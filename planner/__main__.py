@@ -14,6 +14,7 @@ from equilibrium.errors import UsageError
 from robots.registry import DEFAULT_ROBOT, robot_names
 from scenarios.model import HAND_POLICIES
 
+from .settings import DEFAULT_METHOD
 from .sweep.grid import OWN
 from .view.scene import CAMERAS
 
@@ -22,7 +23,7 @@ def _summary(plan, scenario, robot) -> str:
     from .sweep.cell import RED_DEG
 
     if not plan.states:
-        return f"status: {plan.status} ({plan.reason})\nsettings: {plan.settings}\nstates: 0"
+        return f"status: {plan.status} ({plan.reason})\nsettings: {_settings_line(plan)}\nstates: 0"
     place = [s for s in plan.states if s.kind == "place"]
     feet = [s.contacts[s.moving].surface for s in place if s.moving in robot.feet]
     red = [f for f in feet if scenario.surface(f).inclination_deg > RED_DEG]
@@ -32,7 +33,7 @@ def _summary(plan, scenario, robot) -> str:
     t = plan.stats.get("timers", {})
     lines = [
         f"status: {plan.status} ({plan.reason})",
-        f"settings: {plan.settings}",
+        f"settings: {_settings_line(plan)}",
         f"states: {len(plan.states)}, contact changes: {len(place)}, "
         f"key poses: {plan.stats.get('counts', {}).get('key_poses')}, states with a hand contact: {hands}",
         f"foot contacts on 20-degree blocks: {len(red)} / {len(feet)}",
@@ -46,8 +47,9 @@ def _summary(plan, scenario, robot) -> str:
     return "\n".join(lines)
 
 
-#: The planner's default test: exact (same verdicts as ipr, pp, lp) and the fastest.
-DEFAULT_METHOD = "sv"
+def _settings_line(plan) -> str:
+    """The plan's stored settings for people (``key value, ...``), not a Python dict."""
+    return ", ".join(f"{k} {v}" for k, v in plan.settings.items())
 
 
 PROG = "python -m planner"
@@ -174,11 +176,10 @@ def main(argv: list[str] | None = None) -> int:
     from robots import load_robot
 
     if args.command == "plan":
-        from .options import suggested_options
         from .sequence import plan
+        from .settings import resolve
 
         scenario = scenarios.load(args.scenario, seed=args.seed)
-        e_max = float(scenario.parameters.get("e_max", 0.0)) if args.e_max is None else args.e_max
         out = args.output or check_output(Path("out") / f"{safe_file_name(scenario.name)}_plan.json", "-o")
         name = args.robot or DEFAULT_ROBOT
         if name not in robot_names():
@@ -202,13 +203,14 @@ def main(argv: list[str] | None = None) -> int:
                     f"got {args.limbs!r}"
                 )
             overrides["limbs"] = limbs
-        options = suggested_options(scenario, **overrides)
+        settings, options = resolve(scenario, method=args.method, e_max=args.e_max, seed=args.seed, **overrides)
+        print(f"settings: {settings.describe()}", file=sys.stderr, flush=True)
         result = plan(
             scenario,
             robot,
-            method=args.method,
-            e_max=e_max,
-            seed=args.seed,
+            method=settings.method,
+            e_max=settings.e_max,
+            seed=settings.seed,
             options=options,
             progress=True,
             tests=tests,

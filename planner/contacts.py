@@ -115,3 +115,12 @@ def patch_obstructions(scenario, contact: Contact) -> list[str]:
 
 def on_surface(contact: Contact, surface: Surface) -> bool:
     return all(surface.contains(pt, ON_SURFACE_TOLERANCE) for pt in contact.points)
+
+
+def patch_offsets(surface: Surface, points: np.ndarray) -> tuple[float, float]:
+    """How far contact ``points`` (k, 3, world) are from lying on ``surface``'s top face, m:
+    the largest distance along its normal, and the largest overshoot beyond its edges
+    (0 when every point is inside)."""
+    local = (np.asarray(points, float) - surface.top_center) @ surface.rotation
+    half = np.asarray(surface.size[:2]) / 2
+    return float(np.max(np.abs(local[:, 2]))), float(max(0.0, np.max(np.abs(local[:, :2]) - half)))

@@ -16,3 +16,8 @@ class SweepFileError(ValueError):
 class TrialError(ValueError):
     """A simulated trial that cannot run: MuJoCo missing, a bad state index, error level or
     option, or a trial result file that is malformed (names the file and field)."""
+
+
+class StartError(ValueError):
+    """A start stance that cannot begin a plan: a sole not on a surface, beyond its edge or
+    covered, or a colliding posture (names the limb, the surface and the distance)."""

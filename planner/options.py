@@ -137,16 +137,3 @@ _COUNTS = (
     "search_budget",
     "work_budget",
 )
-
-
-def suggested_options(scenario, base: PlannerOptions | None = None, **overrides) -> PlannerOptions:
-    """``base`` (default options) with the scenario's suggested ``hand_policy`` and
-    ``hand_min_normal_z`` (its ``parameters``), then ``overrides`` (field name -> value)."""
-    import dataclasses
-
-    fields = {}
-    for name in ("hand_policy", "hand_min_normal_z"):
-        if name in scenario.parameters:
-            fields[name] = scenario.parameters[name]
-    fields.update(overrides)
-    return dataclasses.replace(base or PlannerOptions(), **fields)

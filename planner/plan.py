@@ -5,8 +5,9 @@ File (``format = "robust-equilibrium-plan"``, ``version = 1``)::
     {"format": ..., "version": 1,
      "status": "success" | "failure", "reason": "...",
      "scenario": {<the scenario document>}, "robot": {"name": ..., "nq": 39},
-     "settings": {"method": "ipr", "e_max": 12.0, "generators": 8, "seed": 0,
-                  "hand_policy": "needed", "accept_non_robust": false},  (the last two optional)
+     "settings": {"method": "ipr", "e_max": 12.0, "generators": 8, "seed": 0, "hand_policy": "needed",
+                  "hand_min_normal_z": 0.4, "accept_non_robust": false},  (the last three optional;
+                  planner.settings.Settings)
      "states": [{"kind": "start" | "lift" | "place", "moving": limb or null,
                  "q": [...nq], "com": [x, y, z],
                  "contacts": {limb: {"surface": label, "position": [..], "normal": [..],
@@ -82,6 +83,7 @@ SETTINGS_RULE = Object(
         "generators": Field(Number(lo=3, integer=True)),
         "seed": Field(Number(integer=True)),
         "hand_policy": Field(Choice(HAND_POLICIES), required=False),
+        "hand_min_normal_z": Field(Number(-1.0, 1.0, description="hands on normals with z >= this"), required=False),
         "accept_non_robust": Field(Boolean(), required=False),
     }
 )

@@ -23,7 +23,6 @@ import equilibrium as eq
 from robots import CollisionChecker, Robot
 from scenarios import Scenario
 
-from .contacts import contact_of
 from .goal import HEIGHT_TOLERANCE, goal_miss
 from .headings import yaw_rotation
 from .limb_db import LimbDatabase
@@ -32,7 +31,9 @@ from .options import PlannerOptions
 from .plan import Plan
 from .root_path import RootValidity, plan_root_path, with_turns
 from .search import Search
+from .settings import Settings, resolve
 from .stability import Stability
+from .start import start_contacts
 from .timing import Timers
 from .world import World
 
@@ -72,8 +73,8 @@ def plan(
     scenario: Scenario,
     robot: Robot,
     *,
-    method: str = "sv",
-    e_max: float = 0.0,
+    method: str | None = None,
+    e_max: float | None = None,
     seed: int = 0,
     options: PlannerOptions | None = None,
     progress: bool = False,
@@ -83,9 +84,13 @@ def plan(
 
     Args:
         scenario: the environment. robot: the humanoid.
-        method: a registered equilibrium method. e_max: robust force-error bound, N.
+        method: a registered equilibrium method (None: ``"sv"``).
+        e_max: robust force-error bound, N (None: the scenario's ``e_max``, else 0).
         seed: seeds every random choice (root path, databases): same seed, same plan.
-        options: :class:`PlannerOptions`.
+        options: :class:`PlannerOptions` (None: the defaults with the scenario's suggested
+            hand policy and hand faces). The settings are resolved as the command line
+            resolves them (:func:`planner.settings.resolve`), so ``plan(scenario, robot)``
+            is ``python -m planner plan`` on the same scenario and seed.
         progress: log the search at INFO on the ``planner`` logger (to stderr when no
             handler is configured).
         tests: when a list, every equilibrium test of the search is appended to it as
@@ -96,11 +101,11 @@ def plan(
     """
     if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)):
         raise TypeError(f"seed must be an integer, got {seed!r}")
-    if isinstance(e_max, bool) or not (isinstance(e_max, (int, float)) and np.isfinite(e_max) and e_max >= 0):
-        raise ValueError(f"e_max must be a finite number >= 0 (N), got {e_max!r}")
-    options = options or PlannerOptions()
-    if not isinstance(options, PlannerOptions):
-        raise TypeError(f"options must be a PlannerOptions, got {type(options).__name__}")
+    if e_max is not None and (
+        isinstance(e_max, bool) or not (isinstance(e_max, (int, float)) and np.isfinite(e_max) and e_max >= 0)
+    ):
+        raise ValueError(f"e_max must be a finite number >= 0 (N) or None (the scenario's), got {e_max!r}")
+    settings, options = resolve(scenario, method=method, e_max=e_max, seed=int(seed), options=options)
     if not isinstance(robot, Robot):
         raise TypeError(f"robot must be a robots.Robot, got {type(robot).__name__}")
     limbs = options.limbs_of(robot)
@@ -118,28 +123,18 @@ def plan(
     if progress:
         log.setLevel(logging.INFO)
     try:
-        return _plan(scenario, robot, method, float(e_max), int(seed), options, tests)
+        return _plan(scenario, robot, settings, options, tests)
     finally:
         log.setLevel(previous)
 
 
-def _plan(scenario, robot, method, e_max, seed, options, tests) -> Plan:
+def _plan(scenario, robot, settings: Settings, options: PlannerOptions, tests) -> Plan:
     t_start = time.perf_counter()
     timers = Timers()
-    with timers("kernels"):  # load (or, once per checkout, compile) the equilibrium kernels
-        eq.warm_up()
-    rng = np.random.default_rng(seed)
-    generators = int(scenario.parameters.get("generators", 4))
-    stability = Stability(method, e_max, generators, robot.mass)
+    rng = np.random.default_rng(settings.seed)
+    e_max = settings.e_max
+    stability = Stability(settings.method, e_max, settings.generators, robot.mass)
     stability.record = tests
-    settings = {
-        "method": method,
-        "e_max": e_max,
-        "generators": generators,
-        "seed": seed,
-        "hand_policy": options.hand_policy,
-        "accept_non_robust": options.accept_non_robust,
-    }
     extra: dict = {}
 
     def finish(status: str, reason: str, states) -> Plan:
@@ -154,9 +149,19 @@ def _plan(scenario, robot, method, e_max, seed, options, tests) -> Plan:
             "key_pose_seconds": list(extra.get("key_pose_seconds", [])),
             "non_robust_states": sum(not s.robust for s in states),
         }
-        return Plan(status, reason, tuple(states), scenario, settings, stats, robot=robot.name)
+        return Plan(status, reason, tuple(states), scenario, settings.as_dict(), stats, robot=robot.name)
 
     world = World.of(scenario)  # coal boxes, once: the root path's and the collision checker's
+    q = robot.q_ref.copy()
+    # the scenario's poses stand scenario.root_height above its ground; the robot stands
+    # at its own root height above that ground
+    q[:3] = np.asarray(scenario.start.position) + [0.0, 0.0, robot.root_height - scenario.root_height]
+    start_yaw = np.deg2rad(scenario.start.yaw_deg)
+    q[3:7] = pin.Quaternion(yaw_rotation(start_yaw)).coeffs()
+    collisions = CollisionChecker(robot, world.obstacles)
+    contacts = start_contacts(scenario, robot, q, collisions)  # raises StartError: bad input, no plan
+    with timers("kernels"):  # load (or, once per machine, compile) the equilibrium kernels
+        eq.warm_up()
     validity = RootValidity(scenario, options, robot.reachability, robot.root_height, world)
     why = unreachable_goal(scenario, validity)
     if why:
@@ -167,21 +172,7 @@ def _plan(scenario, robot, method, e_max, seed, options, tests) -> Plan:
         return finish("failure", "no root path from start to goal", ())
     with timers("database"):
         dbs = {limb: LimbDatabase(robot, limb, options.db_samples, rng) for limb in options.limbs}
-    q = robot.q_ref.copy()
-    # the scenario's poses stand scenario.root_height above its ground; the robot stands
-    # at its own root height above that ground
-    q[:3] = np.asarray(scenario.start.position) + [0.0, 0.0, robot.root_height - scenario.root_height]
-    start_yaw = np.deg2rad(scenario.start.yaw_deg)
-    q[3:7] = pin.Quaternion(yaw_rotation(start_yaw)).coeffs()
-    contacts = {}
-    for leg in robot.feet:
-        centre = robot.contact_points_world(leg, q).mean(axis=0)
-        surface = scenario.surface_at(centre, tol=5e-3)
-        if surface is None:
-            return finish("failure", f"the start pose does not put {leg} on a surface", ())
-        contacts[leg] = contact_of(robot, leg, q, surface)
     deadline = Deadline(options.search_budget, options.time_budget, options.work_budget)
-    collisions = CollisionChecker(robot, world.obstacles)
     supports = {
         "foot": scenario.contact_surfaces(options.min_normal_z),
         "hand": scenario.contact_surfaces(options.hand_min_normal_z),
@@ -189,9 +180,6 @@ def _plan(scenario, robot, method, e_max, seed, options, tests) -> Plan:
     moves = Moves(robot, stability, collisions, supports, dbs, options, timers, deadline, scenario)
     ok = moves.stable(contacts, robot.com(q))
     states = [moves.state("start", None, q, contacts, ok)]
-    if not moves.collision_free(q, contacts):
-        pairs = collisions.colliding_pairs(q, [(limb, c.surface) for limb, c in contacts.items()])
-        return finish("failure", f"the start posture collides: {pairs[:3]}", states)
     if not ok:
         return finish("failure", "the start state is not in (robust) equilibrium", states)
     poses = path.key_poses(options.step_length)

@@ -13,7 +13,6 @@ import planner
 import scenarios as sc
 from planner.check import check_plan
 from planner.contacts import oriented_frame
-from planner.options import suggested_options
 from robots import load_humanoid
 
 
@@ -98,7 +97,7 @@ def test_the_robust_slope_crossing_is_robust_in_every_state(robot):
 def test_stairs_with_the_rail_on_either_side_use_it(robot):
     for name in ("stairs", "stairs_left"):
         s = sc.load(name)
-        p = planner.plan(s, robot, e_max=0.0, seed=0, options=suggested_options(s))
+        p = planner.plan(s, robot, e_max=0.0, seed=0)
         assert p.success, (name, p.reason)
         assert check_plan(p, robot).ok
         side = "right_arm" if name == "stairs" else "left_arm"
@@ -125,7 +124,7 @@ def test_turns_on_flat_ground(robot, angle):
 
 def test_a_turn_on_the_landing(robot):
     s = sc.landing_turn()
-    p = planner.plan(s, robot, e_max=float(s.parameters["e_max"]), seed=0, options=suggested_options(s))
+    p = planner.plan(s, robot, e_max=float(s.parameters["e_max"]), seed=0)
     assert p.success, p.reason
     assert check_plan(p, robot).ok
     R = p.states[-1].contacts["left_leg"].rotation
@@ -229,7 +228,7 @@ def test_hands_push_on_vertical_faces_only_when_the_scenario_allows_it(robot):
     for allowed, hand_min_normal_z in ((False, 0.4), (True, -0.1)):
         s = wall_scenario(0.53, hand_min_normal_z)
         assert s.surface("wall").normal[2] == pytest.approx(0.0, abs=1e-12)
-        p = planner.plan(s, robot, e_max=0.0, seed=0, options=suggested_options(s))
+        p = planner.plan(s, robot, e_max=0.0, seed=0)
         assert p.success, p.reason
         assert check_plan(p, robot).ok
         on_wall = [st for st in p.states if any(c.surface == "wall" for c in st.contacts.values())]
@@ -237,6 +236,8 @@ def test_hands_push_on_vertical_faces_only_when_the_scenario_allows_it(robot):
         assert all(k == "left_arm" for st in on_wall for k, c in st.contacts.items() if c.surface == "wall")
 
 
-def test_a_start_posture_in_collision_is_a_failure(robot):
-    p = planner.plan(wall_scenario(0.40, 0.4), robot, e_max=0.0, seed=0)
-    assert not p.success and "the start posture collides" in p.reason and "env:wall" in p.reason
+def test_a_start_posture_in_collision_is_refused(robot):
+    from planner.errors import StartError
+
+    with pytest.raises(StartError, match="the start posture collides: .*env:wall"):
+        planner.plan(wall_scenario(0.40, 0.4), robot, e_max=0.0, seed=0)

@@ -33,6 +33,7 @@ import time
 
 import numpy as np
 
+from ..settings import scenario_e_max
 from ..trial.options import LEVEL_FACTORS
 from .grid import Cell
 from .stats import quantile
@@ -145,13 +146,12 @@ def run_cell(cell: Cell) -> dict:
     from robots import load_humanoid
 
     from ..check import check_plan
-    from ..options import suggested_options
     from ..sequence import plan
 
     scenario = cell.load_scenario()
     robot = load_humanoid()  # cached: once per worker process
     t0 = time.perf_counter()
-    p = plan(scenario, robot, method=cell.method, e_max=cell.e_max, seed=cell.seed, options=suggested_options(scenario))
+    p = plan(scenario, robot, method=cell.method, e_max=cell.e_max, seed=cell.seed)  # the scenario's suggestions
     seconds = time.perf_counter() - t0
     doc = p.to_dict()
     figures, per_state = plan_row(doc, scenario, set(robot.feet), set(robot.hands))
@@ -175,7 +175,7 @@ def trial_columns(plan, scenario, cell: Cell, row: dict) -> dict:
     from ..trial import results
     from ..trial.run import trial_plan
 
-    e_ref = float(scenario.parameters.get("e_max", 0.0))
+    e_ref = scenario_e_max(scenario)
     factors = TRIAL_FACTORS if e_ref > 0 else (0.0,)
     t0 = time.perf_counter()
     res = trial_plan(plan, cell.key, levels=[f * e_ref for f in factors], trials=cell.trials, seed=cell.seed)

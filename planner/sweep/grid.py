@@ -15,6 +15,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from ..errors import SweepError
+from ..settings import scenario_e_max
 
 #: The token that means "the scenario's own value" (its ``parameters.e_max``, its surfaces' mu).
 OWN = "scenario"
@@ -185,7 +186,7 @@ def make_grid(
     seen: set[str] = set()
     for name in dict.fromkeys(scenario_names):
         label, document, scenario = _scenario_entry(name)
-        own_e = float(scenario.parameters.get("e_max", 0.0))
+        own_e = scenario_e_max(scenario)
         for method in methods:
             for m in mu:
                 for e in e_max:

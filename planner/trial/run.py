@@ -20,6 +20,7 @@ import numpy as np
 
 from ..errors import TrialError
 from ..plan import Plan
+from ..settings import scenario_e_max
 from .options import LEVEL_FACTORS, TrialOptions
 from .simulate import OUTCOMES, TrialOutcome, simulate, unit_draws
 
@@ -123,8 +124,8 @@ def check_levels(levels: Sequence[float]) -> tuple[float, ...]:
 def default_levels(plan: Plan) -> tuple[float, ...]:
     """0, e/2, e, 1.5 e for the plan scenario's own e_max ``e`` (N): the same levels for a
     robust plan and for the non-robust plan of the same scenario."""
-    e = float(plan.scenario.parameters.get("e_max", plan.settings["e_max"]))
-    if e <= 0:
+    e = scenario_e_max(plan.scenario)
+    if e <= 0:  # a scenario without a bound: the plan's own
         e = float(plan.settings["e_max"])
     return tuple(f * e for f in LEVEL_FACTORS) if e > 0 else (0.0,)
 

@@ -1,0 +1,74 @@
+"""One resolution of a plan's settings (``planner.settings.resolve``), used by the library's
+``plan()`` and the command line alike."""
+
+import dataclasses
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+import planner
+import scenarios as sc
+from planner.settings import DEFAULT_E_MAX, DEFAULT_GENERATORS, DEFAULT_METHOD, resolve, scenario_e_max
+from robots import load_humanoid
+from scenarios import Scenario
+
+
+def _with(scenario: Scenario, **parameters) -> Scenario:
+    return dataclasses.replace(scenario, parameters=parameters)
+
+
+def test_the_user_wins_then_the_scenario_then_the_default():
+    stairs = sc.stairs()  # suggests e_max 5 N, 4 generators, hands "reachable"
+    s, o = resolve(stairs)
+    assert (s.method, s.e_max, s.generators, s.hand_policy) == (DEFAULT_METHOD, 5.0, 4, "reachable")
+    assert o.hand_policy == "reachable" and dict(s.origin)["e_max"] == "scenario"
+    s, o = resolve(stairs, method="lp", e_max=0.0, seed=3, hand_policy="never", time_budget=10.0)
+    assert (s.method, s.e_max, s.seed, s.hand_policy, o.hand_policy, o.time_budget) == (
+        "lp",
+        0.0,
+        3,
+        "never",
+        "never",
+        10.0,
+    )
+    assert dict(s.origin)["e_max"] == dict(s.origin)["hand_policy"] == "user"
+    # an explicit options value is the user's whole choice: the scenario suggests nothing over it
+    s, o = resolve(stairs, options=planner.PlannerOptions())
+    assert s.hand_policy == o.hand_policy == "needed" and dict(s.origin)["hand_policy"] == "user"
+    bare = _with(stairs, root_height=stairs.root_height)
+    s, _ = resolve(bare)
+    assert (s.e_max, s.generators) == (DEFAULT_E_MAX, DEFAULT_GENERATORS) == (scenario_e_max(bare), 4)
+    assert dict(s.origin)["e_max"] == "default" and "not robust" in s.describe()
+    assert "e_max 5 N (scenario)" in resolve(stairs)[0].describe()
+
+
+def test_bad_settings_are_refused():
+    with pytest.raises(TypeError, match="options must be a PlannerOptions"):
+        resolve(sc.stairs(), options={"hand_policy": "never"})
+    with pytest.raises(ValueError, match="hand_policy must be one of"):
+        resolve(sc.stairs(), hand_policy="always")
+    with pytest.raises(ValueError, match="unknown option"):
+        resolve(sc.stairs(), hand_polcy="never")
+
+
+def test_the_library_plans_what_the_command_line_plans(tmp_path):
+    """``plan(scenario, robot)`` and ``python -m planner plan NAME``: the same settings and the
+    same states to the bit (the stairs suggest e_max, generators and the hand policy)."""
+    out = tmp_path / "cli.json"
+    done = subprocess.run(
+        [sys.executable, "-m", "planner", "plan", "stairs", "--seed", "0", "-o", str(out)],
+        capture_output=True,
+        text=True,
+        timeout=600,
+    )
+    assert done.returncode == 0, done.stderr
+    assert "settings: method sv, e_max 5 N (scenario)" in done.stderr
+    cli = planner.Plan.load(out)
+    api = planner.plan(sc.load("stairs"), load_humanoid(), seed=0)
+    assert api.settings == cli.settings
+    assert api.settings["e_max"] == 5.0 and api.settings["hand_policy"] == "reachable"
+    assert len(api.states) == len(cli.states) and any(len(s.contacts) > 2 for s in api.states)
+    for a, b in zip(api.states, cli.states, strict=True):
+        assert np.array_equal(a.q, b.q) and a.contacts.keys() == b.contacts.keys()
