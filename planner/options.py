@@ -42,7 +42,7 @@ class PlannerOptions:
             ranking's lead foot) gets half of it. A count, not seconds: the same seed gives
             the same plan on every machine, however fast or loaded.
         time_budget: a wall-clock guard, seconds of contact search (default 90). On a
-            machine as fast as the one of the README the work budget ends a search first;
+            machine as fast as the one of docs/planner.md the work budget ends a search first;
             a search the guard ends is the one result that depends on the machine, and its
             reason says so.
         limbs: the limbs the planner may move (ties keep this order); None (default): every

@@ -15,7 +15,7 @@ appendix's exact model for 4 and 8 generators):
   stable (margins beyond ``POLYGON_MARGIN``; ``qf`` may be smaller, never larger);
   vertices on the bounding square are not nudged outwards (they are the clip).
 
-Run by hand for the full table (README, "Correctness")::
+Run by hand for the full table (docs/correctness.md)::
 
     .venv/bin/python tests/structured.py [--draws 4] [--seed 0] [--planner tests/data/planner_states.json]
 

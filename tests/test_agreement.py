@@ -7,11 +7,15 @@ from structured import ONESHOT
 import equilibrium as eq
 
 PER_GROUP = 60  # random 2-contact and 4-contact configurations each; x 2 generator counts x 2 e_max
+QUICK_PER_GROUP = 10  # the quick suite's size (pytest -m slow: PER_GROUP)
 
 
+@pytest.mark.parametrize(
+    "per_group", [QUICK_PER_GROUP, pytest.param(PER_GROUP, marks=pytest.mark.slow)], ids=["quick", "whole"]
+)
 @pytest.mark.parametrize("method", (*eq.available_methods(), ONESHOT))
-def test_verdicts_agree_with_reference_lp(method):
-    r = compare(method, seed=1, per_group=PER_GROUP)
+def test_verdicts_agree_with_reference_lp(method, per_group):
+    r = compare(method, seed=1, per_group=per_group)
     assert r["verdicts"] > 0
     assert r["far_mismatch_examples"] == [], (
         f"{method}: {len(r['far_mismatch_examples'])} verdicts differ from the reference LP farther than "
@@ -20,6 +24,7 @@ def test_verdicts_agree_with_reference_lp(method):
     print(f"{method}: {r}")
 
 
+@pytest.mark.slow
 def test_battery_is_not_trivial():
     """The random cases hold at least 50 stable and 50 unstable CoMs in every group."""
     from agreement import E_MAX, GENERATORS, cases, reference

@@ -21,8 +21,16 @@ def _plan(tmp_path, scenario, extra, i):
     return out, subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
 
 
-@pytest.mark.parametrize("scenario", ["rubble", "stairs"])
-@pytest.mark.parametrize("robust", [True, False], ids=["robust", "nominal"])
+@pytest.mark.parametrize(
+    "scenario, robust",
+    [
+        ("rubble", True),
+        pytest.param("rubble", False, marks=pytest.mark.slow),
+        pytest.param("stairs", True, marks=pytest.mark.slow),
+        pytest.param("stairs", False, marks=pytest.mark.slow),
+    ],
+    ids=["robust-rubble", "nominal-rubble", "robust-stairs", "nominal-stairs"],
+)
 def test_three_fresh_processes_give_the_same_plan(tmp_path, scenario, robust):
     extra = [] if robust else ["--e-max", "0"]
     runs = [_plan(tmp_path, scenario, extra, i) for i in range(3)]

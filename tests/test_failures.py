@@ -47,6 +47,7 @@ from structured import Reference, Stance, Tally, check_polygon
 
 import equilibrium as eq
 
+SLOW = pytest.mark.slow
 DATA = json.loads((Path(__file__).parent / "data" / "equilibrium_failures.json").read_text())
 #: the second set (``../shared/cases/equilibrium_failures_2.json``): ``pp`` raised on plain
 #: stances (flat soles at several heights, coplanar, hand and wall stances)
@@ -113,7 +114,9 @@ def stairs_state(points: slice):
     return cs, float(s.get("mass", CASES[0]["mass"]))
 
 
-@pytest.mark.parametrize("method", ["sv", "lp", "pp", "ip", "ipr"])
+@pytest.mark.parametrize(
+    "method", ["sv", "lp", *(pytest.param(m, marks=pytest.mark.slow) for m in ("pp", "ip", "ipr"))]
+)
 def test_stairs_soles_section_is_the_reference_section(method):
     """Points 0-7 (two soles on steps 1 and 2, 8 generators): sv accepted 5292 of 20 000
     CoMs where the LP accepts 321. Now every method agrees with the reference off the border."""

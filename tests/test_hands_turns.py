@@ -83,6 +83,7 @@ def test_feet_alone_fail_on_the_slope_and_hands_cross_it(robot):
     assert not any(feet_on_slope_only(st) for st in feet_only.states)
 
 
+@pytest.mark.slow
 def test_the_robust_slope_crossing_is_robust_in_every_state(robot):
     s = sc.slope()
     e = float(s.parameters["e_max"])
@@ -94,6 +95,7 @@ def test_the_robust_slope_crossing_is_robust_in_every_state(robot):
     assert min(st.border_distance for st in p.states) > 0
 
 
+@pytest.mark.slow
 def test_stairs_with_the_rail_on_either_side_use_it(robot):
     for name in ("stairs", "stairs_left"):
         s = sc.load(name)
@@ -131,6 +133,7 @@ def test_a_turn_on_the_landing(robot):
     assert abs(np.degrees(np.arctan2(R[1, 0], R[0, 0])) - 90.0) < 20
 
 
+@pytest.mark.slow
 def test_no_robust_crossing_fails_fast_and_says_where_and_how_close(robot):
     """Two soles on the 10-degree ramp reach about 12 N: at 14 N no stance exists there."""
     s = sc.ramp(10.0)
@@ -155,6 +158,7 @@ def test_accepting_non_robust_states_is_explicit_and_said(robot):
     assert check_plan(p, robot).ok  # states flagged non-robust are checked at e_max = 0
 
 
+@pytest.mark.slow
 def test_a_failure_reports_the_budget_that_stopped_it(robot):
     s = sc.slope()
     work = planner.PlannerOptions(hand_policy="never", work_budget=500)
@@ -166,6 +170,7 @@ def test_a_failure_reports_the_budget_that_stopped_it(robot):
     assert not p.success and "time guard of 2 s spent (this outcome depends on the machine" in p.reason
 
 
+@pytest.mark.slow
 def test_no_null_moves(robot):
     """No limb is placed again within 2 cm of where it was lifted, on the same surface."""
     for scenario in (sc.rubble(3), sc.slope()):
@@ -224,6 +229,7 @@ def wall_scenario(face_y, hand_min_normal_z):
     return sc.Scenario("wall", (ground, wall), sc.Pose((0.0, 0.0, 0.9265)), sc.Pose((1.0, 0.0, 0.9265)), params, "")
 
 
+@pytest.mark.slow
 def test_hands_push_on_vertical_faces_only_when_the_scenario_allows_it(robot):
     for allowed, hand_min_normal_z in ((False, 0.4), (True, -0.1)):
         s = wall_scenario(0.53, hand_min_normal_z)

@@ -26,7 +26,12 @@ def hausdorff(P, Q):
     return max(d1, d2)
 
 
-CASES = [(i, m, e) for i in range(0, 24, 3) for m in (4, 8) for e in (0.0, 8.0)]
+CASES = [
+    pytest.param(i, m, e, marks=() if (i // 3 + m // 4 + int(e > 0)) % 2 == 0 else pytest.mark.slow)
+    for i in range(0, 24, 3)
+    for m in (4, 8)
+    for e in (0.0, 8.0)
+]  # half of them in the quick suite (every case, every m and e among them), all under -m slow
 
 
 @pytest.mark.parametrize("index, m, e", CASES)

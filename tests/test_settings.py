@@ -57,16 +57,13 @@ def test_the_library_plans_what_the_command_line_plans(tmp_path):
     """``plan(scenario, robot)`` and ``python -m planner plan NAME``: the same settings and the
     same states to the bit (the stairs suggest e_max, generators and the hand policy)."""
     out = tmp_path / "cli.json"
-    done = subprocess.run(
-        [sys.executable, "-m", "planner", "plan", "stairs", "--seed", "0", "-o", str(out)],
-        capture_output=True,
-        text=True,
-        timeout=600,
-    )
-    assert done.returncode == 0, done.stderr
-    assert "settings: method sv, e_max 5 N (scenario)" in done.stderr
-    cli = planner.Plan.load(out)
+    cmd = [sys.executable, "-m", "planner", "plan", "stairs", "--seed", "0", "-o", str(out)]
+    child = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)  # side by side
     api = planner.plan(sc.load("stairs"), load_humanoid(), seed=0)
+    _, err = child.communicate(timeout=600)
+    assert child.returncode == 0, err
+    assert "settings: method sv, e_max 5 N (scenario)" in err
+    cli = planner.Plan.load(out)
     assert api.settings == cli.settings
     assert api.settings["e_max"] == 5.0 and api.settings["hand_policy"] == "reachable"
     assert len(api.states) == len(cli.states) and any(len(s.contacts) > 2 for s in api.states)

@@ -1,7 +1,9 @@
-"""The structured battery (``structured.py``) at the suite's quick size, every registered method.
+"""The structured battery (``structured.py``), every registered method.
 
 Zero wrong verdicts beyond 0.5 N of reference margin, zero wrong polygon vertices, no
-exception; the full size is ``python tests/structured.py`` (README, "Correctness").
+exception. The quick suite checks every fourth stance of every family (exact and with
+round-off); ``pytest -m slow`` checks all of them; the largest size is
+``python tests/structured.py`` (docs/correctness.md).
 """
 
 import functools
@@ -17,15 +19,36 @@ def battery():
     return [(s, Reference(s)) for s in stances(seed=0, draws=1, quick=True)]
 
 
-@pytest.mark.parametrize("method", (*eq.available_methods(), ONESHOT))
-def test_structured_battery(method):
+def _check(method: str, entries, at_least: int) -> None:
     tallies = {}
-    for stance, ref in battery():
+    for stance, ref in entries:
         compare_with(stance, ref, (method,), method in eq.available_methods(supports="support_polygon"), tallies)
-    checked = sum(t.verdicts for t in tallies.values())
-    assert checked > 1000
+    assert sum(t.verdicts for t in tallies.values()) > at_least
+    assert {s.family for s, _ in entries} == {s.family for s, _ in battery()}  # every family
     bad = {k: t.examples[:5] for k, t in tallies.items() if t.wrong or t.wrong_vertices or t.errors}
     assert not bad, bad
+
+
+def _quick():
+    """Every fourth stance of each family, its first (exact) one included."""
+    seen: dict[str, int] = {}
+    out = []
+    for stance, ref in battery():
+        k = seen[stance.family] = seen.get(stance.family, -1) + 1
+        if k % 4 == 0:
+            out.append((stance, ref))
+    return out
+
+
+@pytest.mark.parametrize("method", (*eq.available_methods(), ONESHOT))
+def test_structured_battery(method):
+    _check(method, _quick(), 200)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("method", (*eq.available_methods(), ONESHOT))
+def test_structured_battery_whole(method):
+    _check(method, battery(), 1000)
 
 
 @functools.cache
@@ -39,6 +62,7 @@ def planner_battery():
     return [(s, Reference(s)) for s in states[::4]]
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("method", (*eq.available_methods(), ONESHOT))
 def test_planner_states_replayed(method):
     tallies = {}

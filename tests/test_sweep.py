@@ -171,6 +171,7 @@ def _exit_on_seed_1(cell):
     return run_cell(cell)
 
 
+@pytest.mark.slow
 def test_a_killed_local_worker_loses_only_the_plans_in_flight(tmp_path, local_rows):
     _, rows = local_rows
     cells = make_grid(**GRID)  # seed 1 is cells 1 and 3
@@ -208,6 +209,7 @@ def test_a_row_file_is_read_back_with_validation(tmp_path, local_rows):
         Store(tmp_path).read(cells[0])
 
 
+@pytest.mark.slow
 def test_an_interrupted_sweep_resumed_gives_the_uninterrupted_table(tmp_path):
     args = ["sweep", "turn", "--seeds", "0-3", "--e-max", "0", "--jobs", "1"]
     whole = cli(*args, "--out", str(tmp_path / "whole"))
@@ -257,6 +259,7 @@ def test_bootstrap_intervals_are_seeded_and_hold_the_estimate():
 
 
 # -- simulated trials in the table -------------------------------------------------------------
+@pytest.mark.slow
 def test_a_sweep_with_trials_fills_the_trial_columns(tmp_path, local_rows):
     from planner.sweep.cell import TRIAL_COLUMNS
     from planner.trial import results

@@ -361,7 +361,7 @@ def figures(result: dict, summary: dict, out: Path) -> list[Path]:
 
 
 def markdown(result: dict, summary: dict) -> str:
-    """The README's tables (medians in ms, speed ratios, IPR vs IP, Fig. 6) as Markdown."""
+    """The tables of docs/benchmarks.md (medians in ms, speed ratios, IPR vs IP, Fig. 6) as Markdown."""
     cells, groups = summary["cells"], list(result["times"])
     methods = list(next(iter(result["times"].values())).keys())
     names = {"DLP": "library DLP", "PP": "library PP"}
@@ -415,7 +415,7 @@ def _ms(seconds: float) -> str:
 
 
 def save(result: dict, summary: dict, out: Path) -> list[Path]:
-    """JSON of every figure and configuration time, CSV of Fig. 5, the README's tables (atomic)."""
+    """JSON of every figure and configuration time, CSV of Fig. 5, the tables of docs/benchmarks.md (atomic)."""
     payload = {"result": result, "summary": summary}
     paths = [write_text_atomic(out / "test2.json", json.dumps(payload, indent=1))]
     rows = ["group,method,k,mean_ms,median_ms"]

@@ -33,7 +33,7 @@ DASK_HINT = "install Dask distributed: pip install -e '.[sweep]' (or pip install
 #: the event-loop tick (20 ms) take the GIL from the planning thread. Measured here, one
 #: worker with a core to spare, 14 rubble plans twice: the plans' own time 22-24 s with
 #: Dask's defaults, 18.5-19.0 s with these, 18-19 s in a plain process. Set for the
-#: LocalCluster's workers; for ``dask worker`` see the README (environment variables).
+#: LocalCluster's workers; for ``dask worker`` see docs/test3.md (environment variables).
 QUIET_WORKERS = {
     "distributed.worker.profile.enabled": False,
     "distributed.admin.tick.interval": "1s",
