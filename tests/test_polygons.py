@@ -7,6 +7,8 @@ from reference import reference_stable
 
 import equilibrium as eq
 
+SLOW = pytest.mark.slow
+
 
 def check_polygon_against_reference(case, m, e, poly, step=1e-5):
     """Each vertex nudged inwards is stable and nudged outwards is unstable (reference LP)."""
@@ -26,15 +28,12 @@ def hausdorff(P, Q):
     return max(d1, d2)
 
 
-CASES = [
-    pytest.param(i, m, e, marks=() if (i // 3 + m // 4 + int(e > 0)) % 2 == 0 else pytest.mark.slow)
-    for i in range(0, 24, 3)
-    for m in (4, 8)
-    for e in (0.0, 8.0)
-]  # half of them in the quick suite (every case, every m and e among them), all under -m slow
+CASES = [(i, m, e) for i in range(0, 24, 3) for m in (4, 8) for e in (0.0, 8.0)]
+#: half of them in the quick suite (every case, every m and e among them), all under -m slow
+PARAMS = [pytest.param(*c, marks=() if (c[0] // 3 + c[1] // 4 + int(c[2] > 0)) % 2 == 0 else SLOW) for c in CASES]
 
 
-@pytest.mark.parametrize("index, m, e", CASES)
+@pytest.mark.parametrize("index, m, e", PARAMS)
 def test_pp_ip_ipr_sv_polygons_are_the_section(index, m, e):
     _, case = battery(2, 12)[index]
     polys = {
