@@ -17,6 +17,7 @@ import numpy as np
 from scenarios.files import save_figure_atomic, write_text_atomic
 
 from ..plan import Plan
+from ..settings import scenario_e_max
 from ..sweep.figures import _pyplot
 from .palette import NOT_ROBUST_COLOR, ROBUST_COLOR, ROBUST_REGION_COLOR, css
 
@@ -68,10 +69,10 @@ def report_figure(plans: list[Plan], names: list[str]):
         ax.plot(idx[~ok], rob[~ok], "o", color=css(NOT_ROBUST_COLOR), ms=4, label="not robust")
         ax.axhline(e_max, color=css(ROBUST_REGION_COLOR), ls="--", label=f"e_max {e_max:g} N")
         title = f"lp robustness: min {np.min(rob):.2f} N"
-        suggested = plan.scenario.parameters.get("e_max")
-        if suggested is not None and float(suggested) != e_max:  # the plan made below the scenario's bound
-            ax.axhline(float(suggested), color=css(NOT_ROBUST_COLOR), ls=":", label=f"scenario's e_max {suggested:g} N")
-            title += f"; {int(np.sum(rob < float(suggested)))} states below the scenario's {suggested:g} N"
+        suggested = scenario_e_max(plan.scenario)
+        if suggested > 0 and suggested != e_max:  # the plan made below the scenario's bound
+            ax.axhline(suggested, color=css(NOT_ROBUST_COLOR), ls=":", label=f"scenario's e_max {suggested:g} N")
+            title += f"; {int(np.sum(rob < suggested))} states below the scenario's {suggested:g} N"
         ax.set(ylabel="robustness (N)", xlabel="state", title=title)
         ax.legend(fontsize=7)
         ax.grid(True, alpha=0.3)
