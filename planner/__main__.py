@@ -241,12 +241,13 @@ def main(argv: list[str] | None = None) -> int:
     if args.command == "view":
         return _view(args)
     if args.command == "report":
-        from .plan import Plan
+        from .plan import load_plans
         from .view.report import write_report
 
         paths = [p for p in [args.plan, args.compare] if p is not None]
         check_output(args.output, "-o")
-        written = write_report([Plan.load(p) for p in paths], _plan_names(paths), args.output)
+        plans, robot = load_plans(paths)
+        written = write_report(plans, _plan_names(paths), args.output, robot)
         for path in written:
             print(f"wrote {path}")
         return 0
@@ -350,9 +351,11 @@ def _view(args) -> int:
     names = _plan_names(paths)
     options = view.ViewOptions(camera=args.camera, show_robot=not args.hide_robot)
     if args.panel is not None:
+        from .measures import recomputed
         from .view.panel import panel_png
 
-        print(f"wrote {panel_png(view.state_overlay(plans[0], args.state, robot.mass, names[0]), args.panel)}")
+        overlay = view.state_overlay(recomputed(plans[0], robot), args.state, robot.mass, names[0])
+        print(f"wrote {panel_png(overlay, args.panel)}")
     if args.html is None and args.png is None and args.panel is None:
         view.serve(plans, robot, options, names=names)
         return 0

@@ -17,7 +17,10 @@ plan stores is only compared with it, never trusted:
   limb that was not in contact in the previous state (it gains a contact, nothing else
   changes): a step or a regrasp is a lift then a place of the same limb, a free hand's
   grasp a place alone, a hand's release a lift alone;
-- a ``success`` ends with both feet at the goal (:mod:`planner.goal`: xy and height).
+- a ``success`` ends with both feet at the goal (:mod:`planner.goal`: xy and height);
+- the numbers the plan stores (CoM, robustness, CoM-border distance) against those
+  recomputed from ``q`` and the scenario (:mod:`planner.measures`): a stored number that
+  disagrees is a problem.
 """
 
 from __future__ import annotations
@@ -31,6 +34,7 @@ from robots import CollisionChecker, Robot
 
 from .contacts import patch_obstructions
 from .goal import goal_miss
+from .measures import differences, recompute
 from .options import PlannerOptions
 from .plan import Contact, Plan
 from .stability import Stability
@@ -72,6 +76,7 @@ def check_plan(plan: Plan, robot: Robot) -> CheckReport:
                 problems.append(f"{tag}: the first state must be the start")
         else:
             problems += [f"{tag}: {p}" for p in _transition_problems(plan.states[i - 1], s)]
+    problems += differences(plan, recompute(plan, robot))  # the stored numbers, never trusted
     if plan.success and plan.states:
         miss = goal_miss(plan.states[-1].contacts, scenario, PlannerOptions().goal_tolerance, robot.feet)
         if miss:

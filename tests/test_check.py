@@ -154,3 +154,45 @@ def test_a_contact_patch_inside_another_block_is_reported(robot):
     assert not [p for p in check_plan(fresh, robot).problems if "patch" in p]
     assert all(not patch_obstructions(scenario, c) for s in fresh.states for c in s.contacts.values())
     assert isinstance(fresh, Plan)
+
+
+@pytest.mark.parametrize(
+    "field, value, words",
+    [
+        ("robustness", 50.0, "stored robustness 50 N, recomputed"),
+        ("border_distance", 0.5, "stored CoM-border distance 0.5 m, recomputed"),
+        ("com", [0.3, 0.0, 0.8], "stored CoM [0.3, 0.0, 0.8] m, recomputed"),
+    ],
+)
+def test_every_stored_number_is_recomputed_and_a_tampered_one_is_reported(valid, robot, field, value, words):
+    """Each number a state stores, set to a lie in every state: check names it, exit 1."""
+
+    def lie(doc):
+        for s in doc["states"]:
+            s[field] = value
+
+    text = problems(tampered(valid, lie), robot)
+    assert text.count(words) == len(valid.states), text
+
+
+def test_report_and_caption_show_the_recomputed_numbers_not_the_stored_ones(valid, robot, tmp_path):
+    from planner.measures import recompute
+    from planner.view.overlay import state_overlay
+    from planner.view.report import report_figure, write_report
+
+    def lie(doc):
+        for s in doc["states"]:
+            s["robustness"], s["border_distance"] = 50.0, 0.5
+
+    liar = tampered(valid, lie)
+    truth = min(m.robustness for m in recompute(valid, robot))
+    assert truth < 49.0
+    titles = [ax.get_title() for ax in report_figure([liar], ["liar"], robot).axes]
+    assert any(f"lp robustness: min {truth:.2f} N" in t for t in titles), titles
+    _, page = write_report([liar], ["liar"], tmp_path / "r.html", robot)
+    assert f"<td>{truth:.2f}</td>" in page.read_text() and "50.00" not in page.read_text()
+    # the review draws recomputed plans (planner.view.build does this for every plan it gets)
+    from planner.measures import recomputed
+
+    caption = "\n".join(state_overlay(recomputed(liar, robot), 2, robot.mass).caption())
+    assert "robustness 50.00" not in caption and f"robustness {recompute(valid, robot)[2].robustness:.2f} N" in caption

@@ -82,25 +82,25 @@ def test_panel_and_report_pictures(tmp_path, plan, robot):
     png = panel_png(o, tmp_path / "panel.png")
     assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and png.stat().st_size > 10_000
     other = dataclasses.replace(plan, states=plan.states[:5])
-    pic, page = write_report([plan, other], ["walk", "<short>"], tmp_path / "report.html")
+    pic, page = write_report([plan, other], ["walk", "<short>"], tmp_path / "report.html", robot)
     assert pic == tmp_path / "report.png" and pic.stat().st_size > 30_000
     text = page.read_text()
     assert "<td>walk</td>" in text and "&lt;short&gt;" in text and "report.png" in text
     assert f"<td>{len(plan.states)}</td>" in text and "<td>5</td>" in text
     with pytest.raises(ValueError, match="one or two"):
-        write_report([plan] * 3, ["a", "b", "c"], tmp_path / "r.html")
+        write_report([plan] * 3, ["a", "b", "c"], tmp_path / "r.html", robot)
     # a plan made below its scenario's e_max shows that bound and how many states miss it
     from planner.view.report import report_figure
 
     bound = float(np.median([s.robustness for s in plan.states]))
     scenario = dataclasses.replace(plan.scenario, parameters={**plan.scenario.parameters, "e_max": bound})
     below = dataclasses.replace(plan, scenario=scenario, settings={**plan.settings, "e_max": 0.0})
-    titles = [ax.get_title() for ax in report_figure([below], ["below"]).axes]
+    titles = [ax.get_title() for ax in report_figure([below], ["below"], robot).axes]
     n = sum(s.robustness < bound for s in plan.states)
     assert any(f"{n} states below the scenario's {bound:g} N" in t for t in titles), titles
     empty = dataclasses.replace(plan, status="failure", reason="no root path", states=(), stats={})
     with pytest.raises(ValueError, match="no states"):
-        write_report([empty], ["empty"], tmp_path / "r.html")
+        write_report([empty], ["empty"], tmp_path / "r.html", robot)
 
 
 def test_panel_svg_draws_the_state_to_scale(plan, robot):

@@ -261,3 +261,17 @@ def test_live_session_serves_on_loopback_and_stops(robot, plans):
 def _port(out) -> int:
     line = next(x for x in out.getvalue().splitlines() if x.startswith("meshcat viewer: "))
     return int(line.split("http://127.0.0.1:")[1].split("/")[0])
+
+
+def test_the_review_draws_recomputed_numbers_not_the_stored_ones(robot, plans):
+    """A plan whose stored robustness is a lie: the scene (captions, panel) holds the truth."""
+    from planner.measures import recompute
+
+    liar = dataclasses.replace(
+        plans[0], states=tuple(dataclasses.replace(s, robustness=50.0, border_distance=0.5) for s in plans[0].states)
+    )
+    with LocalServer() as server:
+        (scene,) = view.build(server.visualizer(quiet=True), [liar], robot)
+    truth = recompute(liar, robot)
+    assert [s.robustness for s in scene.plan.states] == [m.robustness for m in truth]
+    assert all(s.robustness != 50.0 for s in scene.plan.states)

@@ -16,6 +16,7 @@ import numpy as np
 
 from scenarios.files import save_figure_atomic, write_text_atomic
 
+from ..measures import recomputed
 from ..plan import Plan
 from ..settings import scenario_e_max
 from ..sweep.figures import _pyplot
@@ -29,10 +30,11 @@ def _red_surfaces(plan: Plan) -> set[str]:
     return {s.label for s in plan.scenario.surfaces if s.inclination_deg > RED_DEG}
 
 
-def report_figure(plans: list[Plan], names: list[str]):
-    """The report's matplotlib figure for one or two plans."""
+def report_figure(plans: list[Plan], names: list[str], robot):
+    """The report's matplotlib figure for one or two plans of ``robot`` (numbers recomputed)."""
     if not 1 <= len(plans) <= 2:
         raise ValueError(f"plans must hold one or two plans, got {len(plans)}")
+    plans = [recomputed(p, robot) for p in plans]
     plt = _pyplot()
     fig, axes = plt.subplots(4, len(plans), figsize=(7.5 * len(plans), 11), squeeze=False)
     for col, (plan, name) in enumerate(zip(plans, names, strict=True)):
@@ -96,11 +98,15 @@ def report_figure(plans: list[Plan], names: list[str]):
     return fig
 
 
-def write_report(plans: list[Plan], names: list[str], out) -> tuple[Path, Path]:
-    """Write ``<out>.png`` and ``<out>.html`` (``out`` with or without its suffix); both paths."""
+def write_report(plans: list[Plan], names: list[str], out, robot) -> tuple[Path, Path]:
+    """Write ``<out>.png`` and ``<out>.html`` (``out`` with or without its suffix); both paths.
+
+    Every number shown is recomputed from the states' ``q`` for ``robot``
+    (:func:`planner.measures.recomputed`), never read from the plan."""
     out = Path(out)
     base = out.with_suffix("") if out.suffix in (".html", ".png") else out
-    png = save_figure_atomic(report_figure(plans, names), base.with_suffix(".png"))
+    png = save_figure_atomic(report_figure(plans, names, robot), base.with_suffix(".png"))
+    plans = [recomputed(p, robot) for p in plans]
     rows = "".join(
         f"<tr><td>{html.escape(n)}</td><td>{html.escape(p.status)}</td><td>{len(p.states)}</td>"
         f"<td>{min((s.robustness for s in p.states), default=float('nan')):.2f}</td>"

@@ -32,6 +32,7 @@ import numpy as np
 
 from scenarios.rules import Nullable, Number, check_fields
 
+from ..measures import recomputed
 from ..plan import Plan, State
 from .overlay import state_overlay
 from .palette import (
@@ -330,6 +331,7 @@ def build(vis, plans: list[Plan], robot, options: ViewOptions = ViewOptions(), n
             raise TypeError(f"plans[{k}] must be a planner.Plan, got {type(plan).__name__}")
         if not plan.states:
             raise ValueError(f"plans[{k}] has no states to show")
+        plan = recomputed(plan, robot)  # the captions show numbers from q, never the stored ones
         log.info("drawing plan %d/%d (%d states) ...", k + 1, len(plans), len(plan.states))
         name = None if names is None else names[k]
         offset = np.array([0.0, k * options.compare_offset, 0.0])
