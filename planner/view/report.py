@@ -34,7 +34,10 @@ def report_figure(plans: list[Plan], names: list[str], robot):
     """The report's matplotlib figure for one or two plans of ``robot`` (numbers recomputed)."""
     if not 1 <= len(plans) <= 2:
         raise ValueError(f"plans must hold one or two plans, got {len(plans)}")
-    plans = [recomputed(p, robot) for p in plans]
+    return _figure([recomputed(p, robot) for p in plans], names)
+
+
+def _figure(plans: list[Plan], names: list[str]):
     plt = _pyplot()
     fig, axes = plt.subplots(4, len(plans), figsize=(7.5 * len(plans), 11), squeeze=False)
     for col, (plan, name) in enumerate(zip(plans, names, strict=True)):
@@ -105,8 +108,10 @@ def write_report(plans: list[Plan], names: list[str], out, robot) -> tuple[Path,
     (:func:`planner.measures.recomputed`), never read from the plan."""
     out = Path(out)
     base = out.with_suffix("") if out.suffix in (".html", ".png") else out
-    png = save_figure_atomic(report_figure(plans, names, robot), base.with_suffix(".png"))
+    if not 1 <= len(plans) <= 2:
+        raise ValueError(f"plans must hold one or two plans, got {len(plans)}")
     plans = [recomputed(p, robot) for p in plans]
+    png = save_figure_atomic(_figure(plans, names), base.with_suffix(".png"))
     rows = "".join(
         f"<tr><td>{html.escape(n)}</td><td>{html.escape(p.status)}</td><td>{len(p.states)}</td>"
         f"<td>{min((s.robustness for s in p.states), default=float('nan')):.2f}</td>"
