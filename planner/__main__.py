@@ -177,9 +177,9 @@ def main(argv: list[str] | None = None) -> int:
 
     if args.command == "plan":
         from .sequence import plan
-        from .settings import resolve
+        from .settings import resolve, scenario_of
 
-        scenario = scenarios.load(args.scenario, seed=args.seed)
+        scenario = scenario_of(args.scenario, args.seed)
         out = args.output or check_output(Path("out") / f"{safe_file_name(scenario.name)}_plan.json", "-o")
         name = args.robot or DEFAULT_ROBOT
         if name not in robot_names():

@@ -31,7 +31,7 @@ from .options import PlannerOptions
 from .plan import Plan
 from .root_path import RootValidity, plan_root_path, with_turns
 from .search import Search
-from .settings import Settings, resolve
+from .settings import Settings, resolve, scenario_of
 from .stability import Stability
 from .start import start_contacts
 from .timing import Timers
@@ -70,7 +70,7 @@ def _failure_reason(search: Search, stability: Stability, why: str, n_states: in
 
 
 def plan(
-    scenario: Scenario,
+    scenario: Scenario | str,
     robot: Robot,
     *,
     method: str | None = None,
@@ -83,7 +83,8 @@ def plan(
     """Plan a contact sequence from the scenario's start to its goal.
 
     Args:
-        scenario: the environment. robot: the humanoid.
+        scenario: the environment, or a built-in's name (its layout drawn with ``seed``, as
+            the command line does) or a scenario file's path. robot: the robot.
         method: a registered equilibrium method (None: ``"sv"``).
         e_max: robust force-error bound, N (None: the scenario's ``e_max``, else 0).
         seed: seeds every random choice (root path, databases): same seed, same plan.
@@ -105,6 +106,7 @@ def plan(
         isinstance(e_max, bool) or not (isinstance(e_max, (int, float)) and np.isfinite(e_max) and e_max >= 0)
     ):
         raise ValueError(f"e_max must be a finite number >= 0 (N) or None (the scenario's), got {e_max!r}")
+    scenario = scenario_of(scenario, int(seed))
     settings, options = resolve(scenario, method=method, e_max=e_max, seed=int(seed), options=options)
     if not isinstance(robot, Robot):
         raise TypeError(f"robot must be a robots.Robot, got {type(robot).__name__}")

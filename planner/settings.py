@@ -129,6 +129,22 @@ def resolve(
     return settings, options
 
 
+def scenario_of(scenario, seed: int):
+    """``scenario`` itself, or the one a name or path gives: a built-in by name, its layout
+    drawn with the plan's ``seed`` (the seeded built-ins: rubble, stones), or a scenario
+    file. The command line and :func:`planner.plan` load by this one rule, so
+    ``plan("rubble", robot, seed=1)`` is ``python -m planner plan rubble --seed 1``."""
+    import os
+
+    import scenarios
+
+    if isinstance(scenario, (str, os.PathLike)):
+        return scenarios.load(os.fspath(scenario), seed=seed)
+    if not isinstance(scenario, scenarios.Scenario):
+        raise TypeError(f"scenario must be a scenarios.Scenario, a built-in name or a file path, got {scenario!r}")
+    return scenario
+
+
 def scenario_e_max(scenario) -> float:
     """The scenario's own force-error bound (N): its suggestion, else :data:`DEFAULT_E_MAX`."""
     return float(scenario.parameters.get("e_max", DEFAULT_E_MAX))

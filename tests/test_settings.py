@@ -69,3 +69,18 @@ def test_the_library_plans_what_the_command_line_plans(tmp_path):
     assert len(api.states) == len(cli.states) and any(len(s.contacts) > 2 for s in api.states)
     for a, b in zip(api.states, cli.states, strict=True):
         assert np.array_equal(a.q, b.q) and a.contacts.keys() == b.contacts.keys()
+
+
+def test_a_name_loads_the_built_in_with_its_layout_drawn_by_the_plans_seed():
+    """``plan("rubble", robot, seed=1)`` is ``planner plan rubble --seed 1``: layout 1, not 0."""
+    from planner.settings import scenario_of
+
+    assert scenario_of("rubble", 1).to_dict() == sc.load("rubble", seed=1).to_dict()
+    assert scenario_of("rubble", 1).to_dict() != sc.load("rubble", seed=0).to_dict()
+    given = sc.load("rubble", seed=0)
+    assert scenario_of(given, 1) is given  # a scenario value is planned as it is
+    quick = planner.PlannerOptions(search_budget=1, db_samples=200)
+    p = planner.plan("rubble", load_humanoid(), seed=1, options=quick)
+    assert p.scenario.to_dict() == sc.load("rubble", seed=1).to_dict() and p.settings["seed"] == 1
+    with pytest.raises(TypeError, match="scenario must be a scenarios.Scenario"):
+        planner.plan(42, load_humanoid())
