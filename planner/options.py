@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
+from scenarios.model import PARAMETER_DEFAULTS
 from scenarios.rules import Number, check_fields
 
 from .ranking import HAND_POLICIES, RankingWeights
@@ -70,7 +71,7 @@ class PlannerOptions:
     rrt_step: float = 0.25
     shortcut_tries: int = 100
     min_normal_z: float = 0.4
-    hand_min_normal_z: float = 0.4
+    hand_min_normal_z: float = PARAMETER_DEFAULTS["hand_min_normal_z"]
     db_samples: int = 10000
     contact_distance: float = 0.10
     candidates: int = 25
@@ -84,7 +85,7 @@ class PlannerOptions:
     work_budget: int = 3000
     time_budget: float = 90.0
     limbs: tuple[str, ...] | None = None
-    hand_policy: str = "needed"
+    hand_policy: str = PARAMETER_DEFAULTS["hand_policy"]
     accept_non_robust: bool = False
     min_replace_distance: float = 0.02
     max_turn_deg: float = 15.0

@@ -50,7 +50,8 @@ def unreachable_goal(scenario: Scenario, validity: RootValidity) -> str | None:
     if abs(h - floor) > HEIGHT_TOLERANCE:
         return (
             f"the goal {goal.round(3).tolist()} is {goal[2] - h:.2f} m above the surface under it; "
-            f"its root height is {scenario.root_height:g} m (tolerance {HEIGHT_TOLERANCE:g} m)"
+            f"the scenario's root_height parameter is {scenario.root_height:g} m (tolerance {HEIGHT_TOLERANCE:g} m): "
+            f"set it to {goal[2] - h:.4g} m, or move the goal"
         )
     return None
 

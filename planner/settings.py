@@ -14,14 +14,16 @@ from __future__ import annotations
 import dataclasses
 from dataclasses import dataclass
 
+from scenarios.model import PARAMETER_DEFAULTS
+
 from .options import PlannerOptions
 
 #: The equilibrium method of the planner's filter when none is chosen (the exact section).
 DEFAULT_METHOD = "sv"
 #: Force-error bound when neither the user nor the scenario gives one, N (non-robust).
-DEFAULT_E_MAX = 0.0
+DEFAULT_E_MAX = float(PARAMETER_DEFAULTS["e_max"])
 #: Cone generators when the scenario suggests none (eq. 6 of the paper).
-DEFAULT_GENERATORS = 4
+DEFAULT_GENERATORS = int(PARAMETER_DEFAULTS["generators"])
 #: The option fields a scenario may suggest.
 SUGGESTED_OPTIONS = ("hand_policy", "hand_min_normal_z")
 

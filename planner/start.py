@@ -33,8 +33,8 @@ def start_contacts(scenario: Scenario, robot: Robot, q: np.ndarray, collisions: 
             closest, _ = nearest.closest_point(centre)
             height = centre[2] - closest[2]
             fix = (
-                f"; the start's z is its root {scenario.root_height:g} m above the ground (the scenario's "
-                f"root_height parameter), change one or the other"
+                f"; the start's z stands its root {scenario.root_height:g} m above the ground (the scenario's "
+                f"root_height parameter): set root_height to {scenario.root_height + height:.4g} m, or lower the start"
                 if abs(height) > 0.5 * gap
                 else ""
             )

@@ -6,6 +6,7 @@ from pathlib import Path
 
 from equilibrium.cli import Parser, at_least, check_output, run, safe_file_name
 from scenarios.files import save_figure_atomic
+from scenarios.model import PARAMETER_DEFAULTS
 
 PROG = "python -m scenarios"
 
@@ -78,7 +79,9 @@ def main(argv: list[str] | None = None) -> int:
         return 0
     print(f"{scenario.name}: {scenario.description}")
     print(f"start {scenario.start.position} yaw {scenario.start.yaw_deg} deg; goal {scenario.goal.position}")
-    print(f"parameters: {scenario.parameters}")
+    given = scenario.parameters
+    shown = (f"{k} {given[k]!r}" if k in given else f"{k} {v!r} (default)" for k, v in PARAMETER_DEFAULTS.items())
+    print("parameters: " + ", ".join(shown))
     print(f"{'label':13s} {'kind':9s} {'incl[deg]':>9s} {'top centre (m)':>24s} {'mu':>5s}")
     for s in scenario.surfaces:
         c = s.top_center

@@ -44,13 +44,23 @@ HAND_POLICIES = ("never", "needed", "reachable")
 #: Parameters a scenario may suggest; values are numbers, but ``hand_policy``: a string.
 PARAMETERS = {
     "generators": "generators per linearised friction cone (integer >= 3)",
-    "e_max": "robust contact-force error bound, N (>= 0)",
+    "e_max": "robust contact-force error bound, N (>= 0; 0: the planner plans non-robustly)",
     "root_height": "height of the start and goal poses above the support surface under them, m",
     "hand_policy": f"when the hands make contacts, one of {', '.join(HAND_POLICIES)}",
     "hand_min_normal_z": "hands may touch faces whose normal has z >= this, in [-1, 1] (0 or less: walls too)",
 }
+#: What each parameter means when a scenario does not give it (the one home of these
+#: defaults: the planner's settings and options read them; the schema and
+#: ``python -m scenarios show`` print them).
+PARAMETER_DEFAULTS = {
+    "generators": 4,
+    "e_max": 0.0,
+    "root_height": 0.9,
+    "hand_policy": "needed",
+    "hand_min_normal_z": 0.4,
+}
 #: The ``root_height`` of a scenario that gives none (m).
-DEFAULT_ROOT_HEIGHT = 0.9
+DEFAULT_ROOT_HEIGHT = PARAMETER_DEFAULTS["root_height"]
 
 # -- the format, declared once: files read from disk and values built in code ---------------
 _POSITIVE = Number(lo=0, lo_open=True)
@@ -81,7 +91,12 @@ _PARAMETER_RULES = {
     "hand_min_normal_z": Number(-1.0, 1.0),
 }
 PARAMETERS_RULE = Object(
-    {k: Field(dataclasses.replace(r, description=PARAMETERS[k]), required=False) for k, r in _PARAMETER_RULES.items()},
+    {
+        k: Field(
+            dataclasses.replace(r, description=f"{PARAMETERS[k]}; default {PARAMETER_DEFAULTS[k]!r}"), required=False
+        )
+        for k, r in _PARAMETER_RULES.items()
+    },
     unknown="parameter",
     description="suggested planner and equilibrium settings",
 )

@@ -35,6 +35,19 @@ class Invalid(Exception):
         self.path, self.what = path, what
 
 
+def _did_you_mean(unknown: list[str], known) -> str:
+    """`` (did you mean 'center'?)`` for the unknown keys close to a known one, else ``""``."""
+    import difflib
+
+    pairs = [(k, difflib.get_close_matches(str(k), list(known), n=1, cutoff=0.6)) for k in unknown]
+    near = [f"{k!r} -> {m[0]!r}" for k, m in pairs if m]
+    if not near:
+        return ""
+    if len(near) == 1 and len(unknown) == 1:
+        return f" (did you mean {pairs[0][1][0]!r}?)"
+    return f" (did you mean {', '.join(near)}?)"
+
+
 def _join(path: str, key: str | int) -> str:
     if isinstance(key, int):
         return f"{path}[{key}]"
@@ -324,13 +337,15 @@ class Object(Rule):
             raise Invalid(path or "top level", f"expected an object, got {type(value).__name__}")
         where = path or "top level"
         missing = sorted(k for k, f in self.fields.items() if f.required and k not in value)
-        if missing:
-            raise Invalid(where, f"missing field(s) {missing}")
         extra = sorted(k for k in value if k not in self.fields)
+        hint = _did_you_mean(extra, self.fields)
+        if missing:  # an unknown key next to a missing one is most often its misspelling: name both
+            unknown = f"; unknown key(s) {extra}{hint}" if extra else ""
+            raise Invalid(where, f"missing field(s) {missing}{unknown}")
         if extra and self.unknown == "keys":
-            raise Invalid(where, f"unknown key(s) {extra}; expected {sorted(self.fields)}")
+            raise Invalid(where, f"unknown key(s) {extra}{hint}; expected {sorted(self.fields)}")
         if extra:
-            raise Invalid(_join(path, extra[0]), f"unknown {self.unknown}; expected one of {sorted(self.fields)}")
+            raise Invalid(_join(path, extra[0]), f"unknown {self.unknown}{hint}; expected one of {sorted(self.fields)}")
         out = {}
         for key, f in self.fields.items():
             if key in value:

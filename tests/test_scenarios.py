@@ -358,3 +358,54 @@ def test_schema_command_describes_every_field():
         doc = sc.load(name).to_dict()
         assert set(schema["required"]) <= doc.keys() <= set(top)
         assert all(s["kind"] in surface["properties"]["kind"]["enum"] for s in doc["surfaces"])
+
+
+def test_a_misspelt_key_is_named_with_a_suggestion_even_when_a_required_one_is_missing(tmp_path):
+    doc = sc.rubble(0).to_dict()
+    doc["surfaces"][0]["centre"] = doc["surfaces"][0].pop("center")
+    (tmp_path / "centre.json").write_text(json.dumps(doc))
+    with pytest.raises(sc.ScenarioError, match=r"missing field\(s\) \['center'\]; unknown key\(s\) \['centre'\] "):
+        sc.Scenario.load(tmp_path / "centre.json")
+    with pytest.raises(sc.ScenarioError, match=r"\(did you mean 'center'\?\)"):
+        sc.Scenario.load(tmp_path / "centre.json")
+    doc = sc.rubble(0).to_dict()
+    doc["parameters"]["e-max"] = doc["parameters"].pop("e_max")
+    (tmp_path / "emax.json").write_text(json.dumps(doc))
+    with pytest.raises(sc.ScenarioError, match=r"parameters.e-max: unknown parameter \(did you mean 'e_max'\?\)"):
+        sc.Scenario.load(tmp_path / "emax.json")
+    doc["parameters"]["gravity"] = 9.81  # nothing close: no suggestion
+    doc["parameters"]["e_max"] = doc["parameters"].pop("e-max")
+    (tmp_path / "gravity.json").write_text(json.dumps(doc))
+    with pytest.raises(sc.ScenarioError) as err:
+        sc.Scenario.load(tmp_path / "gravity.json")
+    assert "unknown parameter" in str(err.value) and "did you mean" not in str(err.value)
+
+
+def test_the_defaults_of_a_scenario_are_visible(tmp_path, capsys):
+    """``scenarios show`` prints each parameter, given or default; the schema states the defaults."""
+    import scenarios.__main__ as cli
+    from scenarios.model import PARAMETER_DEFAULTS
+
+    bare = dataclasses.replace(sc.rubble(0), parameters={"generators": 8})
+    path = bare.save(tmp_path / "bare.json")
+    assert cli.main(["show", str(path), "--out", str(tmp_path)]) == 0
+    line = next(x for x in capsys.readouterr().out.splitlines() if x.startswith("parameters: "))
+    assert "generators 8," in line and "e_max 0.0 (default)" in line and "root_height 0.9 (default)" in line
+    assert cli.main(["schema"]) == 0
+    schema = capsys.readouterr().out
+    for key, value in PARAMETER_DEFAULTS.items():
+        assert f"; default {value!r}" in schema, key
+
+
+def test_a_start_at_the_wrong_root_height_says_which_parameter_fixes_it():
+    """A file with the robot's root height (0.9265 m) in its start and no root_height: the
+    file default (0.9 m) floats the soles 2.65 cm; the message gives the value that fits."""
+    import planner
+    from planner.errors import StartError
+    from robots import load_humanoid
+
+    params = {k: v for k, v in sc.rubble(0).parameters.items() if k != "root_height"}
+    s = dataclasses.replace(sc.rubble(0), parameters=params)
+    fix = r"above it by 0\.026 m\).*root_height parameter\): set root_height to 0\.9265 m"
+    with pytest.raises(StartError, match=fix):
+        planner.plan(s, load_humanoid(), seed=0)
