@@ -20,13 +20,11 @@ from .view.scene import CAMERAS
 
 
 def _summary(plan, scenario, robot) -> str:
-    from .sweep.cell import RED_DEG
-
     if not plan.states:
         return f"status: {plan.status} ({plan.reason})\nsettings: {_settings_line(plan)}\nstates: 0"
     place = [s for s in plan.states if s.kind == "place"]
     feet = [s.contacts[s.moving].surface for s in place if s.moving in robot.feet]
-    red = [f for f in feet if scenario.surface(f).inclination_deg > RED_DEG]
+    red = [f for f in feet if f in scenario.hazards]
     hands = sum(any(k not in robot.feet for k in s.contacts) for s in plan.states)
     rob = np.array([s.robustness for s in plan.states])
     bor = np.array([s.border_distance for s in plan.states])
@@ -36,7 +34,11 @@ def _summary(plan, scenario, robot) -> str:
         f"settings: {_settings_line(plan)}",
         f"states: {len(plan.states)}, contact changes: {len(place)}, "
         f"key poses: {plan.stats.get('counts', {}).get('key_poses')}, states with a hand contact: {hands}",
-        f"foot contacts on 20-degree blocks: {len(red)} / {len(feet)}",
+        *(
+            [f"foot contacts on hazards (surfaces inclined > {scenario.hazard_deg:g} deg): {len(red)} / {len(feet)}"]
+            if scenario.hazard_deg is not None
+            else []
+        ),
         f"robustness (lp) of the states: min {np.min(rob):.2f} N, median {np.median(rob):.2f} N; "
         f"CoM-border distance: min {np.min(bor):.4f} m, median {np.median(bor):.4f} m",
         f"states below e_max: {sum(not s.robust for s in plan.states)}",

@@ -36,6 +36,9 @@ STONE = (0.8, 0.75, 0.65)
 ORANGE = (0.9, 0.5, 0.1)
 INCLINATION_COLORS = {0: GREEN, 15: BLUE, 20: RED}
 RUBBLE_MU = 0.5
+#: The rubble's hazard (its ``hazard_deg`` parameter): feet on blocks steeper than this, the
+#: red 20-degree ones, are counted as on a hazard (Test 3's measure).
+RUBBLE_HAZARD_DEG = 17.5
 #: Height (m) of the built-ins' start and goal poses above their ground (their
 #: ``root_height``). It is the default robot's root height, so that the poses are its own;
 #: the planner stands any other robot at that robot's root height above the same ground.
@@ -112,7 +115,7 @@ def rubble(seed: int = 0, *, side: float = 0.50, rows: int = 2, cols: int = 5) -
         surfaces=tuple(surfaces),
         start=Pose((-0.4, 0.0, ROOT_HEIGHT), 0.0),
         goal=Pose((x_end + 0.55, 0.0, ROOT_HEIGHT), 0.0),
-        parameters={"generators": 8, "e_max": 12.0, "root_height": ROOT_HEIGHT},
+        parameters={"generators": 8, "e_max": 12.0, "root_height": ROOT_HEIGHT, "hazard_deg": RUBBLE_HAZARD_DEG},
         description=f"rubble field, seed {seed}: {n} blocks inclined 0/15/20 deg (green/blue/red), mu {RUBBLE_MU}",
     )
 

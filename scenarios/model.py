@@ -48,6 +48,7 @@ PARAMETERS = {
     "root_height": "height of the start and goal poses above the support surface under them, m",
     "hand_policy": f"when the hands make contacts, one of {', '.join(HAND_POLICIES)}",
     "hand_min_normal_z": "hands may touch faces whose normal has z >= this, in [-1, 1] (0 or less: walls too)",
+    "hazard_deg": "a foot on a surface inclined more than this, degrees, is on a hazard (the rubble's red blocks)",
 }
 #: What each parameter means when a scenario does not give it (the one home of these
 #: defaults: the planner's settings and options read them; the schema and
@@ -58,6 +59,7 @@ PARAMETER_DEFAULTS = {
     "root_height": 0.9,
     "hand_policy": "needed",
     "hand_min_normal_z": 0.4,
+    "hazard_deg": None,  # no hazard
 }
 #: The ``root_height`` of a scenario that gives none (m).
 DEFAULT_ROOT_HEIGHT = PARAMETER_DEFAULTS["root_height"]
@@ -89,6 +91,7 @@ _PARAMETER_RULES = {
     "root_height": Number(lo=0.0),
     "hand_policy": Choice(HAND_POLICIES),
     "hand_min_normal_z": Number(-1.0, 1.0),
+    "hazard_deg": Number(0.0, 90.0),
 }
 PARAMETERS_RULE = Object(
     {
@@ -294,6 +297,19 @@ class Scenario:
             _UNIQUE_LABELS({"surfaces": [{"label": s.label} for s in self.surfaces]})
         except Invalid as exc:
             raise ScenarioError(f"{what}: {exc}") from None
+
+    @property
+    def hazard_deg(self) -> float | None:
+        """The hazard inclination (degrees, ``parameters["hazard_deg"]``), or None: no hazard."""
+        value = self.parameters.get("hazard_deg")
+        return None if value is None else float(value)
+
+    @property
+    def hazards(self) -> frozenset[str]:
+        """Labels of the surfaces inclined more than :attr:`hazard_deg` (empty without one):
+        a foot placed there is on a hazard; hands on them are not counted."""
+        h = self.hazard_deg
+        return frozenset() if h is None else frozenset(s.label for s in self.surfaces if s.inclination_deg > h)
 
     @property
     def root_height(self) -> float:

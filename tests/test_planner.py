@@ -177,3 +177,34 @@ def test_a_plan_for_another_robot_is_refused(tmp_path, rubble_plan, robot):
     path = dataclasses.replace(rubble_plan, robot="another-robot").save(tmp_path / "other.json")
     with pytest.raises(planner.PlanFileError, match=r"robot.name: plan was made for robot 'another-robot'"):
         planner.Plan.load(path, robot=robot.name)
+
+
+def test_hazards_are_a_scenario_fact_counted_for_feet_only(rubble_plan, robot):
+    """The rubble's red blocks are its ``hazard_deg`` (17.5): the summary and the report count
+    feet placed on surfaces steeper than that, and say nothing where a scenario has none."""
+    import dataclasses
+
+    from planner.__main__ import _summary
+    from planner.view.report import report_figure
+
+    scenario = rubble_plan.scenario
+    assert scenario.hazard_deg == 17.5 and scenario.hazards == {
+        s.label for s in scenario.surfaces if s.inclination_deg > 17.5
+    }
+    assert "foot contacts on hazards (surfaces inclined > 17.5 deg): 0 / 25" in _summary(rubble_plan, scenario, robot)
+    # a lower bound makes the 15-degree blocks hazards: counted from the geometry, independently
+    lower = dataclasses.replace(scenario, parameters={**scenario.parameters, "hazard_deg": 10.0})
+    placed = [s.contacts[s.moving].surface for s in rubble_plan.states if s.kind == "place" and s.moving in robot.feet]
+    n = sum(lower.surface(f).inclination_deg > 10.0 for f in placed)
+    assert n > 0
+    plan = dataclasses.replace(rubble_plan, scenario=lower)
+    assert f"foot contacts on hazards (surfaces inclined > 10 deg): {n} / {len(placed)}" in _summary(plan, lower, robot)
+    titles = [ax.get_title() for ax in report_figure([plan], ["low"], robot).axes]
+    assert any(f"x: a foot on a hazard, > 10 deg, {n} placed" in t for t in titles), titles
+    # no hazard_deg: no hazard line, no marks
+    none = dataclasses.replace(scenario, parameters={k: v for k, v in scenario.parameters.items() if k != "hazard_deg"})
+    assert "hazard" not in _summary(dataclasses.replace(rubble_plan, scenario=none), none, robot)
+    titles = [
+        ax.get_title() for ax in report_figure([dataclasses.replace(rubble_plan, scenario=none)], ["n"], robot).axes
+    ]
+    assert not any("hazard" in t for t in titles)

@@ -12,8 +12,8 @@ Row columns (one row per plan; figures over the plan's states; NaN when it has n
 - ``status`` (success, failure, crashed), ``reason``, ``checked`` (a success that
   :func:`planner.check.check_plan` re-validates), ``seconds`` (wall time of the plan);
 - ``time_<stage>``: seconds per planner stage (``planner.timing``), ``key_poses``;
-- ``states``, ``contact_changes``, ``foot_contacts``, ``red_foot_contacts`` (on blocks
-  steeper than :data:`RED_DEG`), ``red_contact_rate``, ``uses_red``,
+- ``states``, ``contact_changes``, ``foot_contacts``, ``red_foot_contacts`` (on the
+  scenario's hazards, ``Scenario.hazards``: the rubble's red blocks), ``red_contact_rate``, ``uses_red``,
   ``hand_state_share`` (states with a hand contact / states),
   ``single_support_states``, ``single_support_hand_states``;
 - ``robustness_min / _p10 / _median`` (N, the plan's ``robustness`` per state),
@@ -37,9 +37,6 @@ from ..settings import scenario_e_max
 from ..trial.options import LEVEL_FACTORS
 from .grid import Cell
 from .stats import quantile
-
-#: Blocks steeper than this (degrees) are the rubble's red (20 degree) ones.
-RED_DEG = 17.5
 
 #: Planner stages timed in every plan (``plan.stats["timers"]``), as ``time_<stage>`` columns.
 STAGES = ("root_path", "database", "search", "candidates", "ik", "collision", "equilibrium", "measures")
@@ -100,7 +97,7 @@ def plan_row(doc: dict, scenario, feet: set[str], hands: set[str]) -> tuple[dict
     states = doc["states"]
     place = [s for s in states if s["kind"] == "place"]
     foot = [s["contacts"][s["moving"]]["surface"] for s in place if s["moving"] in feet]
-    red = [f for f in foot if scenario.surface(f).inclination_deg > RED_DEG]
+    red = [f for f in foot if f in scenario.hazards]
     with_hand = [any(k in hands for k in s["contacts"]) for s in states]
     single = [s for s in states if sum(k in feet for k in s["contacts"]) == 1]
     rob = [float(s["robustness"]) for s in states]

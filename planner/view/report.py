@@ -1,7 +1,7 @@
 """The plan report: a plan (or two) over its states, as one picture and a page.
 
 Per plan, against the state index: the contact timeline (which limb is on which surface,
-a bar per limb; contacts on red blocks, steeper than ``sweep.cell.RED_DEG``, marked), the
+a bar per limb; feet on the scenario's hazards, ``Scenario.hazards``, marked), the
 ``lp`` robustness of each state with e_max drawn, and the CoM-to-border distance; below,
 the time per key pose. For two plans the columns stand side by side. :func:`write_report`
 writes the PNG and an HTML page around it (atomic).
@@ -23,33 +23,26 @@ from ..sweep.figures import _pyplot
 from .palette import NOT_ROBUST_COLOR, ROBUST_COLOR, ROBUST_REGION_COLOR, css
 
 
-def _red_surfaces(plan: Plan) -> set[str]:
-    """Surfaces steeper than the sweep's red-block threshold (``sweep.cell.RED_DEG``)."""
-    from ..sweep.cell import RED_DEG
-
-    return {s.label for s in plan.scenario.surfaces if s.inclination_deg > RED_DEG}
-
-
 def report_figure(plans: list[Plan], names: list[str], robot):
     """The report's matplotlib figure for one or two plans of ``robot`` (numbers recomputed)."""
     if not 1 <= len(plans) <= 2:
         raise ValueError(f"plans must hold one or two plans, got {len(plans)}")
-    return _figure([recomputed(p, robot) for p in plans], names)
+    return _figure([recomputed(p, robot) for p in plans], names, set(robot.feet))
 
 
-def _figure(plans: list[Plan], names: list[str]):
+def _figure(plans: list[Plan], names: list[str], feet: set[str]):
     plt = _pyplot()
     fig, axes = plt.subplots(4, len(plans), figsize=(7.5 * len(plans), 11), squeeze=False)
     for col, (plan, name) in enumerate(zip(plans, names, strict=True)):
         if not plan.states:
             raise ValueError(f"{name}: the plan has no states ({plan.status}: {plan.reason})")
-        red = _red_surfaces(plan)
+        red = plan.scenario.hazards  # feet only: a hand on a steep rail is no hazard
         e_max = float(plan.settings.get("e_max", 0.0))
         idx = np.arange(len(plan.states))
         limbs = sorted({limb for s in plan.states for limb in s.contacts} | {s.moving for s in plan.states if s.moving})
         ax = axes[0, col]
         surfaces = sorted({c.surface for s in plan.states for c in s.contacts.values()})
-        cmap = plt.get_cmap("tab20c")  # no pure red: red marks the red blocks
+        cmap = plt.get_cmap("tab20c")  # no pure red: red marks the hazards
         colour = {sf: cmap(k % 20) for k, sf in enumerate(surfaces)}
         for row, limb in enumerate(limbs):
             for i, s in enumerate(plan.states):
@@ -57,15 +50,17 @@ def _figure(plans: list[Plan], names: list[str]):
                 if c is None:
                     continue
                 ax.barh(row, 1.0, left=i - 0.5, color=colour[c.surface], edgecolor="none")
-                if c.surface in red:
+                if c.surface in red and limb in feet:
                     ax.plot(i, row, "x", color=css(NOT_ROBUST_COLOR), ms=6, mew=2)
         ax.set(yticks=range(len(limbs)), yticklabels=limbs, xlim=(-0.5, len(idx) - 0.5), xlabel="state")
         handles = [plt.Rectangle((0, 0), 1, 1, color=colour[sf]) for sf in surfaces]
         ax.legend(
             handles, surfaces, fontsize=6, ncol=1 + len(surfaces) // 8, loc="center left", bbox_to_anchor=(1.0, 0.5)
         )
-        n_red = sum(c.surface in red for s in plan.states if s.kind == "place" for c in [s.contacts.get(s.moving)] if c)
-        ax.set_title(f"{name}: {plan.status}, {len(plan.states)} states; contacts (x: on a red block, {n_red} placed)")
+        placed = [(s.moving, s.contacts.get(s.moving)) for s in plan.states if s.kind == "place"]
+        n_red = sum(c is not None and c.surface in red and limb in feet for limb, c in placed)
+        hazard = f" (x: a foot on a hazard, > {plan.scenario.hazard_deg:g} deg, {n_red} placed)" if red else ""
+        ax.set_title(f"{name}: {plan.status}, {len(plan.states)} states; contacts{hazard}")
         rob = np.array([s.robustness for s in plan.states], dtype=float)
         ax = axes[1, col]
         ok = np.array([s.robust for s in plan.states])
@@ -111,7 +106,7 @@ def write_report(plans: list[Plan], names: list[str], out, robot) -> tuple[Path,
     if not 1 <= len(plans) <= 2:
         raise ValueError(f"plans must hold one or two plans, got {len(plans)}")
     plans = [recomputed(p, robot) for p in plans]
-    png = save_figure_atomic(_figure(plans, names), base.with_suffix(".png"))
+    png = save_figure_atomic(_figure(plans, names, set(robot.feet)), base.with_suffix(".png"))
     rows = "".join(
         f"<tr><td>{html.escape(n)}</td><td>{html.escape(p.status)}</td><td>{len(p.states)}</td>"
         f"<td>{min((s.robustness for s in p.states), default=float('nan')):.2f}</td>"
