@@ -29,11 +29,13 @@ def _summary(plan, scenario, robot) -> str:
     rob = np.array([s.robustness for s in plan.states])
     bor = np.array([s.border_distance for s in plan.states])
     t = plan.stats.get("timers", {})
+    counts = plan.stats.get("counts", {})
     lines = [
         f"status: {plan.status} ({plan.reason})",
         f"settings: {_settings_line(plan)}",
         f"states: {len(plan.states)}, contact changes: {len(place)}, "
-        f"key poses: {plan.stats.get('counts', {}).get('key_poses')}, states with a hand contact: {hands}",
+        f"key poses: {counts.get('key_poses')} (numbered from 0, as states are), visited "
+        f"{counts.get('key_pose_visits')} times; states with a hand contact: {hands}",
         *(
             [f"foot contacts on hazards (surfaces inclined > {scenario.hazard_deg:g} deg): {len(red)} / {len(feet)}"]
             if scenario.hazard_deg is not None
@@ -106,7 +108,12 @@ def main(argv: list[str] | None = None) -> int:
     v.add_argument("--compare", type=Path, default=None, help="a second plan, drawn beside the first")
     v.add_argument("--html", type=Path, default=None, help="write a self-contained page instead of serving")
     v.add_argument("--png", type=Path, default=None, help="render a picture in headless Chromium")
-    v.add_argument("--state", type=at_least(0), default=0, help="state shown by --png (default 0)")
+    v.add_argument(
+        "--state",
+        type=at_least(0),
+        default=0,
+        help="state shown by --png and --panel, from 0 (the start), as in captions, check and report (default 0)",
+    )
     v.add_argument(
         "--camera",
         choices=CAMERAS,

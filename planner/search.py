@@ -136,9 +136,10 @@ class Search:
                 end = new_states[-1]
                 where = end.contacts[move.limb].surface if move.limb in end.contacts else "(free)"
                 log.info(
-                    "key pose %d/%d: %s %s -> %s%s  [%d states, %.1f s]",
-                    k + 1,
-                    len(self.schedule),
+                    "key pose %d of %d%s: %s %s -> %s%s  [%d states, %.1f s]",
+                    min(k, self.n_poses - 1),
+                    self.n_poses,
+                    f" (goal attempt {k - self.n_poses + 2})" if k >= self.n_poses else "",
                     move.kind,
                     move.limb,
                     where,

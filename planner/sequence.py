@@ -60,11 +60,15 @@ def _failure_reason(search: Search, stability: Stability, why: str, n_states: in
     """One line: what stopped the search, where, and why candidates were rejected there."""
     k = search.blocking_pose()
     rej = search.rejections.get(k)
-    parts = [f"goal not reached: {why}; deepest branch {n_states} states, blocked at key pose {k + 1}"]
+    k = min(k, search.n_poses - 1)  # the attempts at the goal are its key pose's
+    parts = [
+        f"goal not reached: {why}; deepest branch {n_states} states, "
+        f"blocked at key pose {k} of {search.n_poses} (from 0)"
+    ]
     if stability.e_max > 0 and rej is not None and rej.failed:
         value = rej.best(stability)
         best = f"best {value:.1f} N" if value is not None else "none nominally stable"
-        parts.append(f"no stance at key pose {k + 1} reaches e_max {stability.e_max:g} N: {best}")
+        parts.append(f"no stance at key pose {k} reaches e_max {stability.e_max:g} N: {best}")
     if rej:
         parts.append("rejected there: " + ", ".join(f"{r} {n}" for r, n in sorted(rej.items(), key=lambda t: -t[1])))
     return "; ".join(parts)
@@ -196,7 +200,9 @@ def _plan(scenario, robot, settings: Settings, options: PlannerOptions, tests) -
     search = Search(moves, schedule, len(poses), at_goal, deadline, options)
     with timers("search"):
         rest = search.run(q, contacts)
-    extra["counts"] = dict(moves.counts, key_poses=search.key_poses, backtracks=search.backtracks)
+    extra["counts"] = dict(
+        moves.counts, key_poses=len(poses), key_pose_visits=search.key_poses, backtracks=search.backtracks
+    )
     extra["key_pose_seconds"] = search.key_pose_seconds
     if rest is not None:
         states += rest

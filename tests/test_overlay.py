@@ -48,7 +48,7 @@ def test_overlay_numbers_match_the_state(plan, robot):
         assert o.forces is not None
         np.testing.assert_allclose(o.forces.sum(axis=0), [0.0, 0.0, robot.mass * 9.81], atol=1e-6)
         text = "\n".join(o.caption())
-        assert f"state {i + 1} / {len(plan.states)}" in text and f"{state.robustness:.2f} N" in text
+        assert f"state {i} of {len(plan.states)}, from 0" in text and f"{state.robustness:.2f} N" in text
         assert ("NOT robust" in text) != state.robust
         assert o.method == o.section_method == "lp" or o.section_method == DEFAULT_SECTION_METHOD
 

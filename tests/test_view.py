@@ -177,7 +177,7 @@ def test_what_a_person_sees(page, plans):
             text = tab.inner_text("#review-caption")
             s = plan.states[i]
             assert tab.get_attribute("#review-caption", "data-state") == str(i)
-            assert f"state {i + 1} / {len(plan.states)} ({s.kind}" in text
+            assert f"state {i} of {len(plan.states)}, from 0 ({s.kind}" in text
             assert f"robustness {s.robustness:.2f} N against e_max 12 N" in text
             assert all(f"{limb} on {c.surface}" in text for limb, c in s.contacts.items())
             seen.add(text)

@@ -66,7 +66,7 @@ class StateOverlay:
     def caption(self) -> list[str]:
         """The caption's lines: which state, what moves, what touches what, how robust."""
         lines = [
-            f"{self.plan_name}: state {self.index + 1} / {self.total} ({self.kind}"
+            f"{self.plan_name}: state {self.index} of {self.total}, from 0 ({self.kind}"
             + (f", {self.moving} moves)" if self.moving else ")"),
             "contacts: " + (", ".join(f"{limb} on {surface}" for limb, surface, _ in self.contacts) or "none"),
             f"robustness {self.robustness:.2f} N against e_max {self.e_max:g} N: "

@@ -42,7 +42,7 @@ def draw_panel(ax, o: StateOverlay) -> None:
     ax.set(xlim=(lo[0] - pad, hi[0] + pad), ylim=(lo[1] - pad, hi[1] + pad), xlabel="x (m)", ylabel="y (m)")
     verdict = "robust" if o.robust else "NOT robust"
     ax.set_title(
-        f"{o.plan_name}: state {o.index + 1}/{o.total} ({o.kind}{', ' + o.moving if o.moving else ''})\n"
+        f"{o.plan_name}: state {o.index} of {o.total}, from 0 ({o.kind}{', ' + o.moving if o.moving else ''})\n"
         f"robustness {o.robustness:.2f} N vs e_max {o.e_max:g} N: {verdict}; "
         f"CoM-border {100 * o.border_distance:.1f} cm",
         fontsize=9,

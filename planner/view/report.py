@@ -52,7 +52,7 @@ def _figure(plans: list[Plan], names: list[str], feet: set[str]):
                 ax.barh(row, 1.0, left=i - 0.5, color=colour[c.surface], edgecolor="none")
                 if c.surface in red and limb in feet:
                     ax.plot(i, row, "x", color=css(NOT_ROBUST_COLOR), ms=6, mew=2)
-        ax.set(yticks=range(len(limbs)), yticklabels=limbs, xlim=(-0.5, len(idx) - 0.5), xlabel="state")
+        ax.set(yticks=range(len(limbs)), yticklabels=limbs, xlim=(-0.5, len(idx) - 0.5), xlabel="state (from 0)")
         handles = [plt.Rectangle((0, 0), 1, 1, color=colour[sf]) for sf in surfaces]
         ax.legend(
             handles, surfaces, fontsize=6, ncol=1 + len(surfaces) // 8, loc="center left", bbox_to_anchor=(1.0, 0.5)
@@ -73,23 +73,23 @@ def _figure(plans: list[Plan], names: list[str], feet: set[str]):
         if suggested > 0 and suggested != e_max:  # the plan made below the scenario's bound
             ax.axhline(suggested, color=css(NOT_ROBUST_COLOR), ls=":", label=f"scenario's e_max {suggested:g} N")
             title += f"; {int(np.sum(rob < suggested))} states below the scenario's {suggested:g} N"
-        ax.set(ylabel="robustness (N)", xlabel="state", title=title)
+        ax.set(ylabel="robustness (N)", xlabel="state (from 0)", title=title)
         ax.legend(fontsize=7)
         ax.grid(True, alpha=0.3)
         border = np.array([s.border_distance for s in plan.states], dtype=float)
         ax = axes[2, col]
         ax.plot(idx, 100 * border, "o-", ms=3, color="#1f77b4")
         ax.axhline(0.0, color="k", lw=0.8)
-        ax.set(ylabel="CoM to border (cm)", xlabel="state", title="CoM to the robust section's border")
+        ax.set(ylabel="CoM to border (cm)", xlabel="state (from 0)", title="CoM to the robust section's border")
         ax.grid(True, alpha=0.3)
         ax = axes[3, col]
         times = list(plan.stats.get("key_pose_seconds", []))
-        ax.bar(range(1, len(times) + 1), times, color="#7f7f7f")
+        ax.bar(range(len(times)), times, color="#7f7f7f")
         total = plan.stats.get("seconds")
         ax.set(
-            xlabel="key pose",
+            xlabel="contact change, in search order (from 0)",
             ylabel="seconds",
-            title=f"time per key pose (plan {total:.1f} s)" if total else "time per key pose",
+            title=f"search time per contact change (plan {total:.1f} s)" if total else "search time per contact change",
         )
         ax.grid(True, axis="y", alpha=0.3)
     fig.tight_layout()
