@@ -51,6 +51,10 @@ def _summary(plan, scenario, robot) -> str:
     return "\n".join(lines)
 
 
+#: The one seed syntax of every command that takes several seeds.
+SEEDS_HELP = "seeds: N (that seed), A-B (inclusive) or a list such as 0,3,7-9 (default {default})"
+
+
 def _settings_line(plan) -> str:
     """The plan's stored settings for people (``key value, ...``), not a Python dict."""
     return ", ".join(f"{k} {v}" for k, v in plan.settings.items())
@@ -71,7 +75,7 @@ def main(argv: list[str] | None = None) -> int:
     parser = Parser(prog=PROG, description="reachability-based contact planner (--debug: tracebacks)")
     sub = parser.add_subparsers(dest="command", required=True)
     p = sub.add_parser("plan", help="plan a scenario (built-in name or scenario file)")
-    p.add_argument("scenario")
+    p.add_argument("scenario", help="a built-in name (python -m scenarios list) or a scenario file (.json)")
     p.add_argument("--method", default=DEFAULT_METHOD, help=f"equilibrium method (default {DEFAULT_METHOD})")
     p.add_argument(
         "--e-max", type=non_negative_float, default=None, help="robust force-error bound, N (default: the scenario's)"
@@ -102,9 +106,9 @@ def main(argv: list[str] | None = None) -> int:
         "--robot", default=None, help=f"robot to plan for, one of {', '.join(robot_names())} (default {DEFAULT_ROBOT})"
     )
     c = sub.add_parser("check", help="re-validate a plan file independently")
-    c.add_argument("plan", type=Path)
+    c.add_argument("plan", type=Path, help="plan file (written by planner plan)")
     v = sub.add_parser("view", help="review a plan in meshcat (live, as a static page, or as a PNG)")
-    v.add_argument("plan", type=Path)
+    v.add_argument("plan", type=Path, help="plan file (written by planner plan)")
     v.add_argument("--compare", type=Path, default=None, help="a second plan, drawn beside the first")
     v.add_argument("--html", type=Path, default=None, help="write a self-contained page instead of serving")
     v.add_argument("--png", type=Path, default=None, help="render a picture in headless Chromium")
@@ -123,29 +127,35 @@ def main(argv: list[str] | None = None) -> int:
     v.add_argument("--hide-robot", action="store_true", help="draw only the scenario and the overlays")
     v.add_argument("--panel", type=Path, default=None, help="also write the 2-D panel of --state (PNG)")
     r = sub.add_parser("report", help="a plan's report: contact timeline, robustness, border distance, times")
-    r.add_argument("plan", type=Path)
+    r.add_argument("plan", type=Path, help="plan file (written by planner plan)")
     r.add_argument("--compare", type=Path, default=None, help="a second plan, side by side")
-    r.add_argument("-o", "--output", type=Path, default=Path("out/report.html"), help="page (and .png beside it)")
+    r.add_argument(
+        "-o",
+        "--output",
+        type=Path,
+        default=Path("out/report.html"),
+        help="page, PNG beside it (default out/report.html)",
+    )
     w = sub.add_parser("sweep", help="plans over a grid: scenarios x seeds x e_max x mu x methods (resumable)")
     w.add_argument("scenarios", nargs="+", help="built-in names or scenario files")
-    w.add_argument("--seeds", default="0-9", help="seeds, e.g. 0-99 or 0,3,7-9 (default 0-9)")
+    w.add_argument("--seeds", default="0-9", help=SEEDS_HELP.format(default="0-9"))
     w.add_argument("--e-max", default=OWN, help=f"e_max values, N, e.g. 0,4,8 ({OWN!r}: the scenario's; default)")
     w.add_argument("--mu", default=OWN, help=f"friction on every surface, e.g. 0.4,0.7 ({OWN!r}: the scenario's)")
     w.add_argument("--methods", default=DEFAULT_METHOD, help=f"equilibrium methods (default {DEFAULT_METHOD})")
-    w.add_argument("--out", type=Path, default=Path("out/sweep"))
+    w.add_argument("--out", type=Path, default=Path("out/sweep"), help="result folder, resumable (default out/sweep)")
     w.add_argument("--trials", type=at_least(0), default=0, help=TRIALS_HELP)
     _executor_options(w)
     t = sub.add_parser("test3", help="Test 3: robust vs non-robust over seeds (a sweep preset)")
-    t.add_argument("--seeds", type=at_least(1), default=5, help="seeds 0..N-1 per scenario and mode (default 5)")
+    t.add_argument("--seeds", default="0-4", help=SEEDS_HELP.format(default="0-4"))
     t.add_argument("--method", default=DEFAULT_METHOD, help=f"equilibrium method (default {DEFAULT_METHOD})")
-    t.add_argument("--out", type=Path, default=Path("out/test3"))
+    t.add_argument("--out", type=Path, default=Path("out/test3"), help="result folder, resumable (default out/test3)")
     t.add_argument("--trials", type=at_least(0), default=0, help=TRIALS_HELP)
     _executor_options(t)
     u = sub.add_parser("survey", help="every built-in kind of scenario over seeds, robust and not: one table")
-    u.add_argument("--seeds", type=at_least(1), default=10, help="seeds 0..N-1 per scenario and mode (default 10)")
+    u.add_argument("--seeds", default="0-9", help=SEEDS_HELP.format(default="0-9"))
     u.add_argument("--method", default=DEFAULT_METHOD, help=f"equilibrium method (default {DEFAULT_METHOD})")
     u.add_argument("--only", default=None, help="comma-separated built-in names (default: every kind)")
-    u.add_argument("--out", type=Path, default=Path("out/survey"))
+    u.add_argument("--out", type=Path, default=Path("out/survey"), help="result folder (default out/survey)")
     _executor_options(u)
     from .trial.cli import add_parser as add_trial_parser
 
@@ -163,6 +173,9 @@ def main(argv: list[str] | None = None) -> int:
         if getattr(args, attr, None) is not None:
             check_output(getattr(args, attr), option)
     if args.command in ("test3", "survey", "sweep"):
+        from .sweep.grid import parse_seeds
+
+        parse_seeds(args.seeds)  # a bad --seeds is refused before any folder is made
         check_output(args.out, "--out", directory=True)
     if args.command == "trial":
         from .trial.cli import run as run_trial
@@ -262,19 +275,23 @@ def main(argv: list[str] | None = None) -> int:
         return 0
     if args.command == "survey":
         from .survey import KINDS, run_survey
+        from .sweep.grid import parse_seeds
 
         kinds = KINDS if args.only is None else tuple(x.strip() for x in args.only.split(",") if x.strip())
         unknown = [k for k in kinds if k not in scenarios.BUILTINS]
         if unknown or not kinds:
             raise UsageError(f"--only: unknown built-in(s) {unknown}; available: {', '.join(scenarios.BUILTINS)}")
+        seeds = parse_seeds(args.seeds)  # refused before any worker starts
         with _executor(args) as executor:
-            run_survey(args.seeds, args.method, args.out, executor, kinds=kinds)
+            run_survey(seeds, args.method, args.out, executor, kinds=kinds)
         return 0
     if args.command == "test3":
+        from .sweep.grid import parse_seeds
         from .test3 import run_test3
 
+        seeds = parse_seeds(args.seeds)  # refused before any worker starts
         with _executor(args) as executor:
-            run_test3(args.seeds, args.method, args.out, executor, trials=args.trials)
+            run_test3(seeds, args.method, args.out, executor, trials=args.trials)
         return 0
     return 2
 

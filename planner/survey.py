@@ -46,9 +46,9 @@ def survey_row(records: list[dict]) -> dict:
     }
 
 
-def run_survey(seeds: int, method: str, out: Path, executor, kinds=KINDS) -> dict:
-    """Plan every kind over seeds 0..seeds-1, both modes, on ``executor``; print the table, write JSON."""
-    cells = make_grid(kinds, tuple(range(seeds)), e_max=(0.0, OWN), methods=(method,))
+def run_survey(seeds: tuple[int, ...], method: str, out: Path, executor, kinds=KINDS) -> dict:
+    """Plan every kind over ``seeds``, both modes, on ``executor``; print the table, write JSON."""
+    cells = make_grid(kinds, tuple(seeds), e_max=(0.0, OWN), methods=(method,))
     records, _, stats, _ = run_sweep(cells, out, executor, figures=False)
     table = {f"{k[0]} e_max={k[3]:g}": survey_row(v) for k, v in group_records(records).items()}
     print(
@@ -66,7 +66,7 @@ def run_survey(seeds: int, method: str, out: Path, executor, kinds=KINDS) -> dic
             print(f"    failure: {reason}")
     print(stats.line())
     path = write_text_atomic(
-        out / "survey.json", json.dumps({"method": method, "seeds": seeds, "table": table}, indent=1)
+        out / "survey.json", json.dumps({"method": method, "seeds": list(seeds), "table": table}, indent=1)
     )
     print(f"wrote {path}")
     return table

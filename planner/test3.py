@@ -1,6 +1,6 @@
 """``planner test3``: the paper's Test 3 over seeds, robust vs non-robust: a sweep preset.
 
-Each scenario of :data:`TEST3_SCENARIOS` is planned at seeds ``0..N-1``, once at e_max = 0
+Each scenario of :data:`TEST3_SCENARIOS` is planned at the given seeds, once at e_max = 0
 (the non-robust planner) and once at the scenario's own e_max, with its own friction, by
 :func:`planner.sweep.run_sweep` (resumable, on local processes or Dask). The tables put the
 two modes side by side, with 95 % intervals on the rates and the median plan time.
@@ -79,11 +79,13 @@ def _cell(value, fmt: str) -> str:
     return fmt.format(value)
 
 
-def run_test3(seeds: int, method: str, out: Path, executor, scenario_names=TEST3_SCENARIOS, trials: int = 0) -> dict:
-    """Plan every scenario over ``seeds`` seeds, robust and not, on ``executor``; print the
+def run_test3(
+    seeds: tuple[int, ...], method: str, out: Path, executor, scenario_names=TEST3_SCENARIOS, trials: int = 0
+) -> dict:
+    """Plan every scenario over ``seeds``, robust and not, on ``executor``; print the
     tables (one per scenario) and the run's throughput; the sweep files go to ``out``.
     With ``trials`` > 0 every plan is also simulated (:mod:`planner.trial`)."""
-    cells = make_grid(scenario_names, tuple(range(seeds)), e_max=(0.0, OWN), methods=(method,), trials=trials)
+    cells = make_grid(scenario_names, tuple(seeds), e_max=(0.0, OWN), methods=(method,), trials=trials)
     records, summaries, stats, written = run_sweep(cells, out, executor)
     report = {}
     for name in scenario_names:

@@ -49,12 +49,16 @@ def main(argv: list[str] | None = None) -> int:
     sub.add_parser("list", help="the built-in scenarios")
     show = sub.add_parser("show", help="describe a scenario and write its top view")
     show.add_argument("name", help="built-in name or scenario file")
-    show.add_argument("--seed", type=at_least(0), default=None, help="layout seed (rubble)")
-    show.add_argument("--out", type=Path, default=Path("out"))
+    show.add_argument("--seed", type=at_least(0), default=None, help="layout seed of seeded built-ins (default 0)")
+    show.add_argument(
+        "--out", type=Path, default=Path("out"), help="folder of the top view <name>_top.png (default out)"
+    )
     export = sub.add_parser("export", help="write a scenario file")
-    export.add_argument("name")
-    export.add_argument("--seed", type=at_least(0), default=None)
-    export.add_argument("-o", "--output", type=Path, required=True)
+    export.add_argument("name", help="built-in name or scenario file")
+    export.add_argument(
+        "--seed", type=at_least(0), default=None, help="layout seed of the seeded built-ins (default 0)"
+    )
+    export.add_argument("-o", "--output", type=Path, required=True, help="scenario file to write (.json)")
     sub.add_parser("schema", help="print the JSON Schema of scenario files (for editors and validators)")
     args = parser.parse_args(argv)
     if args.command == "schema":

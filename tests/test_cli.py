@@ -69,3 +69,54 @@ def test_a_closed_pipe_ends_the_command_quietly(args, tmp_path):
         os.close(write)
     assert out.returncode in (0, 141), (out.returncode, out.stderr)
     assert out.stderr == "", out.stderr
+
+
+def _parsers():
+    """The argument parser of every command line, captured as it parses (``main([])``)."""
+    import argparse
+    import importlib
+
+    from equilibrium.cli import Parser
+
+    class Captured(Exception):
+        pass
+
+    out = {}
+    original = Parser.parse_args
+
+    def capture(self, args=None, namespace=None):
+        out[self.prog] = self
+        raise Captured
+
+    Parser.parse_args = capture
+    try:
+        for module in ("equilibrium", "planner", "scenarios", "robots", "equilibrium.bench"):
+            with pytest.raises(Captured):
+                importlib.import_module(f"{module}.__main__").main([])
+    finally:
+        Parser.parse_args = original
+
+    def walk(parser, where):
+        for action in parser._actions:
+            if isinstance(action, argparse._SubParsersAction):
+                for name, sub in action.choices.items():
+                    yield from walk(sub, f"{where} {name}")
+            elif not isinstance(action, argparse._HelpAction):
+                yield where, action
+
+    return [x for prog, parser in out.items() for x in walk(parser, prog)]
+
+
+def test_every_argument_and_option_has_help():
+    actions = _parsers()
+    assert len(actions) > 60  # every command's options were reached
+    missing = [(where, a.option_strings or a.dest) for where, a in actions if not a.help]
+    assert not missing, missing
+
+
+def test_seeds_have_one_syntax_and_output_defaults_are_documented():
+    actions = _parsers()
+    seeds = [(where, a.help) for where, a in actions if "--seeds" in a.option_strings]
+    assert len(seeds) == 3 and all("N (that seed), A-B (inclusive)" in h for _, h in seeds), seeds
+    outs = [(where, a.help, a.required) for where, a in actions if {"--out", "-o", "--output"} & set(a.option_strings)]
+    assert len(outs) >= 10 and all("default" in h or required for _, h, required in outs), outs

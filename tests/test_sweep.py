@@ -80,7 +80,7 @@ def test_a_scenario_file_travels_in_the_cell(tmp_path):
         (["sweep", "turn", "--seeds", "5-2"], ["--seeds", "empty"]),
         (["sweep", "turn", "--mu", "0"], ["--mu", "> 0"]),
         (["sweep", "turn", "--methods", "sv,nope"], ["--methods", "nope", "available"]),
-        (["test3", "--seeds", "0"], ["--seeds", ">= 1"]),
+        (["test3", "--seeds", "x"], ["--seeds", "expected integers"]),
         (["sweep", "turn", "--jobs", "2", "--dask-local", "2"], ["not allowed with"]),
     ],
 )

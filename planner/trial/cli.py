@@ -19,7 +19,7 @@ from ..errors import TrialError
 
 def add_parser(sub) -> None:
     t = sub.add_parser("trial", help="simulate a plan's states in MuJoCo under bounded contact-force errors")
-    t.add_argument("plan", type=Path)
+    t.add_argument("plan", type=Path, help="plan file (written by planner plan)")
     t.add_argument(
         "--states", default="all", help="'all' or state indices from 0 (the start), e.g. 0,5,-1 (default all)"
     )
