@@ -23,6 +23,7 @@ import equilibrium as eq
 from robots import CollisionChecker, Robot
 from scenarios import Scenario
 
+from .explain import feet_alone_cannot_balance
 from .goal import HEIGHT_TOLERANCE, goal_miss
 from .headings import yaw_rotation
 from .limb_db import LimbDatabase
@@ -56,7 +57,7 @@ def unreachable_goal(scenario: Scenario, validity: RootValidity) -> str | None:
     return None
 
 
-def _failure_reason(search: Search, stability: Stability, why: str, n_states: int) -> str:
+def _failure_reason(search: Search, stability: Stability, why: str, n_states: int, validity: RootValidity) -> str:
     """One line: what stopped the search, where, and why candidates were rejected there."""
     k = search.blocking_pose()
     rej = search.rejections.get(k)
@@ -65,6 +66,24 @@ def _failure_reason(search: Search, stability: Stability, why: str, n_states: in
         f"goal not reached: {why}; deepest branch {n_states} states, "
         f"blocked at key pose {k} of {search.n_poses} (from 0)"
     ]
+    moves = search.moves
+    feet = feet_alone_cannot_balance(
+        moves.scenario,
+        moves.robot,
+        search.schedule[: search.n_poses],
+        k,
+        validity,
+        stability.generators,
+    )
+    if feet is not None:  # a fact an LP shows, whatever the search did: said first
+        j, labels, best = feet
+        on = f"on {', '.join(labels)}"
+        parts.insert(
+            0,
+            f"goal not reached: no stance of feet alone balances within reach of key pose {j} {on} "
+            f"(an LP over those faces, at any CoM: best {best:.1f} N)",
+        )
+        parts[1] = parts[1].replace("goal not reached: ", "")
     if stability.e_max > 0 and rej is not None and rej.failed:
         value = rej.best(stability)
         best = f"best {value:.1f} N" if value is not None else "none nominally stable"
@@ -220,4 +239,4 @@ def _plan(scenario, robot, settings: Settings, options: PlannerOptions, tests) -
         why = f"budget of {options.search_budget} contact changes spent"
     else:
         why = "no limb could move"
-    return finish("failure", _failure_reason(search, stability, why, len(states)), states)
+    return finish("failure", _failure_reason(search, stability, why, len(states), validity), states)
