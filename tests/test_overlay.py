@@ -104,17 +104,61 @@ def test_panel_and_report_pictures(tmp_path, plan, robot):
 
 
 def test_panel_svg_draws_the_state_to_scale(plan, robot):
-    """The page's panel: both sections, every contact point, the CoM coloured by the verdict."""
+    """The page's panel: both sections, every contact point, the CoM coloured by the verdict,
+    the heading and axes in metres."""
     from planner.view.page import PANEL_PX, panel_svg
+    from planner.view.palette import ROBUST_COLOR, css
 
     o = state_overlay(plan, 3, robot.mass)
     svg = panel_svg(o)
     assert svg.startswith("<svg") and f'width="{PANEL_PX}"' in svg
     assert svg.count("<polygon") == 2 and svg.count("<rect") == len(o.points)
-    assert ('fill="#2ca02c"' in svg) == o.robust and "10 cm" in svg
+    assert (f'fill="{css(ROBUST_COLOR)}"' in svg) == o.robust and "10 cm" in svg
     # every coordinate inside the picture
     import re
 
     values = [float(v) for v in re.findall(r'(?:cx|cy|x|y)="(-?[0-9.]+)"', svg)]
     values += [float(v) for pair in re.findall(r'points="([^"]+)"', svg) for xy in pair.split() for v in xy.split(",")]
     assert values and min(values) >= -5 and max(values) <= PANEL_PX + 5
+
+
+def test_panel_axes_are_in_metres_and_the_heading_is_the_roots(plan, robot):
+    """Tick labels are world coordinates that bracket the contact points; the heading arrow
+    points along the root's yaw (0 deg here: the flat walk goes along +x)."""
+    import re
+
+    import pinocchio as pin
+
+    from planner.view.overlay import heading_arrow, root_yaw_deg
+    from planner.view.page import panel_svg
+
+    q = robot.q_ref.copy()
+    for yaw in (0.0, 30.0, -120.0):
+        q[3:7] = pin.Quaternion(pin.rpy.rpyToMatrix(0.0, 0.0, np.radians(yaw))).coeffs()
+        assert root_yaw_deg(q) == pytest.approx(yaw, abs=1e-9)
+    o = state_overlay(plan, 3, robot.mass)
+    assert o.heading_deg == pytest.approx(root_yaw_deg(plan.states[3].q)) and abs(o.heading_deg) < 5
+    a, b = heading_arrow(o, 0.1)
+    assert b[0] - a[0] == pytest.approx(0.1 * np.cos(np.radians(o.heading_deg)))
+    svg = panel_svg(o)
+    assert 'class="heading"' in svg and "heading " in svg and "x (m)" in svg and "y (m)" in svg
+    xs = [float(v) for v in re.findall(r'class="tick-x"[^>]*>(-?[0-9.]+)<', svg)]
+    ys = [float(v) for v in re.findall(r'class="tick-y"[^>]*>(-?[0-9.]+)<', svg)]
+    assert len(xs) >= 2 and len(ys) >= 2
+    assert min(xs) <= o.points[:, 0].max() and max(xs) >= o.points[:, 0].min()
+    assert min(ys) <= o.points[:, 1].max() and max(ys) >= o.points[:, 1].min()
+
+
+def test_every_legend_colour_is_distinct_from_every_scene_colour():
+    """A reader must never take a rail for a robust section or a red block for a failed CoM."""
+    import scenarios as sc
+    from planner.view.palette import DISTINCT, LEGEND
+
+    scene = {tuple(s.color) for name in sc.BUILTINS for s in sc.load(name).surfaces}
+    legend = [(tuple(((c >> k) & 255) / 255 for k in (16, 8, 0)), what) for c, what in LEGEND]
+    for rgb, what in legend:
+        for colour in scene:
+            assert max(abs(a - b) for a, b in zip(rgb, colour, strict=True)) >= DISTINCT, (what, colour)
+    for i, (a, wa) in enumerate(legend):  # and from each other
+        for b, wb in legend[i + 1 :]:
+            assert max(abs(x - y) for x, y in zip(a, b, strict=True)) >= 0.25, (wa, wb)

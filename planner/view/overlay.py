@@ -38,7 +38,8 @@ class StateOverlay:
     ``points`` (k, 3) contact points, ``generators`` (k, m, 3) unit cone edges,
     ``forces`` (k, 3) planned forces or None (no equilibrium), ``robust_section`` and
     ``nominal_section`` (v, 2) ccw world xy at ``section_height``, ``com`` (3,) and
-    ``com_on_section`` (3,) its vertical projection at ``section_height``.
+    ``com_on_section`` (3,) its vertical projection at ``section_height``; ``heading_deg``
+    the root's heading (degrees about world z, 0 along +x).
     """
 
     plan_name: str
@@ -62,6 +63,7 @@ class StateOverlay:
     section_height: float
     com: np.ndarray
     com_on_section: np.ndarray
+    heading_deg: float = 0.0
 
     def caption(self) -> list[str]:
         """The caption's lines: which state, what moves, what touches what, how robust."""
@@ -83,6 +85,20 @@ def _section(method: str, cs: eq.ContactSet, mass: float, generators: int, e_max
         return eq.make_test(method, cs, mass=mass, generators=generators, e_max=e_max).support_polygon()
     except (eq.NotQuasiFlatError, eq.SolverError):
         return None
+
+
+def heading_arrow(o: StateOverlay, length: float) -> np.ndarray:
+    """(2, 2) start and end (world xy, m) of the heading arrow, from the CoM's projection."""
+    h = np.radians(o.heading_deg)
+    start = np.asarray(o.com[:2], float)
+    return np.array([start, start + length * np.array([np.cos(h), np.sin(h)])])
+
+
+def root_yaw_deg(q: np.ndarray) -> float:
+    """The heading (degrees, about world z) of the root of configuration ``q`` (pinocchio's
+    free flyer: quaternion x, y, z, w at ``q[3:7]``)."""
+    x, y, z, w = (float(v) for v in q[3:7])
+    return float(np.degrees(np.arctan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z))))
 
 
 def state_overlay(plan: Plan, index: int, mass: float, name: str = "plan") -> StateOverlay:
@@ -140,4 +156,5 @@ def state_overlay(plan: Plan, index: int, mass: float, name: str = "plan") -> St
         section_height=height,
         com=com,
         com_on_section=np.array([com[0], com[1], height]),
+        heading_deg=root_yaw_deg(state.q),
     )

@@ -16,6 +16,7 @@ import json
 
 import numpy as np
 
+from .overlay import heading_arrow
 from .palette import (
     LEGEND,
     NOMINAL_REGION_COLOR,
@@ -38,8 +39,9 @@ PANEL_PX = 200
 
 def panel_svg(o, size: int = PANEL_PX) -> str:
     """The state's 2-D panel as inline SVG: to scale, world x right and y up, the nominal
-    (purple) and robust (orange) sections, the contact points, the CoM's projection and a
-    10 cm scale bar. Empty for a state without contacts."""
+    and robust sections, the contact points, the CoM's projection, the root's heading (an
+    arrow from the CoM), axes with world coordinates in metres and a 10 cm scale bar.
+    Empty for a state without contacts."""
     if not len(o.points):
         return ""
     parts = [p for p in (o.nominal_section, o.points[:, :2], o.com[None, :2]) if len(p)]
@@ -66,13 +68,48 @@ def panel_svg(o, size: int = PANEL_PX) -> str:
     cx, cy = xy(o.com)
     colour = css(verdict_color(o.robust))
     body.append(f'<circle cx="{cx:.1f}" cy="{cy:.1f}" r="5" fill="{colour}" stroke="#000"/>')
+    (ax_, ay_), (bx, by) = map(xy, heading_arrow(o, 0.2 * span))
+    body.append(
+        f'<line class="heading" x1="{ax_:.1f}" y1="{ay_:.1f}" x2="{bx:.1f}" y2="{by:.1f}" stroke="#000" '
+        f'stroke-width="1.5" marker-end="url(#review-arrow)"/>'
+        f'<text x="{bx + 3:.1f}" y="{by - 3:.1f}" font-size="9">heading {o.heading_deg:.0f}°</text>'
+    )
+    body += _axes(centre, span, size, xy)
     bar = 0.1 * scale
     body.append(f'<line x1="6" y1="{size - 6}" x2="{6 + bar:.1f}" y2="{size - 6}" stroke="#000" stroke-width="2"/>')
     body.append(f'<text x="8" y="{size - 10}" font-size="10">10 cm</text>')
+    arrow = (
+        '<defs><marker id="review-arrow" markerWidth="8" markerHeight="8" refX="6" refY="3" orient="auto">'
+        '<path d="M0,0 L6,3 L0,6 z" fill="#000"/></marker></defs>'
+    )
     return (
         f'<svg class="review-panel" width="{size}" height="{size}" viewBox="0 0 {size} {size}" '
-        f'style="background:#fff;border:1px solid #ccc;margin-top:4px">{"".join(body)}</svg>'
+        f'style="background:#fff;border:1px solid #ccc;margin-top:4px">{arrow}{"".join(body)}</svg>'
     )
+
+
+def _axes(centre: np.ndarray, span: float, size: int, xy) -> list[str]:
+    """Ticks with world coordinates (m) along the bottom (x) and the left (y) edges."""
+    step = next(s for s in (0.05, 0.1, 0.2, 0.5, 1.0, 2.0, 5.0) if span / s <= 6)
+    out = []
+    for axis in (0, 1):
+        lo, hi = centre[axis] - span / 2, centre[axis] + span / 2
+        for v in np.arange(np.ceil(lo / step) * step, hi, step):
+            p = np.array(centre, float)
+            p[axis] = v
+            px, py = xy(p)
+            label = f"{v:.2f}".rstrip("0").rstrip(".") if abs(v) > 1e-9 else "0"
+            if axis == 0:
+                out.append(f'<line x1="{px:.1f}" y1="{size}" x2="{px:.1f}" y2="{size - 4}" stroke="#888"/>')
+                out.append(
+                    f'<text class="tick-x" x="{px + 2:.1f}" y="{size - 16}" font-size="8" fill="#555">{label}</text>'
+                )
+            else:
+                out.append(f'<line x1="0" y1="{py:.1f}" x2="4" y2="{py:.1f}" stroke="#888"/>')
+                out.append(f'<text class="tick-y" x="6" y="{py - 2:.1f}" font-size="8" fill="#555">{label}</text>')
+    out.append(f'<text x="{size - 30}" y="{size - 26}" font-size="9" fill="#555">x (m)</text>')
+    out.append('<text x="6" y="12" font-size="9" fill="#555">y (m)</text>')
+    return out
 
 
 def caption_html(scenes, fps: int, frames_per_state: int, commands: int = 0) -> str:

@@ -8,12 +8,15 @@ from __future__ import annotations
 
 POINT_COLOR = 0x000000
 CONE_COLOR = 0x17BECF
-FORCE_COLOR = 0x1F77B4
-ROBUST_REGION_COLOR = 0xFF7F0E
-NOMINAL_REGION_COLOR = 0x9467BD  # purple: grey is the ground's colour
-ROBUST_COLOR = 0x2CA02C
-NOT_ROBUST_COLOR = 0xD62728
+FORCE_COLOR = 0x000080  # navy: the rubble's blue blocks are 0x3366E6
+ROBUST_REGION_COLOR = 0xFF00FF  # magenta: the rails are orange
+NOMINAL_REGION_COLOR = 0x8C564B  # brown: grey is the ground's colour
+ROBUST_COLOR = 0x006400  # dark green: the 0-degree blocks are green
+NOT_ROBUST_COLOR = 0x800000  # maroon: the 20-degree blocks are red
 NEXT_LIMB_COLOR = 0xFFD700
+#: Every legend colour differs from every scene colour by at least this in one channel
+#: (0..1; ``tests/test_overlay.py`` checks it against the built-ins' surfaces).
+DISTINCT = 0.3
 
 #: (colour, what it marks) of the legend, in the order shown.
 LEGEND = (

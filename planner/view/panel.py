@@ -1,7 +1,8 @@
 """The 2-D panel of a state (matplotlib): what a person reads to judge its robustness.
 
-Top view, to scale (world x, y in metres): the nominal and the robust support sections,
-the contact points (per limb), the CoM's vertical projection, and the state's robustness
+Top view, to scale (world x, y in metres, on the axes): the nominal and the robust support
+sections, the contact points (per limb), the CoM's vertical projection, the root's heading
+(an arrow from the CoM), and the state's robustness
 against e_max and its CoM-to-border distance written on it. Drawn from a
 :class:`~planner.view.overlay.StateOverlay`.
 """
@@ -15,7 +16,7 @@ import numpy as np
 from scenarios.files import save_figure_atomic
 
 from ..sweep.figures import _pyplot
-from .overlay import StateOverlay
+from .overlay import StateOverlay, heading_arrow
 from .palette import NOMINAL_REGION_COLOR, POINT_COLOR, ROBUST_REGION_COLOR, css, verdict_color
 
 
@@ -39,6 +40,15 @@ def draw_panel(ax, o: StateOverlay) -> None:
     pts = np.vstack([p for p in (o.nominal_section, o.points[:, :2], o.com[None, :2]) if len(p)])
     lo, hi = pts.min(axis=0), pts.max(axis=0)
     pad = 0.1 * max(float(np.max(hi - lo)), 0.1)
+    arrow = heading_arrow(o, 0.25 * max(float(np.max(hi - lo)), 0.1))
+    ax.annotate(
+        "",
+        xy=arrow[1],
+        xytext=arrow[0],
+        arrowprops={"arrowstyle": "->", "color": "k", "lw": 1.2},
+        annotation_clip=False,
+    )
+    ax.plot([], [], "k", lw=1.2, label=f"heading {o.heading_deg:.0f} deg")
     ax.set(xlim=(lo[0] - pad, hi[0] + pad), ylim=(lo[1] - pad, hi[1] + pad), xlabel="x (m)", ylabel="y (m)")
     verdict = "robust" if o.robust else "NOT robust"
     ax.set_title(

@@ -10,7 +10,7 @@ What is drawn (world frame, z up, metres; forces in newtons):
   contact points (black), linearised friction cones (pyramids with the plan's generator
   count, height ``cone_height``), the planned contact forces with the largest robustness
   margin (arrows, ``force_scale`` m/N), the support sections of the plan's own method
-  (``sv`` where that method builds none; robust: orange, nominal: purple) just above the
+  (``sv`` where that method builds none; robust: magenta, nominal: brown) just above the
   highest contact and at CoM height, the CoM (green when the state is robust, red
   otherwise) with its vertical projection onto the sections, and a yellow marker on the
   limb that moves next.
