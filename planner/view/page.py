@@ -75,9 +75,9 @@ def panel_svg(o, size: int = PANEL_PX) -> str:
         f'<text x="{bx + 3:.1f}" y="{by - 3:.1f}" font-size="9">heading {o.heading_deg:.0f}°</text>'
     )
     body += _axes(centre, span, size, xy)
-    bar = 0.1 * scale
-    body.append(f'<line x1="6" y1="{size - 6}" x2="{6 + bar:.1f}" y2="{size - 6}" stroke="#000" stroke-width="2"/>')
-    body.append(f'<text x="8" y="{size - 10}" font-size="10">10 cm</text>')
+    bar = 0.1 * scale  # top right, clear of the axes' ticks
+    body.append(f'<line x1="{size - 6 - bar:.1f}" y1="8" x2="{size - 6}" y2="8" stroke="#000" stroke-width="2"/>')
+    body.append(f'<text x="{size - 6 - bar:.1f}" y="20" font-size="10">10 cm</text>')
     arrow = (
         '<defs><marker id="review-arrow" markerWidth="8" markerHeight="8" refX="6" refY="3" orient="auto">'
         '<path d="M0,0 L6,3 L0,6 z" fill="#000"/></marker></defs>'
@@ -98,6 +98,8 @@ def _axes(centre: np.ndarray, span: float, size: int, xy) -> list[str]:
             p = np.array(centre, float)
             p[axis] = v
             px, py = xy(p)
+            if (axis == 0 and px < 30) or (axis == 1 and py > size - 30):
+                continue  # the corner where both axes meet stays clear
             label = f"{v:.2f}".rstrip("0").rstrip(".") if abs(v) > 1e-9 else "0"
             if axis == 0:
                 out.append(f'<line x1="{px:.1f}" y1="{size}" x2="{px:.1f}" y2="{size - 4}" stroke="#888"/>')
