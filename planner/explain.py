@@ -39,40 +39,60 @@ def feet_alone_cannot_balance(
     (``validity``, a :class:`~planner.root_path.RootValidity`: the robot's root height above
     the support under the key pose's xy), not on the straight segments between path points.
     """
-    reach = robot.reachability
-    surfaces = validity.supports
     for j in range(first, len(key_poses)):
-        xy, yaw = np.asarray(key_poses[j][0], float)[:2], key_poses[j][1]
-        position = validity.root(xy)
-        if position is None:
-            continue
-        R = yaw_rotation(float(yaw))
-        hx, hy, hz = reach.hip_offset
-        hips = [np.asarray(position, float) + R @ np.array([hx, s * hy, hz]) for s in (1.0, -1.0)]
-        points, normals, mu, labels = [], [], [], []
-        for surface in surfaces:
-            corners = [_clipped_face(surface, hip, reach.leg_reach) for hip in hips]
-            corners = [c for c in corners if c is not None]
-            if not corners:
-                continue
-            labels.append(surface.label)
-            for c in corners:
-                points.append(c)
-                normals.append(np.tile(surface.normal, (len(c), 1)))
-                mu.append(np.full(len(c), surface.mu))
-        if not points:
+        faces = faces_in_reach(robot, key_poses[j], validity)
+        if not faces:
             continue  # nothing in reach: the root path would not stand here; no claim
-        pts, nrm, mus = np.vstack(points), np.vstack(normals), np.concatenate(mu)
-        contacts = eq.ContactSet(pts, nrm, mus)
-        section = eq.make_test("sv", contacts, mass=robot.mass, generators=generators).support_polygon()
-        if len(section) > 0:
-            continue
-        lp = eq.make_test("lp", contacts, mass=robot.mass, generators=generators)
-        lo, hi = pts[:, :2].min(axis=0), pts[:, :2].max(axis=0)
-        xs, ys = np.linspace(lo[0], hi[0], GRID), np.linspace(lo[1], hi[1], GRID)
-        best = max(lp.robustness([x, y, float(pts[:, 2].max()) + 0.8]) for x in xs for y in ys)
-        return j, labels, float(best)
+        best = _unbalanced(list(faces.values()), robot.mass, generators)
+        if best is not None:
+            return j, list(faces), best
     return None
+
+
+def lone_foot_cannot_balance(robot, key_pose, validity, generators: int) -> list[tuple[str, float]]:
+    """The surfaces in reach of ``key_pose`` on which a foot alone cannot balance (every
+    single support there fails: the LP over the face's corners in reach), each with the best
+    ``lp`` robustness (N, < 0) over a grid of CoMs. A step lifts a foot and leaves the other
+    alone, so no step ends with a foot alone on one of them."""
+    out = []
+    for label, face in faces_in_reach(robot, key_pose, validity).items():
+        best = _unbalanced([face], robot.mass, generators)
+        if best is not None:
+            out.append((label, best))
+    return out
+
+
+def faces_in_reach(robot, key_pose, validity) -> dict[str, tuple[np.ndarray, np.ndarray, float]]:
+    """label -> (corners (k, 3), normal, mu) of the foot faces in reach of either hip at
+    ``key_pose`` (the root where ``validity`` stands it), clipped to the reach."""
+    reach = robot.reachability
+    position = validity.root(np.asarray(key_pose[0], float)[:2])
+    if position is None:
+        return {}
+    R = yaw_rotation(float(key_pose[1]))
+    hx, hy, hz = reach.hip_offset
+    hips = [position + R @ np.array([hx, s * hy, hz]) for s in (1.0, -1.0)]
+    out = {}
+    for surface in validity.supports:
+        corners = [c for c in (_clipped_face(surface, hip, reach.leg_reach) for hip in hips) if c is not None]
+        if corners:
+            out[surface.label] = (np.vstack(corners), surface.normal, surface.mu)
+    return out
+
+
+def _unbalanced(faces, mass: float, generators: int) -> float | None:
+    """None when some CoM balances on the corners of ``faces`` (their exact section is not
+    empty), else the best ``lp`` robustness (N, < 0) over a grid of CoMs."""
+    pts = np.vstack([c for c, _, _ in faces])
+    nrm = np.vstack([np.tile(n, (len(c), 1)) for c, n, _ in faces])
+    mus = np.concatenate([np.full(len(c), mu) for c, _, mu in faces])
+    contacts = eq.ContactSet(pts, nrm, mus)
+    if len(eq.make_test("sv", contacts, mass=mass, generators=generators).support_polygon()) > 0:
+        return None
+    lp = eq.make_test("lp", contacts, mass=mass, generators=generators)
+    lo, hi = pts[:, :2].min(axis=0), pts[:, :2].max(axis=0)
+    xs, ys = np.linspace(lo[0], hi[0], GRID), np.linspace(lo[1], hi[1], GRID)
+    return float(max(lp.robustness([x, y, float(pts[:, 2].max()) + 0.8]) for x in xs for y in ys))
 
 
 def _clipped_face(surface, hip: np.ndarray, radius: float) -> np.ndarray | None:

@@ -23,7 +23,7 @@ import equilibrium as eq
 from robots import CollisionChecker, Robot
 from scenarios import Scenario
 
-from .explain import feet_alone_cannot_balance
+from .explain import feet_alone_cannot_balance, lone_foot_cannot_balance
 from .goal import HEIGHT_TOLERANCE, goal_miss
 from .headings import yaw_rotation
 from .limb_db import LimbDatabase
@@ -84,6 +84,15 @@ def _failure_reason(search: Search, stability: Stability, why: str, n_states: in
             f"(an LP over those faces, at any CoM: best {best:.1f} N)",
         )
         parts[1] = parts[1].replace("goal not reached: ", "")
+    else:
+        lone = lone_foot_cannot_balance(moves.robot, search.schedule[k], validity, stability.generators)
+        if lone:
+            parts.append(
+                "a foot alone cannot balance on "
+                + ", ".join(
+                    f"{label} (an LP over its face in reach, at any CoM: best {best:.1f} N)" for label, best in lone
+                )
+            )
     if stability.e_max > 0 and rej is not None and rej.failed:
         value = rej.best(stability)
         best = f"best {value:.1f} N" if value is not None else "none nominally stable"

@@ -64,3 +64,26 @@ def test_a_failed_plan_says_what_the_lp_shows(robot):
     assert not p.success
     assert p.reason.startswith("goal not reached: no stance of feet alone balances within reach of key pose ")
     assert "on incline (an LP over those faces, at any CoM: best -" in p.reason
+
+
+def test_a_foot_alone_on_the_slope_cannot_balance_on_the_ramp_it_can(robot):
+    """The built-in slope (12 degrees, friction 0.15): over its middle a foot alone on the
+    slope never balances (so no step ends there), while the ground and platform are in
+    reach; the ramp (10 degrees, friction 0.5) holds a foot alone."""
+    slope = sc.load("slope")
+    middle = (np.array([0.6, 0.0, 1.0]), 0.0)
+    lone = explain.lone_foot_cannot_balance(robot, middle, validity(slope, robot), 4)
+    assert [label for label, _ in lone] == ["slope"] and lone[0][1] < 0
+    ramp = sc.load("ramp")
+    assert explain.lone_foot_cannot_balance(robot, (np.array([1.2, 0.0, 1.0]), 0.0), validity(ramp, robot), 4) == []
+    # independently: the face-form reference rejects a sole anywhere on the slope's face
+    face = slope.surface("slope")
+    sole = np.array([[0.1, 0.05, 0.0], [-0.1, 0.05, 0.0], [-0.1, -0.05, 0.0], [0.1, -0.05, 0.0]])
+    for x in (-0.2, 0.0, 0.2):
+        centre = face.top_center + face.rotation @ np.array([x, 0.0, 0.0])
+        points = centre + sole @ face.rotation.T
+        normals, t1 = np.tile(face.normal, (4, 1)), np.tile(face.rotation[:, 0], (4, 1))
+        for dx in (-0.05, 0.0, 0.05):
+            com = np.array([centre[0] + dx, centre[1], centre[2] + 0.8])
+            t2 = np.cross(normals, t1)
+            assert not shift_model_stable(points, normals, t1, t2, np.full(4, face.mu), robot.mass, 4, 0.0, com)
