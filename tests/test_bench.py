@@ -5,6 +5,7 @@ import subprocess
 import sys
 
 import numpy as np
+import pytest
 
 import equilibrium as eq
 from equilibrium.bench import test1
@@ -56,6 +57,7 @@ def test_test1_command_writes_table_json_and_figure(tmp_path):
     assert abs(s["SV8"]["mean_fn_pct"] - s["PP8"]["mean_fn_pct"]) < 0.2  # both exact for 8 generators
 
 
+@pytest.mark.slow
 def test_test2_command_writes_tables_json_csv_and_figures(tmp_path):
     stdout = _run(tmp_path, "test2", "--configs", "1", "--seed", "2")
     assert "Fig. 5" in stdout and "Fig. 6" in stdout

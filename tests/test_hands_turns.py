@@ -63,6 +63,7 @@ def test_no_feet_only_stance_on_the_slope_is_in_equilibrium(robot):
         assert g[0] < 0
 
 
+@pytest.mark.slow
 def test_feet_alone_fail_on_the_slope_and_hands_cross_it(robot):
     s = sc.slope()
     never = planner.PlannerOptions(hand_policy="never", work_budget=300)

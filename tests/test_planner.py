@@ -146,7 +146,7 @@ def test_bad_arguments(robot):
         planner.PlannerOptions(search_budget=0)
 
 
-@pytest.mark.parametrize("e_max", [0.0, 10.0])
+@pytest.mark.parametrize("e_max", [0.0, pytest.param(10.0, marks=pytest.mark.slow)])
 def test_stairs_plans_are_valid(robot, e_max):
     p = planner.plan(sc.stairs(), robot, method="lp", e_max=e_max, seed=0)
     assert p.success, p.reason

@@ -1,7 +1,7 @@
 """The structured battery (``structured.py``), every registered method.
 
 Zero wrong verdicts beyond 0.5 N of reference margin, zero wrong polygon vertices, no
-exception. The quick suite checks every fourth stance of every family (exact and with
+exception. The quick suite checks every fourth stance of every family (every eighth for ``ip``) (exact and with
 round-off); ``pytest -m slow`` checks all of them; the largest size is
 ``python tests/structured.py`` (docs/correctness.md).
 """
@@ -29,20 +29,22 @@ def _check(method: str, entries, at_least: int) -> None:
     assert not bad, bad
 
 
-def _quick():
-    """Every fourth stance of each family, its first (exact) one included."""
+def _quick(step: int):
+    """Every ``step``-th stance of each family, its first (exact) one included."""
     seen: dict[str, int] = {}
     out = []
     for stance, ref in battery():
         k = seen[stance.family] = seen.get(stance.family, -1) + 1
-        if k % 4 == 0:
+        if k % step == 0:
             out.append((stance, ref))
     return out
 
 
 @pytest.mark.parametrize("method", (*eq.available_methods(), ONESHOT))
 def test_structured_battery(method):
-    _check(method, _quick(), 200)
+    # ip solves many LPs per polygon: every eighth stance of its families, every fourth for the others
+    step = 8 if method == "ip" else 4
+    _check(method, _quick(step), 100 if method == "ip" else 200)
 
 
 @pytest.mark.slow

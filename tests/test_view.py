@@ -227,6 +227,7 @@ def test_caption_text_is_escaped_and_needs_a_page():
         with_caption("no page", [scene], 20, 8)
 
 
+@pytest.mark.slow
 @pytest.mark.browser
 def test_png_command_and_compare_page(tmp_path, plans, robot):
     a, b = tmp_path / "robust.json", tmp_path / "nominal.json"
