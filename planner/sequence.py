@@ -49,10 +49,12 @@ def unreachable_goal(scenario: Scenario, validity: RootValidity) -> str | None:
     if h is None:
         return f"the goal {goal.round(3).tolist()} has no support surface under it"
     if abs(h - floor) > HEIGHT_TOLERANCE:
+        gap = floor - h  # > 0: the goal floats, < 0: it sinks
         return (
-            f"the goal {goal.round(3).tolist()} is {goal[2] - h:.2f} m above the surface under it; "
-            f"the scenario's root_height parameter is {scenario.root_height:g} m (tolerance {HEIGHT_TOLERANCE:g} m): "
-            f"set it to {goal[2] - h:.4g} m, or move the goal"
+            f"the goal {goal.round(3).tolist()} {'floats' if gap > 0 else 'sinks'} {abs(gap):.2f} m "
+            f"{'above' if gap > 0 else 'below'} its root height over the surface under it (the scenario's "
+            f"root_height parameter, {scenario.root_height:g} m; tolerance {HEIGHT_TOLERANCE:g} m): "
+            f"set root_height to {goal[2] - h:.4g} m, or move the goal by {-gap:+.2f} m in z"
         )
     return None
 

@@ -80,7 +80,9 @@ def test_the_planner_refuses_a_floating_goal(robot):
     s = flat_walk()
     floating = type(s)(s.name, s.surfaces, s.start, type(s.goal)((0.6, 0.0, 10.9)), s.parameters, s.description)
     plan = planner.plan(floating, robot, method="lp", e_max=5.0, seed=3, options=SMALL)
-    assert not plan.success and "above the surface under it" in plan.reason
+    assert not plan.success and "floats 9.97 m above its root height over the surface under it" in plan.reason
+    assert "root_height parameter, 0.9265 m" in plan.reason and "set root_height to 10.9 m" in plan.reason
+    assert "move the goal by -9.97 m in z" in plan.reason
 
 
 def test_a_removed_lift_state(valid, robot):

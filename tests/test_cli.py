@@ -120,3 +120,9 @@ def test_seeds_have_one_syntax_and_output_defaults_are_documented():
     assert len(seeds) == 3 and all("N (that seed), A-B (inclusive)" in h for _, h in seeds), seeds
     outs = [(where, a.help, a.required) for where, a in actions if {"--out", "-o", "--output"} & set(a.option_strings)]
     assert len(outs) >= 10 and all("default" in h or required for _, h, required in outs), outs
+
+
+def test_the_options_say_that_states_count_from_0():
+    helps = {tuple(a.option_strings): a.help for _, a in _parsers() if a.option_strings}
+    assert "from 0 (the start)" in helps[("--state",)]
+    assert "from 0 (the start)" in helps[("--states",)]
