@@ -82,13 +82,17 @@ def faces_in_reach(robot, key_pose, validity) -> dict[str, tuple[np.ndarray, np.
 
 def _unbalanced(faces, mass: float, generators: int) -> float | None:
     """None when some CoM balances on the corners of ``faces`` (their exact section is not
-    empty), else the best ``lp`` robustness (N, < 0) over a grid of CoMs."""
+    empty) or when the section cannot be certified (no claim then), else the best ``lp``
+    robustness (N, < 0) over a grid of CoMs."""
     pts = np.vstack([c for c, _, _ in faces])
     nrm = np.vstack([np.tile(n, (len(c), 1)) for c, n, _ in faces])
     mus = np.concatenate([np.full(len(c), mu) for c, _, mu in faces])
     contacts = eq.ContactSet(pts, nrm, mus)
-    if len(eq.make_test("sv", contacts, mass=mass, generators=generators).support_polygon()) > 0:
-        return None
+    try:
+        if len(eq.make_test("sv", contacts, mass=mass, generators=generators).support_polygon()) > 0:
+            return None
+    except eq.SolverError:
+        return None  # an explanation must be certain: an uncertified section proves nothing
     lp = eq.make_test("lp", contacts, mass=mass, generators=generators)
     lo, hi = pts[:, :2].min(axis=0), pts[:, :2].max(axis=0)
     xs, ys = np.linspace(lo[0], hi[0], GRID), np.linspace(lo[1], hi[1], GRID)

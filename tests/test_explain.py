@@ -87,3 +87,17 @@ def test_a_foot_alone_on_the_slope_cannot_balance_on_the_ramp_it_can(robot):
             com = np.array([centre[0] + dx, centre[1], centre[2] + 0.8])
             t2 = np.cross(normals, t1)
             assert not shift_model_stable(points, normals, t1, t2, np.full(4, face.mu), robot.mass, 4, 0.0, com)
+
+
+def test_an_uncertified_section_makes_no_claim(robot, monkeypatch):
+    """An explanation must be certain: when the section cannot be certified, nothing is said."""
+    import equilibrium as eq
+
+    s = long_incline(0.15)
+
+    def refuse(*args, **kwargs):
+        raise eq.SolverError("sv: not certified")
+
+    monkeypatch.setattr(explain.eq, "make_test", refuse)
+    assert explain.feet_alone_cannot_balance(s, robot, key_poses(s), 0, validity(s, robot), 4) is None
+    assert explain.lone_foot_cannot_balance(robot, key_poses(s)[12], validity(s, robot), 4) == []
