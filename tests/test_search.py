@@ -111,7 +111,7 @@ def test_a_grasp_keeps_the_key_pose_and_each_hand_moves_once_there():
 
 def test_the_time_budget_counts_from_the_search_start():
     """What happens before the search (on a fresh install the start state's test compiles
-    the kernels, about 20 s) does not spend its time budget."""
+    the kernels, about 35 s) does not spend its time budget."""
     schedule = [(np.array([x, 0.0, 0.9]), 0.0) for x in (0.1, 0.2, 0.3)]
     deadline = Deadline(100, 0.5)
     deadline.start -= 10.0  # ten seconds went by before the search began
