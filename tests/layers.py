@@ -11,7 +11,8 @@ inside a function (a lazy import is still a dependency). Modules are grouped in 
   ``scenarios.rules``, the shared file helpers (atomic writes, JSON reads, the rules);
 - ``planner``: the multi-contact planner, its sweeps and trials;
 - ``review``: the viewer (``planner.view``: scene, pages, report, live server, browser);
-- ``CLIs``: every ``__main__`` module and ``cli`` module (the command lines).
+- ``CLIs``: every ``__main__`` module, ``cli`` module and module of a ``cli`` package
+  (``planner/cli/``: one module per command).
 
 ``tests/test_layers.py`` asserts the allowed arrows (:data:`ALLOWED`); this script prints
 the arrows with their counts and draws them.
@@ -43,7 +44,7 @@ ALLOWED = {
 def layer(module: str) -> str:
     """The layer of a dotted module name of ours."""
     parts = module.split(".")
-    if parts[-1] in ("__main__", "cli"):
+    if parts[-1] in ("__main__", "cli") or "cli" in parts[1:-1] or parts[1:] == ["cli"]:
         return "CLIs"
     if parts[0] == "scenarios" and len(parts) > 1 and parts[1] in ("files", "rules"):
         return "file layer"

@@ -34,4 +34,5 @@ def test_the_reader_sees_lazy_and_relative_imports(tmp_path):
     assert found[("robots", "planner")] == 1 and found[("planner", "equilibrium")] == 1
     assert layers.violations(found) == ["robots -> planner (1 module(s))"]
     assert layers.layer("planner.view.scene") == "review" and layers.layer("scenarios.rules") == "file layer"
-    assert layers.layer("robots.__main__") == "CLIs" and layers.layer("planner.trial.cli") == "CLIs"
+    assert layers.layer("robots.__main__") == "CLIs" and layers.layer("planner.cli.trial") == "CLIs"
+    assert layers.layer("planner.cli") == layers.layer("planner.cli.common") == "CLIs"

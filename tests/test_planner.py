@@ -184,7 +184,7 @@ def test_hazards_are_a_scenario_fact_counted_for_feet_only(rubble_plan, robot):
     feet placed on surfaces steeper than that, and say nothing where a scenario has none."""
     import dataclasses
 
-    from planner.__main__ import _summary
+    from planner.cli.plan import summary as _summary
     from planner.view.report import report_figure
 
     scenario = rubble_plan.scenario

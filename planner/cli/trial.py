@@ -12,7 +12,7 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
-from equilibrium.cli import at_least, positive_float
+from equilibrium.cli import at_least, check_output, positive_float
 
 from ..errors import TrialError
 
@@ -76,15 +76,15 @@ def first_failure(result) -> tuple[int, float, int] | None:
     return None
 
 
-def run(args, check_output) -> int:
+def run(args) -> int:
     from ..plan import load_plans
+    from ..trial import results as results_file
+    from ..trial.figures import plot_survival
+    from ..trial.model import mujoco
+    from ..trial.options import TrialOptions
+    from ..trial.replay import REPLAY_FPS, record_trial
+    from ..trial.run import default_levels, parse_states, trial_plan
     from ..view import write_replay
-    from . import results as results_file
-    from .figures import plot_survival
-    from .model import mujoco
-    from .options import TrialOptions
-    from .replay import REPLAY_FPS, record_trial
-    from .run import default_levels, parse_states, trial_plan
 
     mujoco()  # the install hint before any work
     replay = _replay_choice(args.replay)

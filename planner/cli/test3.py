@@ -1,0 +1,29 @@
+"""``python -m planner test3``: the paper's Test 3, robust against non-robust (a sweep preset)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from equilibrium.cli import at_least
+
+from ..settings import DEFAULT_METHOD
+from .common import SEEDS_HELP, TRIALS_HELP, executor, executor_options
+
+
+def add_parser(sub) -> None:
+    t = sub.add_parser("test3", help="Test 3: robust vs non-robust over seeds (a sweep preset)")
+    t.add_argument("--seeds", default="0-4", help=SEEDS_HELP.format(default="0-4"))
+    t.add_argument("--method", default=DEFAULT_METHOD, help=f"equilibrium method (default {DEFAULT_METHOD})")
+    t.add_argument("--out", type=Path, default=Path("out/test3"), help="result folder, resumable (default out/test3)")
+    t.add_argument("--trials", type=at_least(0), default=0, help=TRIALS_HELP)
+    executor_options(t)
+
+
+def run(args) -> int:
+    from ..sweep.grid import parse_seeds
+    from ..test3 import run_test3
+
+    seeds = parse_seeds(args.seeds)  # refused before any worker starts
+    with executor(args) as chosen:
+        run_test3(seeds, args.method, args.out, chosen, trials=args.trials)
+    return 0
