@@ -19,9 +19,11 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+import pinocchio as pin
 
 import equilibrium as eq
 
+from ..headings import frame_yaw, heading
 from ..plan import Plan
 from ..stance import contact_set
 
@@ -89,16 +91,14 @@ def _section(method: str, cs: eq.ContactSet, mass: float, generators: int, e_max
 
 def heading_arrow(o: StateOverlay, length: float) -> np.ndarray:
     """(2, 2) start and end (world xy, m) of the heading arrow, from the CoM's projection."""
-    h = np.radians(o.heading_deg)
     start = np.asarray(o.com[:2], float)
-    return np.array([start, start + length * np.array([np.cos(h), np.sin(h)])])
+    return np.array([start, start + length * heading(np.radians(o.heading_deg))[0][:2]])
 
 
 def root_yaw_deg(q: np.ndarray) -> float:
     """The heading (degrees, about world z) of the root of configuration ``q`` (pinocchio's
     free flyer: quaternion x, y, z, w at ``q[3:7]``)."""
-    x, y, z, w = (float(v) for v in q[3:7])
-    return float(np.degrees(np.arctan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z))))
+    return float(np.degrees(frame_yaw(pin.Quaternion(np.asarray(q[3:7], float)).matrix())))
 
 
 def state_overlay(plan: Plan, index: int, mass: float, name: str = "plan") -> StateOverlay:
