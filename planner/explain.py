@@ -28,7 +28,7 @@ BELOW_HIP = 0.5
 
 
 def feet_alone_cannot_balance(
-    scenario, robot, key_poses, first: int, validity, generators: int
+    robot, key_poses, first: int, validity, generators: int
 ) -> tuple[int, list[str], float] | None:
     """The first key pose ``j >= first`` of ``key_poses`` ((root position, yaw) pairs) where
     no stance of the robot's feet alone balances, with the surfaces in reach and the best

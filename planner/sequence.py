@@ -64,30 +64,18 @@ def _failure_reason(search: Search, stability: Stability, why: str, n_states: in
     k = search.blocking_pose()
     rej = search.rejections.get(k)
     k = min(k, search.n_poses - 1)  # the attempts at the goal are its key pose's
-    parts = [
-        f"goal not reached: {why}; deepest branch {n_states} states, "
-        f"blocked at key pose {k} of {search.n_poses} (from 0)"
-    ]
-    moves = search.moves
-    feet = feet_alone_cannot_balance(
-        moves.scenario,
-        moves.robot,
-        search.schedule[: search.n_poses],
-        k,
-        validity,
-        stability.generators,
-    )
+    parts = [f"{why}; deepest branch {n_states} states, blocked at key pose {k} of {search.n_poses} (from 0)"]
+    robot = search.moves.robot
+    feet = feet_alone_cannot_balance(robot, search.schedule[: search.n_poses], k, validity, stability.generators)
     if feet is not None:  # a fact an LP shows, whatever the search did: said first
         j, labels, best = feet
-        on = f"on {', '.join(labels)}"
         parts.insert(
             0,
-            f"goal not reached: no stance of feet alone balances within reach of key pose {j} {on} "
+            f"no stance of feet alone balances within reach of key pose {j} on {', '.join(labels)} "
             f"(an LP over those faces, at any CoM: best {best:.1f} N)",
         )
-        parts[1] = parts[1].replace("goal not reached: ", "")
     else:
-        lone = lone_foot_cannot_balance(moves.robot, search.schedule[k], validity, stability.generators)
+        lone = lone_foot_cannot_balance(robot, search.schedule[k], validity, stability.generators)
         if lone:
             parts.append(
                 "a foot alone cannot balance on "
@@ -101,7 +89,7 @@ def _failure_reason(search: Search, stability: Stability, why: str, n_states: in
         parts.append(f"no stance at key pose {k} reaches e_max {stability.e_max:g} N: {best}")
     if rej:
         parts.append("rejected there: " + ", ".join(f"{r} {n}" for r, n in sorted(rej.items(), key=lambda t: -t[1])))
-    return "; ".join(parts)
+    return "goal not reached: " + "; ".join(parts)
 
 
 def plan(

@@ -40,7 +40,7 @@ def test_feet_alone_on_a_slippery_incline_cannot_balance_and_the_reference_agree
     """12 degrees at friction 0.15 (8.5-degree cones): in mid-incline only the incline is in
     reach, and no CoM balances on it. At friction 0.5 the same place balances."""
     s = long_incline(0.15)
-    found = explain.feet_alone_cannot_balance(s, robot, key_poses(s), 0, validity(s, robot), 4)
+    found = explain.feet_alone_cannot_balance(robot, key_poses(s), 0, validity(s, robot), 4)
     assert found is not None
     j, labels, best = found
     assert labels == ["incline"] and best < 0 and 0 < j < 24
@@ -54,7 +54,7 @@ def test_feet_alone_on_a_slippery_incline_cannot_balance_and_the_reference_agree
         com = np.array([x, 0.0, 2.0])
         assert not shift_model_stable(corners, normals, t1, t2, np.full(4, 0.15), robot.mass, 4, 0.0, com)
     grippy = long_incline(0.5)
-    assert explain.feet_alone_cannot_balance(grippy, robot, key_poses(grippy), 0, validity(grippy, robot), 4) is None
+    assert explain.feet_alone_cannot_balance(robot, key_poses(grippy), 0, validity(grippy, robot), 4) is None
 
 
 def test_a_failed_plan_says_what_the_lp_shows(robot):
@@ -99,5 +99,5 @@ def test_an_uncertified_section_makes_no_claim(robot, monkeypatch):
         raise eq.SolverError("sv: not certified")
 
     monkeypatch.setattr(explain.eq, "make_test", refuse)
-    assert explain.feet_alone_cannot_balance(s, robot, key_poses(s), 0, validity(s, robot), 4) is None
+    assert explain.feet_alone_cannot_balance(robot, key_poses(s), 0, validity(s, robot), 4) is None
     assert explain.lone_foot_cannot_balance(robot, key_poses(s)[12], validity(s, robot), 4) == []
