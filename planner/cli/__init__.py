@@ -3,9 +3,9 @@
 The only package that ties the planner's core, the review (``planner.view``) and the
 applications (sweep, trials, the Test 3 and survey presets) together. Each command module
 has ``add_parser(sub)`` and ``run(args) -> exit code``; :func:`main` builds the parser,
-checks what every command shares (the method, the output paths, the seeds) before any
-work, and runs the command. Errors raise; :func:`equilibrium.cli.run` turns them into
-one line and an exit code.
+checks what every command shares (the method, the output paths, the seeds, which it
+parses into ``args.seeds``) before any work, and runs the command. Errors raise;
+:func:`equilibrium.cli.run` turns them into one line and an exit code.
 """
 
 from __future__ import annotations
@@ -43,6 +43,6 @@ def main(argv: list[str] | None = None) -> int:
     if args.command in ("test3", "survey", "sweep"):
         from ..sweep.grid import parse_seeds
 
-        parse_seeds(args.seeds)  # a bad --seeds is refused before any folder is made
+        args.seeds = parse_seeds(args.seeds)  # parsed once; a bad --seeds is refused before any folder is made
         check_output(args.out, "--out", directory=True)
     return modules[args.command].run(args)

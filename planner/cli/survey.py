@@ -23,13 +23,11 @@ def run(args) -> int:
     import scenarios
 
     from ..survey import KINDS, run_survey
-    from ..sweep.grid import parse_seeds
 
     kinds = KINDS if args.only is None else tuple(x.strip() for x in args.only.split(",") if x.strip())
     unknown = [k for k in kinds if k not in scenarios.BUILTINS]
     if unknown or not kinds:
         raise UsageError(f"--only: unknown built-in(s) {unknown}; available: {', '.join(scenarios.BUILTINS)}")
-    seeds = parse_seeds(args.seeds)  # refused before any worker starts
-    with executor(args) as chosen:
-        run_survey(seeds, args.method, args.out, chosen, kinds=kinds)
+    with executor(args) as chosen:  # args.seeds: parsed by planner.cli.main
+        run_survey(args.seeds, args.method, args.out, chosen, kinds=kinds)
     return 0

@@ -24,11 +24,11 @@ def add_parser(sub) -> None:
 
 
 def run(args) -> int:
-    from ..sweep import make_grid, parse_seeds, parse_values, run_sweep, summary_table
+    from ..sweep import make_grid, parse_values, run_sweep, summary_table
 
     cells = make_grid(  # the whole grid is checked before any work
         args.scenarios,
-        parse_seeds(args.seeds),
+        args.seeds,  # parsed by planner.cli.main
         e_max=parse_values(args.e_max, "--e-max", positive=False),
         mu=parse_values(args.mu, "--mu", positive=True),
         methods=tuple(x.strip() for x in args.methods.split(",") if x.strip()),

@@ -20,10 +20,8 @@ def add_parser(sub) -> None:
 
 
 def run(args) -> int:
-    from ..sweep.grid import parse_seeds
     from ..test3 import run_test3
 
-    seeds = parse_seeds(args.seeds)  # refused before any worker starts
-    with executor(args) as chosen:
-        run_test3(seeds, args.method, args.out, chosen, trials=args.trials)
+    with executor(args) as chosen:  # args.seeds: parsed by planner.cli.main
+        run_test3(args.seeds, args.method, args.out, chosen, trials=args.trials)
     return 0
