@@ -112,7 +112,8 @@ def summary(plan, scenario, robot) -> str:
         return f"status: {plan.status} ({plan.reason})\nsettings: {settings_line(plan)}\nstates: 0"
     place = [s for s in plan.states if s.kind == "place"]
     feet = [s.contacts[s.moving].surface for s in place if s.moving in robot.feet]
-    red = [f for f in feet if f in scenario.hazards]
+    hazards = scenario.hazards
+    red = [f for f in feet if f in hazards]
     hands = sum(any(k not in robot.feet for k in s.contacts) for s in plan.states)
     rob = np.array([s.robustness for s in plan.states])
     bor = np.array([s.border_distance for s in plan.states])

@@ -97,7 +97,8 @@ def plan_row(doc: dict, scenario, feet: set[str], hands: set[str]) -> tuple[dict
     states = doc["states"]
     place = [s for s in states if s["kind"] == "place"]
     foot = [s["contacts"][s["moving"]]["surface"] for s in place if s["moving"] in feet]
-    red = [f for f in foot if f in scenario.hazards]
+    hazards = scenario.hazards  # a property that scans the surfaces: once
+    red = [f for f in foot if f in hazards]
     with_hand = [any(k in hands for k in s["contacts"]) for s in states]
     single = [s for s in states if sum(k in feet for k in s["contacts"]) == 1]
     rob = [float(s["robustness"]) for s in states]
