@@ -6,25 +6,13 @@ from typing import Protocol, runtime_checkable
 
 import numpy as np
 
-from . import _simplex
-from ._validate import float_array, readonly
+from . import certified
+from ._validate import float_array
+from .catalogue import supporting
 from .errors import SolverError
 from .polygon import EDGE_TOLERANCE, clip, convex_hull, dedupe
-from .problem import FEASIBILITY_TOLERANCE, EquilibriumProblem
-
-#: Region methods decide CoMs within this half width (m) of the contacts' centroid;
-#: farther CoMs (and unbounded regions beyond it) are decided by the exact ``lp`` test.
-REGION_HALF_WIDTH = 100.0
-#: Geometric tolerance (m) of the 2-D region tests: a CoM within this of the region
-#: boundary may get either verdict.
-REGION_TOLERANCE = 1e-9
-
-#: Pivot limit of one phase-1 feasibility solve (a CoM beyond it is decided by NNLS).
-_MAX_PIVOTS = 500
-_NO_SHIFT = readonly(np.zeros(3))
-#: What a backend may support beyond verdicts and forces (which every backend gives); each
-#: backend class lists its own in ``supports``, and the registry derives the lists from it.
-CAPABILITIES = ("robustness", "support_polygon")
+from .problem import EquilibriumProblem
+from .region import REGION_HALF_WIDTH, REGION_TOLERANCE, outside_region_box  # noqa: F401 (re-exported)
 
 
 @runtime_checkable
@@ -52,7 +40,7 @@ class BaseTest:
     """
 
     name = "base"
-    #: The capabilities of :data:`CAPABILITIES` this backend implements.
+    #: The capabilities of :data:`equilibrium.catalogue.CAPABILITIES` this backend implements.
     supports: frozenset[str] = frozenset()
     #: Modules the backend imports beyond the core ones, with their install hints.
     requires: dict[str, str] = {}
@@ -120,37 +108,17 @@ class BaseTest:
         beta, _ = self.problem.solve_span(self.problem.wrench(rel_xy[None])[0])
         return self.problem.forces(beta)
 
-    def _lp_decide(self, rel_xy: np.ndarray, origin: np.ndarray = _NO_SHIFT) -> np.ndarray:
-        """Exact span-form feasibility (LP (8)) of each CoM ``rel_xy - origin`` (relative).
-
-        Phase 1 of the compiled tableau simplex (``_simplex.feasible``), one small
-        tableau per CoM; a CoM on which it hits its pivot limit is decided by NNLS.
-        """
-        p = self.problem
-        verdict, undecided = _simplex.compiled().feasible(
-            p.V_w, rel_xy, origin, p.shift_wrench, FEASIBILITY_TOLERANCE, _MAX_PIVOTS
-        )
-        if not undecided:
-            return verdict.view(np.bool_)  # 0 / 1 bytes
-        out = verdict == 1
-        for i in np.flatnonzero(verdict < 0):
-            rel = rel_xy[i, :2] - origin[:2]
-            out[i] = p.solve_span(p.wrench(rel)[0])[1] <= FEASIBILITY_TOLERANCE
-        return out
+    def _lp_decide(self, rel_xy: np.ndarray, origin: np.ndarray | None = None) -> np.ndarray:
+        """Exact span-form feasibility (LP (8)) of the CoMs ``rel_xy - origin``
+        (:func:`equilibrium.certified.decide`)."""
+        return certified.decide(self.problem, rel_xy, origin)
 
     def _decide(self, rel_xy: np.ndarray) -> np.ndarray:  # pragma: no cover - abstract
         raise NotImplementedError
 
 
 def _those_that(capability: str) -> str:
-    from .registry import available_methods  # (the registry builds on this module)
-
-    return f"methods that do: {', '.join(available_methods(supports=capability))}"
-
-
-def outside_region_box(rel_xy: np.ndarray) -> np.ndarray:
-    """Relative CoMs beyond ``REGION_HALF_WIDTH`` (decided by the exact LP)."""
-    return np.any(np.abs(rel_xy) > REGION_HALF_WIDTH, axis=1)
+    return f"methods that do: {', '.join(supporting(frozenset([capability])))}"
 
 
 class IncrementalTest(BaseTest):
@@ -234,9 +202,7 @@ class IncrementalTest(BaseTest):
 
     def _certified_section(self) -> np.ndarray:
         """``sv``'s certified section (world xy), the fallback of ``support_polygon``."""
-        from .sv import section  # (sv builds on this module)
-
-        return section(self.problem)[0] + self.problem.origin[:2]
+        return certified.section(self.problem) + self.problem.origin[:2]
 
     def _in_inner(self, rel_xy: np.ndarray) -> np.ndarray:  # pragma: no cover - abstract
         raise NotImplementedError

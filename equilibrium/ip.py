@@ -15,11 +15,12 @@ import time
 
 import numpy as np
 
-from .base import REGION_HALF_WIDTH, REGION_TOLERANCE, IncrementalTest
+from .base import IncrementalTest
 from .errors import SolverError
 from .polygon import box, contains, convex_hull, from_halfplanes, nearest_point
 from .problem import EquilibriumProblem
-from .sv import SupportLP, support_point
+from .region import REGION_HALF_WIDTH, REGION_TOLERANCE
+from .shadow_vertex import SupportLP, support_point
 
 #: ``support_polygon`` stops when every outer vertex is this close (m) to the inner set
 #: (above the accuracy of the LP optima: 1e-9 m certified, 1e-7 m where HiGHS decides).

@@ -17,7 +17,7 @@ half width ``REGION_HALF_WIDTH``, whose support function is the dual
 ``min -d'.h + R ||a - D^T h||_1  s.t.  V_w^T h <= 0`` (still no force variables), and
 rebuilds its approximations.
 
-Solver: the small compiled simplex of ``sv`` (:class:`~equilibrium.sv.SupportLP`), on
+Solver: the small compiled simplex of ``sv`` (:class:`~equilibrium.shadow_vertex.SupportLP`), on
 the dual of LP (12) (four equality rows, one per free variable of (12); its phase 1
 once per contact set, then each direction warm-started from the previous optimum) and,
 boxed, on LP (10) in the square; its value is the certified upper bound (a dual bound
@@ -32,11 +32,12 @@ import time
 import numpy as np
 
 from ._lp import INFEASIBLE, OPTIMAL, UNBOUNDED, solve_lp
-from .base import REGION_HALF_WIDTH, REGION_TOLERANCE, IncrementalTest
+from .base import IncrementalTest
 from .errors import SolverError
 from .polygon import box, contains
 from .problem import EquilibriumProblem
-from .sv import SUPPORT_TOLERANCE, SupportLP
+from .region import REGION_HALF_WIDTH, REGION_TOLERANCE
+from .shadow_vertex import SUPPORT_TOLERANCE, SupportLP
 
 _INITIAL_ANGLES = np.deg2rad([90.0, 210.0, 330.0])
 _START_HALF_WIDTH = 1e3 * REGION_HALF_WIDTH

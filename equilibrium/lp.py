@@ -11,8 +11,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from . import _simplex
-from ._lp import OPTIMAL, UNBOUNDED, solve_lp
+from . import certified
+from ._lp import OPTIMAL
 from ._validate import float_array
 from .base import BaseTest
 
@@ -40,55 +40,7 @@ class LPTest(BaseTest):
         outwards to make the CoM stable; ``+inf`` when the shift never breaks it
         (e.g. squeezing between opposing walls), ``-inf`` when no shift helps.
         """
-        return lp_robustness(self.problem, float_array("com", com, 1, 3))
-
-
-#: The compiled robustness LP's primal and dual values must agree to this (scaled units:
-#: fractions of the weight, i.e. about 6e-7 N for a 58 kg robot).
-ROBUSTNESS_GAP = 1e-9
-
-
-def lp_robustness(problem, com: np.ndarray) -> float:
-    """The robustness LP of :meth:`LPTest.robustness`.
-
-    ``max e`` over ``beta >= 0`` and a free ``e = e+ - e-`` with ``V_w beta + e u = w0(c)``
-    (``u`` the unit apex-shift wrench, ``e`` in fractions of the weight), solved by the
-    compiled simplex with primal and dual certificates (``_simplex.minimise``, about
-    20 us); HiGHS where they do not close, where the LP looks unbounded (+inf, e.g.
-    squeezing between walls) and where phase 1 finds it infeasible without a Farkas
-    plane.
-    """
-    w = problem.wrench(problem.relative_xy(com[None]), e_max=0.0)[0]
-    u = problem.unit_shift_wrench
-    A = np.ascontiguousarray(np.hstack([problem.V_w, u[:, None], -u[:, None]]))
-    n = problem.V_w.shape[1]
-    c = np.zeros(n + 2)
-    c[n], c[n + 1] = -1.0, 1.0  # min -(e+ - e-)
-    status, x, low, up = _simplex.compiled().minimise(A, w, c, ROBUSTNESS_GAP, 20 * (n + 8))
-    if status == _simplex.LP_OPTIMAL:
-        return float(-up * problem.weight)  # the certified feasible point: never above the optimum
-    if status == _simplex.LP_INFEASIBLE:
-        return float("-inf")
-    return _highs_robustness(problem, w)
-
-
-def _highs_max_e(problem, w: np.ndarray, cap: float | None) -> tuple[str, np.ndarray | None]:
-    """HiGHS on ``max e`` s.t. ``V_w beta + e u / (m g) = w``, ``beta >= 0``, ``e <= cap`` (N);
-    returns the status and ``(beta, e)``."""
-    n = problem.V_w.shape[1]
-    A_eq = np.hstack([problem.V_w, problem.unit_shift_wrench[:, None] / problem.weight])
-    cost = np.zeros(n + 1)
-    cost[-1] = -1.0
-    status, x, _ = solve_lp(cost, A_eq=A_eq, b_eq=w, bounds=[(0, None)] * n + [(None, cap)])
-    return status, x
-
-
-def _highs_robustness(problem, w: np.ndarray) -> float:
-    """The robustness LP by HiGHS (the compiled one could not certify its answer)."""
-    status, x = _highs_max_e(problem, w, None)
-    if status == OPTIMAL:
-        return float(x[-1])
-    return float("inf") if status == UNBOUNDED else float("-inf")
+        return certified.robustness(self.problem, float_array("com", com, 1, 3))
 
 
 def most_robust_forces(problem, com, cap: float | None = None) -> tuple[float, np.ndarray] | None:
@@ -107,7 +59,7 @@ def most_robust_forces(problem, com, cap: float | None = None) -> tuple[float, n
     c = float_array("com", com, 1, 3)
     cap = problem.weight if cap is None else float(cap)
     w = problem.wrench(problem.relative_xy(c[None]), e_max=0.0)[0]
-    status, x = _highs_max_e(problem, w, cap)
+    status, x = certified.highs_max_e(problem, w, cap)
     if status != OPTIMAL:
         return None
     e = float(x[-1])

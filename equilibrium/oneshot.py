@@ -26,7 +26,7 @@ from . import _simplex
 from ._jit import jit
 from ._simplex import feasible
 from ._validate import float_array, positive_float, readonly
-from .base import _MAX_PIVOTS  # lp's pivot limit of one phase-1 solve (beyond it: the object path)
+from .certified import MAX_PIVOTS  # lp's pivot limit of one phase-1 solve (beyond it: the object path)
 from .contacts import ContactSet, frame_error, frames
 from .contacts import _kernels as _contact_kernels
 from .problem import FEASIBILITY_TOLERANCE, GRAVITY, _cone_constants, check_generators, check_gravity, span
@@ -139,7 +139,7 @@ def are_stable(
     e_max = positive_float("e_max", e_max, allow_zero=True)
     gravity, g0 = check_gravity(gravity)
     status, index, value, verdicts, undecided = _kernels().decide(
-        points, normals, tangents, given, mu_values, mu0, _cone(generators), coms, e_max / (mass * g0), _MAX_PIVOTS
+        points, normals, tangents, given, mu_values, mu0, _cone(generators), coms, e_max / (mass * g0), MAX_PIVOTS
     )
     if status == _BAD_COM:
         raise ValueError(f"coms must be finite (no NaN or inf); coms[{index}] is not")

@@ -21,35 +21,14 @@ from __future__ import annotations
 
 import numpy as np
 
+from . import certified
 from ._validate import float_array
-from .base import REGION_HALF_WIDTH, REGION_TOLERANCE, BaseTest, outside_region_box
+from .base import BaseTest
 from .errors import SolverError
-from .lp import lp_robustness
-from .polygon import box, clip, contains, from_halfplanes
+from .face_form import CERTIFY_TOLERANCE, MAX_CERTIFY_ROUNDS, FaceForm
+from .polygon import contains
 from .problem import EquilibriumProblem
-
-#: A polygon vertex passes certification when its LP residual is at most this (m).
-CERTIFY_TOLERANCE = 1e-7
-_MAX_CERTIFY_ROUNDS = 1000
-
-
-def face_form(V: np.ndarray) -> np.ndarray:
-    """Rows ``h`` with ``h . w <= 0`` describing the cone spanned by the columns of ``V``.
-
-    Equalities of a lower-dimensional cone appear as two opposite rows.
-    """
-    import cdd  # the method's optional dependency (``PPTest.requires``)
-
-    rows = np.hstack([np.zeros((V.shape[1], 1)), V.T])
-    rows = np.vstack([np.eye(1, V.shape[0] + 1), rows])  # the apex (origin) as a vertex
-    mat = cdd.matrix_from_array(rows.tolist(), rep_type=cdd.RepType.GENERATOR)
-    ineq = cdd.copy_inequalities(cdd.polyhedron_from_matrix(mat))
-    arr = np.array(ineq.array, dtype=float).reshape(-1, V.shape[0] + 1)
-    H = -arr[:, 1:]  # cdd: b + a.x >= 0 with b = 0 for a cone
-    lin = sorted(ineq.lin_set)
-    if lin:
-        H = np.vstack([H, -H[lin]])
-    return H
+from .region import REGION_TOLERANCE, outside_region_box
 
 
 class PPTest(BaseTest):
@@ -61,73 +40,32 @@ class PPTest(BaseTest):
 
     def __init__(self, problem: EquilibriumProblem) -> None:
         super().__init__(problem)
-        p = problem
-        V = p.V_w / np.linalg.norm(p.V_w, axis=0)
-        #: whether cdd failed (numerical inconsistency); the section is then built by the
-        #: certification cuts alone
-        self.cdd_failed = False
-        try:
-            H = face_form(V)
-        except RuntimeError:
-            self.cdd_failed = True
-            H = np.zeros((0, 6))
-        norms = np.linalg.norm(H, axis=1)
-        H = H[norms > 0] / norms[norms > 0, None]
-        valid = np.all(H @ V <= 1e-9, axis=1)
-        #: rows of the face form that failed the validity check (dropped)
-        self.invalid_rows = int(np.count_nonzero(~valid))
-        self.H = H[valid]
-        self.cuts_added = 0
-        self._rows_from_H(self.H)
-        self._certify()
+        #: the certified face form (its rows, cuts and polygon)
+        self.form = FaceForm(problem)
 
-    # rows a . c <= b0 + e * bU (a, b normalised by ||h||)
-    def _rows_from_H(self, H: np.ndarray) -> None:
-        U = self.problem.unit_shift_wrench / self.problem.weight
-        self._A = np.stack([-H[:, 4], H[:, 3]], axis=1)
-        self._b0 = -H[:, 2]
-        self._bU = H @ U
+    @property
+    def H(self) -> np.ndarray:
+        """(r, 6) unit rows of the face form, the certification's cuts included."""
+        return self.form.H
 
-    def _add_row(self, h: np.ndarray) -> None:
-        h = h / np.linalg.norm(h)
-        self.H = np.vstack([self.H, h])
-        self._rows_from_H(self.H)
-        self.cuts_added += 1
+    @property
+    def cdd_failed(self) -> bool:
+        """Whether cdd failed (numerical inconsistency): the rows are the cuts alone."""
+        return self.form.cdd_failed
 
-    def _polygon_at(self, e: float) -> np.ndarray:
-        A, b = self._A, self._b0 + e * self._bU
-        an = np.linalg.norm(A, axis=1)
-        flat = an < 1e-12
-        if np.any(b[flat] < -1e-12):
-            return np.zeros((0, 2))
-        A, b = A[~flat] / an[~flat, None], b[~flat] / an[~flat]
-        return from_halfplanes(A, b, box(np.zeros(2), REGION_HALF_WIDTH))
+    @property
+    def invalid_rows(self) -> int:
+        """Rows of cdd's face form that failed the validity check (dropped)."""
+        return self.form.invalid_rows
 
-    def _certify(self) -> None:
-        """Check every vertex with the LP; cut the polygon by the plane of a vertex that fails.
+    @property
+    def cuts_added(self) -> int:
+        """Rows added by the certification (of the section and of ``robustness``)."""
+        return self.form.cuts_added
 
-        The cut is applied to the current polygon (``clip``), not by rebuilding the polygon
-        from all rows: a vertex where two nearly parallel rows cross is ill-conditioned
-        along their lines, and a rebuild can put it back beyond the new row (seen on flat
-        soles at several heights, where a rebuild never converged).
-        """
-        p = self.problem
-        poly = self._polygon_at(p.e_max)
-        for _ in range(_MAX_CERTIFY_ROUNDS):
-            bad = None
-            for v in poly:
-                w = p.wrench(v[None])[0]
-                beta, res = p.solve_span(w)
-                if res > CERTIFY_TOLERANCE:
-                    bad = w - p.V_w @ beta
-                    break
-            if bad is None:
-                self._poly = poly
-                return
-            self._add_row(bad)
-            a, b = self._A[-1], self._b0[-1] + p.e_max * self._bU[-1]
-            poly = clip(poly, a, b) if np.linalg.norm(a) >= 1e-12 else (poly if b >= -1e-12 else poly[:0])
-        raise SolverError(f"pp: support polygon not certified after {_MAX_CERTIFY_ROUNDS} rounds")
+    @property
+    def _poly(self) -> np.ndarray:
+        return self.form.polygon
 
     def _decide(self, rel_xy: np.ndarray) -> np.ndarray:
         out = contains(self._poly, rel_xy, REGION_TOLERANCE)
@@ -160,26 +98,14 @@ class PPTest(BaseTest):
         p = self.problem
         rel = p.relative_xy(c[None])
         if outside_region_box(rel)[0]:
-            return lp_robustness(p, c)
-        for _ in range(_MAX_CERTIFY_ROUNDS):
-            e = self._closed_form_robustness(rel[0])
+            return certified.robustness(p, c)
+        for _ in range(MAX_CERTIFY_ROUNDS):
+            e = self.form.closed_form_robustness(rel[0])
             if not np.isfinite(e):
-                return lp_robustness(p, c)
+                return certified.robustness(p, c)
             w = p.wrench(rel, e_max=e)[0]
             beta, res = p.solve_span(w)
             if res <= CERTIFY_TOLERANCE:
                 return e
-            self._add_row(w - p.V_w @ beta)
-        raise SolverError(f"pp: robustness not certified after {_MAX_CERTIFY_ROUNDS} rounds")
-
-    def _closed_form_robustness(self, rel: np.ndarray) -> float:
-        """max e with ``a_i . c <= b0_i + e bU_i`` for every row (+-inf when unbounded / none)."""
-        slack = self._b0 - self._A @ rel  # >= e * (-bU) must hold
-        rate = -self._bU
-        pos, neg = rate > 1e-12, rate < -1e-12
-        flat = ~pos & ~neg
-        if np.any(slack[flat] < -1e-12):
-            return float("-inf")
-        upper = float(np.min(slack[pos] / rate[pos])) if np.any(pos) else float("inf")
-        lower = float(np.max(slack[neg] / rate[neg])) if np.any(neg) else float("-inf")
-        return upper if upper >= lower else float("-inf")
+            self.form.add_row(w - p.V_w @ beta)
+        raise SolverError(f"pp: robustness not certified after {MAX_CERTIFY_ROUNDS} rounds")

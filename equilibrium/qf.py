@@ -22,10 +22,11 @@ import numpy as np
 from scipy.optimize import nnls
 
 from ._validate import float_array
-from .base import REGION_TOLERANCE, BaseTest
+from .base import BaseTest
 from .errors import NotQuasiFlatError
 from .polygon import contains, convex_hull
 from .problem import EquilibriumProblem
+from .region import REGION_TOLERANCE
 
 #: The vertical must satisfy every face with margin >= -this to count as inside a cone.
 QUASI_FLAT_TOLERANCE = 1e-12

@@ -15,13 +15,14 @@ import importlib.util
 import sys
 from collections.abc import Callable, Iterable
 
-from .base import CAPABILITIES, EquilibriumTest
+from .base import EquilibriumTest
+from .catalogue import CAPABILITIES, METHODS, supporting
 from .contacts import ContactSet
 from .errors import UnknownMethodError
 from .problem import GRAVITY, EquilibriumProblem
 
 Factory = Callable[[EquilibriumProblem], EquilibriumTest]
-_REGISTRY: dict[str, tuple[Factory, frozenset[str]]] = {}
+_REGISTRY: dict[str, tuple[Factory, frozenset[str]]] = METHODS  # the catalogue, below the backends
 _UNAVAILABLE: dict[str, str] = {}
 _CONFORMING: set[type] = set()
 
@@ -72,8 +73,7 @@ def available_methods(supports: str | Iterable[str] | None = None) -> tuple[str,
     """Registered method names, sorted; with ``supports``, only those with every capability named."""
     if supports is None:
         return tuple(sorted(_REGISTRY))
-    want = _capabilities(supports, "supports")
-    return tuple(sorted(name for name, (_, caps) in _REGISTRY.items() if want <= caps))
+    return supporting(_capabilities(supports, "supports"))
 
 
 def method_supports(name: str) -> frozenset[str]:

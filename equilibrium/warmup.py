@@ -13,12 +13,16 @@ import time
 
 import numpy as np
 
+from . import polygon
+from .contacts import ContactSet
+from .oneshot import are_stable
+from .registry import make_test
+
 _FOOT = np.array([[0.1, 0.05, 0.0], [0.1, -0.05, 0.0], [-0.1, 0.05, 0.0], [-0.1, -0.05, 0.0]])
 
 
 def warm_up() -> float:
     """Call every compiled kernel once; returns the seconds it took."""
-    from . import ContactSet, are_stable, make_test, polygon
 
     t0 = time.perf_counter()
     normals = np.tile([0.0, 0.0, 1.0], (4, 1))

@@ -32,7 +32,7 @@ import numpy as np
 import equilibrium as eq
 from robots import CollisionChecker, Robot
 
-from .contacts import patch_obstructions
+from .contacts import patch_obstructions, patch_offsets
 from .goal import goal_miss
 from .measures import differences, recompute
 from .options import PlannerOptions
@@ -103,12 +103,12 @@ def _state_problems(s, robot: Robot, scenario, cc, m: int, e_max: float) -> list
         if off > IK_TOLERANCE:
             out.append(f"{limb} stored contact points are {off:.2e} m from forward kinematics")
         surface = scenario.surface(c.surface)
-        for p in pts:
-            local = surface.rotation.T @ (p - surface.top_center)
-            half = np.asarray(surface.size[:2]) / 2
-            if abs(local[2]) > POSITION_TOLERANCE or np.any(np.abs(local[:2]) > half + POSITION_TOLERANCE):
-                out.append(f"{limb} contact point off {c.surface} by {abs(local[2]):.2e} m (normal)")
-                break
+        normal, beyond = patch_offsets(surface, pts)
+        if normal > POSITION_TOLERANCE or beyond > POSITION_TOLERANCE:
+            out.append(
+                f"{limb} contact points off {c.surface}: {normal:.2e} m along its normal, "
+                f"{beyond:.2e} m beyond its edges"
+            )
         blocked = patch_obstructions(scenario, c)
         if blocked:
             out.append(f"{limb} contact patch on {c.surface} intersects {', '.join(blocked)}")

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from robots import Robot, Target
+from robots import LimbRole, Robot, Target
 from scenarios import Surface
 
 from .headings import heading as heading_vectors
@@ -35,7 +35,7 @@ def oriented_frame(normal: np.ndarray, heading: float) -> np.ndarray:
 def _patch_extent(robot: Robot, limb: str, surface: Surface, frame: np.ndarray) -> np.ndarray:
     """Half-extent (2,) of the limb's contact patch along the surface's face axes, m."""
     L = robot.limbs[limb]
-    if L.kind == "foot":
+    if L.kind == LimbRole.FOOT:
         return np.abs((L.contact_points @ frame.T) @ surface.rotation)[:, :2].max(axis=0)
     # a hand may turn about the normal: keep its whole patch in, whatever the turn
     return np.full(2, np.linalg.norm(L.contact_points, axis=1).max())
@@ -57,7 +57,7 @@ def project(robot: Robot, limb: str, surface: Surface, point: np.ndarray, headin
     n = surface.normal
     frame = oriented_frame(n, heading)
     p = _clip_to_face(surface, np.asarray(point, float)[None], _patch_extent(robot, limb, surface, frame))[0]
-    target = Target(position=p, rotation=frame) if L.kind == "foot" else Target(position=p, normal=n)
+    target = Target(position=p, rotation=frame) if L.kind == LimbRole.FOOT else Target(position=p, normal=n)
     return target, Contact(surface.label, p, frame, surface.mu, L.contact_points @ frame.T + p)
 
 

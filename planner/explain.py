@@ -20,6 +20,7 @@ import numpy as np
 import equilibrium as eq
 
 from .headings import yaw_rotation
+from .stance import REGION_METHOD
 
 #: CoMs tried per axis for the "best" figure (the verdict itself is the exact empty section).
 GRID = 15
@@ -89,7 +90,7 @@ def _unbalanced(faces, mass: float, generators: int) -> float | None:
     mus = np.concatenate([np.full(len(c), mu) for c, _, mu in faces])
     contacts = eq.ContactSet(pts, nrm, mus)
     try:
-        if len(eq.make_test("sv", contacts, mass=mass, generators=generators).support_polygon()) > 0:
+        if len(eq.make_test(REGION_METHOD, contacts, mass=mass, generators=generators).support_polygon()) > 0:
             return None
     except eq.SolverError:
         return None  # an explanation must be certain: an uncertified section proves nothing

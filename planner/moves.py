@@ -20,14 +20,18 @@ last, flagged ``robust = False``.
 
 from __future__ import annotations
 
+import enum
 import time
 from collections import Counter
-from collections.abc import Iterator
+from collections.abc import Iterator, Mapping
+from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 
 import equilibrium as eq
-from robots import CollisionChecker, IKOptions, Robot, Target, solve_ik
+from robots import CollisionChecker, IKOptions, LimbRole, Robot, Target, solve_ik
+from scenarios import Scenario, Surface
 
 from .contacts import contact_of, on_surface, patch_obstructions, project, project_positions
 from .headings import frame_yaw, heading, mean_yaw, yaw_rotation
@@ -112,34 +116,89 @@ class Rejections(Counter):
         return max(values) if values else None
 
 
+@dataclass(frozen=True)
+class MoveContext:
+    """What the moves of one plan share: its robot, its world and its budgets.
+
+    Attributes:
+        robot: the robot. stability: the plan's equilibrium filter (method, e_max).
+        collisions: the checker of the robot against the world's obstacles.
+        supports: per limb role (``robots.LimbRole``), the surfaces it may touch.
+        dbs: per limb, its configuration database (:class:`LimbDatabase`).
+        options: the planner's options. timers: the stage timers (s).
+        deadline: the search's budgets (:class:`Deadline`).
+        scenario: when given, a placed patch must be clear of its other surfaces
+            (:func:`~planner.contacts.patch_obstructions`); None skips that check.
+    """
+
+    robot: Robot
+    stability: Stability
+    collisions: CollisionChecker
+    supports: Mapping[LimbRole, tuple]
+    dbs: Mapping[str, LimbDatabase]
+    options: PlannerOptions
+    timers: Timers
+    deadline: Deadline
+    scenario: Scenario | None = None
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.robot, Robot):
+            raise TypeError(f"robot must be a robots.Robot, got {type(self.robot).__name__}")
+        if not isinstance(self.options, PlannerOptions):
+            raise TypeError(f"options must be a PlannerOptions, got {type(self.options).__name__}")
+        missing = sorted({str(self.robot.limbs[x].kind) for x in self.dbs} - {str(k) for k in self.supports})
+        if missing:
+            raise ValueError(f"supports: no surfaces given for the limb role(s) {missing}")
+
+
+class Fit(enum.Enum):
+    """How a candidate contact passed its checks (:class:`Placement`)."""
+
+    #: every check passed, and the next foot can be lifted from the new posture
+    OK = "ok"
+    #: every check passed but the kinematic look-ahead: offered after the ``OK`` ones (the
+    #: next move may be another limb's)
+    SECOND = "second"
+    #: made exactly and collision-free, but not in equilibrium at e_max (kept only under
+    #: ``accept_non_robust``, ranked by robustness)
+    NOT_ROBUST = "not_robust"
+
+
+@dataclass(frozen=True)
+class Placement:
+    """One candidate made exact: how it passed (``fit``), the posture ``q`` and the contacts."""
+
+    fit: Fit
+    q: np.ndarray
+    contacts: dict[str, Contact]
+
+
+class Candidate(NamedTuple):
+    """A contact candidate of a limb: its ``surface``, the IK ``target`` on it, the contact
+    it plans (``planned``) and the database ``sample`` (row) it starts from."""
+
+    surface: Surface
+    target: Target
+    planned: Contact
+    sample: int
+
+
 class Moves:
-    """Lift, place, grasp, release and recentre for one plan (robot, world, databases).
+    """Lift, place, grasp, release and recentre for one plan (a :class:`MoveContext`)."""
 
-    ``supports``: per limb kind ("foot", "hand"), the surfaces it may touch; ``scenario``
-    (when given): a placed patch must be clear of its other surfaces
-    (:func:`~planner.contacts.patch_obstructions`)."""
-
-    def __init__(
-        self,
-        robot: Robot,
-        stability: Stability,
-        collisions: CollisionChecker,
-        supports: dict[str, tuple],
-        dbs: dict[str, LimbDatabase],
-        options: PlannerOptions,
-        timers: Timers,
-        deadline: Deadline,
-        scenario=None,
-    ) -> None:
-        self.robot, self.stability, self.collisions = robot, stability, collisions
-        self.scenario = scenario
-        self.supports, self.dbs, self.options, self.timers = supports, dbs, options, timers
-        self.deadline = deadline
+    def __init__(self, context: MoveContext) -> None:
+        if not isinstance(context, MoveContext):
+            raise TypeError(f"context must be a MoveContext, got {type(context).__name__}")
+        self.context = context
+        self.robot, self.stability, self.collisions = context.robot, context.stability, context.collisions
+        self.scenario = context.scenario
+        self.supports, self.dbs, self.options = context.supports, context.dbs, context.options
+        self.timers, self.deadline = context.timers, context.deadline
         self.ik = IKOptions(move_root=True, max_iterations=60)
         self.counts: Counter = Counter()
         self._lifts: dict[bytes, tuple | None] = {}
         #: each limb's nominal lateral offset from the root (m, root frame)
-        self.lateral = robot.nominal_lateral
+        self.lateral = context.robot.nominal_lateral
 
     def kind(self, limb: str) -> str:
         return self.robot.limbs[limb].kind
@@ -179,7 +238,7 @@ class Moves:
 
     def feet_heading(self, contacts: dict[str, Contact]) -> float | None:
         """The mean heading (rad) of the feet among ``contacts``, or None without feet."""
-        yaws = [frame_yaw(c.rotation) for k, c in contacts.items() if self.kind(k) == "foot"]
+        yaws = [frame_yaw(c.rotation) for k, c in contacts.items() if self.kind(k) == LimbRole.FOOT]
         return mean_yaw(yaws) if yaws else None
 
     def root_rotation(self, contacts: dict[str, Contact]) -> np.ndarray | None:
@@ -213,12 +272,12 @@ class Moves:
         now = self.robot.com(q)[:2]
         half = 0.5 * (now + centre)
         coms = [centre] + ([half] if eq.polygon.signed_distance(poly, half[None])[0] < -LIFT_MARGIN else [])
-        if self.kind(limb) == "hand" and eq.polygon.signed_distance(poly, now[None])[0] < -LIFT_MARGIN:
+        if self.kind(limb) == LimbRole.HAND and eq.polygon.signed_distance(poly, now[None])[0] < -LIFT_MARGIN:
             coms.append(now)  # a hand can let go without the trunk moving
         old = contacts[limb]
-        foot = self.kind(limb) == "foot"
+        foot = self.kind(limb) == LimbRole.FOOT
         h = self.options.lift_height if foot else self.options.hand_lift_height
-        feet = [c.position for k, c in remaining.items() if self.kind(k) == "foot"]
+        feet = [c.position for k, c in remaining.items() if self.kind(k) == LimbRole.FOOT]
         spots = [old.position + h * old.normal]  # straight up, then tucked towards the stance
         if feet and foot:
             stance = np.mean(feet, axis=0)
@@ -265,7 +324,7 @@ class Moves:
     def next_foot(self, contacts: dict[str, Contact], placed: str, pose: np.ndarray, yaw: float) -> str | None:
         """The foot that moves after ``placed``: the one most behind along the heading."""
         h, _ = heading(yaw)
-        feet = sorted(x for x in contacts if x != placed and self.kind(x) == "foot")
+        feet = sorted(x for x in contacts if x != placed and self.kind(x) == LimbRole.FOOT)
         return min(feet, key=lambda x: (contacts[x].position - pose) @ h) if feet else None
 
     def liftable(self, q, contacts, placed, pose, yaw) -> bool:
@@ -300,12 +359,12 @@ class Moves:
         ``weights.forward_step`` ahead of ``old`` along the heading: no shuffling in place.
         """
         opts = self.options
-        foot = self.kind(limb) == "foot"
+        foot = self.kind(limb) == LimbRole.FOOT
         with self.timers("candidates"):
             cands = self.dbs[limb].query(
                 yaw_rotation(yaw), pose, self.supports[self.kind(limb)], opts.contact_distance, 0.8 if foot else 0.5
             )
-            feet = [c.position for k, c in remaining.items() if self.kind(k) == "foot"]
+            feet = [c.position for k, c in remaining.items() if self.kind(k) == LimbRole.FOOT]
             scores = candidate_scores(
                 cands.position,
                 cands.distance,
@@ -322,7 +381,6 @@ class Moves:
             )
             order = candidate_order(scores)
         com = self.robot.com(q)
-        com_xy = com[:2]
         ahead, _ = heading(yaw)
         second, fallback, offered = [], [], []
         attempts = 0
@@ -361,20 +419,19 @@ class Moves:
             attempts += 1
             self.counts["candidates"] += 1
             found = self._place_one(
-                limb, q, remaining, surface, target, planned, cands.index[j], com_xy, pose, yaw, sink
+                limb, q, remaining, Candidate(surface, target, planned, cands.index[j]), pose, yaw, sink
             )
             if found is None:
                 continue
-            status, q_new, contacts = found
-            if status == "ok":
-                if self._new(offered, contacts[limb]):
-                    yield q_new, contacts, True
-            elif status == "second":
-                second.append((q_new, contacts))
-            elif status == "not_robust":
-                rob = self.stability.robustness(contacts, self.robot.com(q_new))
+            if found.fit is Fit.OK:
+                if self._new(offered, found.contacts[limb]):
+                    yield found.q, found.contacts, True
+            elif found.fit is Fit.SECOND:
+                second.append((found.q, found.contacts))
+            else:  # Fit.NOT_ROBUST
+                rob = self.stability.robustness(found.contacts, self.robot.com(found.q))
                 if rob >= 0:  # nominally stable
-                    fallback.append((rob, q_new, contacts))
+                    fallback.append((rob, found.q, found.contacts))
         for q_s, contacts_s in second:
             if self._new(offered, contacts_s[limb]):
                 yield q_s, contacts_s, True
@@ -400,12 +457,17 @@ class Moves:
             return False
         return True
 
-    def _place_one(self, limb, q, remaining, surface, target, planned, sample, com_xy, pose, yaw, sink):
-        """One candidate (``target``, and ``planned``: the contact it plans) made exact and
-        checked: ("ok" | "second" | "not_robust", q, contacts) or None (rejected, counted)."""
+    def _place_one(
+        self, limb: str, q: np.ndarray, remaining: dict[str, Contact], candidate: Candidate, pose, yaw, sink: Rejections
+    ) -> Placement | None:
+        """One ``candidate`` of ``limb`` from posture ``q`` (the other contacts ``remaining``
+        held) made exact and checked: its :class:`Placement`, or None (rejected, counted in
+        ``sink``). The IK first keeps the CoM's xy at ``q``'s, then lets it move."""
+        surface, target, planned = candidate.surface, candidate.target, candidate.planned
+        com_xy = self.robot.com(q)[:2]
         L = self.robot.limbs[limb]
         q0 = q.copy()
-        q0[list(L.idx_q)] = self.dbs[limb].joints[sample]
+        q0[list(L.idx_q)] = self.dbs[limb].joints[candidate.sample]
         fixed = sorted(remaining)
         root = self.root_rotation({**remaining, limb: planned})
         r = self.solve(q0, {limb: target}, fixed, com_xy, root)
@@ -428,13 +490,12 @@ class Moves:
         if q_ok is None:
             self.reject("place_not_robust" if self.stability.e_max > 0 else "place_unstable", sink)
             sink.note_failed(contacts, com)
-            return ("not_robust", r.q, contacts) if self.options.accept_non_robust else None
+            return Placement(Fit.NOT_ROBUST, r.q, contacts) if self.options.accept_non_robust else None
         if not self.supportable(contacts, limb, pose, yaw):
             self.reject("place_dead_end", sink)
             return None
-        if self.liftable(q_ok, contacts, limb, pose, yaw):
-            return "ok", q_ok, contacts
-        return "second", q_ok, contacts  # kept for later: the next move may be another limb's
+        fit = Fit.OK if self.liftable(q_ok, contacts, limb, pose, yaw) else Fit.SECOND
+        return Placement(fit, q_ok, contacts)
 
     @staticmethod
     def _new(offered: list, contact: Contact) -> bool:

@@ -4,10 +4,10 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-from scenarios.model import PARAMETER_DEFAULTS
+from scenarios.model import HAND_POLICIES, PARAMETER_DEFAULTS
 from scenarios.rules import Number, check_fields
 
-from .ranking import HAND_POLICIES, RankingWeights
+from .ranking import RankingWeights
 
 
 @dataclass(frozen=True)

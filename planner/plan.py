@@ -30,7 +30,7 @@ from pathlib import Path
 import numpy as np
 
 from scenarios import Scenario
-from scenarios.model import SCENARIO_FORMAT, build_scenario
+from scenarios.model import HAND_POLICIES, SCENARIO_FORMAT, build_scenario
 from scenarios.rules import (
     Anything,
     Array,
@@ -48,7 +48,6 @@ from scenarios.rules import (
 )
 
 from .errors import PlanFileError
-from .ranking import HAND_POLICIES
 
 FORMAT = "robust-equilibrium-plan"
 VERSION = 1

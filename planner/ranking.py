@@ -14,11 +14,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from scenarios.model import HAND_POLICIES  # the policies a scenario may suggest
+from robots import LimbRole
+from scenarios.model import HAND_POLICIES
 
 from .headings import heading
 
-__all__ = ["HAND_POLICIES", "Move", "RankingWeights", "candidate_order", "candidate_scores", "move_order"]
+__all__ = ["Move", "RankingWeights", "candidate_order", "candidate_scores", "move_order"]
 
 
 @dataclass(frozen=True)
@@ -178,8 +179,8 @@ def move_order(
     foot from moving).
 
     Args:
-        limbs: the limbs the planner may move (ties keep this order). kinds: limb -> "foot"
-            or "hand". held: limb -> contact position (m) of the limbs in contact.
+        limbs: the limbs the planner may move (ties keep this order). kinds: limb -> its
+            ``robots.LimbRole``. held: limb -> contact position (m) of the limbs in contact.
         feet_yaw: the key pose's heading minus the held feet's mean heading, rad (None:
             not known): beyond ``weights.turn``, the foot on the side of the turn first.
     """
@@ -189,7 +190,7 @@ def move_order(
     rank = {x: i for i, x in enumerate(limbs)}
     ahead = {x: float((held[x] - pose) @ h) for x in limbs if x in held}
     by_ahead = sorted(ahead, key=lambda x: (ahead[x], rank[x]))
-    feet_behind = [x for x in by_ahead if kinds[x] == "foot" and ahead[x] < weights.behind]
+    feet_behind = [x for x in by_ahead if kinds[x] == LimbRole.FOOT and ahead[x] < weights.behind]
     if feet_yaw is not None and abs(feet_yaw) > weights.turn and len(feet_behind) > 1:
         # turning: the foot on the side of the turn first (it opens, the other closes)
         side = {x: float((held[x] - pose) @ left) * np.sign(feet_yaw) for x in feet_behind}
@@ -197,11 +198,11 @@ def move_order(
     hands_behind = [
         x
         for x in by_ahead
-        if kinds[x] == "hand"
+        if kinds[x] == LimbRole.HAND
         and (ahead[x] < weights.hand_behind or np.linalg.norm(held[x] - pose) > weights.hand_reach)
     ]
-    others = [x for x in by_ahead if kinds[x] == "foot" and x not in feet_behind]
-    others += [x for x in by_ahead if kinds[x] == "hand" and x not in hands_behind]
+    others = [x for x in by_ahead if kinds[x] == LimbRole.FOOT and x not in feet_behind]
+    others += [x for x in by_ahead if kinds[x] == LimbRole.HAND and x not in hands_behind]
     steps = feet_behind + others
     if last in steps:
         steps.remove(last)
@@ -209,9 +210,9 @@ def move_order(
     # a hand left behind is regrasped forward, else let go, before anything else
     moves = [Move(x, k) for x in hands_behind for k in ("step", "release")]
     moves += [Move(x, "step") for x in steps]
-    free_hands = [x for x in limbs if x not in held and kinds[x] == "hand"]
+    free_hands = [x for x in limbs if x not in held and kinds[x] == LimbRole.HAND]
     grasps = [Move(x, "grasp") for x in free_hands]
-    releases = [Move(x, "release") for x in by_ahead if kinds[x] == "hand" and x not in hands_behind]
+    releases = [Move(x, "release") for x in by_ahead if kinds[x] == LimbRole.HAND and x not in hands_behind]
     if hand_policy == "never":  # held hands (a start with a hand) may only let go
-        return [m for m in moves if kinds[m.limb] == "foot" or m.kind == "release"] + releases
+        return [m for m in moves if kinds[m.limb] == LimbRole.FOOT or m.kind == "release"] + releases
     return (grasps + moves if hand_policy == "reachable" else moves + grasps) + releases

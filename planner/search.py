@@ -21,6 +21,8 @@ from collections.abc import Callable
 
 import numpy as np
 
+from robots import LimbRole
+
 from .headings import wrap_angle
 from .moves import Deadline, Moves, Rejections
 from .options import PlannerOptions
@@ -116,12 +118,12 @@ class Search:
             feet_yaw=turn,
         )
         if self._swap_lead and not prefix:  # the other foot leads
-            feet_first = [m for m in order if m.kind == "step" and self.kinds[m.limb] == "foot"]
+            feet_first = [m for m in order if m.kind == "step" and self.kinds[m.limb] == LimbRole.FOOT]
             if len(feet_first) >= 2:
                 i, j = order.index(feet_first[0]), order.index(feet_first[1])
                 order[i], order[j] = order[j], order[i]
         for move in order:
-            hand = self.kinds[move.limb] == "hand"
+            hand = self.kinds[move.limb] == LimbRole.HAND
             if hand and move.limb in hands_moved:
                 continue
             alternatives = 0

@@ -20,14 +20,14 @@ import numpy as np
 import pinocchio as pin
 
 import equilibrium as eq
-from robots import CollisionChecker, Robot
+from robots import CollisionChecker, LimbRole, Robot
 from scenarios import Scenario
 
 from .explain import feet_alone_cannot_balance, lone_foot_cannot_balance
 from .goal import HEIGHT_TOLERANCE, goal_miss
 from .headings import yaw_rotation
 from .limb_db import LimbDatabase
-from .moves import Deadline, Moves
+from .moves import Deadline, MoveContext, Moves
 from .options import PlannerOptions
 from .plan import Plan
 from .root_path import RootValidity, plan_root_path, with_turns
@@ -108,7 +108,7 @@ def plan(
     Args:
         scenario: the environment, or a built-in's name (its layout drawn with ``seed``, as
             the command line does) or a scenario file's path. robot: the robot.
-        method: a registered equilibrium method (None: ``"sv"``).
+        method: a registered equilibrium method (None: ``planner.settings.DEFAULT_METHOD``).
         e_max: robust force-error bound, N (None: the scenario's ``e_max``, else 0).
         seed: seeds every random choice (root path, databases): same seed, same plan.
         options: :class:`PlannerOptions` (None: the defaults with the scenario's suggested
@@ -199,10 +199,10 @@ def _plan(scenario, robot, settings: Settings, options: PlannerOptions, tests) -
         dbs = {limb: LimbDatabase(robot, limb, options.db_samples, rng) for limb in options.limbs}
     deadline = Deadline(options.search_budget, options.time_budget, options.work_budget)
     supports = {
-        "foot": scenario.contact_surfaces(options.min_normal_z),
-        "hand": scenario.contact_surfaces(options.hand_min_normal_z),
+        LimbRole.FOOT: scenario.contact_surfaces(options.min_normal_z),
+        LimbRole.HAND: scenario.contact_surfaces(options.hand_min_normal_z),
     }
-    moves = Moves(robot, stability, collisions, supports, dbs, options, timers, deadline, scenario)
+    moves = Moves(MoveContext(robot, stability, collisions, supports, dbs, options, timers, deadline, scenario))
     ok = moves.stable(contacts, robot.com(q))
     states = [moves.state("start", None, q, contacts, ok)]
     if not ok:

@@ -17,9 +17,10 @@ from dataclasses import dataclass
 from scenarios.model import PARAMETER_DEFAULTS
 
 from .options import PlannerOptions
+from .stance import REGION_METHOD
 
-#: The equilibrium method of the planner's filter when none is chosen (the exact section).
-DEFAULT_METHOD = "sv"
+#: The equilibrium method of the planner's filter when none is chosen: the exact section's.
+DEFAULT_METHOD = REGION_METHOD
 #: Force-error bound when neither the user nor the scenario gives one, N (non-robust).
 DEFAULT_E_MAX = float(PARAMETER_DEFAULTS["e_max"])
 #: Cone generators when the scenario suggests none (eq. 6 of the paper).
@@ -33,7 +34,7 @@ class Settings:
     """What a plan is made with (stored in the plan file's ``settings``).
 
     Attributes:
-        method: registered equilibrium method of the filter (default ``"sv"``).
+        method: registered equilibrium method of the filter (default :data:`DEFAULT_METHOD`).
         e_max: force-error bound per contact point, N (user, else scenario, else 0).
         generators: friction-cone generators (scenario, else 4).
         seed: seed of every random draw of the planner.

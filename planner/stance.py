@@ -17,7 +17,9 @@ import equilibrium as eq
 
 from .plan import Contact
 
-#: The method that builds support sections for the planner (exact and the fastest).
+#: The method that builds the exact support sections of the planner (CoM targets, the
+#: look-ahead), of its explanations and of the review (exact and the fastest): the one
+#: home of this choice, and the filter's default (:data:`planner.settings.DEFAULT_METHOD`).
 REGION_METHOD = "sv"
 
 

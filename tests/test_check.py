@@ -198,3 +198,38 @@ def test_report_and_caption_show_the_recomputed_numbers_not_the_stored_ones(vali
 
     caption = "\n".join(state_overlay(recomputed(liar, robot), 2, robot.mass).caption())
     assert "robustness 50.00" not in caption and f"robustness {recompute(valid, robot)[2].robustness:.2f} N" in caption
+
+
+def _offsets(text: str, label: str) -> list[tuple[float, float]]:
+    """(along the normal, beyond the edges) of each "contact points off" problem, m."""
+    out = []
+    for line in text.splitlines():
+        if f"contact points off {label}:" in line:
+            words = line.split(f"contact points off {label}:")[1].split()
+            out.append((float(words[0]), float(words[5])))
+    return out
+
+
+def test_contact_points_off_their_surface_are_reported(valid, robot):
+    """The ground under the plan moved: sunk by 2 cm (every contact floats 2 cm above it),
+    or its back edge cut 1 m forward (the start's feet overhang it). The check measures how
+    far each patch is from the face, along its normal and beyond its edges (the largest
+    over the patch's points; the plan's own feet sit within 1 mm)."""
+
+    def sink(doc):
+        doc["scenario"]["surfaces"][0]["center"][2] -= 0.02
+
+    def cut(doc):
+        ground = doc["scenario"]["surfaces"][0]
+        ground["center"][0] += 0.5
+        ground["size"][0] -= 1.0
+
+    sunk = _offsets(problems(tampered(valid, sink), robot), "ground")
+    assert len(sunk) == sum(len(s.contacts) for s in valid.states)  # every contact of every state
+    assert all(abs(normal - 0.02) < 1e-3 and beyond == 0.0 for normal, beyond in sunk), sunk
+    start = valid.states[0].contacts
+    back = min(p[0] for c in start.values() for p in c.points)  # the start's rearmost contact point
+    edge = valid.scenario.surfaces[0].center[0] - valid.scenario.surfaces[0].size[0] / 2 + 1.0
+    overhang = _offsets(problems(tampered(valid, cut), robot), "ground")
+    assert overhang and all(normal < 1e-3 for normal, _ in overhang), overhang
+    assert max(beyond for _, beyond in overhang) == pytest.approx(edge - back, rel=5e-3)  # 3 digits written

@@ -79,7 +79,8 @@ def test_robustness_lp_matches_highs_and_a_constructed_value():
     apex shift ``e kappa`` with ``kappa = (sqrt(2) + mu) / mu``: ``e* = mu f_z / (sqrt(2) + mu)``
     in the paper's units (faces eq. (6) divided by sqrt(2)).
     """
-    from equilibrium.lp import _highs_robustness, lp_robustness
+    from equilibrium.certified import highs_robustness as _highs_robustness
+    from equilibrium.certified import robustness as lp_robustness
 
     for _, case in battery(8, 5):
         for m in (4, 8):

@@ -10,12 +10,12 @@ import scenarios as sc
 from planner.contacts import contact_of
 from planner.headings import mean_yaw
 from planner.limb_db import LimbDatabase
-from planner.moves import Deadline, Moves, Rejections
+from planner.moves import Deadline, Fit, MoveContext, Moves, Placement, Rejections
 from planner.stability import Stability
 from planner.stance import stance_key
 from planner.timing import Timers
 from planner.world import World
-from robots import CollisionChecker, load_humanoid
+from robots import CollisionChecker, LimbRole, load_humanoid
 
 FLAT = sc.Surface("ground", "ground", (0.5, 0.0, -0.05), (3.0, 2.0, 0.1), (0, 0, 0), 0.6, (0.6, 0.6, 0.6))
 OPTIONS = planner.PlannerOptions(db_samples=3000, candidates=15)
@@ -31,16 +31,17 @@ def make_moves(robot, options=OPTIONS, e_max=0.0, seconds=60.0, work=10**6):
     rng = np.random.default_rng(0)
     dbs = {limb: LimbDatabase(robot, limb, options.db_samples, rng) for limb in options.limbs_of(robot)}
     obstacles = World.of(sc.Scenario("flat", (FLAT,), sc.Pose((0, 0, 0.9265)), sc.Pose((1, 0, 0.9265)))).obstacles
-    return Moves(
+    context = MoveContext(
         robot,
         stability,
         CollisionChecker(robot, obstacles),
-        {"foot": (FLAT,), "hand": (FLAT,)},
+        {LimbRole.FOOT: (FLAT,), LimbRole.HAND: (FLAT,)},
         dbs,
         options,
         Timers(),
         Deadline(100, seconds, work),
     )
+    return Moves(context)
 
 
 def standing(robot):
@@ -153,3 +154,41 @@ def test_timers_add_up_and_count_exceptions_too():
 def test_mean_heading_wraps_round():
     assert abs(abs(mean_yaw([np.pi - 0.1, -np.pi + 0.1])) - np.pi) < 1e-12
     assert mean_yaw([0.2, 0.4]) == pytest.approx(0.3)
+
+
+def test_a_move_context_is_checked_when_it_is_made(robot):
+    """A context without surfaces for a role its databases need, a wrong robot or wrong
+    options are refused by name; Moves takes nothing but a context."""
+    good = make_moves(robot).context
+    with pytest.raises(ValueError, match=r"supports: no surfaces given for the limb role\(s\) \['hand'\]"):
+        MoveContext(**{**vars(good), "supports": {LimbRole.FOOT: (FLAT,)}})
+    with pytest.raises(TypeError, match="robot must be a robots.Robot"):
+        MoveContext(**{**vars(good), "robot": "talos"})
+    with pytest.raises(TypeError, match="options must be a PlannerOptions"):
+        MoveContext(**{**vars(good), "options": {}})
+    with pytest.raises(TypeError, match="context must be a MoveContext"):
+        Moves(robot)
+
+
+def test_a_placement_is_a_typed_result(robot):
+    """Each placement the moves offer passed as Fit.OK or Fit.SECOND (strict mode: never
+    NOT_ROBUST), and its posture puts the limb on the contact it reports."""
+    moves = make_moves(robot)
+    q, contacts = standing(robot)
+    q_up, remaining = moves.lift("left_leg", q, contacts)
+    seen = []
+    original = moves._place_one
+
+    def spy(*args, **kwargs):
+        out = original(*args, **kwargs)
+        seen.append(out)
+        return out
+
+    moves._place_one = spy
+    first = next(moves.placements("left_leg", q_up, remaining, np.array([0.15, 0, 0.9265]), 0.0, None, Rejections()))
+    placed = [x for x in seen if x is not None]
+    assert placed and all(isinstance(x, Placement) and x.fit in (Fit.OK, Fit.SECOND) for x in placed)
+    q_new, new_contacts, robust = first
+    assert robust and any(x.q is q_new and x.contacts is new_contacts for x in placed)
+    foot = robot.frame_placement("left_leg", q_new).translation
+    np.testing.assert_allclose(foot, new_contacts["left_leg"].position, atol=1e-4)

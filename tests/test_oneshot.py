@@ -55,7 +55,7 @@ def test_undecided_coms_go_to_the_object_path(monkeypatch):
     """With no pivot allowed every CoM is undecided: the verdicts are still lp's."""
     _, case = battery(seed=5, per_group=1)[1]
     want = eq.are_stable(case.points, case.normals, case.mu, case.coms, mass=MASS)
-    monkeypatch.setattr(oneshot, "_MAX_PIVOTS", 1)
+    monkeypatch.setattr(oneshot, "MAX_PIVOTS", 1)
     np.testing.assert_array_equal(eq.are_stable(case.points, case.normals, case.mu, case.coms, mass=MASS), want)
 
 

@@ -8,7 +8,8 @@ import pytest
 import equilibrium as eq
 import planner
 import scenarios as sc
-from planner.view.overlay import DEFAULT_SECTION_METHOD, SECTION_LIFT, state_overlay
+from planner.stance import REGION_METHOD
+from planner.view.overlay import SECTION_LIFT, state_overlay
 from robots import load_humanoid
 
 SMALL = planner.PlannerOptions(db_samples=3000, candidates=15, search_budget=30)
@@ -50,7 +51,7 @@ def test_overlay_numbers_match_the_state(plan, robot):
         text = "\n".join(o.caption())
         assert f"state {i} of {len(plan.states)}, from 0" in text and f"{state.robustness:.2f} N" in text
         assert ("NOT robust" in text) != state.robust
-        assert o.method == o.section_method == "lp" or o.section_method == DEFAULT_SECTION_METHOD
+        assert o.method == o.section_method == "lp" or o.section_method == REGION_METHOD
 
 
 def test_sections_use_the_plans_own_method(plan, robot):
@@ -59,7 +60,7 @@ def test_sections_use_the_plans_own_method(plan, robot):
     i = len(plan.states) // 2
     as_pp = dataclasses.replace(plan, settings={**plan.settings, "method": "pp"})
     o_pp, o_lp = state_overlay(as_pp, i, robot.mass), state_overlay(plan, i, robot.mass)
-    assert o_pp.section_method == "pp" and o_lp.section_method == DEFAULT_SECTION_METHOD == "sv"
+    assert o_pp.section_method == "pp" and o_lp.section_method == REGION_METHOD == "sv"
     assert "(sections: sv)" in o_lp.caption()[-1] and "sections" not in o_pp.caption()[-1]
     # both exact for 8 generators, and equal for 4 up to the vertex tolerance
     d = eq.polygon.signed_distance(o_pp.robust_section, o_lp.robust_section)

@@ -7,7 +7,8 @@ import numpy as np
 import pytest
 
 import equilibrium as eq
-from equilibrium.base import CAPABILITIES, BaseTest
+from equilibrium.base import BaseTest
+from equilibrium.catalogue import CAPABILITIES
 
 
 class Conservative(BaseTest):

@@ -8,7 +8,7 @@ from test_polygons import hausdorff
 
 import equilibrium as eq
 from equilibrium.problem import EquilibriumProblem
-from equilibrium.sv import trace
+from equilibrium.shadow_vertex import trace
 
 CASES = [(i, m, e) for i in range(0, 24, 2) for m in (4, 8) for e in (0.0, 8.0)]
 

@@ -15,11 +15,11 @@ import pytest
 from conftest import default_sigint
 
 from planner.errors import SweepError, SweepFileError
-from planner.survey import survey_row
-from planner.sweep import Cell, Store, execute, make_grid, parse_seeds, parse_values, read_table, run_sweep
-from planner.sweep.cell import COLUMNS, TIME_COLUMNS, run_cell
-from planner.sweep.executors import DaskExecutor, LocalExecutor, SerialExecutor
-from planner.sweep.stats import bootstrap_median, bootstrap_ratio, wilson
+from planner.lab.presets.survey import survey_row
+from planner.lab.stats import bootstrap_median, bootstrap_ratio, wilson
+from planner.lab.sweep import Cell, Store, execute, make_grid, parse_seeds, parse_values, read_table, run_sweep
+from planner.lab.sweep.cell import COLUMNS, TIME_COLUMNS, run_cell
+from planner.lab.sweep.executors import DaskExecutor, LocalExecutor, SerialExecutor
 
 #: A 2 x 2 grid of quick plans: the turn scenario, two seeds, nominal and robust.
 GRID = dict(scenario_names=["turn"], seeds=(0, 1), e_max=(0.0, 10.0))
@@ -62,6 +62,19 @@ def test_grid_order_keys_and_own_values():
     assert all(s.mu == 0.4 for s in scenario.surfaces)
 
 
+def test_a_cell_plans_for_its_robot():
+    """The robot is a setting of the cell: in its key (unless it is the default, so the keys
+    of earlier sweeps stand), in its row, and the worker plans for it."""
+    (default,) = make_grid(["turn"], (0,), e_max=(0.0,))
+    (g1,) = make_grid(["turn"], (0,), e_max=(0.0,), robot="unitree-g1")
+    assert default.key == "turn_s0_e0_muscenario_sv" and default.settings()["robot"] == "hrp2-like-talos"
+    assert g1.key == "turn_s0_e0_muscenario_sv_runitree-g1" and g1.settings()["robot"] == "unitree-g1"
+    record = run_cell(g1)
+    assert record["row"]["status"] == "success", record["row"]["reason"]
+    assert record["row"]["robot"] == "unitree-g1" and record["plan"]["robot"]["name"] == "unitree-g1"
+    assert set(record["row"]) == set(COLUMNS)
+
+
 def test_a_scenario_file_travels_in_the_cell(tmp_path):
     import scenarios
 
@@ -80,6 +93,7 @@ def test_a_scenario_file_travels_in_the_cell(tmp_path):
         (["sweep", "turn", "--seeds", "5-2"], ["--seeds", "empty"]),
         (["sweep", "turn", "--mu", "0"], ["--mu", "> 0"]),
         (["sweep", "turn", "--methods", "sv,nope"], ["--methods", "nope", "available"]),
+        (["sweep", "turn", "--robot", "nobody"], ["--robot", "nobody", "available", "unitree-g1"]),
         (["test3", "--seeds", "x"], ["--seeds", "expected integers"]),
         (["sweep", "turn", "--jobs", "2", "--dask-local", "2"], ["not allowed with"]),
     ],
@@ -148,10 +162,10 @@ def read_rows(folder):
 def test_a_task_that_raises_is_a_crashed_row_and_the_sweep_goes_on(tmp_path, local_rows, caplog):
     _, rows = local_rows
     cells = (Cell("turn", 0, 0.0, None, "no_such_method"), *make_grid(**GRID)[:1])
-    with caplog.at_level(logging.INFO, logger="planner.sweep"):
+    with caplog.at_level(logging.INFO, logger="planner.lab.sweep"):
         stats = execute(cells, SerialExecutor(), Store(tmp_path), progress=True)
     assert (stats.ran, stats.crashed) == (2, 1)
-    err = [r.getMessage() for r in caplog.records if r.name.startswith("planner.sweep")]  # not a terminal: lines
+    err = [r.getMessage() for r in caplog.records if r.name.startswith("planner.lab.sweep")]  # not a terminal: lines
     assert any(line.startswith(f"{cells[0].key}: crashed:") and "no_such_method" in line for line in err), err
     assert err[-1].startswith("sweep: 2/2 done, 0 running, 1 failed"), err
     store = Store(tmp_path)
@@ -203,6 +217,15 @@ def test_a_row_file_is_read_back_with_validation(tmp_path, local_rows):
     other.write_text("{")
     with pytest.raises(SweepFileError, match=str(other.name)):
         Store(tmp_path).read(cells[0])
+    # a row written before the robot was a setting reads back as the default robot's
+    doc["row"]["seed"] = cells[0].seed
+    del doc["row"]["robot"]
+    other.write_text(json.dumps(doc))
+    plan = Store(tmp_path).plan_path(cells[0])
+    plan.parent.mkdir(parents=True, exist_ok=True)
+    if store.plan_path(cells[0]).exists():  # a success row needs its plan beside it
+        plan.write_bytes(store.plan_path(cells[0]).read_bytes())
+    assert Store(tmp_path).read(cells[0])["row"]["robot"] == "hrp2-like-talos"
     del doc["row"]["status"]
     other.write_text(json.dumps(doc))
     with pytest.raises(SweepFileError, match="columns"):
@@ -261,8 +284,8 @@ def test_bootstrap_intervals_are_seeded_and_hold_the_estimate():
 # -- simulated trials in the table -------------------------------------------------------------
 @pytest.mark.slow
 def test_a_sweep_with_trials_fills_the_trial_columns(tmp_path, local_rows):
-    from planner.sweep.cell import TRIAL_COLUMNS
-    from planner.trial import results
+    from planner.lab.sweep.cell import TRIAL_COLUMNS
+    from planner.lab.trial import results
 
     cells = make_grid(["turn"], (0,), e_max=(0.0,), trials=1)
     assert cells[0].key == "turn_s0_e0_muscenario_sv_t1" and cells[0].settings()["trials"] == 1

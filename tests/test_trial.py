@@ -14,14 +14,14 @@ import equilibrium as eq
 import scenarios
 from planner.__main__ import main
 from planner.errors import TrialError
+from planner.lab.trial import results as results_file
+from planner.lab.trial.control import setpoint
+from planner.lab.trial.model import build_model
+from planner.lab.trial.options import TrialOptions
+from planner.lab.trial.run import parse_states, trial_plan
+from planner.lab.trial.simulate import simulate, unit_draws
 from planner.plan import Contact, Plan, State
 from planner.stance import contact_set
-from planner.trial import results as results_file
-from planner.trial.control import setpoint
-from planner.trial.model import build_model
-from planner.trial.options import TrialOptions
-from planner.trial.run import parse_states, trial_plan
-from planner.trial.simulate import simulate, unit_draws
 from robots import load_humanoid
 from robots.ik import Target, solve_ik
 
@@ -253,7 +253,7 @@ def test_trial_command_writes_results_figure_and_replay(tmp_path, robot, standin
 
 
 def test_a_recorded_trial_has_the_unrecorded_outcome(robot, standing):
-    from planner.trial.replay import REPLAY_FPS, record_trial
+    from planner.lab.trial.replay import REPLAY_FPS, record_trial
 
     scenario, state = standing
     plan = _plan(scenario, [state], robot)

@@ -41,7 +41,7 @@ def main(argv: list[str] | None = None) -> int:
         if getattr(args, attr, None) is not None:
             check_output(getattr(args, attr), option)
     if args.command in ("test3", "survey", "sweep"):
-        from ..sweep.grid import parse_seeds
+        from ..lab.sweep.grid import parse_seeds
 
         args.seeds = parse_seeds(args.seeds)  # parsed once; a bad --seeds is refused before any folder is made
         check_output(args.out, "--out", directory=True)

@@ -32,7 +32,7 @@ def executor_options(p) -> None:
 @contextlib.contextmanager
 def executor(args):
     """The executor the options name, closed on the way out (Ctrl-C included)."""
-    from ..sweep.executors import DaskExecutor, LocalExecutor, SerialExecutor
+    from ..lab.sweep.executors import DaskExecutor, LocalExecutor, SerialExecutor
 
     if args.dashboard is not None and args.dask_local is None:
         raise UsageError("--dashboard: only with --dask-local (a scheduler started by hand has its own)")
@@ -53,7 +53,7 @@ def show_progress() -> None:
     """The progress lines of the review, the trials and the plan files (INFO on their
     loggers) on stderr; the search's own lines are switched by ``plan(progress=...)``."""
     logging.basicConfig(format="%(message)s", stream=sys.stderr)
-    for name in ("planner.view", "planner.trial", "planner.plan", "planner.sweep"):
+    for name in ("planner.view", "planner.lab.trial", "planner.plan", "planner.lab.sweep"):
         logging.getLogger(name).setLevel(logging.INFO)
 
 

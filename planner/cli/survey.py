@@ -22,7 +22,7 @@ def add_parser(sub) -> None:
 def run(args) -> int:
     import scenarios
 
-    from ..survey import KINDS, run_survey
+    from ..lab.presets.survey import KINDS, run_survey
 
     kinds = KINDS if args.only is None else tuple(x.strip() for x in args.only.split(",") if x.strip())
     unknown = [k for k in kinds if k not in scenarios.BUILTINS]

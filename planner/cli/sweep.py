@@ -5,9 +5,10 @@ from __future__ import annotations
 from pathlib import Path
 
 from equilibrium.cli import at_least
+from robots import DEFAULT_ROBOT
 
+from ..lab.sweep.grid import OWN
 from ..settings import DEFAULT_METHOD
-from ..sweep.grid import OWN
 from .common import SEEDS_HELP, TRIALS_HELP, executor, executor_options, stderr
 
 
@@ -20,11 +21,12 @@ def add_parser(sub) -> None:
     w.add_argument("--methods", default=DEFAULT_METHOD, help=f"equilibrium methods (default {DEFAULT_METHOD})")
     w.add_argument("--out", type=Path, default=Path("out/sweep"), help="result folder, resumable (default out/sweep)")
     w.add_argument("--trials", type=at_least(0), default=0, help=TRIALS_HELP)
+    w.add_argument("--robot", default=DEFAULT_ROBOT, help=f"robot every cell plans for (default {DEFAULT_ROBOT})")
     executor_options(w)
 
 
 def run(args) -> int:
-    from ..sweep import make_grid, parse_values, run_sweep, summary_table
+    from ..lab.sweep import make_grid, parse_values, run_sweep, summary_table
 
     cells = make_grid(  # the whole grid is checked before any work
         args.scenarios,
@@ -33,6 +35,7 @@ def run(args) -> int:
         mu=parse_values(args.mu, "--mu", positive=True),
         methods=tuple(x.strip() for x in args.methods.split(",") if x.strip()),
         trials=args.trials,
+        robot=args.robot,
     )
     stderr(f"{len(cells)} plan(s) in the grid; results in {args.out}")
     with executor(args) as chosen:

@@ -20,7 +20,7 @@ def add_parser(sub) -> None:
 
 
 def run(args) -> int:
-    from ..test3 import run_test3
+    from ..lab.presets.test3 import run_test3
 
     with executor(args) as chosen:  # args.seeds: parsed by planner.cli.main
         run_test3(args.seeds, args.method, args.out, chosen, trials=args.trials)

@@ -1,7 +1,7 @@
 """``python -m planner trial PLAN.json``: the command's options and what it writes.
 
 Writes into ``--out`` (default ``out/trial/<plan file stem>``): ``trials.json`` (every
-outcome, :mod:`planner.trial.results`), ``survival.png`` (:mod:`planner.trial.figures`)
+outcome, :mod:`planner.lab.trial.results`), ``survival.png`` (:mod:`planner.lab.trial.figures`)
 and, unless ``--replay none``, ``replay.html``: a failed trial (the earliest failure at
 the lowest failing level of the first plan that has one, or ``--replay STATE:LEVEL:TRIAL``) animated
 in meshcat. Prints the survival table.
@@ -77,13 +77,13 @@ def first_failure(result) -> tuple[int, float, int] | None:
 
 
 def run(args) -> int:
+    from ..lab.trial import results as results_file
+    from ..lab.trial.figures import plot_survival
+    from ..lab.trial.model import mujoco
+    from ..lab.trial.options import TrialOptions
+    from ..lab.trial.replay import REPLAY_FPS, record_trial
+    from ..lab.trial.run import default_levels, parse_states, trial_plan
     from ..plan import load_plans
-    from ..trial import results as results_file
-    from ..trial.figures import plot_survival
-    from ..trial.model import mujoco
-    from ..trial.options import TrialOptions
-    from ..trial.replay import REPLAY_FPS, record_trial
-    from ..trial.run import default_levels, parse_states, trial_plan
     from ..view import write_replay
 
     mujoco()  # the install hint before any work

@@ -10,7 +10,7 @@
   headless-browser capture.
 """
 
-from .overlay import DEFAULT_SECTION_METHOD, StateOverlay, state_overlay
+from .overlay import StateOverlay, state_overlay
 from .scene import (
     CAMERAS,
     PlanScene,
@@ -27,7 +27,6 @@ from .scene import (
 
 __all__ = [
     "CAMERAS",
-    "DEFAULT_SECTION_METHOD",
     "PlanScene",
     "StateOverlay",
     "ViewOptions",

@@ -9,7 +9,7 @@ frame, z up, metres, newtons.
 
 The sections are built with the plan's own method (``plan.settings["method"]``) where it
 builds support polygons (``eq.available_methods(supports="support_polygon")``) and
-accepts the contact set; otherwise with :data:`DEFAULT_SECTION_METHOD` (``sv``, exact),
+accepts the contact set; otherwise with :data:`planner.stance.REGION_METHOD` (the exact section),
 and the overlay says so (``section_method``). They are drawn just above the highest
 contact point (``section_height``), so that neither the feet nor the blocks hide them.
 """
@@ -25,10 +25,8 @@ import equilibrium as eq
 
 from ..headings import frame_yaw, heading
 from ..plan import Plan
-from ..stance import contact_set
+from ..stance import REGION_METHOD, contact_set
 
-#: The method whose sections are drawn when the plan's method builds none (or refuses the set).
-DEFAULT_SECTION_METHOD = "sv"
 #: Height (m) of the drawn sections above the highest contact point.
 SECTION_LIFT = 0.01
 
@@ -109,7 +107,7 @@ def state_overlay(plan: Plan, index: int, mass: float, name: str = "plan") -> St
         raise ValueError(f"index must be a state of the plan (0..{len(plan.states) - 1}), got {index!r}")
     state = plan.states[index]
     nxt = plan.states[index + 1].moving if index + 1 < len(plan.states) else None
-    method = str(plan.settings.get("method", DEFAULT_SECTION_METHOD))
+    method = str(plan.settings.get("method", REGION_METHOD))
     generators = int(plan.settings.get("generators", 4))
     e_max = float(plan.settings.get("e_max", 0.0))
     contacts = tuple((limb, c.surface, len(c.points)) for limb, c in sorted(state.contacts.items()))
@@ -121,11 +119,11 @@ def state_overlay(plan: Plan, index: int, mass: float, name: str = "plan") -> St
         points, gens = cs.points, eq.cone_generators(cs, generators)
         height = float(points[:, 2].max()) + SECTION_LIFT
         if method not in eq.available_methods(supports="support_polygon"):
-            section_method = DEFAULT_SECTION_METHOD
+            section_method = REGION_METHOD
         robust = _section(section_method, cs, mass, generators, e_max)
         nominal = _section(section_method, cs, mass, generators, 0.0)
         if robust is None or nominal is None:  # the plan's method refuses this set (qf: not quasi-flat)
-            section_method = DEFAULT_SECTION_METHOD
+            section_method = REGION_METHOD
             robust = _section(section_method, cs, mass, generators, e_max)
             nominal = _section(section_method, cs, mass, generators, 0.0)
         robust = empty2 if robust is None else robust

@@ -13,9 +13,8 @@ from pathlib import Path
 
 import numpy as np
 
-from scenarios.files import save_figure_atomic
+from scenarios.files import pyplot, save_figure_atomic
 
-from ..sweep.figures import _pyplot
 from .overlay import StateOverlay, heading_arrow
 from .palette import NOMINAL_REGION_COLOR, POINT_COLOR, ROBUST_REGION_COLOR, css, verdict_color
 
@@ -63,7 +62,7 @@ def draw_panel(ax, o: StateOverlay) -> None:
 
 def panel_png(o: StateOverlay, path) -> Path:
     """Write the panel of ``o`` to ``path`` (PNG, atomic); the path."""
-    plt = _pyplot()
+    plt = pyplot()
     fig, ax = plt.subplots(figsize=(5.2, 4.6))
     draw_panel(ax, o)
     return save_figure_atomic(fig, path)

@@ -14,12 +14,11 @@ from pathlib import Path
 
 import numpy as np
 
-from scenarios.files import save_figure_atomic, write_text_atomic
+from scenarios.files import pyplot, save_figure_atomic, write_text_atomic
 
 from ..measures import recomputed
 from ..plan import Plan
 from ..settings import scenario_e_max
-from ..sweep.figures import _pyplot
 from .palette import NOT_ROBUST_COLOR, ROBUST_COLOR, ROBUST_REGION_COLOR, css
 
 
@@ -31,7 +30,7 @@ def report_figure(plans: list[Plan], names: list[str], robot):
 
 
 def _figure(plans: list[Plan], names: list[str], feet: set[str]):
-    plt = _pyplot()
+    plt = pyplot()
     fig, axes = plt.subplots(4, len(plans), figsize=(7.5 * len(plans), 11), squeeze=False)
     for col, (plan, name) in enumerate(zip(plans, names, strict=True)):
         if not plan.states:

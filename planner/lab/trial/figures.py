@@ -14,10 +14,9 @@ from pathlib import Path
 
 import numpy as np
 
-from scenarios.files import save_figure_atomic
+from scenarios.files import pyplot, save_figure_atomic
 
-from ..sweep.figures import _pyplot
-from ..sweep.stats import wilson
+from ..stats import wilson
 from .run import PlanTrials
 
 COLORS = ("tab:blue", "tab:red", "tab:green", "tab:purple")
@@ -25,7 +24,7 @@ COLORS = ("tab:blue", "tab:red", "tab:green", "tab:purple")
 
 def plot_survival(results: list[PlanTrials], path: str | os.PathLike, e_max: float | None = None) -> Path:
     """Write the survival picture of one or more plans' trials to ``path``."""
-    plt = _pyplot()
+    plt = pyplot()
     fig, (ax, bx) = plt.subplots(1, 2, figsize=(11, 4.2))
     e = e_max if e_max is not None else max((r.e_max for r in results), default=0.0)
     for r, color in zip(results, COLORS * 4, strict=False):

@@ -6,7 +6,7 @@ from dataclasses import dataclass
 
 from scenarios.rules import Number, check_fields
 
-from ..errors import TrialError
+from ...errors import TrialError
 
 ERROR_DRAWS = ("vertex", "uniform")
 #: Default error levels of a plan's trials, as multiples of its scenario's own e_max.

@@ -1,14 +1,14 @@
 """One cell of a sweep: plan it in a worker, and its row of the table.
 
 :func:`run_cell` runs in the worker (a local process or a Dask worker). The robot is
-loaded once per worker process (``robots.load_humanoid`` is cached), the scenario once per
-cell. It returns a record: the row (settings, status, figures), the per-state values the
+the cell's (``Cell.robot``), loaded once per worker process (``robots.load_robot`` is
+cached), the scenario once per cell. It returns a record: the row (settings, status, figures), the per-state values the
 figures need, and the plan document, which the driver writes to disk.
 
 Row columns (one row per plan; figures over the plan's states; NaN when it has none):
 
 - settings: ``key, scenario, source, seed, e_max`` (N), ``mu`` (or "scenario"), ``method``,
-  ``trials`` (simulated trials per state and level, 0: none);
+  ``trials`` (simulated trials per state and level, 0: none), ``robot`` (its registered name);
 - ``status`` (success, failure, crashed), ``reason``, ``checked`` (a success that
   :func:`planner.check.check_plan` re-validates), ``seconds`` (wall time of the plan);
 - ``time_<stage>``: seconds per planner stage (``planner.timing``), ``key_poses``;
@@ -19,7 +19,7 @@ Row columns (one row per plan; figures over the plan's states; NaN when it has n
 - ``robustness_min / _p10 / _median`` (N, the plan's ``robustness`` per state),
   ``border_min / _median`` (m, CoM distance to the support border), ``non_robust_states``
   (states below e_max), ``equilibrium_tests``;
-- trials (:mod:`planner.trial`, NaN when the cell has none): ``trial_e_ref`` (N, the
+- trials (:mod:`planner.lab.trial`, NaN when the cell has none): ``trial_e_ref`` (N, the
   scenario's own e_max: the levels are ``TRIAL_FACTORS`` times it, the same for the
   robust and the non-robust plans of a scenario), ``trial_plan_x<f>`` (the plan's survival
   at level ``f e_ref``: the minimum over its states of the share of trials held),
@@ -33,10 +33,10 @@ import time
 
 import numpy as np
 
-from ..settings import scenario_e_max
+from ...settings import scenario_e_max
+from ..stats import quantile
 from ..trial.options import LEVEL_FACTORS
 from .grid import Cell
-from .stats import quantile
 
 #: Planner stages timed in every plan (``plan.stats["timers"]``), as ``time_<stage>`` columns.
 STAGES = ("root_path", "database", "search", "candidates", "ik", "collision", "equilibrium", "measures")
@@ -67,6 +67,7 @@ COLUMNS = (
     "mu",
     "method",
     "trials",
+    "robot",
     "status",
     "reason",
     "checked",
@@ -141,13 +142,13 @@ def run_cell(cell: Cell) -> dict:
     Returns ``{"row": ..., "per_state": ..., "plan": plan document}``; exceptions propagate
     (the driver turns them into a "crashed" row).
     """
-    from robots import load_humanoid
+    from robots import load_robot
 
-    from ..check import check_plan
-    from ..sequence import plan
+    from ...check import check_plan
+    from ...sequence import plan
 
     scenario = cell.load_scenario()
-    robot = load_humanoid()  # cached: once per worker process
+    robot = load_robot(cell.robot)  # cached: once per worker process
     t0 = time.perf_counter()
     p = plan(scenario, robot, method=cell.method, e_max=cell.e_max, seed=cell.seed)  # the scenario's suggestions
     seconds = time.perf_counter() - t0

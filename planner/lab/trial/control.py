@@ -42,8 +42,8 @@ import pinocchio as pin
 
 import equilibrium as eq
 
-from ..plan import State
-from ..stance import contact_set
+from ...plan import State
+from ...stance import contact_set
 from .model import SimModel
 
 

@@ -48,7 +48,7 @@ class RunStats:
 
 class Progress:
     """Done / running / failed over the grid, with an ETA: a tqdm bar on a terminal's
-    stderr, otherwise a line every ``LOG_SECONDS`` at INFO on the ``planner.sweep.run``
+    stderr, otherwise a line every ``LOG_SECONDS`` at INFO on the ``planner.lab.sweep.run``
     logger (a log file stays readable; the command line shows them on stderr)."""
 
     LOG_SECONDS = 15.0

@@ -3,7 +3,7 @@
 Each cell plans one scenario (its layout and the planner drawn from the seed) with the
 scenario's suggested options, once at e_max = 0 and once at the scenario's e_max, and
 re-validates every success with :func:`planner.check.check_plan` (a sweep:
-:func:`planner.sweep.run_sweep`, resumable, local or on Dask). The table gives per
+:func:`planner.lab.sweep.run_sweep`, resumable, local or on Dask). The table gives per
 scenario and mode the successes, the plans that check, plan times (median, 95th
 percentile, the slowest failure), the mean share of states with a hand contact in the
 successful plans, and the smallest robustness over all their states.
@@ -19,7 +19,7 @@ import numpy as np
 
 from scenarios.files import write_text_atomic
 
-from .sweep import OWN, group_records, make_grid, run_sweep
+from ..sweep import OWN, group_records, make_grid, run_sweep
 
 #: The kinds the planner is judged on (built-in names).
 KINDS = ("rubble", "stairs", "stairs_left", "stairs_down", "slope", "ramp", "stones", "turn", "landing_turn")

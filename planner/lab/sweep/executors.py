@@ -1,6 +1,6 @@
 """Where the cells of a sweep run: in this process, in local processes, or on Dask.
 
-Every executor has the same small interface, used by :func:`planner.sweep.run.execute`:
+Every executor has the same small interface, used by :func:`planner.lab.sweep.run.execute`:
 ``slots`` (cells that run at once), ``window`` (cells kept submitted), ``submit(fn, cell)``
 (a future), ``wait(futures, timeout)`` (the finished ones), ``restart_if_broken(exc)``
 and ``close()``. Scheduling is the executor's own (``concurrent.futures`` or Dask
@@ -13,7 +13,7 @@ distributed); nothing here is a scheduler or a queue of its own.
 - :class:`DaskExecutor`: a Dask distributed ``Client``, on an existing scheduler
   (``--scheduler tcp://host:8786``) or on a ``LocalCluster`` of N worker processes with
   one thread each (``--dask-local N``), bound to 127.0.0.1. A worker process loads the
-  robot once (``robots.load_humanoid`` is cached per process), not once per task. A
+  robot once (``robots.load_robot`` is cached per process), not once per task. A
   worker that dies is replaced by Dask, which reruns its task elsewhere; a task whose
   workers keep dying becomes a "crashed" row (``KilledWorker``) once Dask has retried it
   ``allowed-failures`` times (3 by default).
@@ -25,7 +25,7 @@ import concurrent.futures as cf
 import multiprocessing
 from collections.abc import Callable
 
-from ..errors import SweepError
+from ...errors import SweepError
 
 DASK_HINT = "install Dask distributed: pip install -e '.[sweep]' (or pip install 'dask[distributed]')"
 

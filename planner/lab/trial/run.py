@@ -2,7 +2,7 @@
 
 ``trial_plan`` builds the MuJoCo model once per plan, the controller's setpoint once per
 state, and runs ``trials`` seeded trials per error level (the same unit draws at every
-level). The result is a :class:`PlanTrials` value; :mod:`planner.trial.results` writes
+level). The result is a :class:`PlanTrials` value; :mod:`planner.lab.trial.results` writes
 and reads it.
 """
 
@@ -18,9 +18,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..errors import TrialError
-from ..plan import Plan
-from ..settings import scenario_e_max
+from ...errors import TrialError
+from ...plan import Plan
+from ...settings import scenario_e_max
 from .options import LEVEL_FACTORS, TrialOptions
 from .simulate import OUTCOMES, TrialOutcome, simulate, unit_draws
 
@@ -137,7 +137,7 @@ def _state_trials(args) -> StateTrials:
     plan_doc, index, levels, trials, seed, options = args
     from robots import load_robot
 
-    from ..plan import from_dict
+    from ...plan import from_dict
     from .control import setpoint
     from .model import build_model
 
@@ -184,7 +184,7 @@ def trial_plan(
     ``states``: indices (default all); ``levels``: default :func:`default_levels`;
     ``options``: default :class:`TrialOptions`; ``jobs``: worker processes (states are
     independent; the result does not depend on it). Progress: a line every 5 s at INFO on
-    the ``planner.trial.run`` logger.
+    the ``planner.lab.trial.run`` logger.
     """
     if not isinstance(plan, Plan):
         raise TypeError(f"plan must be a planner.Plan, got {type(plan).__name__}")

@@ -1,6 +1,6 @@
 """Throughput of the sweep executors, side by side on one grid (run by hand, prints a table).
 
-``python -m planner.sweep.bench --scenario rubble --seeds 0-19`` plans the same grid
+``python -m planner.lab.sweep.bench --scenario rubble --seeds 0-19`` plans the same grid
 (the scenario at e_max 0 and at its own e_max) from scratch on one and two local
 processes and on a one- and a two-worker Dask LocalCluster (when Dask is installed), one
 after the other, and prints per executor: wall time, plans per minute, the plans' own time, and
@@ -29,7 +29,7 @@ def _executors(dask: bool):
 
 
 def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(prog="python -m planner.sweep.bench", description=__doc__.splitlines()[0])
+    parser = argparse.ArgumentParser(prog="python -m planner.lab.sweep.bench", description=__doc__.splitlines()[0])
     parser.add_argument("--scenario", default="rubble")
     parser.add_argument("--seeds", default="0-19", help="seeds (default 0-19: 40 plans)")
     parser.add_argument("--no-dask", action="store_true")

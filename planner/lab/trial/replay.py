@@ -6,7 +6,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..plan import Plan
+from ...plan import Plan
 from .control import setpoint
 from .model import build_model
 from .options import TrialOptions

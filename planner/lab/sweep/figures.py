@@ -1,9 +1,10 @@
 """The sweep's pictures (matplotlib PNG): rates and times against e_max, margin distributions.
 
-- ``curves.png``: one row per scenario; success rate, red-block use (the share of foot
-  contacts on red blocks, and of plans with one) and median plan time against e_max, one
-  line per (friction, method), with 95 % intervals (Wilson for the rates over plans,
-  bootstrap over plans for the contact share and the median).
+- ``curves.png``: one row per scenario; success rate, hazard use (the share of foot
+  contacts on the scenario's hazards, ``Scenario.hazards``: the rubble's red blocks, and
+  of plans with one) and median plan time against e_max, one line per (friction, method),
+  with 95 % intervals (Wilson for the rates over plans, bootstrap over plans for the
+  contact share and the median).
 - ``margins.png``: one row per scenario; the distributions of the states' robustness (N)
   and CoM-border distance (m) in the successful plans, one histogram per e_max
   (e_max = 0 is the non-robust planner).
@@ -16,16 +17,7 @@ from pathlib import Path
 
 import numpy as np
 
-from scenarios.files import save_figure_atomic
-
-
-def _pyplot():
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    return plt
+from scenarios.files import pyplot, save_figure_atomic
 
 
 def _series_label(mu, method: str, several_mu: bool, several_methods: bool) -> str:
@@ -39,7 +31,7 @@ def _series_label(mu, method: str, several_mu: bool, several_methods: bool) -> s
 
 def plot_curves(groups: dict[tuple, dict], path: Path) -> Path:
     """``groups``: (scenario, mu, method, e_max) -> summary (:func:`stats.summarise`)."""
-    plt = _pyplot()
+    plt = pyplot()
     scenarios = list(dict.fromkeys(k[0] for k in groups))
     series = list(dict.fromkeys((k[1], k[2]) for k in groups))
     several_mu = len({s[0] for s in series}) > 1
@@ -48,7 +40,7 @@ def plot_curves(groups: dict[tuple, dict], path: Path) -> Path:
         ((("success_rate", ""),), "success rate", (0.0, 1.05)),
         (
             (("red_foot_contact_fraction", "foot contacts"), ("plans_using_red", "plans using one")),
-            "on red blocks (successful plans)",
+            "on hazards, e.g. red blocks (successful plans)",
             (-0.02, 1.02),
         ),
         ((("plan_seconds_median", ""),), "median plan time [s]", None),
@@ -85,7 +77,7 @@ def plot_curves(groups: dict[tuple, dict], path: Path) -> Path:
 
 def plot_margins(records_by_group: dict[tuple, list[dict]], path: Path) -> Path:
     """Histograms of robustness and CoM-border distance per scenario and e_max."""
-    plt = _pyplot()
+    plt = pyplot()
     scenarios = list(dict.fromkeys(k[0] for k in records_by_group))
     fig, axes = plt.subplots(len(scenarios), 2, figsize=(11, 3.3 * len(scenarios)), squeeze=False)
     for i, name in enumerate(scenarios):

@@ -14,8 +14,10 @@ import math
 from dataclasses import dataclass
 from pathlib import Path
 
-from ..errors import SweepError
-from ..settings import scenario_e_max
+from robots import DEFAULT_ROBOT
+
+from ...errors import SweepError
+from ...settings import DEFAULT_METHOD, scenario_e_max
 
 #: The token that means "the scenario's own value" (its ``parameters.e_max``, its surfaces' mu).
 OWN = "scenario"
@@ -35,7 +37,9 @@ class Cell:
             on another machine needs no copy of the file.
         source: where the scenario came from (a built-in name or the file path given).
         trials: simulated trials per state and error level of the plan (MuJoCo,
-            :mod:`planner.trial`; 0: none). Part of the key when > 0.
+            :mod:`planner.lab.trial`; 0: none). Part of the key when > 0.
+        robot: the registered robot the cell plans for (``robots.robot_names()``; default
+            ``robots.DEFAULT_ROBOT``). Part of the key when it is not the default.
     """
 
     scenario: str
@@ -46,13 +50,15 @@ class Cell:
     document: str | None = None
     source: str = ""
     trials: int = 0
+    robot: str = DEFAULT_ROBOT
 
     @property
     def key(self) -> str:
         """A file-name-safe name that holds every setting of the cell."""
         mu = OWN if self.mu is None else f"{self.mu:g}"
         key = f"{self.scenario}_s{self.seed}_e{self.e_max:g}_mu{mu}_{self.method}"
-        return f"{key}_t{self.trials}" if self.trials else key
+        key = f"{key}_t{self.trials}" if self.trials else key
+        return key if self.robot == DEFAULT_ROBOT else f"{key}_r{self.robot}"
 
     def settings(self) -> dict:
         """The cell's settings as table columns."""
@@ -65,6 +71,7 @@ class Cell:
             "mu": OWN if self.mu is None else self.mu,
             "method": self.method,
             "trials": self.trials,
+            "robot": self.robot,
         }
 
     def load_scenario(self):
@@ -139,17 +146,18 @@ def make_grid(
     seeds: tuple[int, ...],
     e_max: tuple[float | str, ...] = (OWN,),
     mu: tuple[float | str, ...] = (OWN,),
-    methods: tuple[str, ...] = ("sv",),
+    methods: tuple[str, ...] = (DEFAULT_METHOD,),
     trials: int = 0,
+    robot: str = DEFAULT_ROBOT,
 ) -> tuple[Cell, ...]:
     """Every cell of the grid, in order: scenario, method, mu, e_max, then seed.
 
     ``e_max`` values of ``"scenario"`` take the scenario's ``parameters.e_max`` (0 when it
     has none), ``mu`` values of ``"scenario"`` keep its surfaces' friction. Raises
-    :class:`SweepError` (one line) for an unknown scenario or method, a bad value or an
-    empty seed list, or ``trials`` (simulated trials per state and error level, 0: none)
-    that is not an integer >= 0; a cell that two values name twice (``0`` and a scenario whose own
-    e_max is 0) appears once.
+    :class:`SweepError` (one line) for an unknown scenario, method or ``robot`` (a
+    registered name), a bad value or an empty seed list, or ``trials`` (simulated trials
+    per state and error level, 0: none) that is not an integer >= 0; a cell that two values
+    name twice (``0`` and a scenario whose own e_max is 0) appears once.
     """
     import equilibrium as eq
 
@@ -179,6 +187,10 @@ def make_grid(
             mujoco()
         except ValueError as exc:
             raise SweepError(f"--trials: {exc}") from None
+    from robots import robot_names
+
+    if robot not in robot_names():
+        raise SweepError(f"--robot: unknown robot {robot!r}; available: {', '.join(robot_names())}")
     unknown = [m for m in methods if m not in eq.available_methods()]
     if unknown or not methods:
         raise SweepError(f"--methods: unknown method(s) {unknown}; available: {', '.join(eq.available_methods())}")
@@ -200,6 +212,7 @@ def make_grid(
                             document,
                             name,
                             trials,
+                            robot,
                         )
                         if cell.key not in seen:
                             seen.add(cell.key)

@@ -2,7 +2,7 @@
 
 Each scenario of :data:`TEST3_SCENARIOS` is planned at the given seeds, once at e_max = 0
 (the non-robust planner) and once at the scenario's own e_max, with its own friction, by
-:func:`planner.sweep.run_sweep` (resumable, on local processes or Dask). The tables put the
+:func:`planner.lab.sweep.run_sweep` (resumable, on local processes or Dask). The tables put the
 two modes side by side, with 95 % intervals on the rates and the median plan time.
 """
 
@@ -11,8 +11,8 @@ from __future__ import annotations
 import math
 from pathlib import Path
 
-from .sweep import OWN, make_grid, run_sweep
-from .sweep.cell import TRIAL_FACTORS
+from ..sweep import OWN, make_grid, run_sweep
+from ..sweep.cell import TRIAL_FACTORS
 
 #: The scenarios of Test 3: the paper's two, and the one feet alone cannot cross.
 TEST3_SCENARIOS = ("rubble", "stairs", "slope")
@@ -84,7 +84,7 @@ def run_test3(
 ) -> dict:
     """Plan every scenario over ``seeds``, robust and not, on ``executor``; print the
     tables (one per scenario) and the run's throughput; the sweep files go to ``out``.
-    With ``trials`` > 0 every plan is also simulated (:mod:`planner.trial`)."""
+    With ``trials`` > 0 every plan is also simulated (:mod:`planner.lab.trial`)."""
     cells = make_grid(scenario_names, tuple(seeds), e_max=(0.0, OWN), methods=(method,), trials=trials)
     records, summaries, stats, written = run_sweep(cells, out, executor)
     report = {}

@@ -1,7 +1,7 @@
 """One simulated trial: a state held under bounded contact-force errors, and its outcome.
 
 The robot starts at rest at the state's posture ``q*`` under the controller of
-:mod:`planner.trial.control`. For ``TrialOptions.settle`` seconds no error is applied
+:mod:`planner.lab.trial.control`. For ``TrialOptions.settle`` seconds no error is applied
 (the robot sinks into MuJoCo's soft contacts by a fraction of a millimetre); from then on
 each contact point ``i`` receives the external force ``-R_i u_i level`` (N), where
 ``u_i`` is redrawn every ``error_period`` seconds (a corner of the unit box, or uniform

@@ -1,4 +1,5 @@
-"""95 % confidence intervals for the sweep's figures, and the summary of a group of plans.
+"""The summary of a group of a sweep's plans (one scenario, mu, method and e_max), with
+95 % intervals (:mod:`planner.lab.stats`).
 
 - Rates (success, plans using a red block): Wilson score interval of ``k`` successes in
   ``n`` independent plans (one per seed).
@@ -16,52 +17,8 @@ from __future__ import annotations
 
 import math
 
-import numpy as np
-
-Z95 = 1.959963984540054
-BOOTSTRAP_RESAMPLES = 2000
-BOOTSTRAP_SEED = 0
-
-
-def wilson(k: int, n: int, z: float = Z95) -> tuple[float, float, float]:
-    """(rate, low, high) of ``k`` successes in ``n`` trials; NaN for ``n = 0``."""
-    if n == 0:
-        return math.nan, math.nan, math.nan
-    p = k / n
-    centre = (p + z * z / (2 * n)) / (1 + z * z / n)
-    half = z / (1 + z * z / n) * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n))
-    return p, max(0.0, centre - half), min(1.0, centre + half)
-
-
-def _resamples(n: int) -> np.ndarray:
-    rng = np.random.default_rng(BOOTSTRAP_SEED)
-    return rng.integers(0, n, size=(BOOTSTRAP_RESAMPLES, n))
-
-
-def bootstrap_median(values) -> tuple[float, float, float]:
-    """(median, low, high): the 2.5 / 97.5 percentiles of the bootstrap medians."""
-    x = np.asarray([v for v in values if math.isfinite(v)], float)
-    if x.size == 0:
-        return math.nan, math.nan, math.nan
-    medians = np.median(x[_resamples(x.size)], axis=1)
-    return float(np.median(x)), float(np.percentile(medians, 2.5)), float(np.percentile(medians, 97.5))
-
-
-def bootstrap_ratio(numerators, denominators) -> tuple[float, float, float]:
-    """(sum num / sum den, low, high), resampling whole units (plans); NaN when den sums to 0."""
-    num, den = np.asarray(numerators, float), np.asarray(denominators, float)
-    if den.sum() == 0:
-        return math.nan, math.nan, math.nan
-    idx = _resamples(num.size)
-    n_s, d_s = num[idx].sum(axis=1), den[idx].sum(axis=1)
-    ratios = n_s[d_s > 0] / d_s[d_s > 0]
-    return float(num.sum() / den.sum()), float(np.percentile(ratios, 2.5)), float(np.percentile(ratios, 97.5))
-
-
-def quantile(values, p: float) -> float:
-    """The ``p``-th percentile of the finite values, NaN when there are none."""
-    finite = [v for v in values if math.isfinite(v)]
-    return float(np.percentile(finite, p)) if finite else math.nan
+from ..stats import bootstrap_median, bootstrap_ratio, mean, quantile, wilson
+from .cell import TRIAL_FACTORS
 
 
 def summarise(records: list[dict]) -> dict:
@@ -91,7 +48,7 @@ def summarise(records: list[dict]) -> dict:
         "red_foot_contact_fraction_ci": red[1:],
         "plans_using_red": uses_red[0],
         "plans_using_red_ci": uses_red[1:],
-        "hand_state_fraction": _mean([row["hand_state_share"] for row in ok_rows]),
+        "hand_state_fraction": mean([row["hand_state_share"] for row in ok_rows]),
         "single_support_hand_fraction": sum(row["single_support_hand_states"] for row in ok_rows)
         / max(sum(row["single_support_states"] for row in ok_rows), 1),
         "non_robust_states": sum(row["non_robust_states"] for row in ok_rows),
@@ -117,20 +74,13 @@ def _trial_figures(rows: list[dict]) -> dict:
     """Per error factor f (level = f x the scenario's e_max), over the plans with trials:
     the mean plan survival (min over states) and the share of plans that held every trial
     of every state, with its Wilson interval."""
-    from .cell import TRIAL_FACTORS
-
     out = {}
     for f in TRIAL_FACTORS:
         values = [row.get(f"trial_plan_x{f:g}", math.nan) for row in rows]
         values = [v for v in values if isinstance(v, float) and math.isfinite(v)]
         held = wilson(sum(v == 1.0 for v in values), len(values))
         out[f"trial_plans_x{f:g}"] = len(values)
-        out[f"trial_plan_survival_x{f:g}"] = _mean(values)
+        out[f"trial_plan_survival_x{f:g}"] = mean(values)
         out[f"trial_all_held_x{f:g}"] = held[0]
         out[f"trial_all_held_x{f:g}_ci"] = held[1:]
     return out
-
-
-def _mean(values) -> float:
-    finite = [v for v in values if math.isfinite(v)]
-    return float(np.mean(finite)) if finite else math.nan

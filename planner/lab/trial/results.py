@@ -23,8 +23,8 @@ import numpy as np
 
 from scenarios.rules import Choice, Document, Field, Invalid, ListOf, Nullable, Number, Object, Raw, String
 
-from ..errors import TrialError
-from ..plan import _num
+from ...errors import TrialError
+from ...plan import _num
 from .options import TrialOptions
 from .run import PlanTrials, StateTrials
 from .simulate import OUTCOMES, TrialOutcome

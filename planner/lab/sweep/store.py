@@ -22,9 +22,10 @@ import json
 import math
 from pathlib import Path
 
+from robots import DEFAULT_ROBOT
 from scenarios.files import read_json, write_text_atomic
 
-from ..errors import SweepFileError
+from ...errors import SweepFileError
 from .cell import COLUMNS, TRIAL_COLUMNS
 from .grid import Cell
 
@@ -83,6 +84,12 @@ class Store:
         if not isinstance(doc, dict) or doc.get("format") != FORMAT or doc.get("version") != VERSION:
             raise SweepFileError(f"{path}: not a sweep row file (format {FORMAT!r}, version {VERSION}); delete it")
         row, per_state = doc.get("row"), doc.get("per_state")
+        if (
+            isinstance(row, dict)
+            and "robot" not in row
+            and set(COLUMNS) - set(row) <= {"robot", "trials", *TRIAL_COLUMNS}
+        ):
+            row = {"robot": DEFAULT_ROBOT, **row}  # written before the robot was a setting: the default's
         if isinstance(row, dict) and set(row) == set(COLUMNS) - {"trials", *TRIAL_COLUMNS}:
             row = {**row, "trials": 0, **dict.fromkeys(TRIAL_COLUMNS, "nan")}  # written before trials existed
         if not isinstance(row, dict) or set(row) != set(COLUMNS):

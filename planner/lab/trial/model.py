@@ -42,7 +42,7 @@ import numpy as np
 from robots import Robot
 from robots.assets import share_dir
 
-from ..errors import TrialError
+from ...errors import TrialError
 from .options import TrialOptions
 
 #: thickness of the contact boxes added under soles and hands, m
