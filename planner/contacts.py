@@ -41,14 +41,14 @@ def _patch_extent(robot: Robot, limb: str, surface: Surface, frame: np.ndarray) 
     return np.full(2, np.linalg.norm(L.contact_points, axis=1).max())
 
 
+#: A projected patch keeps this far (m) inside its face's edges.
+EDGE_MARGIN = 1e-3
+
+
 def _clip_to_face(surface: Surface, points: np.ndarray, extent: np.ndarray) -> np.ndarray:
-    """(n, 3) points of the top face nearest ``points`` (n, 3), ``extent`` inside its edges."""
-    R = surface.rotation
-    local = (np.asarray(points, float) - surface.top_center) @ R
-    half = np.maximum(np.asarray(surface.size[:2]) / 2 - extent - 1e-3, 0.0)
-    local[:, :2] = np.clip(local[:, :2], -half, half)
-    local[:, 2] = 0.0
-    return local @ R.T + surface.top_center
+    """(n, 3) points of the face nearest ``points`` (n, 3) where the patch of half extents
+    ``extent`` lies ``EDGE_MARGIN`` inside its edges."""
+    return surface.clamp(points, extent, EDGE_MARGIN)
 
 
 def project(robot: Robot, limb: str, surface: Surface, point: np.ndarray, heading: float) -> tuple[Target, Contact]:
@@ -118,9 +118,7 @@ def on_surface(contact: Contact, surface: Surface) -> bool:
 
 
 def patch_offsets(surface: Surface, points: np.ndarray) -> tuple[float, float]:
-    """How far contact ``points`` (k, 3, world) are from lying on ``surface``'s top face, m:
+    """How far contact ``points`` (k, 3, world) are from lying on ``surface``'s face, m:
     the largest distance along its normal, and the largest overshoot beyond its edges
     (0 when every point is inside)."""
-    local = (np.asarray(points, float) - surface.top_center) @ surface.rotation
-    half = np.asarray(surface.size[:2]) / 2
-    return float(np.max(np.abs(local[:, 2]))), float(max(0.0, np.max(np.abs(local[:, :2]) - half)))
+    return surface.offsets(points)

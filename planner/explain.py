@@ -108,13 +108,6 @@ def _clipped_face(surface, hip: np.ndarray, radius: float) -> np.ndarray | None:
     closest, _ = surface.closest_point(hip)
     if np.linalg.norm(closest - hip) > radius or closest[2] > hip[2] - BELOW_HIP * radius:
         return None
-    R = surface.rotation
-    local = R.T @ (hip - surface.top_center)
+    local = surface.rotation.T @ (hip - surface.top_center)
     disc = float(np.sqrt(max(radius**2 - local[2] ** 2, 0.0)))
-    half = np.asarray(surface.size[:2]) / 2
-    lo = np.maximum(-half, local[:2] - disc)
-    hi = np.minimum(half, local[:2] + disc)
-    if np.any(hi <= lo):
-        return None
-    corners = np.array([[lo[0], lo[1], 0.0], [hi[0], lo[1], 0.0], [hi[0], hi[1], 0.0], [lo[0], hi[1], 0.0]])
-    return corners @ R.T + surface.top_center
+    return surface.clipped(local[:2] - disc, local[:2] + disc)

@@ -58,8 +58,8 @@ class LimbDatabase:
     def _face_boxes(self, surfaces) -> tuple[np.ndarray, np.ndarray]:
         """(n, 3) world boxes of the surfaces' top faces, kept for the same surfaces."""
         if self._boxes[0] is not surfaces:
-            corners = np.array([s.top_corners for s in surfaces]).reshape(-1, 4, 3)
-            self._boxes = (surfaces, (corners.min(axis=1), corners.max(axis=1)))
+            bounds = [s.face_bounds() for s in surfaces]
+            self._boxes = (surfaces, (np.array([b[0] for b in bounds]), np.array([b[1] for b in bounds])))
         return self._boxes[1]
 
     def query(
@@ -77,14 +77,8 @@ class LimbDatabase:
         near = np.all((lo <= P.max(axis=0) + distance) & (hi >= P.min(axis=0) - distance), axis=1)
         for k in np.flatnonzero(near).tolist():
             s = surfaces[k]
-            R = s.rotation
-            local = (P - s.top_center) @ R
-            half = np.asarray(s.size[:2]) / 2
-            clamped = np.column_stack(
-                [np.clip(local[:, 0], -half[0], half[0]), np.clip(local[:, 1], -half[1], half[1]), np.zeros(len(P))]
-            )
-            d = np.linalg.norm(local - clamped, axis=1)
-            ok = (Z @ R[:, 2] >= min_alignment) & (d < best_d)
+            d = s.face_distances(P)
+            ok = (Z @ s.rotation[:, 2] >= min_alignment) & (d < best_d)
             best_d[ok] = d[ok]
             best_s[ok] = k
         keep = np.flatnonzero(best_d <= distance)

@@ -29,7 +29,7 @@ from pathlib import Path
 
 import numpy as np
 
-from scenarios import Scenario
+from scenarios import Scenario, ScenarioError
 from scenarios.model import HAND_POLICIES, SCENARIO_FORMAT, build_scenario
 from scenarios.rules import (
     Anything,
@@ -212,7 +212,7 @@ class Plan:
             "status": self.status,
             "reason": self.reason,
             "robot": {"name": self.robot, "nq": len(self.states[0].q) if self.states else None},
-            "scenario": self.scenario.to_dict(),
+            "scenario": self.scenario.to_dict(embed=True),  # the plan needs no other file
             "settings": self.settings,
             "states": [s.to_dict() for s in self.states],
             "stats": self.stats,
@@ -286,7 +286,11 @@ def _from_checked(top: dict, src: str, nq: int | None = None, robot: str | None 
     """The :class:`Plan` of a checked document; a robot's name and ``nq``, when given, are
     compared with the document's first (the states' sizes follow its ``nq``)."""
     _robot_fit(src, top["robot"]["name"], top["robot"]["nq"], nq, robot)
-    labels = {s["label"] for s in top["scenario"]["surfaces"]}
+    try:
+        scenario = build_scenario(top["scenario"])  # meshes inline (Plan.to_dict embeds them)
+    except ScenarioError as exc:
+        raise PlanFileError(f"{src}: scenario: {exc}") from None
+    labels = {s.label for s in scenario.surfaces}
     try:
         _consistent(top, labels)
     except Invalid as exc:
@@ -311,7 +315,7 @@ def _from_checked(top: dict, src: str, nq: int | None = None, robot: str | None 
         top["status"],
         top["reason"],
         states,
-        build_scenario(top["scenario"]),
+        scenario,
         dict(top["settings"]),
         dict(top["stats"]),
         robot=top["robot"]["name"],

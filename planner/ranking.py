@@ -92,7 +92,7 @@ def candidate_scores(
 
     Args:
         positions: (n, 3) candidate effector positions, m. distances: (n,) to their surface, m.
-        surfaces: the candidates' surfaces (``top_center``, ``rotation``, ``size``).
+        surfaces: the candidates' surfaces (``top_center``, ``depth_along``).
         foot: whether the limb is a foot. lateral: its nominal lateral offset, m.
         old_position: where the limb was before (a re-placement), or None (a new contact).
         must_advance: the limb moved last: a candidate less than ``weights.forward_step`` -
@@ -117,8 +117,7 @@ def candidate_scores(
         unique = {id(s): s for s in surfaces}  # each surface's geometry once, not per candidate
         geometry = {}
         for key, s in unique.items():
-            R = s.rotation
-            geometry[key] = (s.top_center, max(abs(R[:, 0] @ h) * s.size[0], abs(R[:, 1] @ h) * s.size[1]))
+            geometry[key] = (s.top_center, s.depth_along(h))
         centres = np.array([geometry[id(s)][0] for s in surfaces]).reshape(-1, 3)
         depth = np.array([geometry[id(s)][1] for s in surfaces])
         narrow = depth < w.narrow_depth

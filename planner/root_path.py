@@ -85,13 +85,14 @@ class RootValidity:
         self.reach = reach
         self.supports = scenario.contact_surfaces(options.min_normal_z)
         self.root_height = float(root_height)
-        # world boxes of the support faces and of the surfaces: broad phases of the queries
-        faces = np.array([s.top_corners for s in self.supports]).reshape(-1, 4, 3)
-        boxes = np.array([s.corners for s in scenario.surfaces]).reshape(-1, 8, 3)
-        self._face_lo, self._face_hi = faces.min(axis=1), faces.max(axis=1)
-        self._env_lo, self._env_hi = boxes.min(axis=1), boxes.max(axis=1)
+        # world boxes of the support faces and of the obstacles: broad phases of the queries
+        faces = [s.face_bounds() for s in self.supports]
+        self._face_lo = np.array([f[0] for f in faces]).reshape(-1, 3)
+        self._face_hi = np.array([f[1] for f in faces]).reshape(-1, 3)
+        world = world or World.of(scenario)
+        self._env_lo, self._env_hi = world.lo, world.hi
         self._trunk = coal.CollisionObject(coal.Box(*reach.trunk_size))
-        self._env = (world or World.of(scenario)).collision_objects()
+        self._env = world.collision_objects()
 
     def height(self, xy: np.ndarray) -> float | None:
         """Support height under ``xy`` (highest top face within 0.25 m horizontally), or None."""
@@ -160,8 +161,8 @@ def plan_root_path(
     """
     start = np.array(scenario.start.position[:2], float)
     goal = np.array(scenario.goal.position[:2], float)
-    lo = np.min([np.asarray(s.top_center[:2]) - max(s.size[:2]) / 2 for s in scenario.surfaces], axis=0)
-    hi = np.max([np.asarray(s.top_center[:2]) + max(s.size[:2]) / 2 for s in scenario.surfaces], axis=0)
+    lo = np.min([s.footprint_xy()[0] for s in scenario.surfaces], axis=0)
+    hi = np.max([s.footprint_xy()[1] for s in scenario.surfaces], axis=0)
     nodes, parent = [start], [-1]
     found = None
     t0 = last = time.monotonic()
