@@ -64,12 +64,14 @@ def import_scene(
     name: str | None = None,
     reference: str | None = None,
     packages: dict | None = None,
+    root_height: float = DEFAULT_ROOT_HEIGHT,
 ) -> Scenario:
     """The scenario of a mesh or URDF file (see the module text).
 
     ``start``/``goal``: ``"x,y[,yaw]"`` (m, m, degrees); by default the centroids of the
     support faces nearest the scene's two ends along x (a walk along +x). ``mu``: the
     surfaces' friction; ``e_max`` (N): the scenario's suggested bound (None: none);
+    ``root_height`` (m): the poses' height above the support under them;
     ``scale``: a factor on the file's coordinates (0.001 for millimetres). ``reference``:
     how the scenario file names the mesh (default: the path given). Raises
     :class:`ScenarioError` for an unreadable or bad mesh, a scene without support faces,
@@ -93,8 +95,8 @@ def import_scene(
         h = support_height(mesh.surfaces, x, y)
         if h is None:
             raise ScenarioError(f"--{what}: no support surface under ({x:g}, {y:g}) in {path}")
-        poses.append(Pose((x, y, h + DEFAULT_ROOT_HEIGHT), yaw))
-    params: dict = {"root_height": DEFAULT_ROOT_HEIGHT}
+        poses.append(Pose((x, y, h + root_height), yaw))
+    params: dict = {"root_height": float(root_height)}
     if e_max is not None:
         params["e_max"] = float(e_max)
     description = f"imported from {path.name}: {len(mesh.surfaces)} surfaces from {len(F)} triangles"
@@ -109,7 +111,9 @@ def _box_triangles(s: Surface) -> np.ndarray:
     return np.asarray(box.vertices)[np.asarray(box.faces)]
 
 
-def _prism_triangles(s: PolygonSurface) -> np.ndarray:
+def prism_triangles(s: PolygonSurface) -> np.ndarray:
+    """(t, 3, 3) outward-wound triangles of a polygon surface: its face, and its slab's
+    bottom and sides when it has a thickness."""
     top = np.asarray(s.vertices)
     n = len(top)
     tris = [[top[0], top[k], top[k + 1]] for k in range(1, n - 1)]
@@ -130,7 +134,7 @@ def scene_triangles(scenario: Scenario) -> np.ndarray:
         if isinstance(s, Surface):
             parts.append(_box_triangles(s))
         elif s.mesh is None:
-            parts.append(_prism_triangles(s))
+            parts.append(prism_triangles(s))
     parts += [m.triangles for m in scenario.meshes]
     return np.concatenate(parts, axis=0)
 

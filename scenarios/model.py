@@ -463,7 +463,8 @@ class PolygonSurface:
         if off.max() > PLANE_TOLERANCE:
             raise ScenarioError(f"{what}: vertices: not on one plane (a corner is {off.max():.2e} m off it)")
         local = (V - V.mean(axis=0)) @ geometry.face_frame(n)[:, :2]
-        turns = np.cross(np.roll(local, -1, axis=0) - local, np.roll(local, -2, axis=0) - np.roll(local, -1, axis=0))
+        a, b = np.roll(local, -1, axis=0) - local, np.roll(local, -2, axis=0) - np.roll(local, -1, axis=0)
+        turns = a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0]
         if np.any(turns <= PLANE_TOLERANCE**2):
             raise ScenarioError(
                 f"{what}: vertices: not strictly convex and counter-clockwise about the normal "

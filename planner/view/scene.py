@@ -2,8 +2,8 @@
 
 What is drawn (world frame, z up, metres; forces in newtons):
 
-- the scenario's surfaces as boxes in their colours (rubble: green / blue / red by
-  inclination; stairs; handrail);
+- the scenario's surfaces (boxes, polygon faces, meshes with their faces) in their
+  colours (rubble: green / blue / red by inclination; stairs; handrail);
 - the robot (its visual meshes, pinocchio placements) at every state, with
   ``frames_per_state`` interpolated frames between states (``pin.interpolate``);
 - for the current state, what :func:`planner.view.overlay.state_overlay` computes:
@@ -128,6 +128,21 @@ def _meshcat():
     return meshcat, g, tf, Animation
 
 
+#: Extracted faces are drawn this far (m) above their mesh, so that they show over it.
+FACE_LIFT = 0.002
+
+
+def _rgb(color) -> int:
+    """A (3,) RGB in [0, 1] as the 0xRRGGBB integer meshcat takes."""
+    return int(255 * color[0]) << 16 | int(255 * color[1]) << 8 | int(255 * color[2])
+
+
+def _triangles(g, triangles: np.ndarray):
+    """A meshcat triangle mesh of ``triangles`` (t, 3, 3), world coordinates."""
+    V = np.ascontiguousarray(np.asarray(triangles, float).reshape(-1, 3))
+    return g.TriangularMeshGeometry(V, np.arange(len(V)).reshape(-1, 3))
+
+
 def _material(g, color: int, opacity: float = 1.0, on_top: bool = False):
     """Lambert material; ``on_top``: drawn over everything (no depth test, in the
     transparent pass, which three.js renders after the opaque robot)."""
@@ -232,12 +247,22 @@ class PlanScene:
 
     # -- static parts ------------------------------------------------------------------
     def _draw_surfaces(self) -> None:
+        """Boxes as boxes; polygon surfaces as their face (and slab); meshes in their colour,
+        their extracted faces drawn over them, lifted ``FACE_LIFT``, in their own colours."""
+        from scenarios import Surface
+        from scenarios.importer import prism_triangles
+
         g = self.g
         for s in self.scenario.surfaces:
-            color = int(255 * s.color[0]) << 16 | int(255 * s.color[1]) << 8 | int(255 * s.color[2])
             node = self.root["surfaces"][s.label]
-            node.set_object(g.Box(list(s.size)), _material(g, color))
-            node.set_transform(s.transform())
+            if isinstance(s, Surface):
+                node.set_object(g.Box(list(s.size)), _material(g, _rgb(s.color)))
+                node.set_transform(s.transform())
+                continue
+            T = prism_triangles(s) + (FACE_LIFT * s.normal if s.mesh is not None else 0.0)
+            node.set_object(_triangles(g, T), _material(g, _rgb(s.color)))
+        for m in self.scenario.meshes:
+            self.root["meshes"][m.label].set_object(_triangles(g, m.triangles), _material(g, _rgb(m.color)))
 
     def _draw_state(self, i: int, state: State) -> None:
         g, node = self.g, self.root["states"][str(i)]

@@ -33,8 +33,8 @@ class Cell:
         e_max: robust force-error bound, N (0: the nominal, non-robust planner).
         mu: friction coefficient set on every surface, or None for the scenario's own.
         method: the equilibrium method (a registered name).
-        document: the scenario file's JSON text (None for a built-in), so that a worker
-            on another machine needs no copy of the file.
+        document: the scenario file's JSON text, its meshes inline (None for a built-in),
+            so that a worker on another machine needs no copy of any file.
         source: where the scenario came from (a built-in name or the file path given).
         trials: simulated trials per state and error level of the plan (MuJoCo,
             :mod:`planner.lab.trial`; 0: none). Part of the key when > 0.
@@ -136,6 +136,8 @@ def _scenario_entry(name: str) -> tuple[str, str | None, object]:
         raise SweepError(f"unknown scenario {name!r}: not a built-in ({', '.join(scenarios.BUILTINS)}) nor a file")
     text = path.read_bytes().decode("utf-8", errors="replace")
     scenario = scenarios.Scenario.load(path)  # its errors name the file and the field
+    if scenario.meshes:  # the cell carries the triangles: a worker elsewhere has no mesh file
+        text = json.dumps(scenario.to_dict(embed=True))  # (and a changed mesh is another cell)
     digest = hashlib.sha1(text.encode()).hexdigest()[:8]
     label = "".join(ch if ch.isalnum() or ch in "-_" else "_" for ch in path.stem) or "scenario"
     return f"{label}-{digest}", text, scenario

@@ -1,4 +1,4 @@
-"""The MuJoCo model of a trial: the scaled Talos among a scenario's boxes.
+"""The MuJoCo model of a trial: the scaled Talos among a scenario's solids.
 
 How the URDF becomes a MuJoCo model (``build_model``):
 
@@ -16,8 +16,10 @@ How the URDF becomes a MuJoCo model (``build_model``):
   contact of a knee or an elbow is simulated, not ignored). Robot-robot collisions are
   off (the planner's postures are collision-free; contacts inside the robot would only
   slow the solver).
-- **Scenario boxes**: one static box per surface with its size, pose and friction
-  ``mu``. The environment has contact ``priority`` over the robot, so a contact's
+- **Scenario solids** (:func:`add_terrain`): one static box per box surface with its
+  size, pose and friction ``mu``; one convex slab per polygon face (of the scenario or
+  extracted from a mesh) and per remaining mesh triangle, since MuJoCo collides a mesh
+  by its convex hull. The environment has contact ``priority`` over the robot, so a contact's
   friction is the surface's. ``condim = 3``: Coulomb friction without torsional or
   rolling terms, like the point contacts of the tests; a flat box-on-box contact gives
   MuJoCo's corner contacts, so a face carries a wrench cone as four points do.
@@ -104,6 +106,68 @@ class SimModel:
         return q
 
 
+#: Depth (m) of the convex slab under each face of a mesh or polygon surface in MuJoCo.
+TERRAIN_DEPTH = 0.05
+#: Depth (m) of the thin convex slab behind each other triangle of a mesh.
+TRIANGLE_DEPTH = 0.01
+
+
+def _convex(spec, name: str, points: np.ndarray, mu: float) -> None:
+    """A static convex mesh geom ``name`` of ``points`` (k, 3, world): MuJoCo collides a mesh
+    by its convex hull, so every geom given here is convex already."""
+    mj = mujoco()
+    mesh = spec.add_mesh()
+    mesh.name = f"{name}_mesh"
+    mesh.uservert = np.asarray(points, float).reshape(-1).tolist()
+    g = spec.worldbody.add_geom()
+    g.name = name
+    g.type = mj.mjtGeom.mjGEOM_MESH
+    g.meshname = mesh.name
+    g.friction = [mu, 0.0, 0.0]
+    g.contype, g.conaffinity, g.condim, g.priority = 0, _ROBOT, 3, 1
+
+
+def add_terrain(spec, scenario) -> None:
+    """The scenario's solids as static MuJoCo geoms (contact ``priority`` over the robot,
+    ``condim`` 3, the surface's friction):
+
+    - a box surface: a box geom ``surface_<label>`` of its size and pose;
+    - a polygon surface (of the scenario's own, or extracted from a mesh): the convex slab
+      ``surface_<label>`` under its face (its thickness, else ``TERRAIN_DEPTH``);
+    - the rest of each mesh (risers, walls, what no surface covers): one thin convex slab
+      per triangle (``TRIANGLE_DEPTH`` behind it), ``mesh_<label>_<k>``.
+
+    MuJoCo collides a mesh geom by its convex hull: a terrain mesh given whole would fill
+    its pits and the floor between its steps. Every geom here is convex, so the simulated
+    ground is the real one."""
+    import pinocchio as pin
+
+    from scenarios import Surface
+
+    mj = mujoco()
+    for s in scenario.surfaces:
+        if isinstance(s, Surface):
+            g = spec.worldbody.add_geom()
+            g.name = f"surface_{s.label}"
+            g.type = mj.mjtGeom.mjGEOM_BOX
+            g.size = np.asarray(s.size) / 2
+            g.pos = s.center
+            g.quat = pin.Quaternion(s.rotation).coeffs()[[3, 0, 1, 2]]
+            g.friction = [s.mu, 0.0, 0.0]
+            g.contype, g.conaffinity, g.condim, g.priority = 0, _ROBOT, 3, 1
+            continue
+        depth = s.thickness if s.thickness > 0 else TERRAIN_DEPTH
+        top = np.asarray(s.vertices)
+        _convex(spec, f"surface_{s.label}", np.vstack([top, top - depth * s.normal]), s.mu)
+    for m in scenario.meshes:
+        T = m.triangles
+        rest = [idx for name, idx in m.parts() if name == m.label]
+        for k, t in enumerate(T[rest[0]] if rest else ()):
+            n = np.cross(t[1] - t[0], t[2] - t[0])
+            n /= np.linalg.norm(n)
+            _convex(spec, f"mesh_{m.label}_{k}", np.vstack([t, t - TRIANGLE_DEPTH * n]), m.mu)
+
+
 def _urdf_text(robot: Robot) -> str:
     text = robot.description.urdf().replace("package://", f"{share_dir()}/")
     compiler = '<mujoco><compiler discardvisual="true" fusestatic="false" balanceinertia="true"/></mujoco>'
@@ -111,7 +175,7 @@ def _urdf_text(robot: Robot) -> str:
 
 
 def build_model(robot: Robot, scenario, options: TrialOptions) -> SimModel:
-    """The MuJoCo model of ``robot`` among the boxes of ``scenario`` (see the module text)."""
+    """The MuJoCo model of ``robot`` among the solids of ``scenario`` (see the module text)."""
     import pinocchio as pin
 
     mj = mujoco()
@@ -156,15 +220,7 @@ def build_model(robot: Robot, scenario, options: TrialOptions) -> SimModel:
         box.group = 3
         limb_body[name] = body.name
         limb_frame[name] = placement.homogeneous
-    for s in scenario.surfaces:
-        g = spec.worldbody.add_geom()
-        g.name = f"surface_{s.label}"
-        g.type = mj.mjtGeom.mjGEOM_BOX
-        g.size = np.asarray(s.size) / 2
-        g.pos = s.center
-        g.quat = pin.Quaternion(s.rotation).coeffs()[[3, 0, 1, 2]]
-        g.friction = [s.mu, 0.0, 0.0]
-        g.contype, g.conaffinity, g.condim, g.priority = 0, _ROBOT, 3, 1
+    add_terrain(spec, scenario)
     model = spec.compile()
 
     pin_joints = [robot.model.names[j] for j in range(2, robot.model.njoints)]
@@ -178,6 +234,7 @@ def build_model(robot: Robot, scenario, options: TrialOptions) -> SimModel:
     body_id = {n: mj.mj_name2id(model, mj.mjtObj.mjOBJ_BODY, b) for n, b in limb_body.items()}
     contact = {n: mj.mj_name2id(model, mj.mjtObj.mjOBJ_GEOM, f"contact_{n}") for n in robot.limbs}
     env = {s.label: mj.mj_name2id(model, mj.mjtObj.mjOBJ_GEOM, f"surface_{s.label}") for s in scenario.surfaces}
+    env = {k: v for k, v in env.items() if v >= 0}
     robot_geoms = frozenset(int(i) for i in range(model.ngeom) if model.geom_contype[i] & _ROBOT)
     return SimModel(
         model,
