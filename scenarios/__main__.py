@@ -2,12 +2,13 @@
 
 from __future__ import annotations
 
+import dataclasses
 import os
 from pathlib import Path
 
 from equilibrium.cli import Parser, at_least, check_output, non_negative_float, positive_float, run, safe_file_name
 from scenarios.files import save_figure_atomic
-from scenarios.model import PARAMETER_DEFAULTS
+from scenarios.model import HAND_POLICIES, PARAMETER_DEFAULTS
 
 PROG = "python -m scenarios"
 
@@ -89,6 +90,12 @@ def main(argv: list[str] | None = None) -> int:
     imp.add_argument("--scale", type=positive_float, default=1.0, help="factor on the file's coordinates (0.001: mm)")
     imp.add_argument("--walls", action="store_true", help="keep vertical faces as hand contacts")
     imp.add_argument(
+        "--hand-policy", choices=HAND_POLICIES, default=None, help="suggested hand policy (default: the planner's)"
+    )
+    imp.add_argument(
+        "--hazard-deg", type=non_negative_float, default=None, help="a foot on a face steeper than this is on a hazard"
+    )
+    imp.add_argument(
         "--root-height", type=positive_float, default=0.9, help="start and goal above their support, m (0.9)"
     )
     imp.add_argument("--margin", type=non_negative_float, default=None, help="shrink each surface by this, m (0)")
@@ -114,7 +121,7 @@ def main(argv: list[str] | None = None) -> int:
     if args.command == "list":
         for name in BUILTINS:
             s = load(name)
-            print(f"{name:13s} {len(s.surfaces):3d} surfaces  {s.description}")
+            print(f"{name:18s} {len(s.surfaces):3d} surfaces  {s.description}")
         return 0
     scenario = load(args.name, seed=args.seed)
     if args.command == "export":
@@ -183,6 +190,10 @@ def _import(args) -> int:
         reference=reference,
         root_height=args.root_height,
     )
+    suggested = {"hand_policy": args.hand_policy, "hazard_deg": args.hazard_deg}
+    if any(v is not None for v in suggested.values()):
+        params = {**scenario.parameters, **{k: v for k, v in suggested.items() if v is not None}}
+        scenario = dataclasses.replace(scenario, parameters=params)
     seconds = time.perf_counter() - t0
     picture = args.picture or args.output.with_name(f"{args.output.stem}_top.png")
     mesh = scenario.meshes[0]

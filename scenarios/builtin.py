@@ -22,6 +22,10 @@ inclined 27 degrees from (0.40, -1.2, 0.815) to (2.02, -1.2, 1.641) m, on two po
 
 from __future__ import annotations
 
+import dataclasses
+import functools
+from pathlib import Path
+
 import numpy as np
 from scipy.spatial.transform import Rotation
 
@@ -379,6 +383,54 @@ def landing_turn() -> Scenario:
     )
 
 
+def mesh_scene(name: str) -> Scenario:
+    """One of the public hpp-environments scenes (``scenarios.SCENES``), imported from its
+    URDF with the start, goal and suggestions of :data:`MESH_SCENES` (the robot at
+    ``ROOT_HEIGHT`` above the support under them, as on the built-ins)."""
+    from .importer import import_scene
+
+    spec = MESH_SCENES[name]
+    urdf = Path(__file__).parent / "data" / "hpp-environments" / "urdf" / "multicontact" / f"{name}.urdf"
+    scenario = import_scene(
+        urdf,
+        start=spec["start"],
+        goal=spec["goal"],
+        e_max=spec["e_max"],
+        root_height=ROOT_HEIGHT,
+        name=name,
+        reference=f"package://hpp_environments/urdf/multicontact/{name}.urdf",
+    )
+    params = {**scenario.parameters, **spec.get("parameters", {})}
+    return dataclasses.replace(scenario, parameters=params, description=spec["description"])
+
+
+#: The public scenes of hpp-rbprm (hpp-environments, BSD-2-Clause) as built-ins: start and
+#: goal ``x,y[,yaw]`` (m, m, degrees), the suggested e_max (N) and parameters.
+MESH_SCENES = {
+    "stair_bauzil": {
+        "start": "-0.3,-0.75",
+        "goal": "2.5,-0.75",
+        "e_max": 5.0,
+        "parameters": {"hand_policy": "reachable"},
+        "description": "the paper's stairs (hpp-environments mesh): four 0.15 m steps to a landing, the 27-degree "
+        "handrail on the right",
+    },
+    "rubbles_stairs_1": {
+        "start": "0,0",
+        "goal": "8.3,0",
+        "e_max": 5.0,
+        "description": "hpp-environments mesh: a floor, 5 cm gaps between flat blocks, a floor, eight 0.10 m "
+        "steps to a platform at 0.70 m",
+    },
+    "ground_with_bridge": {
+        "start": "-1.5,0",
+        "goal": "1.5,0",
+        "e_max": 5.0,
+        "description": "hpp-environments mesh: two grounds 0.89 m apart, crossed by a 0.45 m strip off the straight "
+        "line (y 0.87 to 3.41 m)",
+    },
+}
+
 #: name -> (builder, whether it takes a layout seed)
 BUILTINS = {
     "rubble": (rubble, True),
@@ -390,6 +442,7 @@ BUILTINS = {
     "stones": (stones, True),
     "turn": (turn, False),
     "landing_turn": (landing_turn, False),
+    **{name: (functools.partial(mesh_scene, name), False) for name in MESH_SCENES},
 }
 
 

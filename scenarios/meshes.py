@@ -4,8 +4,9 @@ A URDF environment (the hpp-environments scenes of hpp-rbprm) is read for its li
 collision geometry (visual geometry where a link has none): meshes with their ``scale``,
 boxes, cylinders and spheres, placed by the fixed joints' origins. ``package://NAME/...``
 resolves, in order, through the ``packages`` given (name -> folder), the folders of
-``ROS_PACKAGE_PATH`` (a folder named NAME in one of them) and the URDF's own ancestors
-(the first ancestor folder that holds the rest of the path: a URDF inside its package).
+``ROS_PACKAGE_PATH`` (a folder named NAME in one of them), the packages shipped here
+(:data:`SHIPPED`: ``hpp_environments``) and the URDF's own ancestors (the first ancestor
+folder that holds the rest of the path: a URDF inside its package).
 
 Every mesh is checked (:func:`check_mesh`): at least one triangle, finite coordinates,
 no degenerate (zero-area) triangle, no edge shared by more than two triangles, and a size
@@ -24,6 +25,8 @@ from scipy.spatial.transform import Rotation
 
 from .errors import ScenarioError
 
+#: Packages shipped with the project (package name -> folder): the hpp-environments scenes.
+SHIPPED = {"hpp_environments": Path(__file__).parent / "data" / "hpp-environments"}
 #: Mesh file types read through trimesh (DAE needs pycollada, installed with the project).
 MESH_SUFFIXES = (".stl", ".obj", ".dae")
 #: Vertices closer than this (m) are one vertex (STL repeats each corner per triangle).
@@ -43,6 +46,7 @@ def resolve(ref: str, base: Path | None, packages: dict[str, str | os.PathLike] 
         tried = []
         roots = [Path(packages[name])] if packages and name in packages else []
         roots += [Path(p) / name for p in os.environ.get("ROS_PACKAGE_PATH", "").split(os.pathsep) if p]
+        roots += [SHIPPED[name]] if name in SHIPPED else []
         for root in roots:
             tried.append(str(root))
             if (root / rest).is_file():

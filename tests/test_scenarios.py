@@ -231,7 +231,7 @@ def write(tmp_path, doc, raw=None):
             r"parameters.hand_min_normal_z: expected a number >= -1.0 and <= 1.0",
         ),
         (lambda d: d["parameters"].__setitem__("hand_policy", "always"), r"parameters.hand_policy: expected one of"),
-        (lambda d: d.__setitem__("surfaces", []), r"surfaces: expected a non-empty list"),
+        (lambda d: d.__setitem__("surfaces", []), r"surfaces: expected at least one surface \(boxes in surfaces, polygons"),
         (lambda d: d["goal"].__setitem__("yaw_deg", "north"), r"goal.yaw_deg: expected a number"),
     ],
 )
@@ -346,7 +346,14 @@ def test_schema_command_describes_every_field():
     assert schema["$schema"].startswith("https://json-schema.org/")
     top = schema["properties"]
     assert top["format"] == {"const": "robust-equilibrium-scenario"} and top["version"] == {"const": 1}
-    assert set(schema["required"]) == {"format", "version", "name", "start", "goal", "surfaces"}
+    assert set(schema["required"]) == {"format", "version", "name", "start", "goal"}
+    polygon = top["polygons"]["items"]
+    assert set(polygon["required"]) == {f.name for f in dataclasses.fields(sc.PolygonSurface)} - {"thickness", "mesh"}
+    assert set(polygon["properties"]) == set(polygon["required"]) | {"thickness"}
+    mesh = top["meshes"]["items"]
+    assert set(mesh["properties"]) == {f.name for f in dataclasses.fields(sc.MeshRef)}
+    assert set(mesh["required"]) == {"label", "mu"}
+    assert set(mesh["properties"]["extraction"]["properties"]) == set(sc.Extraction().to_dict())
     surface = top["surfaces"]["items"]
     assert set(surface["required"]) == {f.name for f in dataclasses.fields(sc.Surface)}
     assert surface["additionalProperties"] is False

@@ -16,12 +16,19 @@ def add_parser(sub) -> None:
     t.add_argument("--method", default=DEFAULT_METHOD, help=f"equilibrium method (default {DEFAULT_METHOD})")
     t.add_argument("--out", type=Path, default=Path("out/test3"), help="result folder, resumable (default out/test3)")
     t.add_argument("--trials", type=at_least(0), default=0, help=TRIALS_HELP)
+    t.add_argument(
+        "--scenarios",
+        default=None,
+        help="comma-separated built-ins or scenario files (default rubble,stairs,slope; e.g. stairs,stair_bauzil: "
+        "the built-in stairs beside the paper's mesh)",
+    )
     executor_options(t)
 
 
 def run(args) -> int:
-    from ..lab.presets.test3 import run_test3
+    from ..lab.presets.test3 import TEST3_SCENARIOS, run_test3
 
+    names = TEST3_SCENARIOS if args.scenarios is None else tuple(x.strip() for x in args.scenarios.split(",") if x)
     with executor(args) as chosen:  # args.seeds: parsed by planner.cli.main
-        run_test3(args.seeds, args.method, args.out, chosen, trials=args.trials)
+        run_test3(args.seeds, args.method, args.out, chosen, scenario_names=names, trials=args.trials)
     return 0

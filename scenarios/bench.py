@@ -1,0 +1,80 @@
+"""``python -m scenarios.bench``: how long reading and surface extraction take, by scene size.
+
+A seeded random scene of N blocks over a 10 x 10 m floor (each block a box of 12
+triangles, tilted up to 20 degrees, some touching), written as one STL; then, per size,
+the median over ``--repeats`` runs of: reading the file (trimesh, vertices merged),
+extracting the surfaces, and the whole ``import_scene``. Run by hand; the numbers depend
+on the machine.
+"""
+
+from __future__ import annotations
+
+import argparse
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+
+def random_scene(blocks: int, seed: int = 0):
+    """(vertices, faces) of ``blocks`` random boxes on a 10 x 10 m floor (and the floor)."""
+    import trimesh
+    from scipy.spatial.transform import Rotation
+
+    rng = np.random.default_rng(seed)
+    parts = [trimesh.creation.box(extents=[10.0, 10.0, 0.1], transform=_at([5.0, 5.0, -0.05]))]
+    for _ in range(blocks):
+        size = rng.uniform([0.2, 0.2, 0.05], [0.6, 0.6, 0.4])
+        R = Rotation.from_euler("xyz", [*rng.uniform(-20, 20, size=2), rng.uniform(-180, 180)], degrees=True)
+        T = _at([*rng.uniform(0.3, 9.7, size=2), size[2] / 2])
+        T[:3, :3] = R.as_matrix()
+        parts.append(trimesh.creation.box(extents=size, transform=T))
+    mesh = trimesh.util.concatenate(parts)
+    return np.asarray(mesh.vertices), np.asarray(mesh.faces)
+
+
+def _at(p) -> np.ndarray:
+    T = np.eye(4)
+    T[:3, 3] = p
+    return T
+
+
+def _median_seconds(run, repeats: int) -> tuple[float, object]:
+    times, out = [], None
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        out = run()
+        times.append(time.perf_counter() - t0)
+    return float(np.median(times)), out
+
+
+def main(argv: list[str] | None = None) -> int:
+    import trimesh
+
+    from . import meshes
+    from .extract import Extraction, extract
+    from .importer import import_scene
+
+    parser = argparse.ArgumentParser(prog="python -m scenarios.bench", description=__doc__.splitlines()[0])
+    parser.add_argument("--blocks", default="10,100,580", help="scene sizes, blocks (12 triangles each)")
+    parser.add_argument("--repeats", type=int, default=5, help="runs per size (the median is printed)")
+    parser.add_argument("--seed", type=int, default=0, help="the scenes' seed")
+    args = parser.parse_args(argv)
+    print(f"{'blocks':>7s} {'triangles':>9s} {'surfaces':>8s} {'read s':>8s} {'extract s':>9s} {'import s':>9s}")
+    with tempfile.TemporaryDirectory() as tmp:
+        for n in (int(x) for x in args.blocks.split(",")):
+            V, F = random_scene(n, args.seed)
+            path = Path(tmp) / f"scene_{n}.stl"
+            T = V[F]
+            flat = trimesh.Trimesh(T.reshape(-1, 3), np.arange(3 * len(T)).reshape(-1, 3), process=False)
+            path.write_bytes(flat.export(file_type="stl"))
+            read, (Vm, Fm) = _median_seconds(lambda p=path: meshes.load(p), args.repeats)
+            ext, pieces = _median_seconds(lambda V=Vm, F=Fm: extract(V[F], F, Extraction()), args.repeats)
+            whole, _ = _median_seconds(lambda p=path: import_scene(p, start="5,5", goal="5,5"), args.repeats)
+            print(f"{n:7d} {len(Fm):9d} {len(pieces):8d} {read:8.3f} {ext:9.3f} {whole:9.3f}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
