@@ -218,9 +218,15 @@ def _edge_pairs(F: np.ndarray) -> list[tuple[int, int]]:
 
 
 def inclination_color(kind: str, inclination_deg: float) -> tuple[float, float, float]:
-    """RGB of an extracted surface: walls blue-grey; supports from green (flat) through
-    yellow to red (steep, 30 degrees and more)."""
+    """RGB of an extracted surface: walls blue-grey; supports from green (flat) through a
+    pale yellow (15 degrees) to red (30 degrees and more). The ramp keeps clear of the
+    review's legend colours (``planner.view.palette``: its brown, gold and greens)."""
     if kind == "wall":
         return (0.55, 0.6, 0.75)
-    t = min(max(inclination_deg / 30.0, 0.0), 1.0)
-    return (round(0.3 + 0.6 * t, 3), round(0.75 - 0.45 * t, 3), 0.3)
+    stops = ((0.0, (0.3, 0.75, 0.3)), (15.0, (0.9, 0.8, 0.45)), (30.0, (0.9, 0.2, 0.2)))
+    d = min(max(float(inclination_deg), 0.0), 30.0)
+    for (a, ca), (b, cb) in zip(stops, stops[1:], strict=False):
+        if d <= b:
+            t = (d - a) / (b - a)
+            return tuple(round(x + t * (y - x), 3) for x, y in zip(ca, cb, strict=True))
+    return stops[-1][1]

@@ -388,3 +388,19 @@ def test_mujoco_stands_a_body_on_the_floor_between_two_steps():
 
     assert rest_height(whole=False) == pytest.approx(0.05, abs=2e-3)  # on the floor
     assert rest_height(whole=True) == pytest.approx(0.35, abs=2e-3)  # on the hull: why we split it
+
+
+def test_the_mesh_built_ins_load_save_and_load_back(tmp_path):
+    """The three public scenes are built-ins; a saved one names its URDF by package://,
+    which resolves to the shipped copy wherever the file goes."""
+    for name, count in (("stair_bauzil", 7), ("rubbles_stairs_1", 37), ("ground_with_bridge", 3)):
+        scene = scenarios.load(name)
+        assert len(scene.surfaces) == count and scene.meshes[0].file.startswith("package://hpp_environments/")
+        path = scene.save(tmp_path / f"{name}.json")
+        back = scenarios.Scenario.load(path)
+        assert [s.to_dict() for s in back.surfaces] == [s.to_dict() for s in scene.surfaces]
+        assert back.start == scene.start and back.parameters == scene.parameters
+    bridge = scenarios.load("ground_with_bridge")
+    strip = min(bridge.surfaces, key=lambda s: s.area)
+    lo, hi = strip.face_bounds()
+    assert lo[1] > 0.8 and hi[1] > 3.4 and hi[0] - lo[0] < 0.5  # the bridge is off the straight line y = 0
