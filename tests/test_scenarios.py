@@ -231,7 +231,7 @@ def write(tmp_path, doc, raw=None):
             r"parameters.hand_min_normal_z: expected a number >= -1.0 and <= 1.0",
         ),
         (lambda d: d["parameters"].__setitem__("hand_policy", "always"), r"parameters.hand_policy: expected one of"),
-        (lambda d: d.__setitem__("surfaces", []), r"surfaces: expected at least one surface \(boxes in surfaces, polygons"),
+        (lambda d: d.__setitem__("surfaces", []), r"surfaces: expected at least one surface \(boxes in surfaces"),
         (lambda d: d["goal"].__setitem__("yaw_deg", "north"), r"goal.yaw_deg: expected a number"),
     ],
 )
