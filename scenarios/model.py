@@ -242,8 +242,22 @@ def boxes_overlap(c1, R1, h1, c2, R2, h2, tol: float = 0.0) -> bool:
     return True
 
 
+class _Face:
+    """What every contact surface derives from its frame ``rotation`` (z: the outward normal)."""
+
+    @property
+    def normal(self) -> np.ndarray:
+        """Outward unit normal of the contact face (world)."""
+        return self.rotation[:, 2]
+
+    @property
+    def inclination_deg(self) -> float:
+        """Angle between the face normal and the vertical, degrees."""
+        return float(np.degrees(np.arccos(np.clip(self.normal[2], -1.0, 1.0))))
+
+
 @dataclass(frozen=True)
-class Surface:
+class Surface(_Face):
     """An oriented box whose top face can support contacts.
 
     Attributes:
@@ -271,16 +285,6 @@ class Surface:
         R = rotation_rpy_deg(self.rpy_deg)
         R.setflags(write=False)
         return R
-
-    @property
-    def normal(self) -> np.ndarray:
-        """Outward unit normal of the top face (world)."""
-        return self.rotation[:, 2]
-
-    @property
-    def inclination_deg(self) -> float:
-        """Angle between the top-face normal and the vertical, degrees."""
-        return float(np.degrees(np.arccos(np.clip(self.normal[2], -1.0, 1.0))))
 
     @property
     def top_center(self) -> np.ndarray:
@@ -419,7 +423,7 @@ PLANE_TOLERANCE = 1e-6
 
 
 @dataclass(frozen=True)
-class PolygonSurface:
+class PolygonSurface(_Face):
     """A planar convex polygon that can support contacts (the model of SL1M and of
     hpp-affordance), optionally the top of a solid slab.
 
@@ -479,16 +483,6 @@ class PolygonSurface:
         R = geometry.face_frame(self._normal)
         R.setflags(write=False)
         return R
-
-    @property
-    def normal(self) -> np.ndarray:
-        """Outward unit normal of the face (world)."""
-        return self.rotation[:, 2]
-
-    @property
-    def inclination_deg(self) -> float:
-        """Angle between the face normal and the vertical, degrees."""
-        return float(np.degrees(np.arccos(np.clip(self.normal[2], -1.0, 1.0))))
 
     @functools.cached_property
     def top_center(self) -> np.ndarray:

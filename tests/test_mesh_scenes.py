@@ -312,10 +312,9 @@ def _write_stl(path: Path, triangles: np.ndarray) -> Path:
             [],
             ["in millimetres", "--scale 0.001"],
         ),
+        (lambda d: _write_stl(d / "twice.stl", FLOOR + FLOOR[:1]), [], ["non-manifold", "duplicated"]),
         (
-            lambda d: _write_stl(
-                d / "floor.stl", [[[0, 0, 0], [1, 0, 0], [1, 1, 0]], [[0, 0, 0], [1, 1, 0], [0, 1, 0]]]
-            ),
+            lambda d: _write_stl(d / "floor.stl", FLOOR),
             ["--start", "5,5"],
             ["--start: no support surface under (5, 5)"],
         ),
