@@ -1,4 +1,4 @@
-"""``python -m scenarios.bench``: how long reading and surface extraction take, by scene size.
+"""``python -m planner.lab.scene_bench``: how long mesh scenes take to read, extract and plan, by size.
 
 A seeded random scene of N blocks over a 10 x 10 m floor (each block a box of 12
 triangles, tilted up to 20 degrees, some touching), written as one STL; then, per size,
@@ -58,11 +58,11 @@ def _median_seconds(run, repeats: int) -> tuple[float, object]:
 def main(argv: list[str] | None = None) -> int:
     import trimesh
 
-    from . import meshes
-    from .extract import Extraction, extract
-    from .importer import import_scene
+    from scenarios import meshes
+    from scenarios.extract import Extraction, extract
+    from scenarios.importer import import_scene
 
-    parser = argparse.ArgumentParser(prog="python -m scenarios.bench", description=__doc__.splitlines()[0])
+    parser = argparse.ArgumentParser(prog="python -m planner.lab.scene_bench", description=__doc__.splitlines()[0])
     parser.add_argument("--blocks", default="10,100,580", help="scene sizes, blocks (12 triangles each)")
     parser.add_argument("--repeats", type=int, default=5, help="runs per size (the median is printed)")
     parser.add_argument("--seed", type=int, default=0, help="the scenes' seed")
@@ -91,10 +91,10 @@ def _plan_table(args, tmp: Path) -> None:
     """Plan time on the same walk with more and more surfaces beside it (none in its way)."""
     import trimesh
 
-    import planner
     from robots import load_humanoid
+    from scenarios.importer import import_scene
 
-    from .importer import import_scene
+    from ... import plan
 
     robot = load_humanoid()
     print(f"\n{'blocks':>7s} {'surfaces':>8s} {'status':>8s} {'plan s':>7s} {'candidates s':>12s} {'collision s':>11s}")
@@ -104,11 +104,11 @@ def _plan_table(args, tmp: Path) -> None:
         trimesh.Trimesh(V, F, process=False).export(path)
         scene = import_scene(path, start="2,5", goal="5,5", root_height=0.9265)
         t0 = time.perf_counter()
-        plan = planner.plan(scene, robot, e_max=0.0, seed=0)
+        result = plan(scene, robot, e_max=0.0, seed=0)
         seconds = time.perf_counter() - t0
-        timers = plan.stats["timers"]
+        timers = result.stats["timers"]
         print(
-            f"{n:7d} {len(scene.surfaces):8d} {plan.status:>8s} {seconds:7.2f} "
+            f"{n:7d} {len(scene.surfaces):8d} {result.status:>8s} {seconds:7.2f} "
             f"{timers.get('candidates', 0.0):12.2f} {timers.get('collision', 0.0):11.2f}"
         )
 
