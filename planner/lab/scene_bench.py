@@ -94,7 +94,7 @@ def _plan_table(args, tmp: Path) -> None:
     from robots import load_humanoid
     from scenarios.importer import import_scene
 
-    from ... import plan
+    from .. import plan
 
     robot = load_humanoid()
     print(f"\n{'blocks':>7s} {'surfaces':>8s} {'status':>8s} {'plan s':>7s} {'candidates s':>12s} {'collision s':>11s}")
