@@ -276,3 +276,24 @@ def test_the_review_draws_recomputed_numbers_not_the_stored_ones(robot, plans):
     truth = recompute(liar, robot)
     assert [s.robustness for s in scene.plan.states] == [m.robustness for m in truth]
     assert all(s.robustness != 50.0 for s in scene.plan.states)
+
+
+@pytest.mark.browser
+def test_a_mesh_scene_is_drawn_with_its_faces(tmp_path, robot):
+    """The paper's stairs from their mesh: the extracted faces show in their colours over the
+    mesh (the floor's green, the rail's red), and hiding the mesh's own node changes the
+    picture (the risers and the rail's sides are the mesh's)."""
+    scene = sc.load("stair_bauzil")
+    plan = planner.plan(scene, robot, e_max=0.0, seed=0)
+    short = dataclasses.replace(plan, states=plan.states[:3], stats={})
+    options = view.ViewOptions(camera="side", show_robot=False)
+    with browser.Browser() as b:
+        tab = b.open(view.write_page([short], robot, tmp_path / "mesh.html", options))
+        b.seek(tab, view.state_time(1))
+        shot = _png(b.capture(tab))
+        floor = next(s for s in scene.surfaces if s.area > 9.0)
+        rail = next(s for s in scene.surfaces if s.inclination_deg > 10)
+        for s in (floor, rail):
+            assert _near(shot, tuple(round(c, 2) for c in s.color)) > 200, (s.label, s.color)
+        b.set_visible(tab, "/plans/a/meshes", False)
+        assert _changed(shot, _png(b.capture(tab))) > 0.002
