@@ -87,6 +87,7 @@ def test_start_and_goal_stand_on_the_support_under_them(bauzil):
     assert support_height(bauzil.surfaces, 0.2, 0.0) is None  # the gap before the first step
 
 
+@pytest.mark.slow
 def test_the_planner_climbs_stair_bauzil_and_the_plan_checks(bauzil, tmp_path):
     """Non-robust, from the floor to the landing: the plan passes planner check, read back
     from its file (the mesh travels inside the plan)."""

@@ -278,6 +278,7 @@ def test_the_review_draws_recomputed_numbers_not_the_stored_ones(robot, plans):
     assert all(s.robustness != 50.0 for s in scene.plan.states)
 
 
+@pytest.mark.slow
 @pytest.mark.browser
 def test_a_mesh_scene_is_drawn_with_its_faces(tmp_path, robot):
     """The paper's stairs from their mesh: the extracted faces show in their colours over the
