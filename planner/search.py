@@ -139,7 +139,7 @@ class Search:
                 where = end.contacts[move.limb].surface if move.limb in end.contacts else "(free)"
                 log.info(
                     "key pose %d of %d%s: %s %s -> %s%s  [%d states, %.1f s]",
-                    min(k, self.n_poses - 1),
+                    self.pose_index(k),
                     self.n_poses,
                     f" (goal attempt {k - self.n_poses + 2})" if k >= self.n_poses else "",
                     move.kind,
@@ -173,6 +173,11 @@ class Search:
         if skipped < 2:  # no move here (or none after a hand move): the next key pose from this state
             return self._search(q, contacts, k + 1, skipped + 1, prefix, frozenset())
         return None
+
+    def pose_index(self, k: int) -> int:
+        """The key pose of schedule entry ``k`` (from 0): the attempts at the goal, after the
+        last key pose, are that key pose's."""
+        return min(k, self.n_poses - 1)
 
     def blocking_pose(self) -> int:
         """The key pose after the deepest branch's last move (where the search stalled)."""

@@ -63,7 +63,7 @@ def _failure_reason(search: Search, stability: Stability, why: str, n_states: in
     """One line: what stopped the search, where, and why candidates were rejected there."""
     k = search.blocking_pose()
     rej = search.rejections.get(k)
-    k = min(k, search.n_poses - 1)  # the attempts at the goal are its key pose's
+    k = search.pose_index(k)
     parts = [f"{why}; deepest branch {n_states} states, blocked at key pose {k} of {search.n_poses} (from 0)"]
     robot = search.moves.robot
     feet = feet_alone_cannot_balance(robot, search.schedule[: search.n_poses], k, validity, stability.generators)
