@@ -1,4 +1,4 @@
-"""Environments as data: oriented-box surfaces, start and goal, parameters.
+"""Environments as data: surfaces (boxes, convex polygons, meshes), start and goal, parameters.
 
 File format (JSON, ``format = "robust-equilibrium-scenario"``, ``version = 1``)::
 
@@ -8,16 +8,29 @@ File format (JSON, ``format = "robust-equilibrium-scenario"``, ``version = 1``):
       "parameters": {"generators": 8, "e_max": 12.0},      # suggested equilibrium settings
       "start": {"position": [x, y, z], "yaw_deg": 0.0},      # root pose, m / degrees
       "goal":  {"position": [x, y, z], "yaw_deg": 0.0},
-      "surfaces": [
+      "surfaces": [                                          # boxes
         {"label": "block_0_1", "kind": "block", "center": [x, y, z], "size": [lx, ly, lz],
          "rpy_deg": [roll, pitch, yaw], "mu": 0.5, "color": [r, g, b]}
+      ],
+      "polygons": [                                          # planar convex polygons
+        {"label": "pad", "kind": "ground", "vertices": [[x, y, z], ...], "mu": 0.6,
+         "color": [r, g, b], "thickness": 0.05}
+      ],
+      "meshes": [                                            # obstacles and extracted faces
+        {"label": "stairs", "file": "stairs.urdf", "position": [x, y, z], "rpy_deg": [...],
+         "scale": 1.0, "mu": 0.5, "color": [r, g, b], "extraction": {"walls": false, ...}}
       ]
     }
 
-Units: metres, degrees, colours in [0, 1]. A surface is a box (``size`` its full
-extents along its own axes, rotation ``Rz(yaw) Ry(pitch) Rx(roll)``); its contact face is
-the top face (local +z), whose outward normal is the contact normal. Every field is
-required except ``description`` and ``parameters``; unknown keys are errors.
+Units: metres, degrees, colours in [0, 1]. A box surface has ``size`` its full extents
+along its own axes and rotation ``Rz(yaw) Ry(pitch) Rx(roll)``; its contact face is the top
+face (local +z), whose outward normal is the contact normal. A polygon's corners run
+counter-clockwise about its outward normal; ``thickness`` (default 0.05 m) is the slab under
+it that the planner collides with. A mesh is a ``file`` (.stl, .obj, .dae, .urdf: relative
+to the scenario file, absolute, or ``package://``) or ``vertices`` and ``faces`` inline; its
+contact faces are extracted on reading (:mod:`scenarios.extract`), never written. At least
+one of the three lists holds something; ``description``, ``parameters`` and the lists are
+optional, unknown keys are errors.
 """
 
 from __future__ import annotations
