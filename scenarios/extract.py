@@ -173,7 +173,10 @@ def extract(triangles: np.ndarray, faces: np.ndarray, options: Extraction) -> li
     max_cos = np.cos(np.radians(options.max_inclination_deg))
     wall = np.sin(np.radians(options.wall_tolerance_deg))
     out = []
-    edge_pairs = _edge_pairs(F)
+    by_region: dict[int, list[tuple[int, int]]] = {}
+    for a, b in _edge_pairs(F):  # each region's own pairs, in order (looked up once per region)
+        if regions[a] == regions[b]:
+            by_region.setdefault(int(regions[a]), []).append((a, b))
     for r in np.unique(regions):
         idx = np.flatnonzero(regions == r)
         A = float(area[idx].sum())
@@ -190,7 +193,7 @@ def extract(triangles: np.ndarray, faces: np.ndarray, options: Extraction) -> li
         R = geometry.face_frame(n)
         d = float(np.sum(area[idx] * np.einsum("ij,j->i", T[idx].mean(axis=1), n)) / A)
         local = {int(t): k for k, t in enumerate(idx)}
-        adjacency = [(local[a], local[b]) for a, b in edge_pairs if a in local and b in local]
+        adjacency = [(local[a], local[b]) for a, b in by_region.get(int(r), ())]
         tris2d = T[idx] @ R[:, :2]
         for piece, member in _pieces(tris2d, adjacency):
             if options.margin > 0:
