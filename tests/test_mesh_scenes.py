@@ -14,6 +14,7 @@ import coal
 import numpy as np
 import pytest
 import shapely
+from shapely.ops import nearest_points
 
 import planner
 import scenarios
@@ -169,21 +170,30 @@ def _random_convex(rng, n=7, r=0.4):
 
 def test_polygon_queries_agree_with_shapely():
     rng = np.random.default_rng(3)
+    shrunk = 0
     for _ in range(30):
         poly = _random_convex(rng)
         sp = shapely.Polygon(poly)
         pts = rng.uniform(-1, 1, size=(20, 2))
         near = geometry.closest(poly, pts)
         for p, q in zip(pts, near, strict=True):
-            a, _ = shapely.ops.nearest_points(sp, shapely.Point(p))
+            a, _ = nearest_points(sp, shapely.Point(p))
             assert np.linalg.norm(np.array(a.coords[0]) - q) < 1e-9
         inside = geometry.outside(poly, pts) <= 0
         assert np.array_equal(inside, [sp.covers(shapely.Point(p)) for p in pts])
         ext = rng.uniform(0.0, 0.1, size=2)
         inner = geometry.shrink(poly, ext, 0.01)
+        shrunk += len(inner) >= 3
+        # the shrunk polygon is the set of centres where the rectangle fits: it holds the
+        # points that shapely's test says fit, and every corner of it fits
+        for c in rng.uniform(-0.5, 0.5, size=(20, 2)):
+            rect = shapely.box(c[0] - ext[0], c[1] - ext[1], c[0] + ext[0], c[1] + ext[1]).buffer(0.0105)
+            if sp.covers(rect) and len(inner) >= 3:
+                assert geometry.outside(inner, c[None])[0] <= 1e-9
         for c in inner:  # a rectangle of half extents ext around each corner of the shrunk polygon fits
             rect = shapely.box(c[0] - ext[0], c[1] - ext[1], c[0] + ext[0], c[1] + ext[1]).buffer(0.01 - 1e-9)
             assert sp.buffer(1e-9).covers(rect)
+    assert shrunk >= 20  # most polygons keep a shrunk part: the check above is not empty
 
 
 def test_the_box_triangle_test_agrees_with_coal():
