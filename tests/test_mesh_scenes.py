@@ -341,6 +341,7 @@ def test_bad_input_is_one_line_and_nothing_is_written(tmp_path, make, args, word
     assert not out.exists() and not (tmp_path / "out" / "scene_top.png").exists()
 
 
+@pytest.mark.slow
 def test_the_import_command_writes_a_scenario_a_table_and_a_picture(tmp_path):
     out = tmp_path / "bauzil.json"
     result = cli("import", str(URDF / "stair_bauzil.urdf"), "--start=-0.3,0", "--goal", "2.5,0", "-o", str(out))

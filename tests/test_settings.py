@@ -53,6 +53,7 @@ def test_bad_settings_are_refused():
         resolve(sc.stairs(), hand_polcy="never")
 
 
+@pytest.mark.slow
 def test_the_library_plans_what_the_command_line_plans(tmp_path):
     """``plan(scenario, robot)`` and ``python -m planner plan NAME``: the same settings and the
     same states to the bit (the stairs suggest e_max, generators and the hand policy)."""

@@ -185,6 +185,7 @@ def test_what_a_person_sees(page, plans):
         assert tab.locator("#review-caption svg.review-panel polygon").count() == 2  # both sections, to scale
 
 
+@pytest.mark.slow
 @pytest.mark.browser
 def test_camera_presets_and_a_hidden_robot_give_other_pictures(tmp_path, plans, robot):
     """Two presets, two pictures; ``show_robot=False`` hides the robot (showing it changes the picture)."""
