@@ -135,6 +135,7 @@ def _section_area(plan, i: int) -> float:
     return 0.5 * abs(float(np.dot(xy[:, 0], np.roll(xy[:, 1], -1)) - np.dot(xy[:, 1], np.roll(xy[:, 0], -1))))
 
 
+@pytest.mark.slow
 @pytest.mark.browser
 def test_what_a_person_sees(page, plans):
     with browser.Browser() as b:
