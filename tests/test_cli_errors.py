@@ -87,6 +87,7 @@ def test_a_scenario_name_never_leaves_the_output_folder(tmp_path):
     assert not (tmp_path / "escaped_plan.json").exists() and not (tmp_path / "work" / "escaped_plan.json").exists()
 
 
+@pytest.mark.slow
 def test_a_plan_without_states_is_written_checked_and_refused_by_view(tmp_path):
     doc = json.loads(
         (cli("scenarios", "export", "rubble", "-o", str(tmp_path / "s.json")), (tmp_path / "s.json").read_text())[1]

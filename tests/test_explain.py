@@ -57,6 +57,7 @@ def test_feet_alone_on_a_slippery_incline_cannot_balance_and_the_reference_agree
     assert explain.feet_alone_cannot_balance(robot, key_poses(grippy), 0, validity(grippy, robot), 4) is None
 
 
+@pytest.mark.slow
 def test_a_failed_plan_says_what_the_lp_shows(robot):
     s = long_incline(0.15)
     options = planner.PlannerOptions(hand_policy="never", work_budget=200)

@@ -115,7 +115,7 @@ def stairs_state(points: slice):
 
 
 @pytest.mark.parametrize(
-    "method", ["sv", "lp", *(pytest.param(m, marks=pytest.mark.slow) for m in ("pp", "ip", "ipr"))]
+    "method", ["sv", *(pytest.param(m, marks=pytest.mark.slow) for m in ("lp", "pp", "ip", "ipr"))]
 )
 def test_stairs_soles_section_is_the_reference_section(method):
     """Points 0-7 (two soles on steps 1 and 2, 8 generators): sv accepted 5292 of 20 000

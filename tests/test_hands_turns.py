@@ -125,6 +125,7 @@ def test_turns_on_flat_ground(robot, angle):
     assert abs((root_yaw - angle + 180) % 360 - 180) < 20
 
 
+@pytest.mark.slow
 def test_a_turn_on_the_landing(robot):
     s = sc.landing_turn()
     p = planner.plan(s, robot, e_max=float(s.parameters["e_max"]), seed=0)
