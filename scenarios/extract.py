@@ -78,8 +78,11 @@ class Extraction:
         return {f.name: getattr(self, f.name) for f in dataclasses.fields(self)}
 
 
-def _regions(T: np.ndarray, F: np.ndarray, options: Extraction) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Per triangle: its region (connected coplanar triangles), unit normal and area."""
+def _regions(
+    T: np.ndarray, a: np.ndarray, b: np.ndarray, options: Extraction
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Per triangle: its region (connected coplanar triangles, ``a[i]`` and ``b[i]`` the
+    triangles sharing an edge, :func:`_neighbours`), unit normal and area."""
     from scipy.sparse import coo_matrix
     from scipy.sparse.csgraph import connected_components
 
@@ -87,17 +90,11 @@ def _regions(T: np.ndarray, F: np.ndarray, options: Extraction) -> tuple[np.ndar
     area = 0.5 * np.linalg.norm(cross, axis=1)
     normal = cross / np.maximum(2 * area, 1e-300)[:, None]
     offset = np.einsum("ij,ij->i", normal, T[:, 0])
-    edges = np.sort(np.vstack([F[:, [0, 1]], F[:, [1, 2]], F[:, [2, 0]]]), axis=1)
-    face = np.tile(np.arange(len(F)), 3)
-    order = np.lexsort((face, edges[:, 1], edges[:, 0]))
-    e, f = edges[order], face[order]
-    same = np.all(e[1:] == e[:-1], axis=1)
-    a, b = f[:-1][same], f[1:][same]  # consecutive triangles on one edge (a fan when more than two)
     cos_tol = np.cos(np.radians(options.normal_tolerance_deg))
     keep = (np.einsum("ij,ij->i", normal[a], normal[b]) >= cos_tol) & (
         np.abs(offset[a] - offset[b]) <= options.distance_tolerance
     )
-    graph = coo_matrix((np.ones(int(keep.sum())), (a[keep], b[keep])), shape=(len(F), len(F)))
+    graph = coo_matrix((np.ones(int(keep.sum())), (a[keep], b[keep])), shape=(len(T), len(T)))
     _, labels = connected_components(graph, directed=False)
     return labels, normal, area
 
@@ -169,14 +166,15 @@ def extract(triangles: np.ndarray, faces: np.ndarray, options: Extraction) -> li
 
     T = np.asarray(triangles, float)
     F = np.asarray(faces, np.int64)
-    regions, normal, area = _regions(T, F, options)
+    a, b = _neighbours(F)  # computed once: the regions and each region's pieces use them
+    regions, normal, area = _regions(T, a, b, options)
     max_cos = np.cos(np.radians(options.max_inclination_deg))
     wall = np.sin(np.radians(options.wall_tolerance_deg))
     out = []
     by_region: dict[int, list[tuple[int, int]]] = {}
-    for a, b in _edge_pairs(F):  # each region's own pairs, in order (looked up once per region)
-        if regions[a] == regions[b]:
-            by_region.setdefault(int(regions[a]), []).append((a, b))
+    for i, j in sorted({(int(i), int(j)) for i, j in zip(a, b, strict=True)}):  # each region's pairs, in order
+        if regions[i] == regions[j]:
+            by_region.setdefault(int(regions[i]), []).append((i, j))
     for r in np.unique(regions):
         idx = np.flatnonzero(regions == r)
         A = float(area[idx].sum())
@@ -209,15 +207,15 @@ def extract(triangles: np.ndarray, faces: np.ndarray, options: Extraction) -> li
     return [Piece(tuple(map(tuple, v)), kind, inc, inclination_color(kind, inc), tri) for v, kind, inc, tri in out]
 
 
-def _edge_pairs(F: np.ndarray) -> list[tuple[int, int]]:
-    """Pairs of triangles (i < j) sharing an edge, in order."""
+def _neighbours(F: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(a, b): triangles sharing an edge, consecutive in index order along each edge (a fan
+    of pairs where more than two meet)."""
     edges = np.sort(np.vstack([F[:, [0, 1]], F[:, [1, 2]], F[:, [2, 0]]]), axis=1)
     face = np.tile(np.arange(len(F)), 3)
     order = np.lexsort((face, edges[:, 1], edges[:, 0]))
     e, f = edges[order], face[order]
     same = np.all(e[1:] == e[:-1], axis=1)
-    pairs = sorted({(int(a), int(b)) for a, b in zip(f[:-1][same], f[1:][same], strict=True)})
-    return pairs
+    return f[:-1][same], f[1:][same]
 
 
 def inclination_color(kind: str, inclination_deg: float) -> tuple[float, float, float]:
