@@ -35,7 +35,7 @@ from scenarios import Scenario, Surface
 
 from .contacts import contact_of, on_surface, patch_obstructions, project, project_positions
 from .headings import frame_yaw, heading, mean_yaw, yaw_rotation
-from .limb_db import LimbDatabase
+from .limb_db import Candidates, LimbDatabase
 from .options import PlannerOptions
 from .plan import Contact, State
 from .ranking import candidate_order, candidate_scores
@@ -48,8 +48,60 @@ DISTINCT = 0.03
 #: alternatives offered for backtracking differ by at least this (m): a branch that failed
 #: would fail again a centimetre away
 ALTERNATIVE = 0.08
+#: a planned contact's alternatives lie within this of it (m)
+GUIDE_RADIUS = 0.12
 #: a lift's second CoM target must be this far inside the section (m)
 LIFT_MARGIN = 0.02
+
+
+#: Database samples scanned for an arm's tucked posture (the first ones: seeded).
+TUCK_SAMPLES = 3000
+
+
+def tucked_arms(robot: Robot, dbs: Mapping[str, LimbDatabase], collisions: CollisionChecker) -> dict[str, np.ndarray]:
+    """Per hand limb with a database, the joints (from its database) that keep the arm
+    narrowest: the smallest largest lateral offset (root frame) of the arm's joints and
+    effector, the hand in front of the hips and the posture free of self-collision at the
+    reference posture. Computed once per database (cached on it)."""
+    out = {}
+    for limb, db in dbs.items():
+        L = robot.limbs[limb]
+        if L.kind != LimbRole.HAND:
+            continue
+        cached = getattr(db, "_tucked", None)
+        if cached is None:
+            cached = db._tucked = _narrowest(robot, limb, db, CollisionChecker(robot, ()))
+        if cached is not False:
+            out[limb] = cached
+    return out
+
+
+def _narrowest(robot: Robot, limb: str, db: LimbDatabase, collisions: CollisionChecker):
+    import pinocchio as pin
+
+    L = robot.limbs[limb]
+    model, data = robot.model, robot.data
+    q = robot.q_ref.copy()
+    q[:7] = [0, 0, 0, 0, 0, 0, 1]
+    idx = list(L.idx_q)
+    joint_ids = [model.getJointId(j) for j in L.joints]
+    n = min(TUCK_SAMPLES, len(db.joints))
+    width = np.full(n, np.inf)
+    for i in range(n):
+        p = db.position[i]
+        if p[0] < -0.05 or p[2] < -0.45:
+            continue  # the hand behind the body or below the hips
+        q[idx] = db.joints[i]
+        pin.forwardKinematics(model, data, q)
+        ys = [abs(data.oMi[j].translation[1]) for j in joint_ids] + [abs(p[1])]
+        width[i] = max(ys)
+    for i in np.lexsort((np.arange(n), width)).tolist():
+        if not np.isfinite(width[i]):
+            break
+        q[idx] = db.joints[i]
+        if not collisions.colliding_pairs(q, ()):  # self-collisions only (a checker without a world)
+            return db.joints[i].copy()
+    return False
 
 
 class Deadline:
@@ -212,6 +264,32 @@ class Moves:
         with self.timers("collision"):
             return self.collisions.is_collision_free(q, [(limb, c.surface) for limb, c in contacts.items()])
 
+    def clear_posture(self, q: np.ndarray, contacts: dict[str, Contact]) -> np.ndarray | None:
+        """``q`` when it is collision-free with ``contacts``; else ``q`` with the free arms
+        pulled in (:meth:`tucked`: close to a wall), when that is free; else None."""
+        if self.collision_free(q, contacts):
+            return q
+        q_t = self.tucked(q, contacts)
+        if q_t is not None and self.collision_free(q_t, contacts):
+            self.counts["arms_tucked"] += 1
+            return q_t
+        return None
+
+    def tucked(self, q: np.ndarray, contacts: dict[str, Contact]) -> np.ndarray | None:
+        """``q`` with every free hand's arm at its tucked joints (:func:`tucked_arms`), or
+        None when no free arm changes."""
+        arms = tucked_arms(self.robot, self.dbs, self.collisions)
+        out = q.copy()
+        changed = False
+        for limb, joints in arms.items():
+            if limb in contacts:
+                continue
+            idx = list(self.robot.limbs[limb].idx_q)
+            if not np.allclose(out[idx], joints):
+                out[idx] = joints
+                changed = True
+        return out if changed else None
+
     def solve(self, q, targets, fixed, com_xy, root_rotation=None):
         with self.timers("ik"):
             self.counts["ik"] += 1
@@ -291,13 +369,14 @@ class Moves:
             if not r.success:
                 reason = "lift_ik_failed"
                 continue
-            if not self.collision_free(r.q, remaining):
+            q_up = self.clear_posture(r.q, remaining)
+            if q_up is None:
                 reason = "lift_collision"
                 continue
-            if not self.stable(remaining, self.robot.com(r.q)):
+            if not self.stable(remaining, self.robot.com(q_up)):
                 reason = "lift_unstable"
                 continue
-            return r.q, remaining
+            return q_up, remaining
         self.counts[reason] += 1
         return None
 
@@ -316,9 +395,10 @@ class Moves:
         if len(poly) == 0:
             return None
         r = self.solve(q, {}, sorted(contacts), eq.polygon.centroid(poly), self.root_rotation(contacts))
-        if r.success and self.collision_free(r.q, contacts) and self.stable(contacts, self.robot.com(r.q)):
+        q_c = self.clear_posture(r.q, contacts) if r.success else None
+        if q_c is not None and self.stable(contacts, self.robot.com(q_c)):
             self.counts["recentred"] += 1
-            return r.q
+            return q_c
         return None
 
     def next_foot(self, contacts: dict[str, Contact], placed: str, pose: np.ndarray, yaw: float) -> str | None:
@@ -349,6 +429,7 @@ class Moves:
         old: Contact | None,
         sink: Rejections,
         must_advance: bool = False,
+        target: Contact | None = None,
     ) -> Iterator[tuple[np.ndarray, dict[str, Contact], bool]]:
         """New contacts of ``limb`` that pass every check, best first: ``(q, contacts, robust)``.
 
@@ -357,6 +438,9 @@ class Moves:
         are skipped, so that the IK budget (``options.candidates``) buys distinct contacts.
         With ``must_advance`` (the limb moved last), a candidate must also be at least
         ``weights.forward_step`` ahead of ``old`` along the heading: no shuffling in place.
+        With a ``target`` (the staged search's planned contact) the candidates are that
+        contact first, then the database's on its surface within ``GUIDE_RADIUS`` of it,
+        nearest first.
         """
         opts = self.options
         foot = self.kind(limb) == LimbRole.FOOT
@@ -365,21 +449,26 @@ class Moves:
                 yaw_rotation(yaw), pose, self.supports[self.kind(limb)], opts.contact_distance, 0.8 if foot else 0.5
             )
             feet = [c.position for k, c in remaining.items() if self.kind(k) == LimbRole.FOOT]
-            scores = candidate_scores(
-                cands.position,
-                cands.distance,
-                cands.surface,
-                pose,
-                yaw,
-                foot=foot,
-                lateral=self.lateral[limb],
-                old_position=None if old is None else old.position,
-                must_advance=must_advance,
-                feet=feet,
-                max_foot_distance=opts.max_foot_distance,
-                weights=opts.weights,
-            )
-            order = candidate_order(scores)
+        if target is not None:
+            with self.timers("candidates"):
+                cands, order = self._guided(limb, cands, target, pose, yaw)
+        else:
+            with self.timers("candidates"):
+                scores = candidate_scores(
+                    cands.position,
+                    cands.distance,
+                    cands.surface,
+                    pose,
+                    yaw,
+                    foot=foot,
+                    lateral=self.lateral[limb],
+                    old_position=None if old is None else old.position,
+                    must_advance=must_advance,
+                    feet=feet,
+                    max_foot_distance=opts.max_foot_distance,
+                    weights=opts.weights,
+                )
+                order = candidate_order(scores)
         com = self.robot.com(q)
         ahead, _ = heading(yaw)
         second, fallback, offered = [], [], []
@@ -443,6 +532,29 @@ class Moves:
             elif self._new(offered, contacts_f[limb]):
                 yield q_f, contacts_f, False
 
+    def _guided(self, limb: str, cands: Candidates, target: Contact, pose, yaw) -> tuple[Candidates, list[int]]:
+        """The candidates of a planned ``target``: the target itself (its IK started from
+        the database sample nearest it), then the samples on its surface within
+        ``GUIDE_RADIUS`` of it, nearest first (ties: database order)."""
+        db = self.dbs[limb]
+        if len(cands.index):
+            seed = int(cands.index[np.argmin(np.linalg.norm(cands.position - target.position, axis=1))])
+        else:
+            world = db.position @ yaw_rotation(yaw).T + pose
+            seed = int(np.argmin(np.linalg.norm(world - target.position, axis=1)))
+        surface = next(s for s in self.supports[self.kind(limb)] if s.label == target.surface)
+        d = np.linalg.norm(cands.position - target.position, axis=1)
+        near = [j for j in np.lexsort((np.arange(len(d)), d)).tolist() if d[j] <= GUIDE_RADIUS]
+        near = [j for j in near if cands.surface[j].label == target.surface]
+        guided = Candidates(
+            np.concatenate([[seed], cands.index[near]]).astype(int),
+            np.vstack([target.position[None], cands.position[near]]),
+            np.concatenate([target.rotation[None], cands.rotation[near]]),
+            [surface] + [cands.surface[j] for j in near],
+            np.concatenate([[0.0], cands.distance[near]]),
+        )
+        return guided, list(range(len(guided.index)))
+
     def _feasible_stance(self, contacts: dict[str, Contact], limb: str, pose, yaw, sink: Rejections, com) -> bool:
         """Before any IK, on the planned contact (a foot's target is its whole pose, so the
         IK's contact is this one to 1e-5 m): the stance has a (robust) section, and keeps
@@ -482,15 +594,16 @@ class Moves:
             return None
         contacts = dict(remaining)
         contacts[limb] = contact
-        if not self.collision_free(r.q, contacts):
+        q_new = self.clear_posture(r.q, contacts)
+        if q_new is None:
             self.reject("place_collision", sink)
             return None
-        com = self.robot.com(r.q)
-        q_ok = r.q if self.stable(contacts, com) else self.recentre(r.q, contacts)
+        com = self.robot.com(q_new)
+        q_ok = q_new if self.stable(contacts, com) else self.recentre(q_new, contacts)
         if q_ok is None:
             self.reject("place_not_robust" if self.stability.e_max > 0 else "place_unstable", sink)
             sink.note_failed(contacts, com)
-            return Placement(Fit.NOT_ROBUST, r.q, contacts) if self.options.accept_non_robust else None
+            return Placement(Fit.NOT_ROBUST, q_new, contacts) if self.options.accept_non_robust else None
         if not self.supportable(contacts, limb, pose, yaw):
             self.reject("place_dead_end", sink)
             return None
@@ -517,9 +630,11 @@ class Moves:
         yaw,
         sink: Rejections,
         again: bool = False,
+        target=None,
     ):
         """The ways to make move ``kind`` of ``limb`` at this key pose: lists of new states
-        (``again``: the limb moved last, its step must advance)."""
+        (``again``: the limb moved last, its step must advance; ``target``: the staged
+        search's planned :class:`~planner.footsteps.Footstep` of this limb, tried first)."""
         if kind == "release":
             states = self.release(limb, q, contacts)
             if states is None:
@@ -538,6 +653,11 @@ class Moves:
         else:
             remaining = dict(contacts)
         old = contacts.get(limb)
-        must_advance = again and kind == "step" and old is not None
-        for q_new, new_contacts, robust in self.placements(limb, q, remaining, pose, yaw, old, sink, must_advance):
+        must_advance = again and kind == "step" and old is not None and target is None
+        if target is not None:
+            yaw = target.yaw
+        planned = None if target is None else target.contact
+        for q_new, new_contacts, robust in self.placements(
+            limb, q, remaining, pose, yaw, old, sink, must_advance, planned
+        ):
             yield head + [self.state("place", limb, q_new, new_contacts, robust)]

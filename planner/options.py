@@ -7,7 +7,14 @@ from dataclasses import dataclass, field
 from scenarios.model import HAND_POLICIES, PARAMETER_DEFAULTS
 from scenarios.rules import Number, check_fields
 
+from .footsteps import FootstepOptions
 from .ranking import RankingWeights
+
+#: The contact searches (``PlannerOptions.search``, ``planner plan --search``): "staged"
+#: chooses the footholds first (:mod:`planner.footsteps`), realises them with the
+#: whole-body moves, restarts around a step it cannot realise and falls back to "dfs",
+#: today's depth-first search along the root path's key poses.
+SEARCHES = ("staged", "dfs")
 
 
 @dataclass(frozen=True)
@@ -64,6 +71,10 @@ class PlannerOptions:
         max_turn_deg: largest change of heading between consecutive key poses, degrees (15);
             sharper turns of the root path get key poses that turn in place.
         weights: :class:`~planner.ranking.RankingWeights` of the candidate and limb order.
+        search: the contact search, one of :data:`SEARCHES` (default "staged").
+        footsteps: :class:`~planner.footsteps.FootstepOptions` of the staged search's first stage.
+        restarts: the staged search plans the footsteps again at most this many times, each
+            time without a step the whole-body stage could not realise (default 3).
     """
 
     step_length: float = 0.15
@@ -90,6 +101,9 @@ class PlannerOptions:
     min_replace_distance: float = 0.02
     max_turn_deg: float = 15.0
     weights: RankingWeights = field(default_factory=RankingWeights)
+    search: str = "staged"
+    footsteps: FootstepOptions = field(default_factory=FootstepOptions)
+    restarts: int = 3
 
     def __post_init__(self) -> None:
         positive, count, normal_z = Number(lo=0, lo_open=True), Number(lo=1, integer=True), Number(-1.0, 1.0)
@@ -107,6 +121,12 @@ class PlannerOptions:
             raise TypeError(f"accept_non_robust must be a bool, got {self.accept_non_robust!r}")
         if not isinstance(self.weights, RankingWeights):
             raise TypeError(f"weights must be a RankingWeights, got {type(self.weights).__name__}")
+        if self.search not in SEARCHES:
+            raise ValueError(f"search must be one of {', '.join(SEARCHES)}, got {self.search!r}")
+        if not isinstance(self.footsteps, FootstepOptions):
+            raise TypeError(f"footsteps must be a FootstepOptions, got {type(self.footsteps).__name__}")
+        if isinstance(self.restarts, bool) or not isinstance(self.restarts, int) or self.restarts < 0:
+            raise ValueError(f"restarts must be an integer >= 0, got {self.restarts!r}")
         if self.max_turn_deg > 90:
             raise ValueError(f"max_turn_deg must be in (0, 90] degrees, got {self.max_turn_deg!r}")
 

@@ -95,16 +95,27 @@ class RootValidity:
         self._env = world.collision_objects()
 
     def height(self, xy: np.ndarray) -> float | None:
-        """Support height under ``xy`` (highest top face within 0.25 m horizontally), or None."""
+        """Support height under ``xy``, or None: the highest top face within 0.25 m
+        horizontally (a gap between stones or blocks is stepped over), but not more than
+        ``_MAX_RISE`` above the highest face right under ``xy`` when there is one (the top
+        of a wall beside a corridor is not the corridor's floor)."""
         near = np.flatnonzero(
             np.all((self._face_lo[:, :2] - _NEAR <= xy) & (xy <= self._face_hi[:, :2] + _NEAR), axis=1)
         )
-        best = None
+        heights, under = [], []
         for s in (self.supports[k] for k in near):
             p, _ = s.closest_point(np.array([xy[0], xy[1], s.top_center[2]]))
-            if np.linalg.norm(p[:2] - xy) <= _NEAR:
-                best = p[2] if best is None else max(best, p[2])
-        return best
+            off = np.linalg.norm(p[:2] - xy)
+            if off <= _NEAR:
+                heights.append(p[2])
+                if off <= _UNDER:
+                    under.append(p[2])
+        if not heights:
+            return None
+        if under:
+            cap = max(under) + _MAX_RISE
+            return max(h for h in heights if h <= cap)
+        return max(heights)
 
     def root(self, xy: np.ndarray) -> np.ndarray | None:
         h = self.height(xy)
@@ -141,8 +152,13 @@ def _edge_ok(validity: RootValidity, a: np.ndarray, b: np.ndarray, resolution: f
     return all(validity.valid(a + t * d, yaw) for t in np.linspace(0.0, 1.0, n + 1))
 
 
-#: A surface supports a root position within this horizontal distance (m).
+#: A surface supports a root position within this horizontal distance (m) ...
 _NEAR = 0.25
+#: ... a face within this of it is right under it (m) ...
+_UNDER = 1e-3
+#: ... and a neighbour higher than the face under it by more than this is not its support
+#: (m: a step is lower, a wall's top higher)
+_MAX_RISE = 0.35
 #: The RRT logs a progress line this often (s) when given a log.
 _LOG_EVERY = 5.0
 

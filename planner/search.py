@@ -50,8 +50,12 @@ class Search:
         at_goal: Callable[[dict], bool],
         deadline: Deadline,
         options: PlannerOptions,
+        guide: dict | None = None,
     ) -> None:
         self.moves, self.schedule, self.n_poses = moves, schedule, n_poses
+        #: schedule index -> the planned :class:`~planner.footsteps.Footstep` of that key
+        #: pose (the staged search): its limb steps first, onto its contact
+        self.guide = dict(guide or {})
         self.at_goal, self.deadline, self.options = at_goal, deadline, options
         self.kinds = {x: moves.kind(x) for x in options.limbs_of(moves.robot) if x in moves.robot.limbs}
         self.limbs = tuple(self.kinds)
@@ -80,8 +84,8 @@ class Search:
         self.deadline.restart()
         self._pass_end = self.deadline.work_done + LEAD_PASS * self.deadline.work
         rest = self._search(q, contacts, 0, 0, (), frozenset())
-        if rest is not None or self.deadline.exhausted:
-            return rest
+        if rest is not None or self.deadline.exhausted or self.guide:
+            return rest  # (a guided search's lead foot is the plan's)
         log.info("  no plan with the first lead foot; again with the other one")
         self._pass_end = math.inf
         self._swap_lead = True
@@ -117,6 +121,9 @@ class Search:
             weights=self.options.weights,
             feet_yaw=turn,
         )
+        planned = self.guide.get(k)
+        if planned is not None:
+            order = self._guided_order(order, planned, held)
         if self._swap_lead and not prefix:  # the other foot leads
             feet_first = [m for m in order if m.kind == "step" and self.kinds[m.limb] == LimbRole.FOOT]
             if len(feet_first) >= 2:
@@ -128,7 +135,8 @@ class Search:
                 continue
             alternatives = 0
             again = move.limb == last
-            for new_states in self.moves.steps(move.limb, move.kind, q, contacts, pose, yaw, sink, again):
+            target = planned if planned is not None and move.limb == planned.limb and not hand else None
+            for new_states in self.moves.steps(move.limb, move.kind, q, contacts, pose, yaw, sink, again, target):
                 self.deadline.spend()
                 alternatives += 1
                 self.key_pose_seconds.append(time.perf_counter() - t_pose)
@@ -170,9 +178,26 @@ class Search:
                 if hand and alternatives >= HAND_ALTERNATIVES:
                     break
         self.key_pose_seconds.append(time.perf_counter() - t_pose)
-        if skipped < 2:  # no move here (or none after a hand move): the next key pose from this state
+        if skipped < 2 and planned is None:  # no move here (or none after a hand move): the next key pose
             return self._search(q, contacts, k + 1, skipped + 1, prefix, frozenset())
         return None
+
+    def _guided_order(self, order: list, planned, held: dict) -> list:
+        """The moves at a planned key pose: the planned foot's step, and the hand moves of
+        ``order``; a free hand grasps first where the plan says the stance needs a hand and
+        no hand holds."""
+        hand_moves = [m for m in order if self.kinds[m.limb] == LimbRole.HAND]
+        step = [m for m in order if m.limb == planned.limb and m.kind == "step"] or []
+        holding = any(self.kinds[x] == LimbRole.HAND for x in held)
+        if planned.hand and not holding:
+            grasps = [m for m in hand_moves if m.kind == "grasp"]
+            return grasps + step + [m for m in hand_moves if m.kind != "grasp"]
+        return step + hand_moves
+
+    def blocking_step(self) -> int | None:
+        """The planned key pose the deepest branch could not pass (guided search), or None."""
+        k = self.blocking_pose()
+        return k if k in self.guide else None
 
     def pose_index(self, k: int) -> int:
         """The key pose of schedule entry ``k`` (from 0): the attempts at the goal, after the

@@ -24,8 +24,9 @@ from robots import CollisionChecker, LimbRole, Robot
 from scenarios import Scenario
 
 from .explain import feet_alone_cannot_balance, lone_foot_cannot_balance
+from .footsteps import NoFootsteps, plan_footsteps
 from .goal import HEIGHT_TOLERANCE, goal_miss
-from .headings import yaw_rotation
+from .headings import mean_yaw, yaw_rotation
 from .limb_db import LimbDatabase
 from .moves import Deadline, MoveContext, Moves
 from .options import PlannerOptions
@@ -90,6 +91,79 @@ def _failure_reason(search: Search, stability: Stability, why: str, n_states: in
     if rej:
         parts.append("rejected there: " + ", ".join(f"{r} {n}" for r, n in sorted(rej.items(), key=lambda t: -t[1])))
     return "goal not reached: " + "; ".join(parts)
+
+
+def _staged(
+    robot, scenario, stability, validity, dbs, options, supports, path, q, contacts, moves, deadline, at_goal, staged
+):
+    """The staged search: footsteps first (:func:`~planner.footsteps.plan_footsteps`), then
+    the whole-body moves along them; a step they cannot realise is banned and the footsteps
+    planned again, at most ``options.restarts`` times. Returns (states or None, the last
+    guided search or None, its key pose count)."""
+    banned: set = set()
+    search, n = None, len(path.points)
+    for attempt in range(options.restarts + 1):
+        with moves.timers("footsteps"):
+            steps = plan_footsteps(
+                robot, scenario, stability, validity, dbs, options, supports, path.points, contacts, at_goal, banned
+            )
+        staged["footstep_expansions"] += steps.expansions
+        if isinstance(steps, NoFootsteps):
+            log.info(
+                "  footsteps: none found (%s after %d stances; %.2f of %.2f m along the root path; refused: %s)",
+                "every stance expanded" if steps.exhausted else "expansion budget spent",
+                steps.expansions,
+                steps.progress,
+                steps.length,
+                steps.blocked,
+            )
+            staged["footsteps_exhausted"] = int(steps.exhausted)
+            return None, search, n
+        staged["footstep_sections"] += steps.sections
+        log.info(
+            "  footsteps: %d steps (%d stances expanded)%s",
+            len(steps.steps),
+            steps.expansions,
+            f", restart {attempt}" if attempt else "",
+        )
+        schedule, guide = footstep_schedule(steps.steps, validity, robot, options)
+        search = Search(moves, schedule, len(steps.steps), at_goal, deadline, options, guide=guide)
+        n = len(steps.steps)
+        with moves.timers("search"):
+            rest = search.run(q, contacts)
+        if rest is not None or deadline.exhausted:
+            return rest, search, n
+        k = search.blocking_step()
+        if k is None:
+            return None, search, n
+        step = guide[k]
+        banned.add((step.limb, step.hold, step.stay))
+        staged["restarts"] += 1
+        log.info(
+            "  footstep %d (%s onto %s) could not be made: planned again without it", k, step.limb, step.contact.surface
+        )
+    return None, search, n
+
+
+def footstep_schedule(steps, validity, robot, options) -> tuple[list, dict]:
+    """Key poses of planned footsteps: each at the midpoint of the stance the step makes
+    (the root at the robot's root height above the support there, else above the feet's
+    mean height), headed as the feet's mean; then the goal attempts; and the guide
+    (schedule index -> footstep)."""
+    feet = {}
+    schedule, guide = [], {}
+    for k, step in enumerate(steps):
+        feet[step.limb] = step
+        held = list(feet.values())
+        xy = np.mean([f.contact.position[:2] for f in held], axis=0)
+        root = validity.root(xy)
+        if root is None:
+            root = np.array([xy[0], xy[1], np.mean([f.contact.position[2] for f in held]) + robot.root_height])
+        yaw = mean_yaw([f.yaw for f in held])
+        schedule.append((root, yaw))
+        guide[k] = step
+    schedule += [schedule[-1]] * options.max_key_pose_attempts
+    return schedule, guide
 
 
 def plan(
@@ -215,11 +289,35 @@ def _plan(scenario, robot, settings: Settings, options: PlannerOptions, tests) -
     def at_goal(c) -> bool:
         return goal_miss(c, scenario, options.goal_tolerance, robot.feet) is None
 
-    search = Search(moves, schedule, len(poses), at_goal, deadline, options)
-    with timers("search"):
-        rest = search.run(q, contacts)
+    staged = {"restarts": 0, "footstep_expansions": 0, "footstep_sections": 0}
+    rest, search, poses_n = None, None, len(poses)
+    if options.search == "staged":
+        rest, search, poses_n = _staged(
+            robot,
+            scenario,
+            stability,
+            validity,
+            dbs,
+            options,
+            supports,
+            path,
+            q,
+            contacts,
+            moves,
+            deadline,
+            at_goal,
+            staged,
+        )
+    if rest is None and not deadline.exhausted:
+        if search is not None:
+            log.info("  the staged search did not reach the goal: the depth-first search along the root path")
+            deadline.changes = options.search_budget
+        search = Search(moves, schedule, len(poses), at_goal, deadline, options)
+        poses_n = len(poses)
+        with timers("search"):
+            rest = search.run(q, contacts)
     extra["counts"] = dict(
-        moves.counts, key_poses=len(poses), key_pose_visits=search.key_poses, backtracks=search.backtracks
+        moves.counts, key_poses=poses_n, key_pose_visits=search.key_poses, backtracks=search.backtracks, **staged
     )
     extra["key_pose_seconds"] = search.key_pose_seconds
     if rest is not None:

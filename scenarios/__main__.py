@@ -53,7 +53,7 @@ def top_view(scenario, path: Path) -> Path:
 
 
 def main(argv: list[str] | None = None) -> int:
-    from .builtin import BUILTINS, load
+    from .registry import BUILTINS, load
 
     parser = Parser(prog=PROG, description="built-in environments and scenario files (--debug: tracebacks)")
     sub = parser.add_subparsers(dest="command", required=True)

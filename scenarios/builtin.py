@@ -23,13 +23,11 @@ inclined 27 degrees from (0.40, -1.2, 0.815) to (2.02, -1.2, 1.641) m, on two po
 from __future__ import annotations
 
 import dataclasses
-import functools
 from pathlib import Path
 
 import numpy as np
 from scipy.spatial.transform import Rotation
 
-from .errors import UnknownScenarioError
 from .model import Pose, Scenario, Surface, rotation_rpy_deg, rpy_deg_of
 
 GREEN = (0.2, 0.7, 0.3)
@@ -430,32 +428,3 @@ MESH_SCENES = {
         "line (y 0.87 to 3.41 m)",
     },
 }
-
-#: name -> (builder, whether it takes a layout seed)
-BUILTINS = {
-    "rubble": (rubble, True),
-    "stairs": (stairs, False),
-    "stairs_left": (lambda: stairs(rail_side="left"), False),
-    "stairs_down": (lambda: stairs(down=True), False),
-    "slope": (slope, False),
-    "ramp": (ramp, False),
-    "stones": (stones, True),
-    "turn": (turn, False),
-    "landing_turn": (landing_turn, False),
-    **{name: (functools.partial(mesh_scene, name), False) for name in MESH_SCENES},
-}
-
-
-def load(name_or_path: str, seed: int | None = None) -> Scenario:
-    """A built-in scenario by name (``seed``: the layout of the seeded ones), or a file by path."""
-    from pathlib import Path
-
-    if name_or_path in BUILTINS:
-        build, seeded = BUILTINS[name_or_path]
-        return build(0 if seed is None else seed) if seeded else build()
-    path = Path(name_or_path)
-    if path.suffix == ".json" or path.exists():
-        return Scenario.load(path)
-    raise UnknownScenarioError(
-        f"unknown scenario {name_or_path!r}: not a built-in ({', '.join(BUILTINS)}) nor an existing file"
-    )

@@ -12,6 +12,7 @@ from equilibrium.errors import UsageError
 from robots.registry import DEFAULT_ROBOT, robot_names
 from scenarios.model import HAND_POLICIES
 
+from ..options import SEARCHES
 from ..settings import DEFAULT_METHOD
 
 
@@ -43,6 +44,13 @@ def add_parser(sub) -> None:
     p.add_argument(
         "--time-budget", type=positive_float, default=None, help="wall-clock guard on the contact search, s (90)"
     )
+    p.add_argument(
+        "--search",
+        choices=SEARCHES,
+        default=None,
+        help="contact search: 'staged' (footholds first, then postures; falls back to 'dfs') or 'dfs' (depth-first "
+        "along the root path); default staged",
+    )
     p.add_argument("--limbs", default=None, help="comma-separated limbs the planner may move (default: every limb)")
     p.add_argument(
         "--robot", default=None, help=f"robot to plan for, one of {', '.join(robot_names())} (default {DEFAULT_ROBOT})"
@@ -70,6 +78,8 @@ def run(args) -> int:
         overrides["time_budget"] = args.time_budget
     if args.work_budget is not None:
         overrides["work_budget"] = args.work_budget
+    if args.search is not None:
+        overrides["search"] = args.search
     if args.limbs is not None:
         limbs = tuple(x.strip() for x in args.limbs.split(",") if x.strip())
         unknown = [x for x in limbs if x not in robot.limbs]

@@ -1,0 +1,90 @@
+"""An upper bound on the robustness any stance on given faces can have: one LP over placements and CoMs.
+
+A stance puts ``n_F`` contact points (4 per sole, 4 per hand) anywhere in a convex region
+``R_F`` of each face ``F`` (a face cut to what a limb reaches). Under the paper's
+per-point error model, as the library implements it (:class:`equilibrium.EquilibriumProblem`:
+each point's force is its cone's apex shift ``e kappa_F n_F`` plus a force of the
+linearised cone ``V_F beta``), the stance balances the weight with robustness ``e`` when
+
+    sum_i (e kappa_F n_F + V_F beta_i) = m g z,
+    sum_i p_i x (e kappa_F n_F + V_F beta_i) = m g (c_y, -c_x, 0)          (CoM c free).
+
+A point ``p_i = sum_j lambda_ij c_j`` of ``R_F`` (corners ``c_j``) carries the same wrench
+as the corner forces ``lambda_ij V_F beta_i`` (still in the cone), and the apex shifts of
+the ``n_F`` points sum to ``n_F e kappa_F n_F`` at their mean, itself a convex combination
+``sum_j mu_j c_j``. With ``g_Fj`` the corner forces and ``nu_Fj = e mu_j >= 0`` the
+problem is linear:
+
+    max e  s.t.  sum_Fj V_F gamma_Fj + n_F kappa_F nu_Fj n_F = m g z,
+                 sum_Fj c_j x (V_F gamma_Fj + n_F kappa_F nu_Fj n_F) = m g (c_y, -c_x, 0),
+                 sum_j nu_Fj = e (each face),   gamma, nu >= 0,  e >= 0.
+
+Every real stance on those regions is a feasible point, so its optimum bounds the
+robustness of every such stance from above: when it is below e_max, no stance on those
+faces reaches e_max, whatever the placements and the CoM. (Infeasible: no stance on them
+is even in equilibrium with e >= 0; the bound is then -inf. Unbounded, e.g. faces that
+squeeze the body between them: +inf.)
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+
+import equilibrium as eq
+from equilibrium._lp import OPTIMAL, UNBOUNDED, solve_lp
+
+#: gravity, m/s^2 (the library's)
+G = 9.81
+
+
+def robustness_bound(faces: Sequence[tuple[np.ndarray, np.ndarray, float, int]], mass: float, generators: int) -> float:
+    """The bound (N) for ``faces``: each ``(corners (k, 3), normal (3,), mu, n_points)``.
+
+    ``mass`` kg; ``generators``: the linearised cones' (the plan's). Returns -inf when no
+    stance on the faces balances with e >= 0.
+    """
+    if not faces:
+        raise ValueError("faces: expected at least one (corners, normal, mu, n_points)")
+    normals = np.array([np.asarray(f[1], float) / np.linalg.norm(f[1]) for f in faces])
+    anchors = np.array([np.asarray(f[0], float)[0] for f in faces])
+    problem = eq.EquilibriumProblem(
+        eq.ContactSet(anchors, normals, np.array([float(f[2]) for f in faces])), mass=mass, generators=generators
+    )
+    gens, kappa = problem.generator_dirs, problem.kappa
+    m = gens.shape[1]
+    columns, face_rows = [], []
+    for k, (corners, _, _, n_points) in enumerate(faces):
+        corners = np.asarray(corners, float)
+        if corners.ndim != 2 or corners.shape[1] != 3 or len(corners) < 1:
+            raise ValueError(f"faces[{k}]: corners must be (k, 3), got shape {corners.shape}")
+        if int(n_points) < 1:
+            raise ValueError(f"faces[{k}]: n_points must be >= 1, got {n_points!r}")
+        for c in corners:
+            for j in range(m):  # gamma: a generator's force at the corner
+                f = gens[k, j]
+                columns.append(np.concatenate([f, np.cross(c, f), np.zeros(len(faces))]))
+            shift = int(n_points) * kappa[k] * normals[k]  # nu: the points' apex shifts at the corner
+            col = np.concatenate([shift, np.cross(c, shift), np.zeros(len(faces))])
+            col[6 + k] = 1.0
+            columns.append(col)
+            face_rows.append(k)
+    n = len(columns)
+    A = np.column_stack(columns)
+    # CoM (c_x, c_y): the gravity moment m g (c_y, -c_x, 0) moved to the left side
+    com = np.zeros((6 + len(faces), 2))
+    com[3, 1] = -mass * G
+    com[4, 0] = mass * G
+    e_col = np.zeros((6 + len(faces), 1))
+    e_col[6:, 0] = -1.0
+    A_eq = np.hstack([A, com, e_col])
+    b_eq = np.zeros(6 + len(faces))
+    b_eq[2] = mass * G
+    cost = np.zeros(n + 3)
+    cost[-1] = -1.0
+    bounds = [(0, None)] * n + [(None, None), (None, None), (0, None)]
+    status, x, _ = solve_lp(cost, A_eq=A_eq, b_eq=b_eq, bounds=bounds)
+    if status == OPTIMAL:
+        return float(x[-1])
+    return float("inf") if status == UNBOUNDED else float("-inf")

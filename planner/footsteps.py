@@ -1,0 +1,474 @@
+"""The surface-sequence stage: which surface each foot lands on, and roughly where, before any posture.
+
+A graph search (weighted A*) over stances of the feet. Footholds are the points of a grid
+(at most ``FootstepOptions.spacing`` apart, edge to edge in each face's own frame) on every foot
+surface (a planned sole is clamped whole onto its face), within ``corridor`` of the root path (the root path is a guide, not a
+rail: lanes beside it and bridges off its axis are in). A foothold's heading is the root
+path's, smoothed over ``turn_window`` along it, so that a corner is turned over several
+steps. A step moves the feet alternately; a stance is admitted when
+
+- its feet are between ``min_foot_gap`` and ``max_foot_distance`` apart (horizontally),
+  within ``max_rise`` in height, headings within ``max_yaw_gap``, not crossed (each foot
+  on its own side of the other: ``cross_margin``);
+- the trunk is free of the world at its midpoint and over the foot that stays alone (the
+  root path's reachability condition: a wall beside the body);
+- its contact set has a (robust) support section at the plan's e_max (the planner's own
+  test, ``Stability.support_polygon``), and so does the foot that stays alone while the
+  other swings. Where the feet alone have none, a hand on a surface its database reaches
+  from the stance's root is tried (the stance then *needs a hand*).
+
+Sections are computed only for stances the search pops (lazy evaluation), and cached.
+Decisions count work (expansions), never seconds, and every tie is broken by insertion
+order: the same seed gives the same footsteps on every machine.
+
+The result is a list of :class:`Footstep` (limb, planned contact, whether a hand must
+hold) that the whole-body stage realises; a :class:`NoFootsteps` says why none was found
+(the farthest progress along the path, the stances that failed there).
+"""
+
+from __future__ import annotations
+
+import heapq
+import itertools
+from dataclasses import dataclass
+
+import numpy as np
+
+from robots import LimbRole
+
+from .contacts import patch_obstructions, project
+from .headings import heading, mean_yaw, wrap_angle, yaw_rotation
+from .plan import Contact
+
+__all__ = ["FootstepOptions", "Footstep", "Footsteps", "NoFootsteps", "plan_footsteps"]
+
+
+@dataclass(frozen=True)
+class FootstepOptions:
+    """Settings of the surface-sequence stage.
+
+    Attributes:
+        spacing: foothold grid step on each face, m (0.10).
+        corridor: footholds lie within this of the root path (horizontally), m (0.70).
+        turn_window: a foothold's heading is the root path's chord over this arc length
+            around its nearest point, m (0.6).
+        max_rise: largest height difference between the two feet, m (0.32).
+        min_width, max_width: the feet's offset across the stance's heading (each foot on
+            its own side), m (0.18: side by side, closer, the knees of HRP-2-sized legs
+            touch; 0.40) ...
+        tandem_width, tandem_stride: ... or at least ``tandem_width`` across when they are at
+            least ``tandem_stride`` apart along it (0.10, 0.15 m: a narrow bridge).
+        max_stride: their offset along the heading, m (0.38).
+        max_yaw_gap: largest heading difference between the two feet, degrees (35).
+        max_expansions: stances expanded before the stage gives up (4000): a count, so that
+            the outcome is the same on every machine.
+        path_weight: cost per m of a stance's midpoint off the root path, per step (0.5).
+        hand_cost: cost of a step whose stance needs a hand (0.5).
+        greed: weight of the heuristic (distance to the goal in half strides) in A* (2.5; ties:
+            the deeper stance first).
+    """
+
+    spacing: float = 0.10
+    corridor: float = 0.70
+    turn_window: float = 0.6
+    max_rise: float = 0.32
+    min_width: float = 0.18
+    max_width: float = 0.40
+    tandem_width: float = 0.10
+    tandem_stride: float = 0.15
+    max_stride: float = 0.38
+    max_yaw_gap: float = 35.0
+    max_expansions: int = 4000
+    path_weight: float = 0.5
+    hand_cost: float = 0.5
+    greed: float = 2.5
+
+    def __post_init__(self) -> None:
+        for name in (
+            "spacing",
+            "corridor",
+            "turn_window",
+            "max_rise",
+            "min_width",
+            "max_width",
+            "tandem_width",
+            "tandem_stride",
+            "max_stride",
+            "max_yaw_gap",
+            "greed",
+        ):
+            v = getattr(self, name)
+            if isinstance(v, bool) or not isinstance(v, (int, float)) or not np.isfinite(v) or v <= 0:
+                raise ValueError(f"footsteps.{name} must be a finite number > 0, got {v!r}")
+        for name in ("path_weight", "hand_cost"):
+            v = getattr(self, name)
+            if isinstance(v, bool) or not isinstance(v, (int, float)) or not np.isfinite(v) or v < 0:
+                raise ValueError(f"footsteps.{name} must be a finite number >= 0, got {v!r}")
+        if isinstance(self.max_expansions, bool) or not isinstance(self.max_expansions, int) or self.max_expansions < 1:
+            raise ValueError(f"footsteps.max_expansions must be an integer >= 1, got {self.max_expansions!r}")
+
+
+@dataclass(frozen=True)
+class Footstep:
+    """One planned step: ``limb`` lands as ``contact`` (its patch on the surface, heading
+    ``yaw`` rad); ``hand``: the stance (or the single support before it) needs a hand;
+    ``hold`` and ``stay``: the foothold indices of the landing and of the staying foot (what
+    a restart bans when the step cannot be realised)."""
+
+    limb: str
+    contact: Contact
+    yaw: float
+    hand: bool
+    hold: int
+    stay: int
+
+
+@dataclass(frozen=True)
+class Footsteps:
+    """The footsteps from the start stance to the goal, and the stage's work."""
+
+    steps: tuple[Footstep, ...]
+    expansions: int
+    sections: int
+
+
+@dataclass(frozen=True)
+class NoFootsteps:
+    """No footstep sequence: ``exhausted`` (every admitted stance was expanded: none reaches
+    the goal) or the expansion budget ran out; ``progress`` (m of ``length`` along the root
+    path) is the farthest midpoint of an admitted stance; ``blocked`` counts why stances
+    were refused (reason -> count)."""
+
+    exhausted: bool
+    progress: float
+    length: float
+    expansions: int
+    blocked: dict
+
+
+#: Distinct hand places tried per hand where the feet alone have no section.
+HAND_TRIES = 6
+#: The headings of planned feet are multiples of this, degrees (the start's excepted).
+YAW_GRID = 5.0
+#: At the goal both feet face the goal's heading to within this (rad: 30 degrees).
+GOAL_YAW = np.deg2rad(30.0)
+
+
+class _Guide:
+    """The root path as a polyline: arc length and distance of points, smoothed headings."""
+
+    def __init__(self, points: np.ndarray, window: float, end_yaw: float | None = None) -> None:
+        self.end_yaw = end_yaw
+        self.p = np.asarray(points, float)[:, :2]
+        seg = np.diff(self.p, axis=0)
+        self.len = np.linalg.norm(seg, axis=1)
+        keep = self.len > 1e-9
+        self.p = np.vstack([self.p[:1], self.p[1:][keep]])
+        seg, self.len = seg[keep], self.len[keep]
+        self.cum = np.concatenate([[0.0], np.cumsum(self.len)])
+        self.total = float(self.cum[-1])
+        self.window = window
+
+    def locate(self, xy: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Arc length (n,) of the nearest path point and distance (n,) to it, for xy (n, 2)."""
+        xy = np.atleast_2d(xy)
+        a, d = self.p[:-1], np.diff(self.p, axis=0)
+        t = np.clip(((xy[:, None, :] - a) * d).sum(-1) / np.maximum(self.len**2, 1e-18), 0.0, 1.0)
+        near = a + t[..., None] * d
+        dist = np.linalg.norm(xy[:, None, :] - near, axis=-1)
+        i = np.argmin(dist, axis=1)
+        rows = np.arange(len(xy))
+        return self.cum[i] + t[rows, i] * self.len[i], dist[rows, i]
+
+    def at(self, s: float) -> np.ndarray:
+        s = float(np.clip(s, 0.0, self.total))
+        i = min(int(np.searchsorted(self.cum, s, side="right")) - 1, len(self.len) - 1)
+        t = (s - self.cum[i]) / self.len[i]
+        return self.p[i] + t * (self.p[i + 1] - self.p[i])
+
+    def yaw(self, s: float) -> float:
+        """The heading (rad) at arc length ``s``: the chord over ``window`` around it; the
+        goal's heading (``end_yaw``) within half a window of the end."""
+        h = self.window / 2
+        if self.end_yaw is not None and s >= self.total - h:
+            return self.end_yaw
+        lo, hi = max(0.0, s - h), min(self.total, s + h)
+        d = self.at(hi) - self.at(lo)
+        return float(np.arctan2(d[1], d[0]))
+
+
+@dataclass(frozen=True)
+class _Hold:
+    """A foothold: surface, position (3,), heading (rad), arc length along the guide."""
+
+    surface: object
+    position: np.ndarray
+    yaw: float
+    s: float
+
+
+def footholds(surfaces, guide: _Guide, spacing: float, corridor: float, margin: float) -> list[_Hold]:
+    """Points of every surface's face, evenly spread from ``margin`` inside one edge to
+    ``margin`` inside the other, at most ``spacing`` m apart (in the face's own frame), within
+    ``corridor`` of the guide (a planned contact is then clamped whole onto the face)."""
+    out = []
+    for surface in surfaces:
+        R, c = surface.rotation, surface.top_center
+        corners = (surface.top_corners - c) @ R[:, :2]
+        lo, hi = corners.min(axis=0) + margin, corners.max(axis=0) - margin
+        axes = []
+        for a, b in zip(lo, hi, strict=True):
+            if a > b:
+                axes.append(np.array([(a + b) / 2]))
+            else:  # from edge to edge (with the margin): a narrow face keeps both sides
+                n = int(np.ceil((b - a) / spacing - 1e-9)) + 1
+                axes.append(np.linspace(a, b, n))
+        grid = np.array([(x, y) for x in axes[0] for y in axes[1]])
+        pts = c + grid @ R[:, :2].T
+        inside = np.array([surface.contains(p, tol=1e-6) for p in pts], dtype=bool)
+        pts = pts[inside]
+        if not len(pts):
+            continue
+        s, d = guide.locate(pts[:, :2])
+        for p, si in zip(pts[d <= corridor], s[d <= corridor], strict=True):
+            out.append(_Hold(surface, p, guide.yaw(float(si)), float(si)))
+    return out
+
+
+class _Stage:
+    """One run of the surface-sequence search (the caches of sections and contacts)."""
+
+    def __init__(self, robot, scenario, stability, validity, dbs, options, supports, path_points, banned=()):
+        self.robot, self.scenario, self.stability, self.validity = robot, scenario, stability, validity
+        self.dbs, self.opt, self.supports = dbs, options, supports
+        self.fs: FootstepOptions = options.footsteps
+        self.feet = tuple(x for x in options.limbs_of(robot) if robot.limbs[x].kind == LimbRole.FOOT)
+        self.hands = tuple(x for x in options.limbs_of(robot) if robot.limbs[x].kind == LimbRole.HAND)
+        if options.hand_policy == "never":
+            self.hands = ()
+        self.side = {x: np.sign(robot.nominal_lateral[x]) for x in self.feet}
+        self.goal_yaw = float(np.deg2rad(scenario.goal.yaw_deg))
+        self.guide = _Guide(path_points, self.fs.turn_window, self.goal_yaw)
+        # a sole's smaller half extent: the projection clamps the whole patch onto the face
+        margin = min(float(np.abs(robot.limbs[x].contact_points[:, :2]).max(axis=0).min()) for x in self.feet)
+        self.holds = footholds(supports[LimbRole.FOOT], self.guide, self.fs.spacing, self.fs.corridor, margin)
+        self.xy = np.array([h.position[:2] for h in self.holds]).reshape(-1, 2)
+        self.banned = set(banned)
+        self._contact: dict = {}
+        self._ok: dict = {}
+        self.sections = 0
+        self.blocked: dict = {}
+
+    # -- facts of footholds and stances (cached) -------------------------------------------------
+    def contact(self, limb: str, foot: tuple[int, float]) -> Contact:
+        """The patch of ``limb`` on foothold ``foot`` = (index, heading rad)."""
+        key = (limb, foot)
+        if key not in self._contact:
+            h = self.holds[foot[0]]
+            self._contact[key] = project(self.robot, limb, h.surface, h.position, foot[1])[1]
+        return self._contact[key]
+
+    def clear(self, limb: str, foot: tuple[int, float]) -> bool:
+        """Whether the patch of ``limb`` on ``foot`` is clear of the scenario's other surfaces."""
+        key = ("clear", limb, foot)
+        if key not in self._ok:
+            self._ok[key] = not patch_obstructions(self.scenario, self.contact(limb, foot))
+        return self._ok[key]
+
+    def trunk_over(self, foot: tuple[int, float]) -> bool:
+        """Whether the trunk is clear of the world with the root over ``foot`` (where a
+        single support on it puts the body), heading as the foot."""
+        key = ("over", foot)
+        if key not in self._ok:
+            self._ok[key] = self.validity.valid(self.xy[foot[0]], foot[1])
+        return self._ok[key]
+
+    def _refuse(self, reason: str) -> None:
+        self.blocked[reason] = self.blocked.get(reason, 0) + 1
+
+    def holds_up(self, key: tuple, contacts: dict, root_xy: np.ndarray, yaw: float) -> bool | None:
+        """True: ``contacts`` have a (robust) section; False: only with a hand reachable from
+        a root at ``root_xy``; None: neither (cached under ``key``)."""
+        if key in self._ok:
+            return self._ok[key]
+        self.sections += 1
+        out: bool | None = True
+        if len(self.stability.support_polygon(contacts)) == 0:
+            out = False if self._hand_helps(contacts, root_xy, yaw) else None
+        self._ok[key] = out
+        return out
+
+    def _hand_helps(self, contacts: dict, root_xy: np.ndarray, yaw: float) -> bool:
+        """Whether a hand on a surface its database reaches from the root at ``root_xy``
+        (heading ``yaw``) gives ``contacts`` a (robust) section (at most ``HAND_TRIES``
+        distinct places per hand, nearest their surface first)."""
+        if not self.hands:
+            return False
+        root = self.validity.root(root_xy)
+        if root is None:
+            z = np.mean([c.position[2] for c in contacts.values()]) + self.robot.root_height
+            root = np.array([root_xy[0], root_xy[1], z])
+        R = yaw_rotation(yaw)
+        for hand in self.hands:
+            cands = self.dbs[hand].query(R, root, self.supports[LimbRole.HAND], self.opt.contact_distance, 0.5)
+            seen = set()
+            for j in np.lexsort((np.arange(len(cands.distance)), cands.distance)).tolist():
+                surface = cands.surface[j]
+                cell = (surface.label, *np.floor(cands.position[j] / 0.15).astype(int).tolist())
+                if cell in seen:
+                    continue
+                seen.add(cell)
+                planned = project(self.robot, hand, surface, cands.position[j], yaw)[1]
+                self.sections += 1
+                if len(self.stability.support_polygon({**contacts, hand: planned})) > 0:
+                    return True
+                if len(seen) >= HAND_TRIES:
+                    break
+        return False
+
+    def pair_ok(self, a: tuple, b: tuple, la: str, lb: str) -> bool:
+        """The cheap conditions of a stance with ``la`` on foothold ``a``, ``lb`` on ``b``
+        (their patches as planned: clamped onto their faces)."""
+        pa, pb = self.contact(la, a).position, self.contact(lb, b).position
+        d = pa - pb
+        dist = float(np.hypot(d[0], d[1]))
+        w = self.opt.weights
+        if not w.min_foot_gap <= dist <= self.opt.max_foot_distance:
+            return False
+        if abs(d[2]) > self.fs.max_rise:
+            return False
+        if abs(wrap_angle(a[1] - b[1])) > np.deg2rad(self.fs.max_yaw_gap):
+            return False
+        ahead, left = heading(mean_yaw([a[1], b[1]]))
+        across = float(d @ left * self.side[la])  # la's offset towards its own side
+        along = abs(float(d @ ahead))
+        if across > self.fs.max_width or along > self.fs.max_stride or across < w.cross_margin:
+            return False
+        return across >= self.fs.min_width or (across >= self.fs.tandem_width and along >= self.fs.tandem_stride)
+
+    def heading_after(self, i: int, stay_yaw: float) -> float:
+        """The heading of a foot landing on foothold ``i``: the guide's there, turned at most
+        ``max_turn_deg`` from the staying foot's, on a grid of ``YAW_GRID`` degrees."""
+        turn = np.deg2rad(self.opt.max_turn_deg)
+        d = float(np.clip(wrap_angle(self.holds[i].yaw - stay_yaw), -turn, turn))
+        grid = np.deg2rad(YAW_GRID)
+        return float(np.round((stay_yaw + d) / grid) * grid)
+
+    # -- the search ----------------------------------------------------------------------------------
+    def run(self, start: dict[str, Contact], at_goal) -> Footsteps | NoFootsteps:
+        feet = self.feet
+        if len(feet) != 2 or not len(self.holds):
+            return NoFootsteps(True, 0.0, self.guide.total, 0, {"not a biped, or no foothold": 1})
+        # the start's footholds: the contacts themselves, as extra holds
+        state0 = []
+        for limb in feet:
+            c = start[limb]
+            s, _ = self.guide.locate(c.position[None, :2])
+            surface = next(x for x in self.supports[LimbRole.FOOT] if x.label == c.surface)
+            yaw = float(np.arctan2(c.rotation[1, 0], c.rotation[0, 0]))
+            self.holds.append(_Hold(surface, c.position, yaw, float(s[0])))
+            foot = (len(self.holds) - 1, yaw)
+            self._contact[(limb, foot)] = c
+            state0.append(foot)
+        start_ids = {f[0] for f in state0}
+        self.xy = np.array([h.position[:2] for h in self.holds])
+        goal = np.asarray(self.scenario.goal.position, float)[:2]
+        stride = self.opt.max_foot_distance / 2
+        turn = 2 * np.deg2rad(self.opt.max_turn_deg)  # heading gained per step, at best (rad)
+        counter = itertools.count()
+        open_: list = []
+        for mover in (0, 1):
+            heapq.heappush(open_, (0.0, -0.0, next(counter), tuple(state0), mover, None, False))
+        parents: dict = {}
+        closed = set()
+        best_s, expansions = 0.0, 0
+        while open_:
+            if expansions >= self.fs.max_expansions:
+                return NoFootsteps(False, best_s, self.guide.total, expansions, dict(self.blocked))
+            _, neg_g, _, state, mover, parent, hand = heapq.heappop(open_)
+            g = -neg_g
+            if (state, mover) in closed:
+                continue
+            contacts = {feet[0]: self.contact(feet[0], state[0]), feet[1]: self.contact(feet[1], state[1])}
+            mid = 0.5 * (self.xy[state[0][0]] + self.xy[state[1][0]])
+            yaw = mean_yaw([state[0][1], state[1][1]])
+            if parent is not None:  # the start stance is given; a new one must be clear and hold
+                moved = 1 - mover  # the foot that moved last (``mover`` moves next)
+                if not self.clear(feet[moved], state[moved]):
+                    self._refuse("patch_blocked")
+                    continue
+                if not self.validity.valid(mid, yaw):
+                    self._refuse("trunk_blocked")
+                    continue
+                held = self.holds_up(state, contacts, mid, yaw)
+                if held is None:
+                    self._refuse("stance_no_section")
+                    continue
+                hand = hand or held is False
+            stay = 1 - mover  # the foot that stays while ``mover`` swings
+            alone = {feet[stay]: contacts[feet[stay]]}
+            if not self.trunk_over(state[stay]):
+                self._refuse("trunk_blocked_over_foot")
+                continue
+            held1 = self.holds_up((feet[stay], state[stay]), alone, self.xy[state[stay][0]], state[stay][1])
+            if held1 is None:
+                self._refuse("single_no_section")
+                continue
+            closed.add((state, mover))
+            parents[(state, mover)] = (parent, hand)
+            expansions += 1
+            best_s = max(best_s, float(self.guide.locate(mid[None])[0][0]))
+            facing = all(abs(wrap_angle(f[1] - self.goal_yaw)) <= GOAL_YAW for f in state)
+            if parent is not None and facing and at_goal(contacts):
+                return self._result(parents, (state, mover), expansions)
+            # successors: ``mover`` lands within reach of the staying foot
+            b = state[stay]
+            near = np.flatnonzero(np.linalg.norm(self.xy - self.xy[b[0]], axis=1) <= self.opt.max_foot_distance)
+            for i in near.tolist():
+                if i == state[mover][0] or i == b[0] or i in start_ids:
+                    continue
+                if (feet[mover], i, b[0]) in self.banned:
+                    continue
+                a = (i, self.heading_after(i, b[1]))
+                if not self.pair_ok(a, b, feet[mover], feet[stay]):
+                    continue
+                new = (a, b) if mover == 0 else (b, a)
+                if (new, stay) in closed:
+                    continue
+                new_mid = 0.5 * (self.xy[i] + self.xy[b[0]])
+                _, off = self.guide.locate(new_mid[None])
+                step_cost = 1.0 + self.fs.path_weight * float(off[0]) + (self.fs.hand_cost if held1 is False else 0.0)
+                g2 = g + step_cost
+                turns = max(abs(wrap_angle(f[1] - self.goal_yaw)) for f in new) / turn
+                h = max(float(np.linalg.norm(new_mid - goal)) / stride, turns)
+                heapq.heappush(
+                    open_, (g2 + self.fs.greed * h, -g2, next(counter), new, stay, (state, mover), held1 is False)
+                )
+        return NoFootsteps(True, best_s, self.guide.total, expansions, dict(self.blocked))
+
+    def _result(self, parents, node, expansions) -> Footsteps:
+        chain = []
+        while node is not None:
+            chain.append(node)
+            node = parents[node][0]
+        chain.reverse()
+        steps = []
+        for prev, cur in itertools.pairwise(chain):
+            (_, mover0), (state1, _) = prev, cur
+            limb = self.feet[mover0]
+            foot, stay = state1[mover0], state1[1 - mover0]
+            steps.append(Footstep(limb, self.contact(limb, foot), foot[1], parents[cur][1], foot[0], stay[0]))
+        return Footsteps(tuple(steps), expansions, self.sections)
+
+
+def plan_footsteps(
+    robot, scenario, stability, validity, dbs, options, supports, path_points, start, at_goal, banned=()
+) -> Footsteps | NoFootsteps:
+    """The footsteps from the ``start`` contacts to the goal (``at_goal(contacts)``) along the
+    root path ``path_points`` (n, 3), or why none was found.
+
+    ``banned``: ``(limb, foothold index, staying foothold index)`` steps the whole-body stage
+    could not realise (a restart avoids them). ``supports``: per limb role, the surfaces.
+    """
+    stage = _Stage(robot, scenario, stability, validity, dbs, options, supports, path_points, banned)
+    return stage.run(start, at_goal)
