@@ -32,8 +32,9 @@ def oriented_frame(normal: np.ndarray, heading: float) -> np.ndarray:
     return np.column_stack([x, np.cross(normal, x), normal])
 
 
-def _patch_extent(robot: Robot, limb: str, surface: Surface, frame: np.ndarray) -> np.ndarray:
-    """Half-extent (2,) of the limb's contact patch along the surface's face axes, m."""
+def patch_extent(robot: Robot, limb: str, surface: Surface, frame: np.ndarray) -> np.ndarray:
+    """Half-extent (2,) of the limb's contact patch along the surface's face axes, m, the
+    patch's frame being ``frame`` (z the normal)."""
     L = robot.limbs[limb]
     if L.kind == LimbRole.FOOT:
         return np.abs((L.contact_points @ frame.T) @ surface.rotation)[:, :2].max(axis=0)
@@ -56,7 +57,7 @@ def project(robot: Robot, limb: str, surface: Surface, point: np.ndarray, headin
     L = robot.limbs[limb]
     n = surface.normal
     frame = oriented_frame(n, heading)
-    p = _clip_to_face(surface, np.asarray(point, float)[None], _patch_extent(robot, limb, surface, frame))[0]
+    p = _clip_to_face(surface, np.asarray(point, float)[None], patch_extent(robot, limb, surface, frame))[0]
     target = Target(position=p, rotation=frame) if L.kind == LimbRole.FOOT else Target(position=p, normal=n)
     return target, Contact(surface.label, p, frame, surface.mu, L.contact_points @ frame.T + p)
 
@@ -71,7 +72,7 @@ def project_positions(robot: Robot, limb: str, surfaces, points: np.ndarray, hea
         groups.setdefault(id(sf), []).append(i)
     for idx in groups.values():
         sf = surfaces[idx[0]]
-        extent = _patch_extent(robot, limb, sf, oriented_frame(sf.normal, heading))
+        extent = patch_extent(robot, limb, sf, oriented_frame(sf.normal, heading))
         out[idx] = _clip_to_face(sf, points[idx], extent)
     return out
 

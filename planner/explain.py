@@ -19,6 +19,7 @@ import numpy as np
 
 import equilibrium as eq
 
+from .bounds import robustness_bound
 from .headings import yaw_rotation
 from .stance import REGION_METHOD
 
@@ -111,3 +112,92 @@ def _clipped_face(surface, hip: np.ndarray, radius: float) -> np.ndarray | None:
     local = surface.rotation.T @ (hip - surface.top_center)
     disc = float(np.sqrt(max(radius**2 - local[2] ** 2, 0.0)))
     return surface.clipped(local[:2] - disc, local[:2] + disc)
+
+
+#: A hand face within this (m) of the region of a cut may hold (the arm's reach, generously).
+HAND_REACH = 0.85
+
+
+class StanceBounds:
+    """Upper bounds on the robustness of the stances a walk must make to cross the root path.
+
+    A walk along the root path (its feet within ``corridor`` of it: the staged search's
+    footholds) alternates double supports whose midpoints move by at most
+    ``max_foot_distance`` from one to the next (a foot travels at most twice that). Across
+    the line normal to the path at arc length ``s`` (a *cut*), some double support has its
+    midpoint within ``max_foot_distance / 2`` of the line, so both its feet lie within
+    ``max_foot_distance`` of it, at most ``corridor + max_foot_distance / 2`` to either
+    side. The bound of the cut is the largest :func:`~planner.bounds.robustness_bound` (over
+    every placement on the whole faces and every CoM) of two feet on the foot faces meeting
+    that rectangle, with or without one hand on a hand face within ``HAND_REACH`` of it
+    (heights included). Below e_max, no stance there reaches e_max, and no walk of that
+    model crosses: the planner fails at once and says so. Bounds are cached per face set.
+    """
+
+    def __init__(self, robot, supports, hand_supports, generators: int, hands: bool, reach: float, corridor: float):
+        self.robot, self.generators = robot, int(generators)
+        self.supports = tuple(supports)
+        self.hand_supports = tuple(hand_supports) if hands else ()
+        self.reach, self.corridor = float(reach), float(corridor)
+        self._cache: dict = {}
+        self.lps = 0
+        self.sole_points = max(len(robot.limbs[x].contact_points) for x in robot.feet)
+        hand_limbs = [x for x in robot.limbs if x not in robot.feet]
+        self.hand_points = max((len(robot.limbs[x].contact_points) for x in hand_limbs), default=4)
+
+    def _bound(self, feet: tuple, hand) -> float:
+        key = (tuple(f.label for f in feet), None if hand is None else hand.label)
+        if key not in self._cache:
+            self.lps += 1
+            faces = [(f.top_corners, f.normal, f.mu, self.sole_points) for f in feet]
+            if hand is not None:
+                faces.append((hand.top_corners, hand.normal, hand.mu, self.hand_points))
+            self._cache[key] = robustness_bound(faces, self.robot.mass, self.generators)
+        return self._cache[key]
+
+    @staticmethod
+    def _meets(surface, origin, ahead, along: float, across: float, dz: tuple | None = None) -> bool:
+        """Whether ``surface``'s face box meets the rectangle of half extents (along, across)
+        about ``origin`` (xy) in the frame of ``ahead`` (and the height range ``dz``)."""
+        c = (surface.top_corners[:, :2] - origin) @ np.column_stack([ahead, [-ahead[1], ahead[0]]])
+        lo, hi = c.min(axis=0), c.max(axis=0)
+        if np.any(lo > [along, across]) or np.any(hi < [-along, -across]):
+            return False
+        if dz is not None:
+            z = surface.top_corners[:, 2]
+            return bool(z.min() <= dz[1] and z.max() >= dz[0])
+        return True
+
+    def at(self, origin: np.ndarray, ahead: np.ndarray) -> tuple[float, list[str]] | None:
+        """(bound N, the foot faces) of the cut through ``origin`` (xy) normal to ``ahead``
+        (a unit xy vector), or None when no foot face meets it."""
+        across = self.corridor + self.reach / 2
+        feet = [f for f in self.supports if self._meets(f, origin, ahead, self.reach, across)]
+        if not feet:
+            return None
+        top = max(float(f.top_corners[:, 2].max()) for f in feet) + self.robot.root_height
+        low = min(float(f.top_corners[:, 2].min()) for f in feet)
+        hands = [None] + [
+            h
+            for h in self.hand_supports
+            if self._meets(h, origin, ahead, self.reach + HAND_REACH, across + HAND_REACH, (low, top + HAND_REACH))
+        ]
+        pairs = [(a, b) for i, a in enumerate(feet) for b in feet[i:]]
+        return max(self._bound(p, h) for p in pairs for h in hands), [f.label for f in feet]
+
+
+def no_robust_stance(bounds: StanceBounds, guide, e_max: float, step: float) -> tuple[float, float, list] | None:
+    """The first cut of the root path (``guide``: a :class:`~planner.footsteps.Guide`,
+    cuts every ``step`` m of arc length, ends excluded) whose bound is below ``e_max`` (or
+    where no stance balances at all, e_max 0): (arc length m, the bound N, the faces), or None."""
+    for s in np.arange(step, guide.total - step / 2, step):
+        a, b = guide.at(max(s - 0.05, 0.0)), guide.at(min(s + 0.05, guide.total))
+        d = b - a
+        if np.linalg.norm(d) < 1e-9:
+            continue
+        found = bounds.at(guide.at(s), d / np.linalg.norm(d))
+        if found is None:
+            continue
+        if found[0] < e_max if e_max > 0 else found[0] == -np.inf:
+            return float(s), found[0], found[1]
+    return None

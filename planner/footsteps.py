@@ -1,8 +1,9 @@
 """The surface-sequence stage: which surface each foot lands on, and roughly where, before any posture.
 
 A graph search (weighted A*) over stances of the feet. Footholds are the points of a grid
-(at most ``FootstepOptions.spacing`` apart, edge to edge in each face's own frame) on every foot
-surface (a planned sole is clamped whole onto its face), within ``corridor`` of the root path (the root path is a guide, not a
+(at most ``FootstepOptions.spacing`` apart, edge to edge in each face's own frame) on
+every foot surface (a planned sole is clamped whole onto its face), within ``corridor``
+of the root path (the root path is a guide, not a
 rail: lanes beside it and bridges off its axis are in). A foothold's heading is the root
 path's, smoothed over ``turn_window`` along it, so that a corner is turned over several
 steps. A step moves the feet alternately; a stance is admitted when
@@ -36,7 +37,8 @@ import numpy as np
 
 from robots import LimbRole
 
-from .contacts import patch_obstructions, project
+from .bounds import robustness_bound
+from .contacts import oriented_frame, patch_extent, patch_obstructions, project
 from .headings import heading, mean_yaw, wrap_angle, yaw_rotation
 from .plan import Contact
 
@@ -52,36 +54,46 @@ class FootstepOptions:
         corridor: footholds lie within this of the root path (horizontally), m (0.70).
         turn_window: a foothold's heading is the root path's chord over this arc length
             around its nearest point, m (0.6).
-        max_rise: largest height difference between the two feet, m (0.32).
+        max_rise: largest height difference between the two feet, m (0.25).
         min_width, max_width: the feet's offset across the stance's heading (each foot on
             its own side), m (0.18: side by side, closer, the knees of HRP-2-sized legs
             touch; 0.40) ...
         tandem_width, tandem_stride: ... or at least ``tandem_width`` across when they are at
-            least ``tandem_stride`` apart along it (0.10, 0.15 m: a narrow bridge).
-        max_stride: their offset along the heading, m (0.38).
+            least ``tandem_stride`` apart along it (0.0, 0.20 m: in line on a narrow bridge,
+            the soles one behind the other).
+        max_stride: their offset along the heading, m (0.45).
+        reach_slack: a planned stance's feet may be this much farther apart than
+            ``max_foot_distance``, m (0.03: the footholds are a grid; the whole-body stage
+            realises a planned contact or a candidate within ``GUIDE_RADIUS`` of it, and that
+            one keeps ``max_foot_distance``).
         max_yaw_gap: largest heading difference between the two feet, degrees (35).
+        max_turn: a landing foot turns at most this from the staying foot, degrees (30).
         max_expansions: stances expanded before the stage gives up (4000): a count, so that
             the outcome is the same on every machine.
         path_weight: cost per m of a stance's midpoint off the root path, per step (0.5).
         hand_cost: cost of a step whose stance needs a hand (0.5).
-        greed: weight of the heuristic (distance to the goal in half strides) in A* (2.5; ties:
+        greed: weight of the heuristic in A* (4.0): the root path's length left from the
+            stance's nearest point (or the distance to the goal, if longer), in half strides,
+            or the turns left to the goal's heading, in steps (ties:
             the deeper stance first).
     """
 
     spacing: float = 0.10
     corridor: float = 0.70
     turn_window: float = 0.6
-    max_rise: float = 0.32
+    max_rise: float = 0.25
     min_width: float = 0.18
     max_width: float = 0.40
-    tandem_width: float = 0.10
-    tandem_stride: float = 0.15
-    max_stride: float = 0.38
+    tandem_width: float = 0.0
+    tandem_stride: float = 0.20
+    max_stride: float = 0.45
+    reach_slack: float = 0.03
     max_yaw_gap: float = 35.0
+    max_turn: float = 30.0
     max_expansions: int = 4000
     path_weight: float = 0.5
     hand_cost: float = 0.5
-    greed: float = 2.5
+    greed: float = 4.0
 
     def __post_init__(self) -> None:
         for name in (
@@ -91,16 +103,17 @@ class FootstepOptions:
             "max_rise",
             "min_width",
             "max_width",
-            "tandem_width",
             "tandem_stride",
             "max_stride",
+            "reach_slack",
             "max_yaw_gap",
+            "max_turn",
             "greed",
         ):
             v = getattr(self, name)
             if isinstance(v, bool) or not isinstance(v, (int, float)) or not np.isfinite(v) or v <= 0:
                 raise ValueError(f"footsteps.{name} must be a finite number > 0, got {v!r}")
-        for name in ("path_weight", "hand_cost"):
+        for name in ("path_weight", "hand_cost", "tandem_width"):
             v = getattr(self, name)
             if isinstance(v, bool) or not isinstance(v, (int, float)) or not np.isfinite(v) or v < 0:
                 raise ValueError(f"footsteps.{name} must be a finite number >= 0, got {v!r}")
@@ -148,13 +161,30 @@ class NoFootsteps:
 
 #: Distinct hand places tried per hand where the feet alone have no section.
 HAND_TRIES = 6
+#: A hand face within this of a standing root's height, and horizontally of a foot's
+#: face, may hold with that foot (m): the arm's reach, generously.
+HAND_REACH = 0.75
 #: The headings of planned feet are multiples of this, degrees (the start's excepted).
 YAW_GRID = 5.0
+#: A foot never lands more than this (m) behind where it was, along the guide.
+BACK = 0.05
+#: The vectorised pre-filter of landings is this much looser than the exact conditions (m).
+SLACK = 0.05
 #: At the goal both feet face the goal's heading to within this (rad: 30 degrees).
 GOAL_YAW = np.deg2rad(30.0)
 
 
-class _Guide:
+#: Stances whose footholds are the same and whose headings agree to this (degrees) are one
+#: node of the search (its closed set).
+YAW_BUCKET = 15.0
+
+
+def _key(state: tuple, mover: int) -> tuple:
+    """The closed-set key of a stance: footholds, headings to ``YAW_BUCKET``, the next mover."""
+    return (*(f[0] for f in state), *(round(np.degrees(f[1]) / YAW_BUCKET) for f in state), mover)
+
+
+class Guide:
     """The root path as a polyline: arc length and distance of points, smoothed headings."""
 
     def __init__(self, points: np.ndarray, window: float, end_yaw: float | None = None) -> None:
@@ -207,13 +237,16 @@ class _Hold:
     s: float
 
 
-def footholds(surfaces, guide: _Guide, spacing: float, corridor: float, margin: float) -> list[_Hold]:
-    """Points of every surface's face, evenly spread from ``margin`` inside one edge to
-    ``margin`` inside the other, at most ``spacing`` m apart (in the face's own frame), within
-    ``corridor`` of the guide (a planned contact is then clamped whole onto the face)."""
+def footholds(surfaces, guide: Guide, spacing: float, corridor: float, extent) -> list[_Hold]:
+    """Points of every surface's face, evenly spread from one edge to the other (the patch
+    of half extents ``extent(surface, yaw)`` (2,) inside them, at the guide's heading over
+    the face's centre), at most ``spacing`` m apart (in the face's own frame), within
+    ``corridor`` of the guide (a planned contact is clamped whole onto the face)."""
     out = []
     for surface in surfaces:
         R, c = surface.rotation, surface.top_center
+        s_c, _ = guide.locate(c[None, :2])
+        margin = extent(surface, guide.yaw(float(s_c[0])))
         corners = (surface.top_corners - c) @ R[:, :2]
         lo, hi = corners.min(axis=0) + margin, corners.max(axis=0) - margin
         axes = []
@@ -248,16 +281,27 @@ class _Stage:
             self.hands = ()
         self.side = {x: np.sign(robot.nominal_lateral[x]) for x in self.feet}
         self.goal_yaw = float(np.deg2rad(scenario.goal.yaw_deg))
-        self.guide = _Guide(path_points, self.fs.turn_window, self.goal_yaw)
-        # a sole's smaller half extent: the projection clamps the whole patch onto the face
-        margin = min(float(np.abs(robot.limbs[x].contact_points[:, :2]).max(axis=0).min()) for x in self.feet)
-        self.holds = footholds(supports[LimbRole.FOOT], self.guide, self.fs.spacing, self.fs.corridor, margin)
-        self.xy = np.array([h.position[:2] for h in self.holds]).reshape(-1, 2)
-        self.banned = set(banned)
+        self.guide = Guide(path_points, self.fs.turn_window, self.goal_yaw)
+
+        def extent(surface, yaw: float) -> np.ndarray:
+            frame = oriented_frame(surface.normal, yaw)
+            return np.max([patch_extent(robot, x, surface, frame) for x in self.feet], axis=0)
+
+        holds = footholds(supports[LimbRole.FOOT], self.guide, self.fs.spacing, self.fs.corridor, extent)
         self._contact: dict = {}
         self._ok: dict = {}
+        # a foothold whose patch (at the guide's heading) another surface covers is dropped
+        self.holds = holds
+        free = [i for i, h in enumerate(holds) if any(self.clear(x, (i, h.yaw)) for x in self.feet)]
+        self.holds = [holds[i] for i in free]
+        self._contact.clear()
+        self._ok.clear()
+        self.xy = np.array([h.position[:2] for h in self.holds]).reshape(-1, 2)
+        self.banned = set(banned)
         self.sections = 0
         self.blocked: dict = {}
+        #: the expanded stance farthest along the guide, and its next mover
+        self.frontier = None
 
     # -- facts of footholds and stances (cached) -------------------------------------------------
     def contact(self, limb: str, foot: tuple[int, float]) -> Contact:
@@ -285,6 +329,56 @@ class _Stage:
 
     def _refuse(self, reason: str) -> None:
         self.blocked[reason] = self.blocked.get(reason, 0) + 1
+
+    def surfaces_can(self, land, stay) -> bool:
+        """Whether a foot may land on surface ``land`` beside a foot on ``stay``: the
+        robustness bound (:func:`~planner.bounds.robustness_bound`, over every placement
+        and CoM) of a sole alone on ``land`` (it holds alone when the other foot moves next)
+        and of both soles on the two reaches the plan's e_max (> 0), or admits an
+        equilibrium (e_max 0); with one of the hand faces within reach above them
+        (:meth:`_hand_faces`) when there are any. Cached per pair of labels."""
+        key = ("can", land.label, stay.label)
+        if key not in self._ok:
+            hands = [None, *self._hand_faces(land)]
+            single = max(self._bound([land], h) for h in hands)
+            pair = max(self._bound([land, stay], h) for h in hands)
+            e = self.stability.e_max
+            self._ok[key] = bool(min(single, pair) >= e) if e > 0 else bool(min(single, pair) > -np.inf)
+            if not self._ok[key]:
+                self._refuse("surfaces_bound")
+        return self._ok[key]
+
+    def _bound(self, feet: list, hand) -> float:
+        key = ("bound", *(f.label for f in feet), None if hand is None else hand.label)
+        if key not in self._ok:
+            n = max(len(self.robot.limbs[x].contact_points) for x in self.feet)
+            faces = [(f.top_corners, f.normal, f.mu, n) for f in feet]
+            if hand is not None:
+                k = max(len(self.robot.limbs[x].contact_points) for x in self.hands)
+                faces.append((hand.top_corners, hand.normal, hand.mu, k))
+            self._ok[key] = robustness_bound(faces, self.robot.mass, self.stability.generators)
+        return self._ok[key]
+
+    def _hand_faces(self, foot_surface) -> list:
+        """The hand surfaces a hand may reach from a root standing over ``foot_surface``:
+        within ``HAND_REACH`` of the root's height (the robot's root height above the face)
+        and horizontally within ``HAND_REACH`` of the face."""
+        if not self.hands:
+            return []
+        key = ("hand_faces", foot_surface.label)
+        if key not in self._ok:
+            lo, hi = foot_surface.face_bounds()
+            z = hi[2] + self.robot.root_height
+            out = []
+            for h in self.supports[LimbRole.HAND]:
+                if h.label == foot_surface.label:
+                    continue
+                hlo, hhi = h.face_bounds()
+                gap = np.maximum(np.maximum(lo[:2] - hhi[:2], hlo[:2] - hi[:2]), 0.0)
+                if np.hypot(*gap) <= HAND_REACH and hlo[2] <= z + HAND_REACH and hhi[2] >= z - HAND_REACH:
+                    out.append(h)
+            self._ok[key] = out
+        return self._ok[key]
 
     def holds_up(self, key: tuple, contacts: dict, root_xy: np.ndarray, yaw: float) -> bool | None:
         """True: ``contacts`` have a (robust) section; False: only with a hand reachable from
@@ -333,7 +427,7 @@ class _Stage:
         d = pa - pb
         dist = float(np.hypot(d[0], d[1]))
         w = self.opt.weights
-        if not w.min_foot_gap <= dist <= self.opt.max_foot_distance:
+        if not w.min_foot_gap <= dist <= self.opt.max_foot_distance + self.fs.reach_slack:
             return False
         if abs(d[2]) > self.fs.max_rise:
             return False
@@ -346,13 +440,32 @@ class _Stage:
             return False
         return across >= self.fs.min_width or (across >= self.fs.tandem_width and along >= self.fs.tandem_stride)
 
-    def heading_after(self, i: int, stay_yaw: float) -> float:
-        """The heading of a foot landing on foothold ``i``: the guide's there, turned at most
-        ``max_turn_deg`` from the staying foot's, on a grid of ``YAW_GRID`` degrees."""
-        turn = np.deg2rad(self.opt.max_turn_deg)
-        d = float(np.clip(wrap_angle(self.holds[i].yaw - stay_yaw), -turn, turn))
+    def _landings(self, b: tuple, side: float, old: int, start_ids: set) -> list[tuple[int, float]]:
+        """(foothold, heading) where a foot of ``side`` (+1 left) may land beside ``b``: the
+        stance conditions of :meth:`pair_ok` on the footholds' own positions (a patch is
+        clamped onto its face by a few cm: ``SLACK``), vectorised; ``old`` (where the foot
+        was) and the start's footholds excluded."""
+        fs, w = self.fs, self.opt.weights
+        pb = self.holds[b[0]].position
+        d = self.pos - pb
+        dist = np.hypot(d[:, 0], d[:, 1])
+        turn = np.deg2rad(fs.max_turn)
         grid = np.deg2rad(YAW_GRID)
-        return float(np.round((stay_yaw + d) / grid) * grid)
+        dyaw = np.clip((self.hold_yaw - b[1] + np.pi) % (2 * np.pi) - np.pi, -turn, turn)
+        yaw = np.round((b[1] + dyaw) / grid) * grid
+        mean = b[1] + 0.5 * ((yaw - b[1] + np.pi) % (2 * np.pi) - np.pi)
+        ahead = np.column_stack([np.cos(mean), np.sin(mean)])
+        along = np.abs(np.einsum("ij,ij->i", d[:, :2], ahead))
+        across = (-d[:, 0] * ahead[:, 1] + d[:, 1] * ahead[:, 0]) * side
+        ok = (dist <= self.opt.max_foot_distance + SLACK) & (dist >= w.min_foot_gap - SLACK)
+        ok &= np.abs(d[:, 2]) <= fs.max_rise + SLACK
+        ok &= (across <= fs.max_width + SLACK) & (along <= fs.max_stride + SLACK)
+        ok &= across >= min(fs.min_width, fs.tandem_width) - SLACK
+        # no step back along the guide: the foot lands no farther back than it was, and
+        # not far behind the staying foot (turning in place keeps its arc length)
+        ok &= (self.hold_s >= self.hold_s[old] - BACK) & (self.hold_s >= self.hold_s[b[0]] - fs.max_stride / 2)
+        ok[[old, b[0], *start_ids]] = False
+        return [(int(i), float(yaw[i])) for i in np.flatnonzero(ok)]
 
     # -- the search ----------------------------------------------------------------------------------
     def run(self, start: dict[str, Contact], at_goal) -> Footsteps | NoFootsteps:
@@ -371,10 +484,13 @@ class _Stage:
             self._contact[(limb, foot)] = c
             state0.append(foot)
         start_ids = {f[0] for f in state0}
-        self.xy = np.array([h.position[:2] for h in self.holds])
+        self.pos = np.array([h.position for h in self.holds])
+        self.xy = self.pos[:, :2]
+        self.hold_yaw = np.array([h.yaw for h in self.holds])
+        self.hold_s = np.array([h.s for h in self.holds])
         goal = np.asarray(self.scenario.goal.position, float)[:2]
         stride = self.opt.max_foot_distance / 2
-        turn = 2 * np.deg2rad(self.opt.max_turn_deg)  # heading gained per step, at best (rad)
+        turn = 2 * np.deg2rad(self.fs.max_turn)  # heading gained per step, at best (rad)
         counter = itertools.count()
         open_: list = []
         for mover in (0, 1):
@@ -387,7 +503,7 @@ class _Stage:
                 return NoFootsteps(False, best_s, self.guide.total, expansions, dict(self.blocked))
             _, neg_g, _, state, mover, parent, hand = heapq.heappop(open_)
             g = -neg_g
-            if (state, mover) in closed:
+            if _key(state, mover) in closed:
                 continue
             contacts = {feet[0]: self.contact(feet[0], state[0]), feet[1]: self.contact(feet[1], state[1])}
             mid = 0.5 * (self.xy[state[0][0]] + self.xy[state[1][0]])
@@ -414,33 +530,36 @@ class _Stage:
             if held1 is None:
                 self._refuse("single_no_section")
                 continue
-            closed.add((state, mover))
+            closed.add(_key(state, mover))
             parents[(state, mover)] = (parent, hand)
             expansions += 1
-            best_s = max(best_s, float(self.guide.locate(mid[None])[0][0]))
+            s_mid = float(self.guide.locate(mid[None])[0][0])
+            if s_mid > best_s:
+                best_s, self.frontier = s_mid, (state, mover)
             facing = all(abs(wrap_angle(f[1] - self.goal_yaw)) <= GOAL_YAW for f in state)
             if parent is not None and facing and at_goal(contacts):
                 return self._result(parents, (state, mover), expansions)
-            # successors: ``mover`` lands within reach of the staying foot
+            # successors: ``mover`` lands within reach of the staying foot (a vectorised
+            # pre-filter on the footholds, then the exact conditions on the planned patches)
             b = state[stay]
-            near = np.flatnonzero(np.linalg.norm(self.xy - self.xy[b[0]], axis=1) <= self.opt.max_foot_distance)
-            for i in near.tolist():
-                if i == state[mover][0] or i == b[0] or i in start_ids:
-                    continue
+            for i, yaw_i in self._landings(b, self.side[feet[mover]], state[mover][0], start_ids):
                 if (feet[mover], i, b[0]) in self.banned:
                     continue
-                a = (i, self.heading_after(i, b[1]))
+                if not self.surfaces_can(self.holds[i].surface, self.holds[b[0]].surface):
+                    continue
+                a = (i, yaw_i)
                 if not self.pair_ok(a, b, feet[mover], feet[stay]):
                     continue
                 new = (a, b) if mover == 0 else (b, a)
-                if (new, stay) in closed:
+                if _key(new, stay) in closed:
                     continue
                 new_mid = 0.5 * (self.xy[i] + self.xy[b[0]])
-                _, off = self.guide.locate(new_mid[None])
+                along, off = self.guide.locate(new_mid[None])
                 step_cost = 1.0 + self.fs.path_weight * float(off[0]) + (self.fs.hand_cost if held1 is False else 0.0)
                 g2 = g + step_cost
                 turns = max(abs(wrap_angle(f[1] - self.goal_yaw)) for f in new) / turn
-                h = max(float(np.linalg.norm(new_mid - goal)) / stride, turns)
+                rest = max(self.guide.total - float(along[0]), float(np.linalg.norm(new_mid - goal)))
+                h = max(rest / stride, turns)
                 heapq.heappush(
                     open_, (g2 + self.fs.greed * h, -g2, next(counter), new, stay, (state, mover), held1 is False)
                 )

@@ -485,7 +485,8 @@ class Moves:
                 slow = (targets - old.position) @ ahead < opts.weights.forward_step
                 reject[slow & (reject == "")] = "place_no_progress"
         if foot and feet:
-            far = np.max([np.linalg.norm((targets - f)[:, :2], axis=1) for f in feet], axis=0) > opts.max_foot_distance
+            reach = opts.max_foot_distance + (opts.footsteps.reach_slack if target is not None else 0.0)
+            far = np.max([np.linalg.norm((targets - f)[:, :2], axis=1) for f in feet], axis=0) > reach
             reject[far & (reject == "")] = "place_too_far"
         tried = np.empty((0, 3))
         strict = not opts.accept_non_robust  # (lenient: a stance without a robust section may serve)

@@ -146,10 +146,22 @@ class RootValidity:
 
 
 def _edge_ok(validity: RootValidity, a: np.ndarray, b: np.ndarray, resolution: float = 0.05) -> bool:
+    """Every root on the segment ``a``-``b`` (xy, every ``resolution`` m) is valid, and the
+    support height never jumps by more than ``_MAX_RISE`` from one to the next (the root
+    path does not climb a wall or jump off a platform in one step)."""
     d = b - a
     yaw = float(np.arctan2(d[1], d[0]))
     n = max(int(np.ceil(np.linalg.norm(d) / resolution)), 1)
-    return all(validity.valid(a + t * d, yaw) for t in np.linspace(0.0, 1.0, n + 1))
+    previous = None
+    for t in np.linspace(0.0, 1.0, n + 1):
+        p = a + t * d
+        if not validity.valid(p, yaw):
+            return False
+        h = validity.height(p)
+        if previous is not None and abs(h - previous) > _MAX_RISE:
+            return False
+        previous = h
+    return True
 
 
 #: A surface supports a root position within this horizontal distance (m) ...

@@ -37,6 +37,9 @@ LEAD_PASS = 0.5
 #: a hand move (grasp, regrasp, release) offers this many alternatives for backtracking:
 #: a hand elsewhere on the same rail rarely changes what the feet can do
 HAND_ALTERNATIVES = 1
+#: a planned footstep offers this many realisations for backtracking (the planned contact
+#: and one near it): past that, the staged search bans the step and plans again
+GUIDED_ALTERNATIVES = 2
 
 
 class Search:
@@ -177,6 +180,8 @@ class Search:
                 t_pose = time.perf_counter()
                 if hand and alternatives >= HAND_ALTERNATIVES:
                     break
+                if planned is not None and alternatives >= GUIDED_ALTERNATIVES:
+                    break  # a planned step that dead-ends: the footsteps are planned again
         self.key_pose_seconds.append(time.perf_counter() - t_pose)
         if skipped < 2 and planned is None:  # no move here (or none after a hand move): the next key pose
             return self._search(q, contacts, k + 1, skipped + 1, prefix, frozenset())

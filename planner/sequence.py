@@ -23,8 +23,8 @@ import equilibrium as eq
 from robots import CollisionChecker, LimbRole, Robot
 from scenarios import Scenario
 
-from .explain import feet_alone_cannot_balance, lone_foot_cannot_balance
-from .footsteps import NoFootsteps, plan_footsteps
+from .explain import StanceBounds, feet_alone_cannot_balance, lone_foot_cannot_balance, no_robust_stance
+from .footsteps import Guide, NoFootsteps, plan_footsteps
 from .goal import HEIGHT_TOLERANCE, goal_miss
 from .headings import mean_yaw, yaw_rotation
 from .limb_db import LimbDatabase
@@ -127,11 +127,12 @@ def _staged(
             f", restart {attempt}" if attempt else "",
         )
         schedule, guide = footstep_schedule(steps.steps, validity, robot, options)
+        deadline.changes = options.search_budget  # each attempt its own contact changes; work and time are shared
         search = Search(moves, schedule, len(steps.steps), at_goal, deadline, options, guide=guide)
         n = len(steps.steps)
         with moves.timers("search"):
             rest = search.run(q, contacts)
-        if rest is not None or deadline.exhausted:
+        if rest is not None or deadline.spent:
             return rest, search, n
         k = search.blocking_step()
         if k is None:
@@ -289,6 +290,30 @@ def _plan(scenario, robot, settings: Settings, options: PlannerOptions, tests) -
     def at_goal(c) -> bool:
         return goal_miss(c, scenario, options.goal_tolerance, robot.feet) is None
 
+    with timers("bounds"):  # a fact of the faces along the root path, before any search
+        hands = options.hand_policy != "never" and any(robot.limbs[x].kind == LimbRole.HAND for x in options.limbs)
+        bounds = StanceBounds(
+            robot,
+            supports[LimbRole.FOOT],
+            supports[LimbRole.HAND],
+            stability.generators,
+            hands,
+            options.max_foot_distance,
+            options.footsteps.corridor,
+        )
+        proof = no_robust_stance(bounds, Guide(path.points, options.footsteps.turn_window), e_max, options.step_length)
+    if proof is not None:
+        extra["counts"] = {"bound_lps": bounds.lps}
+        s, best, labels = proof
+        what = f"reaches e_max {e_max:g} N" if e_max > 0 else "balances"
+        value = f"at most {best:.1f} N" if np.isfinite(best) else "no equilibrium"
+        return finish(
+            "failure",
+            f"no stance across the root path {what}: {s:.2f} m along it, every stance of two feet on "
+            f"{', '.join(labels)}{' (with or without a hand on a face in reach)' if hands else ''} has {value} "
+            "(an LP over every placement on those faces and every CoM: an upper bound)",
+            states,
+        )
     staged = {"restarts": 0, "footstep_expansions": 0, "footstep_sections": 0}
     rest, search, poses_n = None, None, len(poses)
     if options.search == "staged":
@@ -308,7 +333,7 @@ def _plan(scenario, robot, settings: Settings, options: PlannerOptions, tests) -
             at_goal,
             staged,
         )
-    if rest is None and not deadline.exhausted:
+    if rest is None and not deadline.spent:
         if search is not None:
             log.info("  the staged search did not reach the goal: the depth-first search along the root path")
             deadline.changes = options.search_budget
@@ -317,7 +342,12 @@ def _plan(scenario, robot, settings: Settings, options: PlannerOptions, tests) -
         with timers("search"):
             rest = search.run(q, contacts)
     extra["counts"] = dict(
-        moves.counts, key_poses=poses_n, key_pose_visits=search.key_poses, backtracks=search.backtracks, **staged
+        moves.counts,
+        key_poses=poses_n,
+        key_pose_visits=search.key_poses,
+        backtracks=search.backtracks,
+        bound_lps=bounds.lps,
+        **staged,
     )
     extra["key_pose_seconds"] = search.key_pose_seconds
     if rest is not None:

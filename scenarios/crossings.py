@@ -2,11 +2,10 @@
 
 Each is one kind of scene the issue "a search that finds the crossings that exist" names:
 
-- ``lanes``: stepping stones in two lanes that jog sideways off the straight line, at
-  alternating heights, then steps up to a platform and a narrow bridge off its axis (after
-  the stepping scene of SL1M, Tonneau et al. RA-L 2021, rebuilt from its description:
-  0.34 x 0.33 m stones in two lanes 0.35 m apart, 5-20 cm high, 0.10 m steps to 0.60 m,
-  a 0.30 m wide bridge).
+- ``lanes``: stepping stones in two staggered lanes off the straight line, at alternating
+  heights, then steps up and a narrow bridge back the other way (after the stepping scene
+  of SL1M, Tonneau et al. RA-L 2021: 0.34 x 0.33 m stones in two lanes 0.35 m apart, 5-20
+  cm high, 0.10 m steps to 0.60 m, a 0.30 m wide bridge).
 - ``corridor``: an L-shaped corridor 1.10 m wide between 1.5 m walls, a 90-degree corner.
 - ``wall_walkway``: a 0.9 m walkway rolled 14 degrees towards a wall at friction 0.2:
   no stance of feet alone balances on it; a hand on the wall does (the scenario opens
@@ -25,7 +24,7 @@ from __future__ import annotations
 import numpy as np
 
 from .builtin import BLUE, GREY, ORANGE, ROOT_HEIGHT, STONE, rubble
-from .model import Pose, Scenario, Surface, rotation_rpy_deg, rpy_deg_of
+from .model import PolygonSurface, Pose, Scenario, Surface, rotation_rpy_deg, rpy_deg_of
 
 WALL = (0.75, 0.75, 0.8)
 
@@ -43,53 +42,47 @@ def _seeded(seed) -> np.random.Generator:
     return np.random.default_rng(seed)
 
 
-def lanes(seed: int = 0) -> Scenario:
-    """Two lanes of stones (0.34 x 0.33 m, lane centres 0.35 m apart, tops 5-20 cm drawn
-    from ``seed``, alternating low and high along each lane) that jog 0.35 m to the left
-    halfway, so that the straight line from start to goal runs over a gap; then six 0.10 m
-    steps to a platform at 0.60 m and a 0.30 m wide bridge, 0.40 m off the stairs' axis, to
-    the goal platform."""
-    rng = _seeded(seed)
+#: The stepping scene's faces: (label, kind, x range, y range, height), m. Stones of
+#: 0.34 x 0.33 m in two lanes (y -0.15..0.18 and 0.19..0.53), staggered by 0.20-0.22 m
+#: along x and 5-20 cm high, a floor, six 0.10 m steps to 0.60 m, a 0.30 m wide bridge
+#: back the other way, a platform at its end.
+LANES = (
+    ("start", "ground", (-3.40, -2.50), (-0.20, 0.60), 0.0),
+    ("stone_1", "stone", (-2.45, -2.11), (0.19, 0.53), 0.05),
+    ("stone_2", "stone", (-2.25, -1.91), (-0.15, 0.18), 0.10),
+    ("stone_3", "stone", (-2.03, -1.69), (0.19, 0.53), 0.15),
+    ("stone_4", "stone", (-1.83, -1.49), (-0.15, 0.18), 0.20),
+    ("stone_5", "stone", (-1.63, -1.29), (0.19, 0.53), 0.20),
+    ("stone_6", "stone", (-1.43, -1.09), (-0.15, 0.18), 0.15),
+    ("stone_7", "stone", (-1.23, -0.89), (0.19, 0.53), 0.10),
+    ("stone_8", "stone", (-1.02, -0.89), (-0.15, 0.18), 0.025),
+    ("stone_9", "stone", (-0.86, -0.35), (-0.15, 0.52), 0.025),
+    ("floor", "ground", (-0.30, 0.01), (-0.46, 0.54), 0.0),
+    *((f"step_{i}", "step", (0.01 + 0.30 * (i - 1), 0.31 + 0.30 * (i - 1)), (-0.46, 0.54), 0.10 * i) for i in range(1, 7)),
+    ("corner", "landing", (1.51, 1.81), (-0.76, -0.46), 0.60),
+    ("bridge", "ground", (-1.49, 1.51), (-0.76, -0.46), 0.60),
+    ("platform", "landing", (-2.49, -1.49), (-1.06, -0.35), 0.60),
+)
+
+
+def lanes() -> Scenario:
+    """Stepping stones in two lanes off the straight line, steps up and a bridge back (after
+    the stepping scene of SL1M: :data:`LANES`); the goal on the platform at the bridge's
+    end, facing back along it."""
     mu = 0.6
-    surfaces = [_ground("ground_start", -1.0, 0.25, -0.8, 0.8, mu=mu)]
-    pitch, n = 0.37, 6
-    x = 0.25 + 0.04 + 0.17
-    for i in range(n):
-        jog = 0.0 if i < n // 2 else 0.35
-        for lane, y in (("l", 0.175), ("r", -0.175)):
-            low = (i + (lane == "r")) % 2 == 0
-            h = float(rng.uniform(0.05, 0.10) if low else rng.uniform(0.14, 0.20))
-            c = (x + float(rng.uniform(-0.02, 0.02)), y + jog, h / 2 - 0.15)
-            surfaces.append(Surface(f"stone_{i}_{lane}", "stone", c, (0.34, 0.33, 0.30 + h), (0, 0, 0), mu, STONE))
-        x += pitch
-    x_steps = x - pitch + 0.17 + 0.04
-    yc, width = 0.35, 1.0
-    for i in range(6):
-        h = 0.10 * (i + 1)
-        surfaces.append(
-            Surface(
-                f"step_{i + 1}", "step", (x_steps + 0.15 + 0.30 * i, yc, h / 2), (0.30, width, h), (0, 0, 0), mu, STONE
-            )
-        )
-    x_top = x_steps + 6 * 0.30
-    surfaces.append(Surface("platform", "landing", (x_top + 0.40, yc, 0.30), (0.80, width, 0.60), (0, 0, 0), mu, STONE))
-    y_bridge = yc + 0.40
-    x_bridge = x_top + 0.80
-    surfaces.append(
-        Surface("bridge", "ground", (x_bridge + 0.60, y_bridge, 0.55), (1.20, 0.30, 0.10), (0, 0, 0), mu, BLUE)
-    )
-    x_goal = x_bridge + 1.20
-    surfaces.append(
-        Surface("goal_platform", "landing", (x_goal + 0.50, y_bridge, 0.30), (1.0, 1.0, 0.60), (0, 0, 0), mu, STONE)
-    )
+    polygons = []
+    for label, kind, (x0, x1), (y0, y1), z in LANES:
+        corners = ((x0, y0, z), (x1, y0, z), (x1, y1, z), (x0, y1, z))
+        color = {"stone": STONE, "step": STONE, "ground": GREY}.get(kind, BLUE)
+        polygons.append(PolygonSurface(label, kind, corners, mu, color, thickness=max(z, 0.10)))
     return Scenario(
         name="lanes",
-        surfaces=tuple(surfaces),
-        start=Pose((-0.3, 0.0, ROOT_HEIGHT), 0.0),
-        goal=Pose((x_goal + 0.45, y_bridge, 0.60 + ROOT_HEIGHT), 0.0),
+        surfaces=tuple(polygons),
+        start=Pose((-2.95, 0.20, ROOT_HEIGHT), 0.0),
+        goal=Pose((-2.0, -0.70, 0.60 + ROOT_HEIGHT), 180.0),
         parameters={"generators": 4, "e_max": 5.0, "root_height": ROOT_HEIGHT},
-        description=f"lanes, seed {seed}: stones in two lanes that jog sideways, 5-20 cm high, six 0.10 m steps "
-        "to 0.60 m, a 0.30 m bridge off the axis",
+        description="stepping stones in two lanes 0.35 m apart at 5-20 cm, six 0.10 m steps to 0.60 m, a 0.30 m "
+        "bridge back the other way (after SL1M's stepping scene)",
     )
 
 
@@ -212,7 +205,7 @@ def turned_rubble(seed: int = 0, yaw_deg: float = 35.0) -> Scenario:
 
 #: name -> (builder, whether it takes a layout seed)
 CROSSINGS = {
-    "lanes": (lanes, True),
+    "lanes": (lanes, False),
     "corridor": (corridor, False),
     "wall_walkway": (wall_walkway, False),
     "ramp_posts": (ramp_posts, False),

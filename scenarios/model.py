@@ -857,11 +857,23 @@ class Scenario:
         """Labels of the solids other than ``exclude`` that the oriented box (``center``,
         ``rotation`` columns = its axes, ``half`` extents; m, world) overlaps by more than
         ``tol`` (m): box surfaces, the slabs under polygon surfaces, meshes (by label)."""
+        c = np.asarray(center, float)
+        r = np.abs(np.asarray(rotation, float)) @ np.asarray(half, float)
+        lo, hi = self._solid_bounds
+        near = np.flatnonzero(np.all((lo <= c + r + tol) & (hi >= c - r - tol), axis=1))  # a broad phase
         out = [
-            s.label for s in self.surfaces if s.label not in exclude and s.solid_hits_box(center, rotation, half, tol)
+            s.label
+            for s in (self.surfaces[k] for k in near.tolist())
+            if s.label not in exclude and s.solid_hits_box(center, rotation, half, tol)
         ]
         out += [m.label for m in self.meshes if m.label not in exclude and m.hits_box(center, rotation, half, tol)]
         return out
+
+    @functools.cached_property
+    def _solid_bounds(self) -> tuple[np.ndarray, np.ndarray]:
+        """World boxes (n, 3) of the surfaces' solids (a slab under a polygon: its bounds)."""
+        bounds = [s.bounds() for s in self.surfaces]
+        return np.array([b[0] for b in bounds]).reshape(-1, 3), np.array([b[1] for b in bounds]).reshape(-1, 3)
 
     def with_friction(self, mu: float) -> Scenario:
         """The same scenario with every surface's friction coefficient set to ``mu`` (> 0).
