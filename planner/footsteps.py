@@ -38,7 +38,7 @@ import numpy as np
 from robots import LimbRole
 
 from .bounds import robustness_bound
-from .contacts import oriented_frame, patch_extent, patch_obstructions, project
+from .contacts import oriented_frame, patch_extent, project
 from .headings import heading, mean_yaw, wrap_angle, yaw_rotation
 from .plan import Contact
 
@@ -168,6 +168,10 @@ HAND_REACH = 0.75
 YAW_GRID = 5.0
 #: A foot never lands more than this (m) behind where it was, along the guide.
 BACK = 0.05
+#: A planned foot's volume: its patch this much wider (m) ...
+FOOT_MARGIN = 0.01
+#: ... up to this above its face (m: the sole and the ankle)
+FOOT_HEIGHT = 0.10
 #: The vectorised pre-filter of landings is this much looser than the exact conditions (m).
 SLACK = 0.05
 #: At the goal both feet face the goal's heading to within this (rad: 30 degrees).
@@ -313,10 +317,17 @@ class _Stage:
         return self._contact[key]
 
     def clear(self, limb: str, foot: tuple[int, float]) -> bool:
-        """Whether the patch of ``limb`` on ``foot`` is clear of the scenario's other surfaces."""
+        """Whether the volume of ``limb``'s foot on ``foot`` (its patch, ``FOOT_MARGIN``
+        wider, from 1 mm to ``FOOT_HEIGHT`` above the face) is clear of the scenario's
+        other solids (a neighbouring block's edge, a step's riser)."""
         key = ("clear", limb, foot)
         if key not in self._ok:
-            self._ok[key] = not patch_obstructions(self.scenario, self.contact(limb, foot))
+            c = self.contact(limb, foot)
+            R = c.rotation
+            half = np.abs((c.points - c.position) @ R).max(axis=0) + FOOT_MARGIN
+            half[2] = (FOOT_HEIGHT - 1e-3) / 2
+            centre = c.position + R @ np.array([0.0, 0.0, (FOOT_HEIGHT + 1e-3) / 2])
+            self._ok[key] = not self.scenario.boxes_overlapping(centre, R, half, exclude=(c.surface,))
         return self._ok[key]
 
     def trunk_over(self, foot: tuple[int, float]) -> bool:

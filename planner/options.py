@@ -74,7 +74,9 @@ class PlannerOptions:
         search: the contact search, one of :data:`SEARCHES` (default "staged").
         footsteps: :class:`~planner.footsteps.FootstepOptions` of the staged search's first stage.
         restarts: the staged search plans the footsteps again at most this many times, each
-            time without a step the whole-body stage could not realise (default 3).
+            time without a step the whole-body stage could not realise (default 4).
+        staged_work_budget: IK solves the staged search may spend (default 1500); the
+            depth-first search it falls back to then gets its own ``work_budget``.
     """
 
     step_length: float = 0.15
@@ -103,7 +105,8 @@ class PlannerOptions:
     weights: RankingWeights = field(default_factory=RankingWeights)
     search: str = "staged"
     footsteps: FootstepOptions = field(default_factory=FootstepOptions)
-    restarts: int = 3
+    restarts: int = 4
+    staged_work_budget: int = 1500
 
     def __post_init__(self) -> None:
         positive, count, normal_z = Number(lo=0, lo_open=True), Number(lo=1, integer=True), Number(-1.0, 1.0)
@@ -157,4 +160,5 @@ _COUNTS = (
     "max_key_pose_attempts",
     "search_budget",
     "work_budget",
+    "staged_work_budget",
 )

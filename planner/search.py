@@ -85,7 +85,7 @@ class Search:
         try the other parity.
         """
         self.deadline.restart()
-        self._pass_end = self.deadline.work_done + LEAD_PASS * self.deadline.work
+        self._pass_end = self.deadline.work_done + LEAD_PASS * (self.deadline.work - self.deadline.work_done)
         rest = self._search(q, contacts, 0, 0, (), frozenset())
         if rest is not None or self.deadline.exhausted or self.guide:
             return rest  # (a guided search's lead foot is the plan's)
@@ -139,7 +139,8 @@ class Search:
             alternatives = 0
             again = move.limb == last
             target = planned if planned is not None and move.limb == planned.limb and not hand else None
-            for new_states in self.moves.steps(move.limb, move.kind, q, contacts, pose, yaw, sink, again, target):
+            extra = () if target is None else (target,)  # (a Moves without a plan takes no target)
+            for new_states in self.moves.steps(move.limb, move.kind, q, contacts, pose, yaw, sink, again, *extra):
                 self.deadline.spend()
                 alternatives += 1
                 self.key_pose_seconds.append(time.perf_counter() - t_pose)

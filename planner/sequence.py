@@ -24,9 +24,9 @@ from robots import CollisionChecker, LimbRole, Robot
 from scenarios import Scenario
 
 from .explain import StanceBounds, feet_alone_cannot_balance, lone_foot_cannot_balance, no_robust_stance
-from .footsteps import Guide, NoFootsteps, plan_footsteps
+from .footsteps import Footstep, Guide, NoFootsteps, plan_footsteps
 from .goal import HEIGHT_TOLERANCE, goal_miss
-from .headings import mean_yaw, yaw_rotation
+from .headings import frame_yaw, mean_yaw, yaw_rotation
 from .limb_db import LimbDatabase
 from .moves import Deadline, MoveContext, Moves
 from .options import PlannerOptions
@@ -97,15 +97,20 @@ def _staged(
     robot, scenario, stability, validity, dbs, options, supports, path, q, contacts, moves, deadline, at_goal, staged
 ):
     """The staged search: footsteps first (:func:`~planner.footsteps.plan_footsteps`), then
-    the whole-body moves along them; a step they cannot realise is banned and the footsteps
-    planned again, at most ``options.restarts`` times. Returns (states or None, the last
-    guided search or None, its key pose count)."""
+    the whole-body moves along them. Where a planned step cannot be made, it is banned, the
+    states made up to the last whole stance before it are kept, and the footsteps are planned
+    again from there (the realised contacts, not the planned ones); when no footsteps are
+    found from there, again from the start (a restart: an early foothold may be what dead-
+    ends later). At most ``options.restarts`` times. Returns (states after the start or None,
+    the last guided search or None, its key pose count)."""
     banned: set = set()
     search, n = None, len(path.points)
+    prefix: list = []
+    q_at, contacts_at = q, contacts
     for attempt in range(options.restarts + 1):
         with moves.timers("footsteps"):
             steps = plan_footsteps(
-                robot, scenario, stability, validity, dbs, options, supports, path.points, contacts, at_goal, banned
+                robot, scenario, stability, validity, dbs, options, supports, path.points, contacts_at, at_goal, banned
             )
         staged["footstep_expansions"] += steps.expansions
         if isinstance(steps, NoFootsteps):
@@ -118,40 +123,62 @@ def _staged(
                 steps.blocked,
             )
             staged["footsteps_exhausted"] = int(steps.exhausted)
-            return None, search, n
+            if not prefix:
+                return None, search, n
+            prefix, q_at, contacts_at = [], q, contacts  # from the start again
+            staged["restarts"] += 1
+            continue
         staged["footstep_sections"] += steps.sections
         log.info(
             "  footsteps: %d steps (%d stances expanded)%s",
             len(steps.steps),
             steps.expansions,
-            f", restart {attempt}" if attempt else "",
+            f", attempt {attempt + 1}" if attempt else "",
         )
-        schedule, guide = footstep_schedule(steps.steps, validity, robot, options)
+        schedule, guide = footstep_schedule(steps.steps, validity, robot, options, contacts_at)
         deadline.changes = options.search_budget  # each attempt its own contact changes; work and time are shared
         search = Search(moves, schedule, len(steps.steps), at_goal, deadline, options, guide=guide)
         n = len(steps.steps)
         with moves.timers("search"):
-            rest = search.run(q, contacts)
-        if rest is not None or deadline.spent:
-            return rest, search, n
+            rest = search.run(q_at, contacts_at)
+        if rest is not None:
+            return prefix + rest, search, n
+        if deadline.spent:
+            return None, search, n
         k = search.blocking_step()
         if k is None:
             return None, search, n
         step = guide[k]
         banned.add((step.limb, step.hold, step.stay))
         staged["restarts"] += 1
+        kept = _whole_stances(search.deepest, robot)
         log.info(
-            "  footstep %d (%s onto %s) could not be made: planned again without it", k, step.limb, step.contact.surface
+            "  footstep %d (%s onto %s) could not be made: banned; %d states kept, footsteps planned again",
+            k,
+            step.limb,
+            step.contact.surface,
+            len(prefix) + len(kept),
         )
+        if kept:
+            prefix += kept
+            q_at, contacts_at = kept[-1].q, kept[-1].contacts
     return None, search, n
 
 
-def footstep_schedule(steps, validity, robot, options) -> tuple[list, dict]:
-    """Key poses of planned footsteps: each at the midpoint of the stance the step makes
-    (the root at the robot's root height above the support there, else above the feet's
-    mean height), headed as the feet's mean; then the goal attempts; and the guide
-    (schedule index -> footstep)."""
-    feet = {}
+def _whole_stances(states: list, robot) -> list:
+    """``states`` up to the last one where every foot is in contact (a whole stance)."""
+    for i in range(len(states) - 1, -1, -1):
+        if all(f in states[i].contacts for f in robot.feet) and states[i].kind == "place":
+            return list(states[: i + 1])
+    return []
+
+
+def footstep_schedule(steps, validity, robot, options, start: dict) -> tuple[list, dict]:
+    """Key poses of planned footsteps (from the ``start`` contacts): each at the midpoint of
+    the stance the step makes (the root at the robot's root height above the support there,
+    else above the feet's mean height), headed as the feet's mean; then the goal attempts;
+    and the guide (schedule index -> footstep)."""
+    feet = {x: Footstep(x, c, frame_yaw(c.rotation), False, -1, -1) for x, c in start.items() if x in robot.feet}
     schedule, guide = [], {}
     for k, step in enumerate(steps):
         feet[step.limb] = step
@@ -301,11 +328,13 @@ def _plan(scenario, robot, settings: Settings, options: PlannerOptions, tests) -
             options.max_foot_distance,
             options.footsteps.corridor,
         )
-        proof = no_robust_stance(bounds, Guide(path.points, options.footsteps.turn_window), e_max, options.step_length)
+        # (accepting non-robust states, a plan needs stances that balance: e_max 0)
+        needed = 0.0 if options.accept_non_robust else e_max
+        proof = no_robust_stance(bounds, Guide(path.points, options.footsteps.turn_window), needed, options.step_length)
     if proof is not None:
         extra["counts"] = {"bound_lps": bounds.lps}
         s, best, labels = proof
-        what = f"reaches e_max {e_max:g} N" if e_max > 0 else "balances"
+        what = f"reaches e_max {e_max:g} N" if needed > 0 else "balances"
         value = f"at most {best:.1f} N" if np.isfinite(best) else "no equilibrium"
         return finish(
             "failure",
@@ -317,6 +346,7 @@ def _plan(scenario, robot, settings: Settings, options: PlannerOptions, tests) -
     staged = {"restarts": 0, "footstep_expansions": 0, "footstep_sections": 0}
     rest, search, poses_n = None, None, len(poses)
     if options.search == "staged":
+        deadline.work = options.staged_work_budget
         rest, search, poses_n = _staged(
             robot,
             scenario,
@@ -333,10 +363,11 @@ def _plan(scenario, robot, settings: Settings, options: PlannerOptions, tests) -
             at_goal,
             staged,
         )
-    if rest is None and not deadline.spent:
+    if rest is None and not deadline.out_of_time:
         if search is not None:
             log.info("  the staged search did not reach the goal: the depth-first search along the root path")
             deadline.changes = options.search_budget
+            deadline.work = deadline.work_done + options.work_budget  # its own work budget
         search = Search(moves, schedule, len(poses), at_goal, deadline, options)
         poses_n = len(poses)
         with timers("search"):

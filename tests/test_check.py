@@ -47,7 +47,8 @@ def test_the_valid_plan_passes(valid, robot):
 
 def test_stored_contact_points_off_forward_kinematics(valid, robot):
     def shift(doc):
-        c = doc["states"][3]["contacts"]["left_leg"]
+        state = next(s for s in doc["states"][3:] if "left_leg" in s["contacts"])
+        c = state["contacts"]["left_leg"]
         c["points"] = (np.array(c["points"]) + [0.05, 0.0, 0.0]).tolist()
 
     assert "stored contact points are 5.00e-02 m from forward kinematics" in problems(tampered(valid, shift), robot)
