@@ -59,8 +59,8 @@ class FootstepOptions:
             its own side), m (0.18: side by side, closer, the knees of HRP-2-sized legs
             touch; 0.40) ...
         tandem_width, tandem_stride: ... or at least ``tandem_width`` across when they are at
-            least ``tandem_stride`` apart along it (0.0, 0.20 m: in line on a narrow bridge,
-            the soles one behind the other).
+            least ``tandem_stride`` apart along it (0.06, 0.20 m: nearly in line on a narrow
+            bridge; in line, the knees of a step cross).
         max_stride: their offset along the heading, m (0.45).
         reach_slack: a planned stance's feet may be this much farther apart than
             ``max_foot_distance``, m (0.03: the footholds are a grid; the whole-body stage
@@ -72,6 +72,7 @@ class FootstepOptions:
             the outcome is the same on every machine.
         path_weight: cost per m of a stance's midpoint off the root path, per step (0.5).
         hand_cost: cost of a step whose stance needs a hand (0.5).
+        yaw_weight: cost per rad between a landing foot's heading and the guide's there (1.0).
         greed: weight of the heuristic in A* (4.0): the root path's length left from the
             stance's nearest point (or the distance to the goal, if longer), in half strides,
             or the turns left to the goal's heading, in steps (ties:
@@ -84,7 +85,7 @@ class FootstepOptions:
     max_rise: float = 0.25
     min_width: float = 0.18
     max_width: float = 0.40
-    tandem_width: float = 0.0
+    tandem_width: float = 0.06
     tandem_stride: float = 0.20
     max_stride: float = 0.45
     reach_slack: float = 0.03
@@ -93,6 +94,7 @@ class FootstepOptions:
     max_expansions: int = 4000
     path_weight: float = 0.5
     hand_cost: float = 0.5
+    yaw_weight: float = 1.0
     greed: float = 4.0
 
     def __post_init__(self) -> None:
@@ -113,7 +115,7 @@ class FootstepOptions:
             v = getattr(self, name)
             if isinstance(v, bool) or not isinstance(v, (int, float)) or not np.isfinite(v) or v <= 0:
                 raise ValueError(f"footsteps.{name} must be a finite number > 0, got {v!r}")
-        for name in ("path_weight", "hand_cost", "tandem_width"):
+        for name in ("path_weight", "hand_cost", "yaw_weight", "tandem_width"):
             v = getattr(self, name)
             if isinstance(v, bool) or not isinstance(v, (int, float)) or not np.isfinite(v) or v < 0:
                 raise ValueError(f"footsteps.{name} must be a finite number >= 0, got {v!r}")
@@ -169,15 +171,18 @@ YAW_GRID = 5.0
 #: A foot never lands more than this (m) behind where it was, along the guide.
 BACK = 0.05
 #: A planned foot's volume: its patch this much wider (m) ...
-FOOT_MARGIN = 0.01
+FOOT_MARGIN = 0.0
 #: ... up to this above its face (m: the sole and the ankle)
-FOOT_HEIGHT = 0.10
+FOOT_HEIGHT = 0.05
 #: The vectorised pre-filter of landings is this much looser than the exact conditions (m).
 SLACK = 0.05
 #: At the goal both feet face the goal's heading to within this (rad: 30 degrees).
 GOAL_YAW = np.deg2rad(30.0)
 
 
+#: A face narrower than this (m) and more than twice as long is a beam: where the guide runs
+#: along it (within 45 degrees), its footholds are headed along it (a tread is crossed).
+NARROW = 0.5
 #: Stances whose footholds are the same and whose headings agree to this (degrees) are one
 #: node of the search (its closed set).
 YAW_BUCKET = 15.0
@@ -267,8 +272,18 @@ def footholds(surfaces, guide: Guide, spacing: float, corridor: float, extent) -
         if not len(pts):
             continue
         s, d = guide.locate(pts[:, :2])
+        span = hi - lo + 2 * margin  # the face's extents along its own axes
+        along = None
+        if span.min() < NARROW and span.max() > 2 * span.min():  # a beam: walked along its length
+            axis = R[:, int(np.argmax(span))]
+            along = float(np.arctan2(axis[1], axis[0]))
         for p, si in zip(pts[d <= corridor], s[d <= corridor], strict=True):
-            out.append(_Hold(surface, p, guide.yaw(float(si)), float(si)))
+            yaw = guide.yaw(float(si))
+            if along is not None:  # the beam's direction nearest the guide's, if the guide runs along it
+                beam = min((along, wrap_angle(along + np.pi)), key=lambda a: abs(wrap_angle(a - yaw)))
+                if abs(wrap_angle(beam - yaw)) <= np.pi / 4:
+                    yaw = beam
+            out.append(_Hold(surface, p, yaw, float(si)))
     return out
 
 
@@ -507,6 +522,7 @@ class _Stage:
         for mover in (0, 1):
             heapq.heappush(open_, (0.0, -0.0, next(counter), tuple(state0), mover, None, False))
         parents: dict = {}
+        self.parents = parents
         closed = set()
         best_s, expansions = 0.0, 0
         while open_:
@@ -566,7 +582,12 @@ class _Stage:
                     continue
                 new_mid = 0.5 * (self.xy[i] + self.xy[b[0]])
                 along, off = self.guide.locate(new_mid[None])
-                step_cost = 1.0 + self.fs.path_weight * float(off[0]) + (self.fs.hand_cost if held1 is False else 0.0)
+                step_cost = (
+                    1.0
+                    + self.fs.path_weight * float(off[0])
+                    + self.fs.yaw_weight * abs(wrap_angle(yaw_i - self.holds[i].yaw))
+                    + (self.fs.hand_cost if held1 is False else 0.0)
+                )
                 g2 = g + step_cost
                 turns = max(abs(wrap_angle(f[1] - self.goal_yaw)) for f in new) / turn
                 rest = max(self.guide.total - float(along[0]), float(np.linalg.norm(new_mid - goal)))

@@ -49,7 +49,7 @@ DISTINCT = 0.03
 #: would fail again a centimetre away
 ALTERNATIVE = 0.08
 #: a planned contact's alternatives lie within this of it (m)
-GUIDE_RADIUS = 0.12
+GUIDE_RADIUS = 0.05
 #: a lift's second CoM target must be this far inside the section (m)
 LIFT_MARGIN = 0.02
 

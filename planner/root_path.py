@@ -147,8 +147,8 @@ class RootValidity:
 
 def _edge_ok(validity: RootValidity, a: np.ndarray, b: np.ndarray, resolution: float = 0.05) -> bool:
     """Every root on the segment ``a``-``b`` (xy, every ``resolution`` m) is valid, and the
-    support height never jumps by more than ``_MAX_RISE`` from one to the next (the root
-    path does not climb a wall or jump off a platform in one step)."""
+    support height never jumps by more than ``_MAX_CLIMB`` from one to the next (the root
+    path climbs steps, not a wall or a platform's side)."""
     d = b - a
     yaw = float(np.arctan2(d[1], d[0]))
     n = max(int(np.ceil(np.linalg.norm(d) / resolution)), 1)
@@ -158,7 +158,7 @@ def _edge_ok(validity: RootValidity, a: np.ndarray, b: np.ndarray, resolution: f
         if not validity.valid(p, yaw):
             return False
         h = validity.height(p)
-        if previous is not None and abs(h - previous) > _MAX_RISE:
+        if previous is not None and abs(h - previous) > _MAX_CLIMB:
             return False
         previous = h
     return True
@@ -171,6 +171,9 @@ _UNDER = 1e-3
 #: ... and a neighbour higher than the face under it by more than this is not its support
 #: (m: a step is lower, a wall's top higher)
 _MAX_RISE = 0.35
+#: The support under a root path rises or falls by at most this between samples 5 cm apart
+#: (m: a step of stairs, not the 0.3 m side of a bridge above them)
+_MAX_CLIMB = 0.22
 #: The RRT logs a progress line this often (s) when given a log.
 _LOG_EVERY = 5.0
 

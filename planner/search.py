@@ -189,16 +189,18 @@ class Search:
         return None
 
     def _guided_order(self, order: list, planned, held: dict) -> list:
-        """The moves at a planned key pose: the planned foot's step, and the hand moves of
-        ``order``; a free hand grasps first where the plan says the stance needs a hand and
-        no hand holds."""
+        """The moves at a planned key pose: the planned foot's step, then a held hand's
+        regrasp or release (they may free the step). A free hand grasps first where the plan
+        says the stance needs a hand and none holds, or under the "reachable" policy; else
+        never (a grasp after a failed step only multiplies the branches)."""
         hand_moves = [m for m in order if self.kinds[m.limb] == LimbRole.HAND]
-        step = [m for m in order if m.limb == planned.limb and m.kind == "step"] or []
+        grasps = [m for m in hand_moves if m.kind == "grasp"]
+        held_moves = [m for m in hand_moves if m.kind != "grasp"]  # a held hand's regrasp or release
+        step = [m for m in order if m.limb == planned.limb and m.kind == "step"]
         holding = any(self.kinds[x] == LimbRole.HAND for x in held)
-        if planned.hand and not holding:
-            grasps = [m for m in hand_moves if m.kind == "grasp"]
-            return grasps + step + [m for m in hand_moves if m.kind != "grasp"]
-        return step + hand_moves
+        if (planned.hand and not holding) or self.options.hand_policy == "reachable":
+            return grasps + step + held_moves
+        return step + held_moves + (grasps if planned.hand else [])
 
     def blocking_step(self) -> int | None:
         """The planned key pose the deepest branch could not pass (guided search), or None."""
