@@ -61,47 +61,46 @@ TUCK_SAMPLES = 3000
 def tucked_arms(robot: Robot, dbs: Mapping[str, LimbDatabase], collisions: CollisionChecker) -> dict[str, np.ndarray]:
     """Per hand limb with a database, the joints (from its database) that keep the arm
     narrowest: the smallest largest lateral offset (root frame) of the arm's joints and
-    effector, the hand in front of the hips and the posture free of self-collision at the
-    reference posture. Computed once per database (cached on it)."""
-    out = {}
-    for limb, db in dbs.items():
-        L = robot.limbs[limb]
-        if L.kind != LimbRole.HAND:
-            continue
-        cached = getattr(db, "_tucked", None)
-        if cached is None:
-            cached = db._tucked = _narrowest(robot, limb, db, CollisionChecker(robot, ()))
-        if cached is not False:
-            out[limb] = cached
-    return out
+    effector, the hand in front of the hips, and the posture with every arm so tucked free
+    of self-collision at the reference posture (``collisions``: a checker without a world;
+    the arms are chosen in limb order, each beside the ones before). Computed once per set
+    of databases (cached on the first)."""
+    hands = [x for x in dbs if robot.limbs[x].kind == LimbRole.HAND]
+    if not hands:
+        return {}
+    first = dbs[hands[0]]
+    cached = getattr(first, "_tucked", None)
+    if cached is None:
+        import pinocchio as pin
 
-
-def _narrowest(robot: Robot, limb: str, db: LimbDatabase, collisions: CollisionChecker):
-    import pinocchio as pin
-
-    L = robot.limbs[limb]
-    model, data = robot.model, robot.data
-    q = robot.q_ref.copy()
-    q[:7] = [0, 0, 0, 0, 0, 0, 1]
-    idx = list(L.idx_q)
-    joint_ids = [model.getJointId(j) for j in L.joints]
-    n = min(TUCK_SAMPLES, len(db.joints))
-    width = np.full(n, np.inf)
-    for i in range(n):
-        p = db.position[i]
-        if p[0] < -0.05 or p[2] < -0.45:
-            continue  # the hand behind the body or below the hips
-        q[idx] = db.joints[i]
-        pin.forwardKinematics(model, data, q)
-        ys = [abs(data.oMi[j].translation[1]) for j in joint_ids] + [abs(p[1])]
-        width[i] = max(ys)
-    for i in np.lexsort((np.arange(n), width)).tolist():
-        if not np.isfinite(width[i]):
-            break
-        q[idx] = db.joints[i]
-        if not collisions.colliding_pairs(q, ()):  # self-collisions only (a checker without a world)
-            return db.joints[i].copy()
-    return False
+        model, data = robot.model, robot.data
+        q = robot.q_ref.copy()
+        q[:7] = [0, 0, 0, 0, 0, 0, 1]
+        cached = {}
+        for limb in hands:
+            db, L = dbs[limb], robot.limbs[limb]
+            idx = list(L.idx_q)
+            joint_ids = [model.getJointId(j) for j in L.joints]
+            n = min(TUCK_SAMPLES, len(db.joints))
+            width = np.full(n, np.inf)
+            probe = q.copy()
+            for i in range(n):
+                p = db.position[i]
+                if p[0] < -0.05 or p[2] < -0.45:
+                    continue  # the hand behind the body or below the hips
+                probe[idx] = db.joints[i]
+                pin.forwardKinematics(model, data, probe)
+                width[i] = max([abs(data.oMi[j].translation[1]) for j in joint_ids] + [abs(p[1])])
+            for i in np.lexsort((np.arange(n), width)).tolist():
+                if not np.isfinite(width[i]):
+                    break
+                probe[idx] = db.joints[i]
+                if not collisions.colliding_pairs(probe, ()):
+                    cached[limb] = db.joints[i].copy()
+                    q[idx] = db.joints[i]
+                    break
+        first._tucked = cached
+    return dict(cached)
 
 
 class Deadline:
@@ -251,6 +250,7 @@ class Moves:
         self._lifts: dict[bytes, tuple | None] = {}
         #: each limb's nominal lateral offset from the root (m, root frame)
         self.lateral = context.robot.nominal_lateral
+        self._self_collisions: CollisionChecker | None = None  # (the tucked arms' check, built when needed)
 
     def kind(self, limb: str) -> str:
         return self.robot.limbs[limb].kind
@@ -278,7 +278,9 @@ class Moves:
     def tucked(self, q: np.ndarray, contacts: dict[str, Contact]) -> np.ndarray | None:
         """``q`` with every free hand's arm at its tucked joints (:func:`tucked_arms`), or
         None when no free arm changes."""
-        arms = tucked_arms(self.robot, self.dbs, self.collisions)
+        if self._self_collisions is None:
+            self._self_collisions = CollisionChecker(self.robot, ())
+        arms = tucked_arms(self.robot, self.dbs, self._self_collisions)
         out = q.copy()
         changed = False
         for limb, joints in arms.items():

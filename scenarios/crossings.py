@@ -58,7 +58,10 @@ LANES = (
     ("stone_8", "stone", (-1.02, -0.89), (-0.15, 0.18), 0.025),
     ("stone_9", "stone", (-0.86, -0.35), (-0.15, 0.52), 0.025),
     ("floor", "ground", (-0.30, 0.01), (-0.46, 0.54), 0.0),
-    *((f"step_{i}", "step", (0.01 + 0.30 * (i - 1), 0.31 + 0.30 * (i - 1)), (-0.46, 0.54), 0.10 * i) for i in range(1, 7)),
+    *(
+        (f"step_{i}", "step", (0.01 + 0.30 * (i - 1), 0.31 + 0.30 * (i - 1)), (-0.46, 0.54), 0.10 * i)
+        for i in range(1, 7)
+    ),
     ("corner", "landing", (1.51, 1.81), (-0.76, -0.46), 0.60),
     ("bridge", "ground", (-1.49, 1.51), (-0.76, -0.46), 0.60),
     ("platform", "landing", (-2.49, -1.49), (-1.06, -0.35), 0.60),
@@ -116,7 +119,7 @@ def wall_walkway(roll_deg: float = 14.0, mu: float = 0.2) -> Scenario:
     its right, over a pit between two grounds; the wall (friction 0.8) is open to hands
     (``hand_min_normal_z`` -0.1)."""
     x0, x1, width = 0.30, 1.20, 0.50
-    R = rotation_rpy_deg((-roll_deg, 0.0, 0.0))  # the face tilts down towards -y
+    R = rotation_rpy_deg((roll_deg, 0.0, 0.0))  # the face descends towards the wall (-y)
     top = np.array([(x0 + x1) / 2, 0.0, 0.0])
     thick = 0.10
     centre = top - R[:, 2] * thick / 2

@@ -10,9 +10,10 @@ from dataclasses import dataclass
 import numpy as np
 
 import planner
+from planner.footsteps import Footstep
 from planner.moves import Deadline
 from planner.plan import Contact, State
-from planner.search import Search
+from planner.search import GUIDED_ALTERNATIVES, Search
 
 
 @dataclass(frozen=True)
@@ -36,7 +37,7 @@ class Moves:
     robot = Robot()
 
     def __init__(self, dead=(), grasp=False):
-        self.dead, self.grasp, self.calls = set(dead), grasp, []
+        self.dead, self.grasp, self.calls, self.targets = set(dead), grasp, [], []
 
     def kind(self, limb):
         return self.robot.limbs[limb].kind
@@ -44,8 +45,17 @@ class Moves:
     def feet_heading(self, contacts):
         return 0.0  # every stub contact faces +x
 
-    def steps(self, limb, kind, q, contacts, pose, yaw, sink, again=False):
+    def steps(self, limb, kind, q, contacts, pose, yaw, sink, again=False, target=None):
         self.calls.append((round(float(pose[0]), 2), kind, limb))
+        if target is not None and q[0] != "dead":  # a planned step: the planned contact, then one 5 cm on
+            self.targets.append((limb, float(target.contact.position[0])))
+            for alt, dx in enumerate((0.0, 0.05)):
+                new = dict(contacts)
+                new[limb] = contact(target.contact.position[0] + dx, target.contact.position[1])
+                dead = (round(float(pose[0]), 2), limb, alt) in self.dead
+                q_new = np.array(["dead" if dead else "ok"], dtype=object)
+                yield [State("place", limb, q_new, np.zeros(3), new, 10.0, 0.1, True)]
+            return
         if any(q[0] == d for d in ("dead",)):
             return
         if kind == "grasp" and not self.grasp:
@@ -120,3 +130,37 @@ def test_the_time_budget_counts_from_the_search_start():
     )
     start = {"left_leg": contact(0.0, 0.1), "right_leg": contact(0.0, -0.1)}
     assert search.run(np.array(["ok"], dtype=object), start) is not None
+
+
+def guided(moves, plan, goal=0.35):
+    """A search along planned footsteps ``plan`` ((limb, x, y) per key pose)."""
+    schedule = [(np.array([x, 0.0, 0.9]), 0.0) for _, x, _ in plan]
+    guide = {k: Footstep(limb, contact(x, y), 0.0, False, k, -1) for k, (limb, x, y) in enumerate(plan)}
+
+    def at_goal(c):
+        return all(c[f].position[0] >= goal for f in ("left_leg", "right_leg"))
+
+    search = Search(moves, schedule, len(plan), at_goal, Deadline(100, 60.0), planner.PlannerOptions(), guide=guide)
+    start = {"left_leg": contact(0.0, 0.1), "right_leg": contact(0.0, -0.1)}
+    return search, search.run(np.array(["ok"], dtype=object), start)
+
+
+def test_a_guided_search_makes_the_planned_steps_onto_the_planned_contacts():
+    plan = [("right_leg", 0.2, -0.1), ("left_leg", 0.4, 0.1), ("right_leg", 0.45, -0.1)]
+    moves = Moves()
+    search, states = guided(moves, plan, goal=0.4)
+    assert states is not None
+    assert [(s.moving, float(s.contacts[s.moving].position[0])) for s in states] == [(a, x) for a, x, _ in plan]
+    assert moves.targets == [(a, x) for a, x, _ in plan]  # each planned step got its target
+
+
+def test_a_planned_step_that_dead_ends_is_named_after_its_alternatives():
+    """The second planned step's both realisations dead-end: the search gives up there (the
+    staged search then bans it and plans again) instead of wandering off the plan."""
+    plan = [("right_leg", 0.2, -0.1), ("left_leg", 0.4, 0.1), ("right_leg", 0.6, -0.1)]
+    moves = Moves(dead={(0.4, "left_leg", 0), (0.4, "left_leg", 1)})
+    search, states = guided(moves, plan, goal=0.6)
+    assert states is None
+    assert search.blocking_step() == 2  # the step after the dead branch's last state
+    # the step is tried once under each of the first step's two realisations, no more
+    assert moves.targets.count(("left_leg", 0.4)) == GUIDED_ALTERNATIVES == 2

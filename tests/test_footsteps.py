@@ -1,0 +1,235 @@
+"""The surface-sequence stage on its own (a stub equilibrium filter), and the bound LP.
+
+The stub :class:`Filter` gives a contact set a section unless one of its surfaces is in
+``bad`` (no single support there) or the set's surfaces are a pair in ``bad_pairs``, so
+that the search's own logic (lanes off the root path, bans, exhaustion, hands) is what is
+tested. Every geometric claim is checked on the returned contacts, not on the stage's
+own bookkeeping. The bound is checked against the library's ``lp`` robustness of real
+stances drawn inside the faces (it must never be below them) and equals it where the
+stance is the relaxation's optimum.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from scipy.spatial.transform import Rotation
+
+import equilibrium as eq
+import planner
+import scenarios as sc
+from planner.bounds import robustness_bound
+from planner.contacts import project
+from planner.footsteps import FootstepOptions, Footsteps, NoFootsteps, plan_footsteps
+from planner.goal import goal_miss
+from planner.limb_db import LimbDatabase
+from planner.root_path import RootValidity
+from robots import LimbRole, load_humanoid
+
+GREY = (0.6, 0.6, 0.6)
+ROOT = 0.9265
+
+
+@pytest.fixture(scope="module")
+def robot():
+    return load_humanoid()
+
+
+class Filter:
+    """A stub of ``planner.stability.Stability``: a section unless a surface is bad."""
+
+    def __init__(self, bad=(), bad_pairs=(), e_max=0.0):
+        self.bad, self.bad_pairs, self.e_max, self.generators = set(bad), {frozenset(p) for p in bad_pairs}, e_max, 4
+        self.calls = 0
+
+    def support_polygon(self, contacts):
+        self.calls += 1
+        labels = {c.surface for c in contacts.values()}
+        feet = {c.surface for k, c in contacts.items() if k.endswith("leg")}
+        if labels & self.bad and not any(k.endswith("arm") for k in contacts):
+            return np.empty((0, 2))
+        if len(feet) == 2 and frozenset(feet) in self.bad_pairs:
+            return np.empty((0, 2))
+        return np.array([[0.0, 0.0], [1.0, 0.0], [0.0, 1.0]])
+
+
+def box(label, x0, x1, y0, y1, top=0.0, kind="ground"):
+    return sc.Surface(
+        label, kind, ((x0 + x1) / 2, (y0 + y1) / 2, top - 0.05), (x1 - x0, y1 - y0, 0.1), (0, 0, 0), 0.6, GREY
+    )
+
+
+def scene(surfaces, goal_x=2.0, goal_y=0.0):
+    return sc.Scenario(
+        "test", tuple(surfaces), sc.Pose((-0.3, 0.0, ROOT)), sc.Pose((goal_x, goal_y, ROOT)), {"root_height": ROOT}, ""
+    )
+
+
+def stage(robot, scenario, stability, path=None, banned=(), options=None, seed=0):
+    options = options or planner.PlannerOptions(limbs=tuple(robot.limbs), db_samples=2000)
+    validity = RootValidity(scenario, options, robot.reachability, robot.root_height)
+    supports = {
+        LimbRole.FOOT: scenario.contact_surfaces(options.min_normal_z),
+        LimbRole.HAND: scenario.contact_surfaces(options.hand_min_normal_z),
+    }
+    rng = np.random.default_rng(seed)
+    dbs = {x: LimbDatabase(robot, x, options.db_samples, rng) for x in robot.limbs if robot.limbs[x].kind == "hand"}
+    start = {
+        f: project(robot, f, scenario.surface("start"), np.array([-0.3, 0.08 * s, 0.0]), 0.0)[1]
+        for f, s in zip(robot.feet, (1, -1), strict=True)
+    }
+    if path is None:
+        path = np.array([[-0.3, 0.0, ROOT], [scenario.goal.position[0], scenario.goal.position[1], ROOT]])
+
+    def at_goal(c):
+        return goal_miss(c, scenario, options.goal_tolerance, robot.feet) is None
+
+    return plan_footsteps(robot, scenario, stability, validity, dbs, options, supports, path, start, at_goal, banned)
+
+
+def lanes_scene():
+    """Start and goal grounds, between them a pit crossed by stones in a lane 0.35 m to the
+    left of the straight line (the root path runs along y = 0)."""
+    stones = [box(f"stone_{i}", 0.3 + 0.3 * i, 0.55 + 0.3 * i, 0.22, 0.55, 0.05, "stone") for i in range(4)]
+    return scene([box("start", -1.0, 0.25, -0.6, 0.6), *stones, box("goal", 1.55, 3.0, -0.6, 0.6)])
+
+
+def test_footsteps_take_the_lane_beside_the_root_path(robot):
+    scenario = lanes_scene()
+    steps = stage(robot, scenario, Filter())
+    assert isinstance(steps, Footsteps), steps
+    pit = [s for s in steps.steps if 0.25 < s.contact.position[0] < 1.55]
+    assert pit and all(s.contact.surface.startswith("stone") for s in pit)
+    assert all(s.contact.position[1] > 0.2 for s in pit)  # off the straight line, on the stones
+    # the feet alternate, each stance keeps its feet apart within the step limits
+    feet = {f: None for f in robot.feet}
+    last = None
+    opts = planner.PlannerOptions()
+    for s in steps.steps:
+        assert s.limb != last
+        last = s.limb
+        feet[s.limb] = s.contact
+        if all(feet.values()):
+            d = np.linalg.norm(feet[robot.feet[0]].position[:2] - feet[robot.feet[1]].position[:2])
+            assert opts.weights.min_foot_gap <= d <= opts.max_foot_distance + opts.footsteps.reach_slack + 1e-9
+        for c in feet.values():  # every planned patch lies on its face
+            if c is not None:
+                assert all(scenario.surface(c.surface).contains(p, tol=1e-6) for p in c.points)
+    assert goal_miss(feet, scenario, opts.goal_tolerance, robot.feet) is None
+
+
+def test_the_same_inputs_give_the_same_footsteps(robot):
+    a, b = stage(robot, lanes_scene(), Filter()), stage(robot, lanes_scene(), Filter())
+    assert [(s.limb, s.hold, s.contact.position.tolist()) for s in a.steps] == [
+        (s.limb, s.hold, s.contact.position.tolist()) for s in b.steps
+    ]
+
+
+def test_a_banned_step_is_not_planned_again(robot):
+    first = stage(robot, lanes_scene(), Filter())
+    step = next(s for s in first.steps if s.contact.surface.startswith("stone"))
+    again = stage(robot, lanes_scene(), Filter(), banned={(step.limb, step.hold, step.stay)})
+    assert isinstance(again, Footsteps)
+    assert all((s.limb, s.hold, s.stay) != (step.limb, step.hold, step.stay) for s in again.steps)
+
+
+def test_a_surface_that_cannot_hold_a_foot_alone_is_only_crossed_otherwise(robot):
+    """Two lanes; the stones of the left one cannot hold a single support: the right one is used."""
+    left = [box(f"bad_{i}", 0.3 + 0.3 * i, 0.55 + 0.3 * i, 0.05, 0.4, 0.05, "stone") for i in range(4)]
+    right = [box(f"ok_{i}", 0.3 + 0.3 * i, 0.55 + 0.3 * i, -0.4, -0.05, 0.05, "stone") for i in range(4)]
+    scenario = scene([box("start", -1.0, 0.25, -0.6, 0.6), *left, *right, box("goal", 1.55, 3.0, -0.6, 0.6)])
+    steps = stage(robot, scenario, Filter(bad={f"bad_{i}" for i in range(4)}))
+    assert isinstance(steps, Footsteps), steps
+    assert not any(s.contact.surface.startswith("bad") for s in steps.steps)
+    assert any(s.contact.surface.startswith("ok") for s in steps.steps)
+
+
+def test_no_footsteps_over_a_pit_wider_than_a_step(robot):
+    scenario = scene([box("start", -1.0, 0.25, -0.6, 0.6), box("goal", 1.0, 3.0, -0.6, 0.6)])
+    options = planner.PlannerOptions(db_samples=2000, footsteps=FootstepOptions(max_expansions=20000))
+    out = stage(robot, scenario, Filter(), options=options)
+    assert isinstance(out, NoFootsteps) and out.exhausted
+    assert out.expansions < 20000 and out.progress < 0.6  # every stance on the start ground, then none
+
+
+def test_a_stance_that_needs_a_hand_is_marked_and_refused_without_hands(robot):
+    """A strip no foot alone can stand on, a rail above it: the steps onto it need a hand;
+    with ``hand_policy="never"`` there are no footsteps."""
+    rail = sc.Surface("rail", "handrail", (0.9, -0.42, 0.925), (2.0, 0.05, 0.05), (0, 0, 0), 0.6, GREY)
+    scenario = scene(
+        [
+            box("start", -1.0, 0.3, -0.6, 0.6),
+            box("strip", 0.32, 1.3, -0.4, 0.4, 0.0, "slope"),
+            box("goal", 1.32, 3.0, -0.6, 0.6),
+            rail,
+        ]
+    )
+    steps = stage(robot, scenario, Filter(bad={"strip"}))
+    assert isinstance(steps, Footsteps), steps
+    on_strip = [s for s in steps.steps if s.contact.surface == "strip"]
+    assert on_strip and all(s.hand for s in on_strip)
+    never = stage(
+        robot, scenario, Filter(bad={"strip"}), options=planner.PlannerOptions(db_samples=2000, hand_policy="never")
+    )
+    assert isinstance(never, NoFootsteps)
+
+
+def test_footstep_options_are_validated():
+    with pytest.raises(ValueError, match="spacing"):
+        FootstepOptions(spacing=0.0)
+    with pytest.raises(ValueError, match="max_expansions"):
+        FootstepOptions(max_expansions=0)
+    with pytest.raises(ValueError, match="search"):
+        planner.PlannerOptions(search="bfs")
+
+
+# -- the bound LP ---------------------------------------------------------------------------------
+SOLE = np.array([[0.1, 0.065, 0], [0.1, -0.065, 0], [-0.1, -0.065, 0], [-0.1, 0.065, 0]])
+
+
+def real_best(points, normals, mus, mass=60.0):
+    """The largest ``lp`` robustness of the stance over a grid of CoMs (its true best, nearly)."""
+    test = eq.make_test("lp", eq.ContactSet(points, normals, mus), mass=mass, generators=4)
+    xs = np.linspace(points[:, 0].min() - 0.1, points[:, 0].max() + 0.1, 21)
+    ys = np.linspace(points[:, 1].min() - 0.1, points[:, 1].max() + 0.1, 21)
+    return max(test.robustness([x, y, 1.0]) for x in xs for y in ys)
+
+
+def test_the_bound_is_never_below_a_real_stance_on_its_faces():
+    rng = np.random.default_rng(7)
+    for _ in range(25):
+        faces, pts, nrm, mus = [], [], [], []
+        for f in range(int(rng.integers(1, 3))):
+            R = Rotation.from_rotvec(rng.normal(size=3) * np.deg2rad(rng.uniform(0, 25))).as_matrix()
+            c = np.array([0.35 * f, rng.uniform(-0.2, 0.2), rng.uniform(0.0, 0.2)])
+            half = rng.uniform(0.12, 0.3, 2)
+            corners = c + np.array([[1, 1, 0], [1, -1, 0], [-1, -1, 0], [-1, 1, 0]]) * [half[0], half[1], 0] @ R.T
+            mu = rng.uniform(0.3, 0.9)
+            faces.append((corners, R[:, 2], mu, 4))
+            off = np.array([rng.uniform(-1, 1) * (half[0] - 0.1), rng.uniform(-1, 1) * (half[1] - 0.065), 0.0])
+            pts.append(c + (SOLE + off) @ R.T)
+            nrm.append(np.tile(R[:, 2], (4, 1)))
+            mus.append(np.full(4, mu))
+        bound = robustness_bound(faces, 60.0, 4)
+        best = real_best(np.vstack(pts), np.vstack(nrm), np.concatenate(mus))
+        if bound == -np.inf:
+            assert best < 0
+        else:
+            assert best <= bound + 1e-6, (best, bound)
+
+
+def test_the_bound_is_tight_for_two_soles_on_one_plane():
+    """On a plane the positions do not change the per-point bound: two real soles reach it."""
+    R = Rotation.from_rotvec([0.0, -np.deg2rad(10.0), 0.0]).as_matrix()
+    corners = np.array([[1, 0.6, 0], [1, -0.6, 0], [-1, -0.6, 0], [-1, 0.6, 0]]) @ R.T
+    bound = robustness_bound([(corners, R[:, 2], 0.5, 4)] * 2, 60.0, 4)
+    pts = np.vstack([(SOLE + [0, 0.1, 0]) @ R.T, (SOLE + [0.05, -0.1, 0]) @ R.T])
+    best = real_best(pts, np.tile(R[:, 2], (8, 1)), np.full(8, 0.5))
+    assert best == pytest.approx(bound, abs=0.02 * abs(bound))
+
+
+def test_the_bound_refuses_bad_faces():
+    with pytest.raises(ValueError, match="at least one"):
+        robustness_bound([], 60.0, 4)
+    with pytest.raises(ValueError, match="n_points"):
+        robustness_bound([(SOLE, np.array([0, 0, 1.0]), 0.5, 0)], 60.0, 4)
