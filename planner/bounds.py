@@ -54,24 +54,24 @@ def robustness_bound(faces: Sequence[tuple[np.ndarray, np.ndarray, float, int]],
     )
     gens, kappa = problem.generator_dirs, problem.kappa
     m = gens.shape[1]
-    columns, face_rows = [], []
+    blocks = []
     for k, (corners, _, _, n_points) in enumerate(faces):
         corners = np.asarray(corners, float)
         if corners.ndim != 2 or corners.shape[1] != 3 or len(corners) < 1:
             raise ValueError(f"faces[{k}]: corners must be (k, 3), got shape {corners.shape}")
         if int(n_points) < 1:
             raise ValueError(f"faces[{k}]: n_points must be >= 1, got {n_points!r}")
-        for c in corners:
-            for j in range(m):  # gamma: a generator's force at the corner
-                f = gens[k, j]
-                columns.append(np.concatenate([f, np.cross(c, f), np.zeros(len(faces))]))
-            shift = int(n_points) * kappa[k] * normals[k]  # nu: the points' apex shifts at the corner
-            col = np.concatenate([shift, np.cross(c, shift), np.zeros(len(faces))])
-            col[6 + k] = 1.0
-            columns.append(col)
-            face_rows.append(k)
+        # per corner: its m generator forces (gamma), then the points' apex shifts (nu)
+        forces = np.vstack([gens[k], int(n_points) * kappa[k] * normals[k]])  # (m + 1, 3)
+        f = np.broadcast_to(forces, (len(corners), m + 1, 3))
+        moments = np.cross(corners[:, None, :], f)  # (k, m + 1, 3)
+        block = np.zeros((len(corners), m + 1, 6 + len(faces)))
+        block[..., :3], block[..., 3:6] = f, moments
+        block[:, m, 6 + k] = 1.0  # sum of a face's nu = e
+        blocks.append(block.reshape(-1, 6 + len(faces)))
+    columns = np.vstack(blocks)
     n = len(columns)
-    A = np.column_stack(columns)
+    A = columns.T
     # CoM (c_x, c_y): the gravity moment m g (c_y, -c_x, 0) moved to the left side
     com = np.zeros((6 + len(faces), 2))
     com[3, 1] = -mass * G

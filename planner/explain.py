@@ -114,8 +114,11 @@ def _clipped_face(surface, hip: np.ndarray, radius: float) -> np.ndarray | None:
     return surface.clipped(local[:2] - disc, local[:2] + disc)
 
 
-#: A hand face within this (m) of the region of a cut may hold (the arm's reach, generously).
+#: A hand face within this (m) of the region of a cut may hold (the arm's reach, generously) ...
 HAND_REACH = 0.85
+#: ... when its top is at least this above the lowest foot face there (m: a hand does not
+#: reach down to the blocks the feet stand among)
+HAND_MIN_RISE = 0.4
 
 
 class StanceBounds:
@@ -168,22 +171,29 @@ class StanceBounds:
             return bool(z.min() <= dz[1] and z.max() >= dz[0])
         return True
 
-    def at(self, origin: np.ndarray, ahead: np.ndarray) -> tuple[float, list[str]] | None:
+    def at(self, origin: np.ndarray, ahead: np.ndarray, need: float = np.inf) -> tuple[float, list[str]] | None:
         """(bound N, the foot faces) of the cut through ``origin`` (xy) normal to ``ahead``
-        (a unit xy vector), or None when no foot face meets it."""
+        (a unit xy vector), or None when no foot face meets it. The bounds are solved until
+        one reaches ``need`` (N; that one is returned: the cut is not refused)."""
         across = self.corridor + self.reach / 2
         feet = [f for f in self.supports if self._meets(f, origin, ahead, self.reach, across)]
         if not feet:
             return None
         top = max(float(f.top_corners[:, 2].max()) for f in feet) + self.robot.root_height
-        low = min(float(f.top_corners[:, 2].min()) for f in feet)
+        low = min(float(f.top_corners[:, 2].min()) for f in feet) + HAND_MIN_RISE
         hands = [None] + [
             h
             for h in self.hand_supports
             if self._meets(h, origin, ahead, self.reach + HAND_REACH, across + HAND_REACH, (low, top + HAND_REACH))
         ]
         pairs = [(a, b) for i, a in enumerate(feet) for b in feet[i:]]
-        return max(self._bound(p, h) for p in pairs for h in hands), [f.label for f in feet]
+        best = -np.inf
+        for p in pairs:
+            for h in hands:
+                best = max(best, self._bound(p, h))
+                if best >= need:
+                    return best, [f.label for f in feet]  # (no proof here: the rest need not be solved)
+        return best, [f.label for f in feet]
 
 
 def no_robust_stance(bounds: StanceBounds, guide, e_max: float, step: float) -> tuple[float, float, list] | None:
@@ -195,7 +205,7 @@ def no_robust_stance(bounds: StanceBounds, guide, e_max: float, step: float) -> 
         d = b - a
         if np.linalg.norm(d) < 1e-9:
             continue
-        found = bounds.at(guide.at(s), d / np.linalg.norm(d))
+        found = bounds.at(guide.at(s), d / np.linalg.norm(d), e_max if e_max > 0 else -np.inf)
         if found is None:
             continue
         if found[0] < e_max if e_max > 0 else found[0] == -np.inf:

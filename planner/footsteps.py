@@ -60,7 +60,8 @@ class FootstepOptions:
             touch; 0.40) ...
         tandem_width, tandem_stride: ... or at least ``tandem_width`` across when they are at
             least ``tandem_stride`` apart along it (0.06, 0.20 m: nearly in line on a narrow
-            bridge; in line, the knees of a step cross).
+            bridge; in line, the knees of a step cross) ...
+        inline_stride: ... or in line (not crossed) when at least this apart along, m (0.30).
         max_stride: their offset along the heading, m (0.45).
         reach_slack: a planned stance's feet may be this much farther apart than
             ``max_foot_distance``, m (0.03: the footholds are a grid; the whole-body stage
@@ -87,6 +88,7 @@ class FootstepOptions:
     max_width: float = 0.40
     tandem_width: float = 0.06
     tandem_stride: float = 0.20
+    inline_stride: float = 0.30
     max_stride: float = 0.45
     reach_slack: float = 0.03
     max_yaw_gap: float = 35.0
@@ -106,6 +108,7 @@ class FootstepOptions:
             "min_width",
             "max_width",
             "tandem_stride",
+            "inline_stride",
             "max_stride",
             "reach_slack",
             "max_yaw_gap",
@@ -166,8 +169,12 @@ HAND_TRIES = 6
 #: A hand face within this of a standing root's height, and horizontally of a foot's
 #: face, may hold with that foot (m): the arm's reach, generously.
 HAND_REACH = 0.75
+#: ... and its top at least this above the foot's face (m)
+HAND_MIN_RISE = 0.4
 #: The headings of planned feet are multiples of this, degrees (the start's excepted).
 YAW_GRID = 5.0
+#: A step moves its foot at least this far (m).
+NULL_STEP = 0.05
 #: A foot never lands more than this (m) behind where it was, along the guide.
 BACK = 0.05
 #: A planned foot's volume: its patch this much wider (m) ...
@@ -180,6 +187,8 @@ SLACK = 0.05
 GOAL_YAW = np.deg2rad(30.0)
 
 
+#: The second row of footholds from a face's edge is this far inside the first (m).
+EDGE_ROW = 0.04
 #: A face narrower than this (m) and more than twice as long is a beam: where the guide runs
 #: along it (within 45 degrees), its footholds are headed along it (a tread is crossed).
 NARROW = 0.5
@@ -262,9 +271,11 @@ def footholds(surfaces, guide: Guide, spacing: float, corridor: float, extent) -
         for a, b in zip(lo, hi, strict=True):
             if a > b:
                 axes.append(np.array([(a + b) / 2]))
-            else:  # from edge to edge (with the margin): a narrow face keeps both sides
+            else:  # from edge to edge (with the margin): a narrow face keeps both sides, and a
+                # row just inside each edge (an edge row may be blocked by a neighbour's rim)
                 n = int(np.ceil((b - a) / spacing - 1e-9)) + 1
-                axes.append(np.linspace(a, b, n))
+                inner = [a + EDGE_ROW, b - EDGE_ROW] if b - a > 2 * EDGE_ROW + 1e-9 and n > 2 else []
+                axes.append(np.unique(np.concatenate([np.linspace(a, b, n), inner])))
         grid = np.array([(x, y) for x in axes[0] for y in axes[1]])
         pts = c + grid @ R[:, :2].T
         inside = np.array([surface.contains(p, tol=1e-6) for p in pts], dtype=bool)
@@ -401,7 +412,8 @@ class _Stage:
                     continue
                 hlo, hhi = h.face_bounds()
                 gap = np.maximum(np.maximum(lo[:2] - hhi[:2], hlo[:2] - hi[:2]), 0.0)
-                if np.hypot(*gap) <= HAND_REACH and hlo[2] <= z + HAND_REACH and hhi[2] >= z - HAND_REACH:
+                low = max(z - HAND_REACH, hi[2] + HAND_MIN_RISE)  # not down among the feet's faces
+                if np.hypot(*gap) <= HAND_REACH and hlo[2] <= z + HAND_REACH and hhi[2] >= low:
                     out.append(h)
             self._ok[key] = out
         return self._ok[key]
@@ -464,6 +476,8 @@ class _Stage:
         along = abs(float(d @ ahead))
         if across > self.fs.max_width or along > self.fs.max_stride or across < w.cross_margin:
             return False
+        if along >= self.fs.inline_stride:  # far enough apart along: in line, the knees clear
+            return True
         return across >= self.fs.min_width or (across >= self.fs.tandem_width and along >= self.fs.tandem_stride)
 
     def _landings(self, b: tuple, side: float, old: int, start_ids: set) -> list[tuple[int, float]]:
@@ -486,10 +500,11 @@ class _Stage:
         ok = (dist <= self.opt.max_foot_distance + SLACK) & (dist >= w.min_foot_gap - SLACK)
         ok &= np.abs(d[:, 2]) <= fs.max_rise + SLACK
         ok &= (across <= fs.max_width + SLACK) & (along <= fs.max_stride + SLACK)
-        ok &= across >= min(fs.min_width, fs.tandem_width) - SLACK
+        ok &= across >= min(fs.min_width, fs.tandem_width, w.cross_margin) - SLACK
         # no step back along the guide: the foot lands no farther back than it was, and
         # not far behind the staying foot (turning in place keeps its arc length)
         ok &= (self.hold_s >= self.hold_s[old] - BACK) & (self.hold_s >= self.hold_s[b[0]] - fs.max_stride / 2)
+        ok &= np.hypot(*(self.pos[:, :2] - self.pos[old, :2]).T) >= NULL_STEP  # a step moves the foot
         ok[[old, b[0], *start_ids]] = False
         return [(int(i), float(yaw[i])) for i in np.flatnonzero(ok)]
 

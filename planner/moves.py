@@ -250,6 +250,9 @@ class Moves:
         self._lifts: dict[bytes, tuple | None] = {}
         #: each limb's nominal lateral offset from the root (m, root frame)
         self.lateral = context.robot.nominal_lateral
+        #: the static look-ahead (:meth:`supportable`) is asked (the staged search turns it
+        #: off for a step whose next planned step grasps before lifting)
+        self.lookahead = True
         self._self_collisions: CollisionChecker | None = None  # (the tucked arms' check, built when needed)
 
     def kind(self, limb: str) -> str:
@@ -415,7 +418,10 @@ class Moves:
         return nxt is None or self.lift(nxt, q, contacts) is not None
 
     def supportable(self, contacts, placed, pose, yaw) -> bool:
-        """Static look-ahead: without the next foot, the contacts keep a (robust) section."""
+        """Static look-ahead: without the next foot, the contacts keep a (robust) section
+        (not asked when ``lookahead`` is off: the staged search's next step grasps first)."""
+        if not self.lookahead:
+            return True
         nxt = self.next_foot(contacts, placed, pose, yaw)
         if nxt is None:
             return True

@@ -39,7 +39,7 @@ LEAD_PASS = 0.5
 HAND_ALTERNATIVES = 1
 #: a planned footstep offers this many realisations for backtracking (the planned contact
 #: and one near it): past that, the staged search bans the step and plans again
-GUIDED_ALTERNATIVES = 2
+GUIDED_ALTERNATIVES = 1
 
 
 class Search:
@@ -140,9 +140,13 @@ class Search:
             again = move.limb == last
             target = planned if planned is not None and move.limb == planned.limb and not hand else None
             extra = () if target is None else (target,)  # (a Moves without a plan takes no target)
+            if target is not None:  # the next step grasps before it lifts: no look-ahead without the hand
+                nxt = self.guide.get(k + 1)
+                self.moves.lookahead = not (nxt is not None and nxt.hand)
             for new_states in self.moves.steps(move.limb, move.kind, q, contacts, pose, yaw, sink, again, *extra):
                 self.deadline.spend()
                 alternatives += 1
+                self.moves.lookahead = True
                 self.key_pose_seconds.append(time.perf_counter() - t_pose)
                 branch = prefix + tuple(new_states)
                 if len(branch) > len(self.deepest):

@@ -152,6 +152,13 @@ def _staged(
         banned.add((step.limb, step.hold, step.stay))
         staged["restarts"] += 1
         kept = _whole_stances(search.deepest, robot)
+        rejected = search.rejections.get(k, {})
+        if k > 0 and rejected.get("lift_failed") and not any(r.startswith("place") for r in rejected):
+            # the foot could not even be lifted: the stance before is what fails; ban the step
+            # that made it and go back one stance
+            before = guide[k - 1]
+            banned.add((before.limb, before.hold, before.stay))
+            kept = _whole_stances(_before_last_place(kept), robot)
         log.info(
             "  footstep %d (%s onto %s) could not be made: banned; %d states kept, footsteps planned again",
             k,
@@ -163,6 +170,14 @@ def _staged(
             prefix += kept
             q_at, contacts_at = kept[-1].q, kept[-1].contacts
     return None, search, n
+
+
+def _before_last_place(states: list) -> list:
+    """``states`` without their last step (its lift and place)."""
+    for i in range(len(states) - 1, -1, -1):
+        if states[i].kind == "lift":
+            return list(states[:i])
+    return []
 
 
 def _whole_stances(states: list, robot) -> list:
