@@ -205,7 +205,8 @@ def no_robust_stance(bounds: StanceBounds, guide, e_max: float, step: float) -> 
         d = b - a
         if np.linalg.norm(d) < 1e-9:
             continue
-        found = bounds.at(guide.at(s), d / np.linalg.norm(d), e_max if e_max > 0 else -np.inf)
+        # (e_max 0: any finite bound is an equilibrium somewhere; -inf is none)
+        found = bounds.at(guide.at(s), d / np.linalg.norm(d), e_max if e_max > 0 else -1e300)
         if found is None:
             continue
         if found[0] < e_max if e_max > 0 else found[0] == -np.inf:

@@ -153,10 +153,13 @@ def test_a_ramp_without_a_robust_stance_fails_at_once_quoting_the_bound(robot):
     assert plan.stats["counts"]["bound_lps"] >= 1
 
 
-def test_the_bound_never_refuses_a_crossing_the_planner_makes(robot):
-    """At 8 N the ramp is crossed: no cut of its root path is refused."""
-    plan = planner.plan(sc.ramp(10.0), robot, e_max=8.0, options=planner.PlannerOptions(work_budget=20))
-    assert "no stance across" not in plan.reason
+@pytest.mark.parametrize("name, e_max", [("ramp", 8.0), ("slope", 0.0), ("slope", 3.0), ("rubble", 12.0)])
+def test_the_bound_never_refuses_a_crossing_the_planner_makes(robot, name, e_max):
+    """Scenes the survey crosses (the ramp at 8 N; the slope, where only hands hold, robust
+    or not; the rubble): no cut of their root path is refused."""
+    plan = planner.plan(name, robot, e_max=e_max, options=planner.PlannerOptions(work_budget=20, hand_policy="needed"))
+    assert "no stance across" not in plan.reason, plan.reason
+    assert plan.stats["counts"]["bound_lps"] >= 1
 
 
 @pytest.mark.slow
