@@ -183,8 +183,8 @@ FOOT_MARGIN = 0.0
 FOOT_HEIGHT = 0.05
 #: The vectorised pre-filter of landings is this much looser than the exact conditions (m).
 SLACK = 0.05
-#: At the goal both feet face the goal's heading to within this (rad: 30 degrees).
-GOAL_YAW = np.deg2rad(30.0)
+#: At the goal both feet face the goal's heading to within this (rad: 15 degrees).
+GOAL_YAW = np.deg2rad(15.0)
 
 
 #: The second row of footholds from a face's edge is this far inside the first (m).

@@ -155,12 +155,13 @@ def test_a_guided_search_makes_the_planned_steps_onto_the_planned_contacts():
 
 
 def test_a_planned_step_that_dead_ends_is_named_after_its_alternatives():
-    """The second planned step's both realisations dead-end: the search gives up there (the
+    """The second planned step's realisations dead-end: the search gives up there (the
     staged search then bans it and plans again) instead of wandering off the plan."""
     plan = [("right_leg", 0.2, -0.1), ("left_leg", 0.4, 0.1), ("right_leg", 0.6, -0.1)]
     moves = Moves(dead={(0.4, "left_leg", 0), (0.4, "left_leg", 1)})
     search, states = guided(moves, plan, goal=0.6)
     assert states is None
     assert search.blocking_step() == 2  # the step after the dead branch's last state
-    # the step is tried once under each of the first step's two realisations, no more
-    assert moves.targets.count(("left_leg", 0.4)) == GUIDED_ALTERNATIVES == 2
+    # the step is tried once under each realisation of the first step (GUIDED_ALTERNATIVES
+    # of them: the staged search replans rather than backtracks), no more
+    assert moves.targets.count(("left_leg", 0.4)) == GUIDED_ALTERNATIVES
