@@ -143,7 +143,10 @@ class Search:
             if target is not None:  # the next step grasps before it lifts: no look-ahead without the hand
                 nxt = self.guide.get(k + 1)
                 self.moves.lookahead = not (nxt is not None and nxt.hand)
-            for new_states in self.moves.steps(move.limb, move.kind, q, contacts, pose, yaw, sink, again, *extra):
+            at = pose
+            if planned is not None and planned.hand and hand and move.kind == "grasp":
+                at = self._over_staying_foot(pose, planned, contacts)
+            for new_states in self.moves.steps(move.limb, move.kind, q, contacts, at, yaw, sink, again, *extra):
                 self.deadline.spend()
                 alternatives += 1
                 self.moves.lookahead = True
@@ -205,6 +208,17 @@ class Search:
         if (planned.hand and not holding) or self.options.hand_policy == "reachable":
             return grasps + step + held_moves
         return step + held_moves + (grasps if planned.hand else [])
+
+    @staticmethod
+    def _over_staying_foot(pose: np.ndarray, planned, contacts: dict) -> np.ndarray:
+        """Where a grasp before the planned step looks for its hand: the root over the foot
+        that stays while the planned one swings (the hand must hold that single support)."""
+        stay = [c.position for x, c in contacts.items() if x != planned.limb and x.endswith("leg")]
+        if not stay:
+            return pose
+        out = np.array(pose, float)
+        out[:2] = stay[0][:2]
+        return out
 
     def blocking_step(self) -> int | None:
         """The planned key pose the deepest branch could not pass (guided search), or None."""
