@@ -77,6 +77,9 @@ class PlannerOptions:
             time without a step the whole-body stage could not realise (default 8).
         staged_work_budget: IK solves the staged search may spend (default 1500); the
             depth-first search it falls back to then gets its own ``work_budget``.
+        bounds: before any search, bound the robustness of the stances across each cut of
+            the root path and fail at once where none reaches e_max (default True; False:
+            the search alone, e.g. to measure it).
     """
 
     step_length: float = 0.15
@@ -107,6 +110,7 @@ class PlannerOptions:
     footsteps: FootstepOptions = field(default_factory=FootstepOptions)
     restarts: int = 8
     staged_work_budget: int = 1500
+    bounds: bool = True
 
     def __post_init__(self) -> None:
         positive, count, normal_z = Number(lo=0, lo_open=True), Number(lo=1, integer=True), Number(-1.0, 1.0)
@@ -120,6 +124,8 @@ class PlannerOptions:
             raise ValueError(f"limbs must be None or a non-empty tuple of distinct names, got {self.limbs!r}")
         if self.hand_policy not in HAND_POLICIES:
             raise ValueError(f"hand_policy must be one of {', '.join(HAND_POLICIES)}, got {self.hand_policy!r}")
+        if not isinstance(self.bounds, bool):
+            raise TypeError(f"bounds must be a bool, got {self.bounds!r}")
         if not isinstance(self.accept_non_robust, bool):
             raise TypeError(f"accept_non_robust must be a bool, got {self.accept_non_robust!r}")
         if not isinstance(self.weights, RankingWeights):

@@ -345,7 +345,8 @@ def _plan(scenario, robot, settings: Settings, options: PlannerOptions, tests) -
         )
         # (accepting non-robust states, a plan needs stances that balance: e_max 0)
         needed = 0.0 if options.accept_non_robust else e_max
-        proof = no_robust_stance(bounds, Guide(path.points, options.footsteps.turn_window), needed, options.step_length)
+        guide = Guide(path.points, options.footsteps.turn_window)
+        proof = no_robust_stance(bounds, guide, needed, options.step_length) if options.bounds else None
     if proof is not None:
         extra["counts"] = {"bound_lps": bounds.lps}
         s, best, labels = proof

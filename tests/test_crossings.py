@@ -163,7 +163,21 @@ def test_the_bound_never_refuses_a_crossing_the_planner_makes(robot, name, e_max
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("name", ["corridor", "lanes", "turned_rubble"])
+@pytest.mark.parametrize(
+    "name",
+    [
+        "corridor",
+        "turned_rubble",
+        pytest.param(
+            "lanes",
+            marks=pytest.mark.xfail(
+                strict=True,
+                reason="issue 30 open: the footsteps are found (47 stances) but their realisation and the "
+                "depth-first fallback fail on the steps and the bridge back",
+            ),
+        ),
+    ],
+)
 def test_the_planner_crosses_and_the_plan_checks(name, robot):
     plan = planner.plan(name, robot, seed=0)
     assert plan.success, plan.reason

@@ -1,5 +1,7 @@
 """Failures an LP can explain (``planner.explain``): no stance of feet alone balances."""
 
+import dataclasses
+
 import numpy as np
 import pytest
 from reference import shift_model_stable
@@ -63,8 +65,14 @@ def test_a_failed_plan_says_what_the_lp_shows(robot):
     options = planner.PlannerOptions(hand_policy="never", work_budget=200)
     p = planner.plan(s, robot, seed=0, options=options)
     assert not p.success
-    assert p.reason.startswith("goal not reached: no stance of feet alone balances within reach of key pose ")
-    assert "on incline (an LP over those faces, at any CoM: best -" in p.reason
+    # said before any search: the cut bound over the incline's face (no equilibrium at all)
+    assert p.reason.startswith("no stance across the root path balances: ")
+    assert "every stance of two feet on incline has no equilibrium (an LP over every placement" in p.reason
+    assert p.stats["counts"].get("ik", 0) == 0
+    # the search's own explanation, where it runs (dfs, the bound aside): the same fact
+    dfs = planner.plan(s, robot, seed=0, options=dataclasses.replace(options, search="dfs", bounds=False))
+    assert dfs.reason.startswith("goal not reached: no stance of feet alone balances within reach of key pose ")
+    assert "on incline (an LP over those faces, at any CoM: best -" in dfs.reason
 
 
 def test_a_foot_alone_on_the_slope_cannot_balance_on_the_ramp_it_can(robot):

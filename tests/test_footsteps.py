@@ -181,6 +181,10 @@ def test_footstep_options_are_validated():
         FootstepOptions(max_expansions=0)
     with pytest.raises(ValueError, match="search"):
         planner.PlannerOptions(search="bfs")
+    with pytest.raises(TypeError, match="bounds"):
+        planner.PlannerOptions(bounds="yes")
+    with pytest.raises(ValueError, match="restarts"):
+        planner.PlannerOptions(restarts=-1)
 
 
 # -- the bound LP ---------------------------------------------------------------------------------

@@ -137,13 +137,20 @@ def test_a_turn_on_the_landing(robot):
 
 @pytest.mark.slow
 def test_no_robust_crossing_fails_fast_and_says_where_and_how_close(robot):
-    """Two soles on the 10-degree ramp reach about 12 N: at 14 N no stance exists there."""
+    """Two soles on the 10-degree ramp reach 9.2 N: at 14 N no stance exists there. Said at
+    once by the cut bound; and by the search where it runs (the bound aside)."""
     s = sc.ramp(10.0)
-    p = planner.plan(s, robot, e_max=14.0, seed=0, options=planner.PlannerOptions(work_budget=600))
+    fast = planner.plan(s, robot, e_max=14.0, seed=0)
+    assert not fast.success and fast.stats["counts"].get("ik", 0) == 0
+    assert "no stance across the root path reaches e_max 14 N" in fast.reason and "on ramp" in fast.reason
+    bound = float(fast.reason.split("has at most ")[1].split(" N")[0])
+    assert 0 < bound < 14
+    options = planner.PlannerOptions(work_budget=600, search="dfs", bounds=False)
+    p = planner.plan(s, robot, e_max=14.0, seed=0, options=options)
     assert not p.success
     assert "no stance at key pose" in p.reason and "reaches e_max 14 N: best" in p.reason
     best = float(p.reason.split("best ")[1].split(" N")[0])
-    assert 0 < best < 14
+    assert 0 < best <= bound + 1e-6  # the search's best stance is never above the bound
     assert "work budget of 600 IK solves spent" in p.reason
     assert 600 <= p.stats["counts"]["ik"] <= 601  # a candidate's retry without the CoM target completes
     assert all(st.robust for st in p.states)  # strict: the deepest branch kept is robust too
@@ -162,12 +169,12 @@ def test_accepting_non_robust_states_is_explicit_and_said(robot):
 
 @pytest.mark.slow
 def test_a_failure_reports_the_budget_that_stopped_it(robot):
-    s = sc.slope()
-    work = planner.PlannerOptions(hand_policy="never", work_budget=500)
+    s = sc.slope()  # (without hands the bound says so at once: measured here, the search alone)
+    work = planner.PlannerOptions(hand_policy="never", work_budget=500, search="dfs", bounds=False)
     p = planner.plan(s, robot, e_max=0.0, seed=0, options=work)
     assert not p.success and "work budget of 500 IK solves spent" in p.reason
     assert "blocked at key pose" in p.reason and "rejected there:" in p.reason
-    guard = planner.PlannerOptions(hand_policy="never", time_budget=2.0)  # the wall-clock guard
+    guard = planner.PlannerOptions(hand_policy="never", time_budget=2.0, search="dfs", bounds=False)  # the guard
     p = planner.plan(s, robot, e_max=0.0, seed=0, options=guard)
     assert not p.success and "time guard of 2 s spent (this outcome depends on the machine" in p.reason
 
