@@ -290,6 +290,7 @@ def _plan(scenario, robot, settings: Settings, options: PlannerOptions, tests) -
             "uncertified_sections": stability.uncertified,
             "key_pose_seconds": list(extra.get("key_pose_seconds", [])),
             "non_robust_states": sum(not s.robust for s in states),
+            "search": options.search,
         }
         return Plan(status, reason, tuple(states), scenario, settings.as_dict(), stats, robot=robot.name)
 
@@ -382,6 +383,7 @@ def _plan(scenario, robot, settings: Settings, options: PlannerOptions, tests) -
     if rest is None and not deadline.out_of_time:
         if search is not None:
             log.info("  the staged search did not reach the goal: the depth-first search along the root path")
+            staged["dfs_fallback"] = 1
             deadline.changes = options.search_budget
             deadline.work = deadline.work_done + options.work_budget  # its own work budget
         search = Search(moves, schedule, len(poses), at_goal, deadline, options)

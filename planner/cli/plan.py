@@ -136,6 +136,15 @@ def summary(plan, scenario, robot) -> str:
         f"key poses: {counts.get('key_poses')} (numbered from 0, as states are), visited "
         f"{counts.get('key_pose_visits')} times; states with a hand contact: {hands}",
         *(
+            [
+                f"search: staged ({counts.get('footstep_expansions', 0)} stances expanded, "
+                f"{counts.get('restarts', 0)} replans)"
+                + (": gave up, then dfs along the root path" if counts.get("dfs_fallback") else "")
+            ]
+            if plan.stats.get("search") == "staged"
+            else []
+        ),
+        *(
             [f"foot contacts on hazards (surfaces inclined > {scenario.hazard_deg:g} deg): {len(red)} / {len(feet)}"]
             if scenario.hazard_deg is not None
             else []
