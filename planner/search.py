@@ -65,6 +65,7 @@ class Search:
         #: the longest branch of states met, and the key pose of its last move
         self.deepest: list[State] = []
         self.deepest_pose = -1
+        self._deepest_hand = False
         #: key pose index -> why candidates were rejected there (summed over visits)
         self.rejections: dict[int, Rejections] = {}
         self.key_pose_seconds: list[float] = []
@@ -153,7 +154,7 @@ class Search:
                 self.key_pose_seconds.append(time.perf_counter() - t_pose)
                 branch = prefix + tuple(new_states)
                 if len(branch) > len(self.deepest):
-                    self.deepest, self.deepest_pose = list(branch), k
+                    self.deepest, self.deepest_pose, self._deepest_hand = list(branch), k, hand
                 end = new_states[-1]
                 where = end.contacts[move.limb].surface if move.limb in end.contacts else "(free)"
                 log.info(
@@ -231,5 +232,6 @@ class Search:
         return min(k, self.n_poses - 1)
 
     def blocking_pose(self) -> int:
-        """The key pose after the deepest branch's last move (where the search stalled)."""
-        return min(self.deepest_pose + 1, len(self.schedule) - 1)
+        """Where the search stalled: the key pose after the deepest branch's last move, or
+        that move's own key pose when it was a hand's (a hand move keeps the key pose)."""
+        return min(self.deepest_pose + (0 if self._deepest_hand else 1), len(self.schedule) - 1)

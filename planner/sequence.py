@@ -106,6 +106,7 @@ def _staged(
     banned: set = set()
     search, n = None, len(path.points)
     prefix: list = []
+    steps_made: list = []  # the footsteps the kept states realise, in order
     q_at, contacts_at = q, contacts
     for attempt in range(options.restarts + 1):
         with moves.timers("footsteps"):
@@ -125,7 +126,7 @@ def _staged(
             staged["footsteps_exhausted"] = int(steps.exhausted)
             if not prefix:
                 return None, search, n
-            prefix, q_at, contacts_at = [], q, contacts  # from the start again
+            prefix, steps_made, q_at, contacts_at = [], [], q, contacts  # from the start again
             staged["restarts"] += 1
             continue
         staged["footstep_sections"] += steps.sections
@@ -152,13 +153,22 @@ def _staged(
         banned.add((step.limb, step.hold, step.stay))
         staged["restarts"] += 1
         kept = _whole_stances(search.deepest, robot)
+        made = [guide[i] for i in range(sum(s.kind == "place" and s.moving in robot.feet for s in kept))]
         rejected = search.rejections.get(k, {})
-        if k > 0 and rejected.get("lift_failed") and not any(r.startswith("place") for r in rejected):
+        if rejected.get("lift_failed") and not any(r.startswith("place") for r in rejected):
             # the foot could not even be lifted: the stance before is what fails; ban the step
-            # that made it and go back one stance
-            before = guide[k - 1]
-            banned.add((before.limb, before.hold, before.stay))
-            kept = _whole_stances(_before_last_place(kept), robot)
+            # that made it and go back one stance (into the states kept before, if need be)
+            if made:
+                before = made.pop()
+                kept = _whole_stances(_without_last_step(kept, robot), robot)
+            elif steps_made:
+                before = steps_made.pop()
+                prefix = _whole_stances(_without_last_step(prefix, robot), robot)
+                q_at, contacts_at = (prefix[-1].q, prefix[-1].contacts) if prefix else (q, contacts)
+            else:
+                before = None
+            if before is not None:
+                banned.add((before.limb, before.hold, before.stay))
         log.info(
             "  footstep %d (%s onto %s) could not be made: banned; %d states kept, footsteps planned again",
             k,
@@ -168,14 +178,15 @@ def _staged(
         )
         if kept:
             prefix += kept
+            steps_made += made
             q_at, contacts_at = kept[-1].q, kept[-1].contacts
     return None, search, n
 
 
-def _before_last_place(states: list) -> list:
-    """``states`` without their last step (its lift and place)."""
+def _without_last_step(states: list, robot) -> list:
+    """``states`` without their last foot step (from its lift on)."""
     for i in range(len(states) - 1, -1, -1):
-        if states[i].kind == "lift":
+        if states[i].kind == "lift" and states[i].moving in robot.feet:
             return list(states[:i])
     return []
 
