@@ -61,7 +61,7 @@ class FootstepOptions:
         tandem_width, tandem_stride: ... or at least ``tandem_width`` across when they are at
             least ``tandem_stride`` apart along it (0.06, 0.20 m: nearly in line on a narrow
             bridge; in line, the knees of a step cross) ...
-        inline_stride: ... or in line (not crossed) when at least this apart along, m (0.30).
+        inline_stride: ... or in line (not crossed) when at least this apart along, m (0.40).
         max_stride: their offset along the heading, m (0.45).
         reach_slack: a planned stance's feet may be this much farther apart than
             ``max_foot_distance``, m (0.03: the footholds are a grid; the whole-body stage
@@ -74,6 +74,8 @@ class FootstepOptions:
         path_weight: cost per m of a stance's midpoint off the root path, per step (0.5).
         hand_cost: cost of a step whose stance needs a hand (0.5).
         yaw_weight: cost per rad between a landing foot's heading and the guide's there (1.0).
+        width_weight: cost per m between a stance's width (across its heading) and the
+            robot's nominal one (3.0: lanes side by side rather than in line).
         greed: weight of the heuristic in A* (4.0): the root path's length left from the
             stance's nearest point (or the distance to the goal, if longer), in half strides,
             or the turns left to the goal's heading, in steps (ties:
@@ -88,7 +90,7 @@ class FootstepOptions:
     max_width: float = 0.40
     tandem_width: float = 0.06
     tandem_stride: float = 0.20
-    inline_stride: float = 0.30
+    inline_stride: float = 0.40
     max_stride: float = 0.45
     reach_slack: float = 0.03
     max_yaw_gap: float = 35.0
@@ -97,6 +99,7 @@ class FootstepOptions:
     path_weight: float = 0.5
     hand_cost: float = 0.5
     yaw_weight: float = 1.0
+    width_weight: float = 3.0
     greed: float = 4.0
 
     def __post_init__(self) -> None:
@@ -118,7 +121,7 @@ class FootstepOptions:
             v = getattr(self, name)
             if isinstance(v, bool) or not isinstance(v, (int, float)) or not np.isfinite(v) or v <= 0:
                 raise ValueError(f"footsteps.{name} must be a finite number > 0, got {v!r}")
-        for name in ("path_weight", "hand_cost", "yaw_weight", "tandem_width"):
+        for name in ("path_weight", "hand_cost", "yaw_weight", "width_weight", "tandem_width"):
             v = getattr(self, name)
             if isinstance(v, bool) or not isinstance(v, (int, float)) or not np.isfinite(v) or v < 0:
                 raise ValueError(f"footsteps.{name} must be a finite number >= 0, got {v!r}")
@@ -310,6 +313,7 @@ class _Stage:
         if options.hand_policy == "never":
             self.hands = ()
         self.side = {x: np.sign(robot.nominal_lateral[x]) for x in self.feet}
+        self.nominal_width = abs(robot.nominal_lateral[self.feet[0]] - robot.nominal_lateral[self.feet[-1]])
         self.goal_yaw = float(np.deg2rad(scenario.goal.yaw_deg))
         self.guide = Guide(path_points, self.fs.turn_window, self.goal_yaw)
 
@@ -458,6 +462,12 @@ class _Stage:
                     break
         return False
 
+    def _across(self, a: tuple, b: tuple, la: str) -> float:
+        """The offset of foothold ``a`` (``la``'s) from ``b`` towards ``la``'s side, m."""
+        d = self.holds[a[0]].position - self.holds[b[0]].position
+        _, left = heading(mean_yaw([a[1], b[1]]))
+        return float(d @ left * self.side[la])
+
     def pair_ok(self, a: tuple, b: tuple, la: str, lb: str) -> bool:
         """The cheap conditions of a stance with ``la`` on foothold ``a``, ``lb`` on ``b``
         (their patches as planned: clamped onto their faces)."""
@@ -600,6 +610,7 @@ class _Stage:
                 step_cost = (
                     1.0
                     + self.fs.path_weight * float(off[0])
+                    + self.fs.width_weight * abs(self._across(a, b, feet[mover]) - self.nominal_width)
                     + self.fs.yaw_weight * abs(wrap_angle(yaw_i - self.holds[i].yaw))
                     + (self.fs.hand_cost if held1 is False else 0.0)
                 )
