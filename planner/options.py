@@ -74,8 +74,8 @@ class PlannerOptions:
         search: the contact search, one of :data:`SEARCHES` (default "staged").
         footsteps: :class:`~planner.footsteps.FootstepOptions` of the staged search's first stage.
         restarts: the staged search plans the footsteps again at most this many times, each
-            time without a step the whole-body stage could not realise (default 8).
-        staged_work_budget: IK solves the staged search may spend (default 1500); the
+            time without a step the whole-body stage could not realise (default 4).
+        staged_work_budget: IK solves the staged search may spend (default 800); the
             depth-first search it falls back to then gets its own ``work_budget``.
         bounds: before any search, bound the robustness of the stances across each cut of
             the root path and fail at once where none reaches e_max (default True; False:
@@ -108,8 +108,8 @@ class PlannerOptions:
     weights: RankingWeights = field(default_factory=RankingWeights)
     search: str = "staged"
     footsteps: FootstepOptions = field(default_factory=FootstepOptions)
-    restarts: int = 8
-    staged_work_budget: int = 1500
+    restarts: int = 4
+    staged_work_budget: int = 800
     bounds: bool = True
 
     def __post_init__(self) -> None:

@@ -168,6 +168,7 @@ def test_the_bound_never_refuses_a_crossing_the_planner_makes(robot, name, e_max
     [
         "corridor",
         "turned_rubble",
+        "rubbles_stairs_1",  # hpp-environments' mesh scene: 0/20 along the root path alone, 20/20 staged
         pytest.param(
             "lanes",
             marks=pytest.mark.xfail(
