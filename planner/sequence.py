@@ -392,7 +392,7 @@ def _plan(scenario, robot, settings: Settings, options: PlannerOptions, tests) -
             staged,
         )
     if rest is None and not deadline.out_of_time:
-        if search is not None:
+        if options.search == "staged":  # (also when no footsteps were found: no guided search ran)
             log.info("  the staged search did not reach the goal: the depth-first search along the root path")
             staged["dfs_fallback"] = 1
             deadline.changes = options.search_budget
