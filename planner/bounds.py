@@ -34,6 +34,7 @@ import numpy as np
 
 import equilibrium as eq
 from equilibrium._lp import OPTIMAL, UNBOUNDED, solve_lp
+from robots import LimbRole
 
 #: gravity, m/s^2 (the library's)
 G = 9.81
@@ -88,3 +89,28 @@ def robustness_bound(faces: Sequence[tuple[np.ndarray, np.ndarray, float, int]],
     if status == OPTIMAL:
         return float(x[-1])
     return float("inf") if status == UNBOUNDED else float("-inf")
+
+
+class SurfaceBounds:
+    """:func:`robustness_bound` of stances on scenario surfaces, cached by their labels:
+    two (or one) soles on foot surfaces, with or without a hand on a hand surface, each
+    limb with its robot's number of contact points. ``lps`` counts the LPs solved."""
+
+    def __init__(self, robot, generators: int) -> None:
+        self.mass, self.generators = float(robot.mass), int(generators)
+        points = {role: [len(L.contact_points) for L in robot.limbs.values() if L.kind == role] for role in LimbRole}
+        self.sole_points = max(points[LimbRole.FOOT])
+        self.hand_points = max(points[LimbRole.HAND], default=self.sole_points)
+        self._cache: dict = {}
+        self.lps = 0
+
+    def of(self, feet: Sequence, hand=None) -> float:
+        """The bound (N) of one sole on each of ``feet`` (surfaces), and a hand on ``hand``."""
+        key = (tuple(f.label for f in feet), None if hand is None else hand.label)
+        if key not in self._cache:
+            self.lps += 1
+            faces = [(f.top_corners, f.normal, f.mu, self.sole_points) for f in feet]
+            if hand is not None:
+                faces.append((hand.top_corners, hand.normal, hand.mu, self.hand_points))
+            self._cache[key] = robustness_bound(faces, self.mass, self.generators)
+        return self._cache[key]

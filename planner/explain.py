@@ -19,7 +19,8 @@ import numpy as np
 
 import equilibrium as eq
 
-from .bounds import robustness_bound
+from .bounds import SurfaceBounds
+from .footsteps import HAND_MIN_RISE
 from .headings import yaw_rotation
 from .stance import REGION_METHOD
 
@@ -114,11 +115,9 @@ def _clipped_face(surface, hip: np.ndarray, radius: float) -> np.ndarray | None:
     return surface.clipped(local[:2] - disc, local[:2] + disc)
 
 
-#: A hand face within this (m) of the region of a cut may hold (the arm's reach, generously) ...
+#: A hand face within this (m) of the region of a cut may hold (the arm's reach, generously),
+#: when its top is at least ``footsteps.HAND_MIN_RISE`` above the lowest foot face there.
 HAND_REACH = 0.85
-#: ... when its top is at least this above the lowest foot face there (m: a hand does not
-#: reach down to the blocks the feet stand among)
-HAND_MIN_RISE = 0.4
 
 
 class StanceBounds:
@@ -142,21 +141,12 @@ class StanceBounds:
         self.supports = tuple(supports)
         self.hand_supports = tuple(hand_supports) if hands else ()
         self.reach, self.corridor = float(reach), float(corridor)
-        self._cache: dict = {}
-        self.lps = 0
-        self.sole_points = max(len(robot.limbs[x].contact_points) for x in robot.feet)
-        hand_limbs = [x for x in robot.limbs if x not in robot.feet]
-        self.hand_points = max((len(robot.limbs[x].contact_points) for x in hand_limbs), default=4)
+        self.bounds = SurfaceBounds(robot, generators)
 
-    def _bound(self, feet: tuple, hand) -> float:
-        key = (tuple(f.label for f in feet), None if hand is None else hand.label)
-        if key not in self._cache:
-            self.lps += 1
-            faces = [(f.top_corners, f.normal, f.mu, self.sole_points) for f in feet]
-            if hand is not None:
-                faces.append((hand.top_corners, hand.normal, hand.mu, self.hand_points))
-            self._cache[key] = robustness_bound(faces, self.robot.mass, self.generators)
-        return self._cache[key]
+    @property
+    def lps(self) -> int:
+        """LPs solved."""
+        return self.bounds.lps
 
     @staticmethod
     def _meets(surface, origin, ahead, along: float, across: float, dz: tuple | None = None) -> bool:
@@ -190,7 +180,7 @@ class StanceBounds:
         best = -np.inf
         for p in pairs:
             for h in hands:
-                best = max(best, self._bound(p, h))
+                best = max(best, self.bounds.of(p, h))
                 if best >= need:
                     return best, [f.label for f in feet]  # (no proof here: the rest need not be solved)
         return best, [f.label for f in feet]

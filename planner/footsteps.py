@@ -36,8 +36,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from robots import LimbRole
+from scenarios.rules import Number, check_fields
 
-from .bounds import robustness_bound
+from .bounds import SurfaceBounds
 from .contacts import oriented_frame, patch_extent, project
 from .headings import heading, mean_yaw, wrap_angle, yaw_rotation
 from .plan import Contact
@@ -103,30 +104,28 @@ class FootstepOptions:
     greed: float = 4.0
 
     def __post_init__(self) -> None:
-        for name in (
-            "spacing",
-            "corridor",
-            "turn_window",
-            "max_rise",
-            "min_width",
-            "max_width",
-            "tandem_stride",
-            "inline_stride",
-            "max_stride",
-            "reach_slack",
-            "max_yaw_gap",
-            "max_turn",
-            "greed",
-        ):
-            v = getattr(self, name)
-            if isinstance(v, bool) or not isinstance(v, (int, float)) or not np.isfinite(v) or v <= 0:
-                raise ValueError(f"footsteps.{name} must be a finite number > 0, got {v!r}")
-        for name in ("path_weight", "hand_cost", "yaw_weight", "width_weight", "tandem_width"):
-            v = getattr(self, name)
-            if isinstance(v, bool) or not isinstance(v, (int, float)) or not np.isfinite(v) or v < 0:
-                raise ValueError(f"footsteps.{name} must be a finite number >= 0, got {v!r}")
-        if isinstance(self.max_expansions, bool) or not isinstance(self.max_expansions, int) or self.max_expansions < 1:
-            raise ValueError(f"footsteps.max_expansions must be an integer >= 1, got {self.max_expansions!r}")
+        positive, non_negative = Number(lo=0, lo_open=True), Number(lo=0)
+        rules = dict.fromkeys(_POSITIVE, positive) | dict.fromkeys(_NON_NEGATIVE, non_negative)
+        check_fields(self, rules | {"max_expansions": Number(lo=1, integer=True)}, ValueError, "footsteps")
+
+
+#: The fields of :class:`FootstepOptions` that are numbers > 0, and >= 0.
+_POSITIVE = (
+    "spacing",
+    "corridor",
+    "turn_window",
+    "max_rise",
+    "min_width",
+    "max_width",
+    "tandem_stride",
+    "inline_stride",
+    "max_stride",
+    "reach_slack",
+    "max_yaw_gap",
+    "max_turn",
+    "greed",
+)
+_NON_NEGATIVE = ("path_weight", "hand_cost", "yaw_weight", "width_weight", "tandem_width")
 
 
 @dataclass(frozen=True)
@@ -332,6 +331,7 @@ class _Stage:
         self._ok.clear()
         self.xy = np.array([h.position[:2] for h in self.holds]).reshape(-1, 2)
         self.banned = set(banned)
+        self.bounds = SurfaceBounds(robot, stability.generators)
         self.sections = 0
         self.blocked: dict = {}
         #: the expanded stance farthest along the guide, and its next mover
@@ -381,23 +381,12 @@ class _Stage:
         key = ("can", land.label, stay.label)
         if key not in self._ok:
             hands = [None, *self._hand_faces(land)]
-            single = max(self._bound([land], h) for h in hands)
-            pair = max(self._bound([land, stay], h) for h in hands)
+            single = max(self.bounds.of([land], h) for h in hands)
+            pair = max(self.bounds.of([land, stay], h) for h in hands)
             e = self.stability.e_max
             self._ok[key] = bool(min(single, pair) >= e) if e > 0 else bool(min(single, pair) > -np.inf)
             if not self._ok[key]:
                 self._refuse("surfaces_bound")
-        return self._ok[key]
-
-    def _bound(self, feet: list, hand) -> float:
-        key = ("bound", *(f.label for f in feet), None if hand is None else hand.label)
-        if key not in self._ok:
-            n = max(len(self.robot.limbs[x].contact_points) for x in self.feet)
-            faces = [(f.top_corners, f.normal, f.mu, n) for f in feet]
-            if hand is not None:
-                k = max(len(self.robot.limbs[x].contact_points) for x in self.hands)
-                faces.append((hand.top_corners, hand.normal, hand.mu, k))
-            self._ok[key] = robustness_bound(faces, self.robot.mass, self.stability.generators)
         return self._ok[key]
 
     def _hand_faces(self, foot_surface) -> list:

@@ -37,8 +37,9 @@ LEAD_PASS = 0.5
 #: a hand move (grasp, regrasp, release) offers this many alternatives for backtracking:
 #: a hand elsewhere on the same rail rarely changes what the feet can do
 HAND_ALTERNATIVES = 1
-#: a planned footstep offers this many realisations for backtracking (the planned contact
-#: and one near it): past that, the staged search bans the step and plans again
+#: a planned footstep offers this many realisations for backtracking (1: its planned contact,
+#: or the first candidate near it that passes): past that, the staged search bans the step
+#: and plans again from the realised contacts
 GUIDED_ALTERNATIVES = 1
 
 
@@ -210,11 +211,10 @@ class Search:
             return grasps + step + held_moves
         return step + held_moves + (grasps if planned.hand else [])
 
-    @staticmethod
-    def _over_staying_foot(pose: np.ndarray, planned, contacts: dict) -> np.ndarray:
+    def _over_staying_foot(self, pose: np.ndarray, planned, contacts: dict) -> np.ndarray:
         """Where a grasp before the planned step looks for its hand: the root over the foot
         that stays while the planned one swings (the hand must hold that single support)."""
-        stay = [c.position for x, c in contacts.items() if x != planned.limb and x.endswith("leg")]
+        stay = [c.position for x, c in contacts.items() if x != planned.limb and self.kinds[x] == LimbRole.FOOT]
         if not stay:
             return pose
         out = np.array(pose, float)
