@@ -43,7 +43,7 @@ from .contacts import oriented_frame, patch_extent, project
 from .headings import heading, mean_yaw, wrap_angle, yaw_rotation
 from .plan import Contact
 
-__all__ = ["FootstepOptions", "Footstep", "Footsteps", "NoFootsteps", "plan_footsteps"]
+__all__ = ["FootstepOptions", "FootstepPlanner", "Footstep", "Footsteps", "NoFootsteps", "hold_key"]
 
 
 @dataclass(frozen=True)
@@ -132,15 +132,27 @@ _NON_NEGATIVE = ("path_weight", "hand_cost", "yaw_weight", "width_weight", "tand
 class Footstep:
     """One planned step: ``limb`` lands as ``contact`` (its patch on the surface, heading
     ``yaw`` rad); ``hand``: the stance (or the single support before it) needs a hand;
-    ``hold`` and ``stay``: the foothold indices of the landing and of the staying foot (what
-    a restart bans when the step cannot be realised)."""
+    ``hold`` and ``stay``: the footholds of the landing and of the staying foot, as
+    :func:`hold_key` gives them (:attr:`ban` is what a replan bans when the step cannot be
+    realised)."""
 
     limb: str
     contact: Contact
     yaw: float
     hand: bool
-    hold: int
-    stay: int
+    hold: tuple | None
+    stay: tuple | None
+
+    @property
+    def ban(self) -> tuple:
+        """``(limb, hold, the staying foot's surface)``: the step as a replan bans it (the
+        staying foot as realised may lie a few cm from where it was planned)."""
+        return (self.limb, self.hold, None if self.stay is None else self.stay[0])
+
+
+def hold_key(surface_label: str, position: np.ndarray) -> tuple:
+    """A foothold's identity across replans: its surface and its position on a 1 cm grid."""
+    return (surface_label, *np.round(np.asarray(position, float) / HOLD_GRID).astype(int).tolist())
 
 
 @dataclass(frozen=True)
@@ -197,6 +209,10 @@ NARROW = 0.5
 #: Stances whose footholds are the same and whose headings agree to this (degrees) are one
 #: node of the search (its closed set).
 YAW_BUCKET = 15.0
+
+
+#: the grid of :func:`hold_key`, m
+HOLD_GRID = 0.01
 
 
 def _key(state: tuple, mover: int) -> tuple:
@@ -300,10 +316,11 @@ def footholds(surfaces, guide: Guide, spacing: float, corridor: float, extent) -
     return out
 
 
-class _Stage:
-    """One run of the surface-sequence search (the caches of sections and contacts)."""
+class FootstepPlanner:
+    """The surface-sequence search of one plan: its footholds along the root path and its
+    caches (contacts, clearances, sections, bounds), kept across replans (:meth:`plan`)."""
 
-    def __init__(self, robot, scenario, stability, validity, dbs, options, supports, path_points, banned=()):
+    def __init__(self, robot, scenario, stability, validity, dbs, options, supports, path_points):
         self.robot, self.scenario, self.stability, self.validity = robot, scenario, stability, validity
         self.dbs, self.opt, self.supports = dbs, options, supports
         self.fs: FootstepOptions = options.footsteps
@@ -330,7 +347,8 @@ class _Stage:
         self._contact.clear()
         self._ok.clear()
         self.xy = np.array([h.position[:2] for h in self.holds]).reshape(-1, 2)
-        self.banned = set(banned)
+        self.keys = [hold_key(h.surface.label, h.position) for h in self.holds]
+        self._starts: set = set()  # the footholds of every start stance planned from
         self.bounds = SurfaceBounds(robot, stability.generators)
         self.sections = 0
         self.blocked: dict = {}
@@ -508,10 +526,15 @@ class _Stage:
         return [(int(i), float(yaw[i])) for i in np.flatnonzero(ok)]
 
     # -- the search ----------------------------------------------------------------------------------
-    def run(self, start: dict[str, Contact], at_goal) -> Footsteps | NoFootsteps:
+    def plan(self, start: dict[str, Contact], at_goal, banned=()) -> Footsteps | NoFootsteps:
+        """The footsteps from the ``start`` contacts to the goal (``at_goal(contacts)``), or
+        why none was found; ``banned``: the :attr:`Footstep.ban` of steps the whole-body stage
+        could not realise."""
         feet = self.feet
         if len(feet) != 2 or not len(self.holds):
             return NoFootsteps(True, 0.0, self.guide.total, 0, {"not a biped, or no foothold": 1})
+        self.banned = set(banned)
+        self.blocked, self.frontier, sections0 = {}, None, self.sections
         # the start's footholds: the contacts themselves, as extra holds
         state0 = []
         for limb in feet:
@@ -520,10 +543,12 @@ class _Stage:
             surface = next(x for x in self.supports[LimbRole.FOOT] if x.label == c.surface)
             yaw = float(np.arctan2(c.rotation[1, 0], c.rotation[0, 0]))
             self.holds.append(_Hold(surface, c.position, yaw, float(s[0])))
+            self.keys.append(hold_key(c.surface, c.position))
             foot = (len(self.holds) - 1, yaw)
             self._contact[(limb, foot)] = c
             state0.append(foot)
-        start_ids = {f[0] for f in state0}
+        self._starts |= {f[0] for f in state0}
+        start_ids = self._starts
         self.pos = np.array([h.position for h in self.holds])
         self.xy = self.pos[:, :2]
         self.hold_yaw = np.array([h.yaw for h in self.holds])
@@ -579,12 +604,12 @@ class _Stage:
                 best_s, self.frontier = s_mid, (state, mover)
             facing = all(abs(wrap_angle(f[1] - self.goal_yaw)) <= GOAL_YAW for f in state)
             if parent is not None and facing and at_goal(contacts):
-                return self._result(parents, (state, mover), expansions)
+                return self._result(parents, (state, mover), expansions, self.sections - sections0)
             # successors: ``mover`` lands within reach of the staying foot (a vectorised
             # pre-filter on the footholds, then the exact conditions on the planned patches)
             b = state[stay]
             for i, yaw_i in self._landings(b, self.side[feet[mover]], state[mover][0], start_ids):
-                if (feet[mover], i, b[0]) in self.banned:
+                if (feet[mover], self.keys[i], self.holds[b[0]].surface.label) in self.banned:
                     continue
                 if not self.surfaces_can(self.holds[i].surface, self.holds[b[0]].surface):
                     continue
@@ -612,7 +637,7 @@ class _Stage:
                 )
         return NoFootsteps(True, best_s, self.guide.total, expansions, dict(self.blocked))
 
-    def _result(self, parents, node, expansions) -> Footsteps:
+    def _result(self, parents, node, expansions, sections) -> Footsteps:
         chain = []
         while node is not None:
             chain.append(node)
@@ -623,18 +648,6 @@ class _Stage:
             (_, mover0), (state1, _) = prev, cur
             limb = self.feet[mover0]
             foot, stay = state1[mover0], state1[1 - mover0]
-            steps.append(Footstep(limb, self.contact(limb, foot), foot[1], parents[cur][1], foot[0], stay[0]))
-        return Footsteps(tuple(steps), expansions, self.sections)
-
-
-def plan_footsteps(
-    robot, scenario, stability, validity, dbs, options, supports, path_points, start, at_goal, banned=()
-) -> Footsteps | NoFootsteps:
-    """The footsteps from the ``start`` contacts to the goal (``at_goal(contacts)``) along the
-    root path ``path_points`` (n, 3), or why none was found.
-
-    ``banned``: ``(limb, foothold index, staying foothold index)`` steps the whole-body stage
-    could not realise (a restart avoids them). ``supports``: per limb role, the surfaces.
-    """
-    stage = _Stage(robot, scenario, stability, validity, dbs, options, supports, path_points, banned)
-    return stage.run(start, at_goal)
+            hold, kept = self.keys[foot[0]], self.keys[stay[0]]
+            steps.append(Footstep(limb, self.contact(limb, foot), foot[1], parents[cur][1], hold, kept))
+        return Footsteps(tuple(steps), expansions, sections)

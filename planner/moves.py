@@ -250,9 +250,6 @@ class Moves:
         self._lifts: dict[bytes, tuple | None] = {}
         #: each limb's nominal lateral offset from the root (m, root frame)
         self.lateral = context.robot.nominal_lateral
-        #: the static look-ahead (:meth:`supportable`) is asked (the staged search turns it
-        #: off for a step whose next planned step grasps before lifting)
-        self.lookahead = True
         self._self_collisions: CollisionChecker | None = None  # (the tucked arms' check, built when needed)
 
     def kind(self, limb: str) -> str:
@@ -351,10 +348,18 @@ class Moves:
             return None
         centre = eq.polygon.centroid(poly)
         # CoM targets: the section's centre, then halfway there from the CoM (a shorter
-        # shift, for when a held hand limits how far the trunk can go), when inside
+        # shift, for when a held hand limits how far the trunk can go), when inside, then
+        # the section's point nearest the CoM, ``LIFT_MARGIN`` in (the shortest shift: a
+        # long stride's back leg reaches no farther)
         now = self.robot.com(q)[:2]
         half = 0.5 * (now + centre)
         coms = [centre] + ([half] if eq.polygon.signed_distance(poly, half[None])[0] < -LIFT_MARGIN else [])
+        edge = eq.polygon.nearest_point(poly, now)
+        gap = float(np.linalg.norm(centre - edge))
+        if gap > 2 * LIFT_MARGIN:
+            near = edge + LIFT_MARGIN / gap * (centre - edge)
+            if all(np.linalg.norm(near - c) > LIFT_MARGIN for c in coms):
+                coms.append(near)
         if self.kind(limb) == LimbRole.HAND and eq.polygon.signed_distance(poly, now[None])[0] < -LIFT_MARGIN:
             coms.append(now)  # a hand can let go without the trunk moving
         old = contacts[limb]
@@ -406,23 +411,27 @@ class Moves:
             return q_c
         return None
 
-    def next_foot(self, contacts: dict[str, Contact], placed: str, pose: np.ndarray, yaw: float) -> str | None:
-        """The foot that moves after ``placed``: the one most behind along the heading."""
+    def next_foot(self, contacts: dict[str, Contact], placed: str, pose, yaw: float, then=None) -> str | None:
+        """The foot that moves after ``placed``: the planned next step's (``then``, a
+        :class:`~planner.footsteps.Footstep`, when it is another foot's), else the one most
+        behind along the heading."""
+        if then is not None and then.limb != placed and then.limb in contacts:
+            return then.limb
         h, _ = heading(yaw)
         feet = sorted(x for x in contacts if x != placed and self.kind(x) == LimbRole.FOOT)
         return min(feet, key=lambda x: (contacts[x].position - pose) @ h) if feet else None
 
-    def liftable(self, q, contacts, placed, pose, yaw) -> bool:
-        """Kinematic look-ahead: the next foot can be lifted from ``q``."""
-        nxt = self.next_foot(contacts, placed, pose, yaw)
+    def liftable(self, q, contacts, placed, pose, yaw, then=None) -> bool:
+        """Kinematic look-ahead: the next foot (:meth:`next_foot`) can be lifted from ``q``."""
+        nxt = self.next_foot(contacts, placed, pose, yaw, then)
         return nxt is None or self.lift(nxt, q, contacts) is not None
 
-    def supportable(self, contacts, placed, pose, yaw) -> bool:
-        """Static look-ahead: without the next foot, the contacts keep a (robust) section
-        (not asked when ``lookahead`` is off: the staged search's next step grasps first)."""
-        if not self.lookahead:
+    def supportable(self, contacts, placed, pose, yaw, then=None) -> bool:
+        """Static look-ahead: without the next foot (:meth:`next_foot`), the contacts keep a
+        (robust) section (not asked when the planned next step ``then`` grasps first)."""
+        if then is not None and then.hand:
             return True
-        nxt = self.next_foot(contacts, placed, pose, yaw)
+        nxt = self.next_foot(contacts, placed, pose, yaw, then)
         if nxt is None:
             return True
         return len(self.section({k: c for k, c in contacts.items() if k != nxt})) >= 3
@@ -438,6 +447,7 @@ class Moves:
         sink: Rejections,
         must_advance: bool = False,
         target: Contact | None = None,
+        then=None,
     ) -> Iterator[tuple[np.ndarray, dict[str, Contact], bool]]:
         """New contacts of ``limb`` that pass every check, best first: ``(q, contacts, robust)``.
 
@@ -448,7 +458,7 @@ class Moves:
         ``weights.forward_step`` ahead of ``old`` along the heading: no shuffling in place.
         With a ``target`` (the staged search's planned contact) the candidates are that
         contact first, then the database's on its surface within ``GUIDE_RADIUS`` of it,
-        nearest first.
+        nearest first; ``then``: the planned next footstep (the look-ahead's next foot).
         """
         opts = self.options
         foot = self.kind(limb) == LimbRole.FOOT
@@ -512,12 +522,13 @@ class Moves:
             if self.scenario is not None and patch_obstructions(self.scenario, planned):
                 self.reject("place_patch_blocked", sink)
                 continue
-            if foot and strict and not self._feasible_stance({**remaining, limb: planned}, limb, pose, yaw, sink, com):
+            stance = {**remaining, limb: planned}
+            if foot and strict and not self._feasible_stance(stance, limb, pose, yaw, sink, com, then):
                 continue  # no IK for a stance that cannot pass at any CoM
             attempts += 1
             self.counts["candidates"] += 1
             found = self._place_one(
-                limb, q, remaining, Candidate(surface, target, planned, cands.index[j]), pose, yaw, sink
+                limb, q, remaining, Candidate(surface, target, planned, cands.index[j]), pose, yaw, sink, then
             )
             if found is None:
                 continue
@@ -536,7 +547,7 @@ class Moves:
         if not opts.accept_non_robust:
             return
         for _, q_f, contacts_f in sorted(fallback, key=lambda t: -t[0]):  # stable sort: ties keep the order tried
-            if not self.supportable(contacts_f, limb, pose, yaw):
+            if not self.supportable(contacts_f, limb, pose, yaw, then):
                 self.reject("place_dead_end", sink)
             elif self._new(offered, contacts_f[limb]):
                 yield q_f, contacts_f, False
@@ -564,7 +575,9 @@ class Moves:
         )
         return guided, list(range(len(guided.index)))
 
-    def _feasible_stance(self, contacts: dict[str, Contact], limb: str, pose, yaw, sink: Rejections, com) -> bool:
+    def _feasible_stance(
+        self, contacts: dict[str, Contact], limb: str, pose, yaw, sink: Rejections, com, then=None
+    ) -> bool:
         """Before any IK, on the planned contact (a foot's target is its whole pose, so the
         IK's contact is this one to 1e-5 m): the stance has a (robust) section, and keeps
         one without the next foot (the static look-ahead). A stance without a section is
@@ -573,13 +586,21 @@ class Moves:
             self.reject("place_no_section", sink)
             sink.note_failed(contacts, com)
             return False
-        if not self.supportable(contacts, limb, pose, yaw):
+        if not self.supportable(contacts, limb, pose, yaw, then):
             self.reject("place_dead_end", sink)
             return False
         return True
 
     def _place_one(
-        self, limb: str, q: np.ndarray, remaining: dict[str, Contact], candidate: Candidate, pose, yaw, sink: Rejections
+        self,
+        limb: str,
+        q: np.ndarray,
+        remaining: dict[str, Contact],
+        candidate: Candidate,
+        pose,
+        yaw,
+        sink: Rejections,
+        then=None,
     ) -> Placement | None:
         """One ``candidate`` of ``limb`` from posture ``q`` (the other contacts ``remaining``
         held) made exact and checked: its :class:`Placement`, or None (rejected, counted in
@@ -613,10 +634,10 @@ class Moves:
             self.reject("place_not_robust" if self.stability.e_max > 0 else "place_unstable", sink)
             sink.note_failed(contacts, com)
             return Placement(Fit.NOT_ROBUST, q_new, contacts) if self.options.accept_non_robust else None
-        if not self.supportable(contacts, limb, pose, yaw):
+        if not self.supportable(contacts, limb, pose, yaw, then):
             self.reject("place_dead_end", sink)
             return None
-        fit = Fit.OK if self.liftable(q_ok, contacts, limb, pose, yaw) else Fit.SECOND
+        fit = Fit.OK if self.liftable(q_ok, contacts, limb, pose, yaw, then) else Fit.SECOND
         return Placement(fit, q_ok, contacts)
 
     @staticmethod
@@ -640,10 +661,12 @@ class Moves:
         sink: Rejections,
         again: bool = False,
         target=None,
+        then=None,
     ):
         """The ways to make move ``kind`` of ``limb`` at this key pose: lists of new states
         (``again``: the limb moved last, its step must advance; ``target``: the staged
-        search's planned :class:`~planner.footsteps.Footstep` of this limb, tried first)."""
+        search's planned :class:`~planner.footsteps.Footstep` of this limb, tried first;
+        ``then``: the planned footstep after it, whose foot the look-ahead lifts)."""
         if kind == "release":
             states = self.release(limb, q, contacts)
             if states is None:
@@ -667,6 +690,6 @@ class Moves:
             yaw = target.yaw
         planned = None if target is None else target.contact
         for q_new, new_contacts, robust in self.placements(
-            limb, q, remaining, pose, yaw, old, sink, must_advance, planned
+            limb, q, remaining, pose, yaw, old, sink, must_advance, planned, then
         ):
             yield head + [self.state("place", limb, q_new, new_contacts, robust)]

@@ -141,17 +141,14 @@ class Search:
             alternatives = 0
             again = move.limb == last
             target = planned if planned is not None and move.limb == planned.limb and not hand else None
-            extra = () if target is None else (target,)  # (a Moves without a plan takes no target)
-            if target is not None:  # the next step grasps before it lifts: no look-ahead without the hand
-                nxt = self.guide.get(k + 1)
-                self.moves.lookahead = not (nxt is not None and nxt.hand)
+            # (a Moves without a plan takes no target; the planned next step is the look-ahead's)
+            extra = () if target is None else (target, self.guide.get(k + 1))
             at = pose
             if planned is not None and planned.hand and hand and move.kind == "grasp":
                 at = self._over_staying_foot(pose, planned, contacts)
             for new_states in self.moves.steps(move.limb, move.kind, q, contacts, at, yaw, sink, again, *extra):
                 self.deadline.spend()
                 alternatives += 1
-                self.moves.lookahead = True
                 self.key_pose_seconds.append(time.perf_counter() - t_pose)
                 branch = prefix + tuple(new_states)
                 if len(branch) > len(self.deepest):

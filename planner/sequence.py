@@ -24,7 +24,7 @@ from robots import CollisionChecker, LimbRole, Robot
 from scenarios import Scenario
 
 from .explain import StanceBounds, feet_alone_cannot_balance, lone_foot_cannot_balance, no_robust_stance
-from .footsteps import Footstep, Guide, NoFootsteps, plan_footsteps
+from .footsteps import Footstep, FootstepPlanner, Guide, NoFootsteps
 from .goal import HEIGHT_TOLERANCE, goal_miss
 from .headings import frame_yaw, mean_yaw, yaw_rotation
 from .limb_db import LimbDatabase
@@ -96,7 +96,7 @@ def _failure_reason(search: Search, stability: Stability, why: str, n_states: in
 def _staged(
     robot, scenario, stability, validity, dbs, options, supports, path, q, contacts, moves, deadline, at_goal, staged
 ):
-    """The staged search: footsteps first (:func:`~planner.footsteps.plan_footsteps`), then
+    """The staged search: footsteps first (:class:`~planner.footsteps.FootstepPlanner`), then
     the whole-body moves along them. Where a planned step cannot be made, it is banned, the
     states made up to the last whole stance before it are kept, and the footsteps are planned
     again from there (the realised contacts, not the planned ones); when no footsteps are
@@ -108,11 +108,11 @@ def _staged(
     prefix: list = []
     steps_made: list = []  # the footsteps the kept states realise, in order
     q_at, contacts_at = q, contacts
+    with moves.timers("footsteps"):
+        footsteps = FootstepPlanner(robot, scenario, stability, validity, dbs, options, supports, path.points)
     for attempt in range(options.restarts + 1):
         with moves.timers("footsteps"):
-            steps = plan_footsteps(
-                robot, scenario, stability, validity, dbs, options, supports, path.points, contacts_at, at_goal, banned
-            )
+            steps = footsteps.plan(contacts_at, at_goal, banned)
         staged["footstep_expansions"] += steps.expansions
         if isinstance(steps, NoFootsteps):
             log.info(
@@ -150,7 +150,7 @@ def _staged(
         if k is None:
             return None, search, n
         step = guide[k]
-        banned.add((step.limb, step.hold, step.stay))
+        banned.add(step.ban)
         staged["restarts"] += 1
         kept = _whole_stances(search.deepest, robot)
         made = [guide[i] for i in range(sum(s.kind == "place" and s.moving in robot.feet for s in kept))]
@@ -168,7 +168,7 @@ def _staged(
             else:
                 before = None
             if before is not None:
-                banned.add((before.limb, before.hold, before.stay))
+                banned.add(before.ban)
         log.info(
             "  footstep %d (%s onto %s) could not be made: banned; %d states kept, footsteps planned again",
             k,
@@ -204,7 +204,7 @@ def footstep_schedule(steps, validity, robot, options, start: dict) -> tuple[lis
     the stance the step makes (the root at the robot's root height above the support there,
     else above the feet's mean height), headed as the feet's mean; then the goal attempts;
     and the guide (schedule index -> footstep)."""
-    feet = {x: Footstep(x, c, frame_yaw(c.rotation), False, -1, -1) for x, c in start.items() if x in robot.feet}
+    feet = {x: Footstep(x, c, frame_yaw(c.rotation), False, None, None) for x, c in start.items() if x in robot.feet}
     schedule, guide = [], {}
     for k, step in enumerate(steps):
         feet[step.limb] = step

@@ -20,7 +20,7 @@ import planner
 import scenarios as sc
 from planner.bounds import robustness_bound
 from planner.contacts import project
-from planner.footsteps import FootstepOptions, Footsteps, NoFootsteps, plan_footsteps
+from planner.footsteps import FootstepOptions, FootstepPlanner, Footsteps, NoFootsteps
 from planner.goal import goal_miss
 from planner.limb_db import LimbDatabase
 from planner.root_path import RootValidity
@@ -66,6 +66,12 @@ def scene(surfaces, goal_x=2.0, goal_y=0.0):
 
 
 def stage(robot, scenario, stability, path=None, banned=(), options=None, seed=0):
+    planner_, start, at_goal = footstep_planner(robot, scenario, stability, path, options, seed)
+    return planner_.plan(start, at_goal, banned)
+
+
+def footstep_planner(robot, scenario, stability, path=None, options=None, seed=0):
+    """A :class:`FootstepPlanner` on ``scenario``, the start stance and the goal test."""
     options = options or planner.PlannerOptions(limbs=tuple(robot.limbs), db_samples=2000)
     validity = RootValidity(scenario, options, robot.reachability, robot.root_height)
     supports = {
@@ -84,7 +90,7 @@ def stage(robot, scenario, stability, path=None, banned=(), options=None, seed=0
     def at_goal(c):
         return goal_miss(c, scenario, options.goal_tolerance, robot.feet) is None
 
-    return plan_footsteps(robot, scenario, stability, validity, dbs, options, supports, path, start, at_goal, banned)
+    return FootstepPlanner(robot, scenario, stability, validity, dbs, options, supports, path), start, at_goal
 
 
 def lanes_scene():
@@ -128,9 +134,31 @@ def test_the_same_inputs_give_the_same_footsteps(robot):
 def test_a_banned_step_is_not_planned_again(robot):
     first = stage(robot, lanes_scene(), Filter())
     step = next(s for s in first.steps if s.contact.surface.startswith("stone"))
-    again = stage(robot, lanes_scene(), Filter(), banned={(step.limb, step.hold, step.stay)})
+    again = stage(robot, lanes_scene(), Filter(), banned={step.ban})
     assert isinstance(again, Footsteps)
-    assert all((s.limb, s.hold, s.stay) != (step.limb, step.hold, step.stay) for s in again.steps)
+    assert all(s.ban != step.ban for s in again.steps)
+
+
+def test_a_replan_keeps_a_ban_where_the_staying_foot_was_realised_a_few_cm_off(robot):
+    """The staged search replans from the contacts it realised, which lie within a few cm of
+    the planned ones: a ban names the staying foot's surface, not its exact foothold."""
+    planner_, start, at_goal = footstep_planner(robot, lanes_scene(), Filter())
+    first = planner_.plan(start, at_goal)
+    made, failed = first.steps[0], first.steps[1]
+    c = made.contact
+    realised = {
+        **start,
+        made.limb: project(robot, made.limb, lanes_scene().surface(c.surface), c.position + [0.02, 0.01, 0], made.yaw)[
+            1
+        ],
+    }
+    free = planner_.plan(realised, at_goal)
+    assert (free.steps[0].limb, free.steps[0].hold) == (failed.limb, failed.hold)  # the same step again
+    again = planner_.plan(realised, at_goal, banned={failed.ban})
+    assert isinstance(again, Footsteps)
+    assert all(s.ban != failed.ban for s in again.steps)
+    keys = [(s.limb, s.hold, s.stay) for s in planner_.plan(start, at_goal).steps]
+    assert keys == [(s.limb, s.hold, s.stay) for s in first.steps]  # replans leave the first plan as it was
 
 
 def test_a_surface_that_cannot_hold_a_foot_alone_is_only_crossed_otherwise(robot):

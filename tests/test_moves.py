@@ -192,3 +192,47 @@ def test_a_placement_is_a_typed_result(robot):
     assert robust and any(x.q is q_new and x.contacts is new_contacts for x in placed)
     foot = robot.frame_placement("left_leg", q_new).translation
     np.testing.assert_allclose(foot, new_contacts["left_leg"].position, atol=1e-4)
+
+
+def test_the_back_foot_of_a_long_stride_lifts_with_the_shortest_com_shift(robot):
+    """Rubble (seed 0): the left foot 0.43 m behind the right and 6 cm higher. With the CoM
+    at the centre of the right sole's robust section the back leg cannot reach its lift
+    (the IK stalls at full extension, then a collision); the section's point nearest the CoM
+    (LIFT_MARGIN in) is the shortest shift, and the lift passes there."""
+    from planner.contacts import project
+    from planner.settings import scenario_of
+    from robots import Target
+
+    scenario = scenario_of("rubble", 0)
+    surfaces = {s.label: s for s in scenario.contact_surfaces(OPTIONS.min_normal_z)}
+    stability = Stability("sv", 12.0, 4, robot.mass)
+    rng = np.random.default_rng(0)
+    dbs = {limb: LimbDatabase(robot, limb, OPTIONS.db_samples, rng) for limb in OPTIONS.limbs_of(robot)}
+    context = MoveContext(
+        robot,
+        stability,
+        CollisionChecker(robot, World.of(scenario).obstacles),
+        {LimbRole.FOOT: tuple(surfaces.values()), LimbRole.HAND: ()},
+        dbs,
+        OPTIONS,
+        Timers(),
+        Deadline(100, 60.0, 10**6),
+        scenario,
+    )
+    moves = Moves(context)
+    contacts = {
+        "left_leg": project(robot, "left_leg", surfaces["block_1_1"], np.array([1.162, 0.081, 0.102]), 0.0)[1],
+        "right_leg": project(robot, "right_leg", surfaces["block_2_0"], np.array([1.597, -0.081, 0.042]), 0.0)[1],
+    }
+    q = robot.q_ref.copy()
+    q[0] = 1.38
+    targets = {x: Target(position=c.position, rotation=c.rotation) for x, c in contacts.items()}
+    standing = moves.solve(q, targets, [], np.array([1.39, 0.0]))
+    assert standing.success and moves.stable(contacts, robot.com(standing.q))
+    lifted = moves.lift("left_leg", standing.q, contacts)
+    assert lifted is not None
+    q_up, remaining = lifted
+    assert set(remaining) == {"right_leg"} and moves.stable(remaining, robot.com(q_up))
+    section = moves.section(remaining)
+    centre = np.mean(section, axis=0)
+    assert np.linalg.norm(robot.com(q_up)[:2] - centre) > 0.03  # not at the centre: nearer the back foot

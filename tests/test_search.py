@@ -45,7 +45,7 @@ class Moves:
     def feet_heading(self, contacts):
         return 0.0  # every stub contact faces +x
 
-    def steps(self, limb, kind, q, contacts, pose, yaw, sink, again=False, target=None):
+    def steps(self, limb, kind, q, contacts, pose, yaw, sink, again=False, target=None, then=None):
         self.calls.append((round(float(pose[0]), 2), kind, limb))
         if target is not None and q[0] != "dead":  # a planned step: the planned contact, then one 5 cm on
             self.targets.append((limb, float(target.contact.position[0])))
