@@ -142,6 +142,9 @@ class Footstep:
     hand: bool
     hold: tuple | None
     stay: tuple | None
+    #: where a hand holds when the step needs one: ``(hand limb, its planned Contact)``, the
+    #: place the stage found that gives the single support (else the stance) a section
+    grasp: tuple | None = None
 
     @property
     def ban(self) -> tuple:
@@ -185,6 +188,8 @@ HAND_TRIES = 6
 HAND_REACH = 0.75
 #: ... and its top at least this above the foot's face (m)
 HAND_MIN_RISE = 0.4
+#: The roots from which hand places are looked for are snapped to this grid (m).
+ROOT_GRID = 0.05
 #: The headings of planned feet are multiples of this, degrees (the start's excepted).
 YAW_GRID = 5.0
 #: A step moves its foot at least this far (m).
@@ -429,29 +434,68 @@ class FootstepPlanner:
             self._ok[key] = out
         return self._ok[key]
 
-    def holds_up(self, key: tuple, contacts: dict, root_xy: np.ndarray, yaw: float) -> bool | None:
-        """True: ``contacts`` have a (robust) section; False: only with a hand reachable from
-        a root at ``root_xy``; None: neither (cached under ``key``)."""
+    def holds_up(self, key: tuple, contacts: dict, root_xy, yaw: float, grasp_from=None) -> bool | tuple | None:
+        """True: ``contacts`` have a (robust) section; ``(hand, Contact)``: only with that hand
+        there, reachable from a root at ``root_xy`` (:meth:`_hand_helps`) and, when given,
+        from one at ``grasp_from`` (where the hand grasps: the stance before a single
+        support); None: neither (cached under ``key``)."""
+        bare = ("section", key)
+        if bare not in self._ok:
+            self.sections += 1
+            self._ok[bare] = len(self.stability.support_polygon(contacts)) > 0
+        if self._ok[bare]:
+            return True
+        cell = None if grasp_from is None else tuple(np.round(np.asarray(grasp_from) / ROOT_GRID).astype(int).tolist())
+        hand = ("hand", key, cell)
+        if hand not in self._ok:
+            self._ok[hand] = self._hand_helps(contacts, root_xy, yaw, grasp_from)
+        return self._ok[hand]
+
+    def _hand_helps(self, contacts: dict, root_xy, yaw: float, grasp_from=None) -> tuple | None:
+        """A hand on a surface its database reaches from the root at ``root_xy`` (heading
+        ``yaw``) that gives ``contacts`` a (robust) section: ``(hand, its Contact)``, or None
+        (at most ``HAND_TRIES`` distinct places per hand, nearest their surface first: the
+        places of :meth:`_hand_places` from ``grasp_from`` when given, those the hand's
+        database also reaches from ``root_xy``)."""
+        if not self.hands:
+            return None
+        z = np.mean([c.position[2] for c in contacts.values()]) + self.robot.root_height
+        places = self._hand_places(root_xy if grasp_from is None else grasp_from, yaw, z)
+        for hand, planned in places:
+            if grasp_from is not None and not self._reaches(hand, planned.position, root_xy, yaw, z):
+                continue
+            self.sections += 1
+            if len(self.stability.support_polygon({**contacts, hand: planned})) > 0:
+                return hand, planned
+        return None
+
+    def _reaches(self, hand: str, point: np.ndarray, root_xy, yaw: float, z: float) -> bool:
+        """Whether a sample of ``hand``'s database lies within ``contact_distance`` of
+        ``point`` with the root over ``root_xy`` (the root path's height there, else ``z``)."""
+        root = self.validity.root(np.asarray(root_xy, float))
+        if root is None:
+            root = np.array([root_xy[0], root_xy[1], z])
+        local = (np.asarray(point, float) - root) @ yaw_rotation(yaw)
+        d = np.min(np.linalg.norm(self.dbs[hand].position - local, axis=1))
+        return bool(d <= self.opt.contact_distance)
+
+    def _hand_places(self, root_xy: np.ndarray, yaw: float, z: float) -> list:
+        """The hands' places tried from a root over ``root_xy`` (at the root path's height
+        there, else ``z``), heading ``yaw``: per hand, its database's samples near a hand
+        surface, one per 15 cm cell, nearest their surface first, at most ``HAND_TRIES``.
+        The root is snapped to a ``ROOT_GRID`` m and ``YAW_GRID`` degree grid, and the
+        places cached per cell (stances a few cm apart try the same places)."""
+        grid = np.deg2rad(YAW_GRID)
+        cell_xy = np.round(np.asarray(root_xy, float) / ROOT_GRID).astype(int)
+        key = ("hand_places", *cell_xy.tolist(), int(np.round(yaw / grid)), int(np.round(z / ROOT_GRID)))
         if key in self._ok:
             return self._ok[key]
-        self.sections += 1
-        out: bool | None = True
-        if len(self.stability.support_polygon(contacts)) == 0:
-            out = False if self._hand_helps(contacts, root_xy, yaw) else None
-        self._ok[key] = out
-        return out
-
-    def _hand_helps(self, contacts: dict, root_xy: np.ndarray, yaw: float) -> bool:
-        """Whether a hand on a surface its database reaches from the root at ``root_xy``
-        (heading ``yaw``) gives ``contacts`` a (robust) section (at most ``HAND_TRIES``
-        distinct places per hand, nearest their surface first)."""
-        if not self.hands:
-            return False
-        root = self.validity.root(root_xy)
+        xy, yaw = cell_xy * ROOT_GRID, float(np.round(yaw / grid) * grid)
+        root = self.validity.root(xy)
         if root is None:
-            z = np.mean([c.position[2] for c in contacts.values()]) + self.robot.root_height
-            root = np.array([root_xy[0], root_xy[1], z])
+            root = np.array([xy[0], xy[1], np.round(z / ROOT_GRID) * ROOT_GRID])
         R = yaw_rotation(yaw)
+        out = []
         for hand in self.hands:
             cands = self.dbs[hand].query(R, root, self.supports[LimbRole.HAND], self.opt.contact_distance, 0.5)
             seen = set()
@@ -461,13 +505,11 @@ class FootstepPlanner:
                 if cell in seen:
                     continue
                 seen.add(cell)
-                planned = project(self.robot, hand, surface, cands.position[j], yaw)[1]
-                self.sections += 1
-                if len(self.stability.support_polygon({**contacts, hand: planned})) > 0:
-                    return True
+                out.append((hand, project(self.robot, hand, surface, cands.position[j], yaw)[1]))
                 if len(seen) >= HAND_TRIES:
                     break
-        return False
+        self._ok[key] = out
+        return out
 
     def _across(self, a: tuple, b: tuple, la: str) -> float:
         """The offset of foothold ``a`` (``la``'s) from ``b`` towards ``la``'s side, m."""
@@ -559,7 +601,7 @@ class FootstepPlanner:
         counter = itertools.count()
         open_: list = []
         for mover in (0, 1):
-            heapq.heappush(open_, (0.0, -0.0, next(counter), tuple(state0), mover, None, False))
+            heapq.heappush(open_, (0.0, -0.0, next(counter), tuple(state0), mover, None, None))
         parents: dict = {}
         self.parents = parents
         closed = set()
@@ -567,7 +609,7 @@ class FootstepPlanner:
         while open_:
             if expansions >= self.fs.max_expansions:
                 return NoFootsteps(False, best_s, self.guide.total, expansions, dict(self.blocked))
-            _, neg_g, _, state, mover, parent, hand = heapq.heappop(open_)
+            _, neg_g, _, state, mover, parent, grasp = heapq.heappop(open_)
             g = -neg_g
             if _key(state, mover) in closed:
                 continue
@@ -586,18 +628,19 @@ class FootstepPlanner:
                 if held is None:
                     self._refuse("stance_no_section")
                     continue
-                hand = hand or held is False
+                if grasp is None and held is not True:  # the stance needs a hand (its swing did not)
+                    grasp = held
             stay = 1 - mover  # the foot that stays while ``mover`` swings
             alone = {feet[stay]: contacts[feet[stay]]}
             if not self.trunk_over(state[stay]):
                 self._refuse("trunk_blocked_over_foot")
                 continue
-            held1 = self.holds_up((feet[stay], state[stay]), alone, self.xy[state[stay][0]], state[stay][1])
+            held1 = self.holds_up((feet[stay], state[stay]), alone, self.xy[state[stay][0]], state[stay][1], mid)
             if held1 is None:
                 self._refuse("single_no_section")
                 continue
             closed.add(_key(state, mover))
-            parents[(state, mover)] = (parent, hand)
+            parents[(state, mover)] = (parent, grasp)
             expansions += 1
             s_mid = float(self.guide.locate(mid[None])[0][0])
             if s_mid > best_s:
@@ -626,14 +669,23 @@ class FootstepPlanner:
                     + self.fs.path_weight * float(off[0])
                     + self.fs.width_weight * abs(self._across(a, b, feet[mover]) - self.nominal_width)
                     + self.fs.yaw_weight * abs(wrap_angle(yaw_i - self.holds[i].yaw))
-                    + (self.fs.hand_cost if held1 is False else 0.0)
+                    + (self.fs.hand_cost if held1 is not True else 0.0)
                 )
                 g2 = g + step_cost
                 turns = max(abs(wrap_angle(f[1] - self.goal_yaw)) for f in new) / turn
                 rest = max(self.guide.total - float(along[0]), float(np.linalg.norm(new_mid - goal)))
                 h = max(rest / stride, turns)
                 heapq.heappush(
-                    open_, (g2 + self.fs.greed * h, -g2, next(counter), new, stay, (state, mover), held1 is False)
+                    open_,
+                    (
+                        g2 + self.fs.greed * h,
+                        -g2,
+                        next(counter),
+                        new,
+                        stay,
+                        (state, mover),
+                        None if held1 is True else held1,
+                    ),
                 )
         return NoFootsteps(True, best_s, self.guide.total, expansions, dict(self.blocked))
 
@@ -649,5 +701,6 @@ class FootstepPlanner:
             limb = self.feet[mover0]
             foot, stay = state1[mover0], state1[1 - mover0]
             hold, kept = self.keys[foot[0]], self.keys[stay[0]]
-            steps.append(Footstep(limb, self.contact(limb, foot), foot[1], parents[cur][1], hold, kept))
+            grasp = parents[cur][1]
+            steps.append(Footstep(limb, self.contact(limb, foot), foot[1], grasp is not None, hold, kept, grasp))
         return Footsteps(tuple(steps), expansions, sections)

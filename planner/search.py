@@ -14,6 +14,7 @@ branch and, per key pose, why candidates were rejected, so that a failure is exp
 
 from __future__ import annotations
 
+import dataclasses
 import logging
 import math
 import time
@@ -140,9 +141,8 @@ class Search:
                 continue
             alternatives = 0
             again = move.limb == last
-            target = planned if planned is not None and move.limb == planned.limb and not hand else None
-            # (a Moves without a plan takes no target; the planned next step is the look-ahead's)
-            extra = () if target is None else (target, self.guide.get(k + 1))
+            target, then = self._planned_targets(k, planned, move, hand)
+            extra = () if target is None else (target, then)  # (a Moves without a plan takes no target)
             at = pose
             if planned is not None and planned.hand and hand and move.kind == "grasp":
                 at = self._over_staying_foot(pose, planned, contacts)
@@ -207,6 +207,20 @@ class Search:
         if (planned.hand and not holding) or self.options.hand_policy == "reachable":
             return grasps + step + held_moves
         return step + held_moves + (grasps if planned.hand else [])
+
+    def _planned_targets(self, k: int, planned, move, hand: bool) -> tuple:
+        """(target, then) of ``move`` at planned key pose ``k``: the planned foot's step is
+        its footstep, followed by the next one; a grasp the plan placed (``planned.grasp``)
+        aims at that place, followed by the planned step (whose foot the look-ahead lifts:
+        the hand must hold without it); else (None, None)."""
+        if planned is None:
+            return None, None
+        if not hand and move.limb == planned.limb:
+            return planned, self.guide.get(k + 1)
+        if hand and move.kind == "grasp" and planned.grasp is not None and planned.grasp[0] == move.limb:
+            aim = dataclasses.replace(planned, limb=move.limb, contact=planned.grasp[1], grasp=None)
+            return aim, dataclasses.replace(planned, hand=False)
+        return None, None
 
     def _over_staying_foot(self, pose: np.ndarray, planned, contacts: dict) -> np.ndarray:
         """Where a grasp before the planned step looks for its hand: the root over the foot

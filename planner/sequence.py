@@ -161,10 +161,11 @@ def _staged(
             if made:
                 before = made.pop()
                 kept = _whole_stances(_without_last_step(kept, robot), robot)
-            elif steps_made:
+            elif steps_made:  # back into the states kept before: this attempt's are dropped
                 before = steps_made.pop()
                 prefix = _whole_stances(_without_last_step(prefix, robot), robot)
                 q_at, contacts_at = (prefix[-1].q, prefix[-1].contacts) if prefix else (q, contacts)
+                kept, made = [], []
             else:
                 before = None
             if before is not None:

@@ -196,6 +196,9 @@ def test_a_stance_that_needs_a_hand_is_marked_and_refused_without_hands(robot):
     assert isinstance(steps, Footsteps), steps
     on_strip = [s for s in steps.steps if s.contact.surface == "strip"]
     assert on_strip and all(s.hand for s in on_strip)
+    for step in on_strip:  # the hand place the stage found: on the rail, and it holds the stance
+        hand, place = step.grasp
+        assert robot.limbs[hand].kind == LimbRole.HAND and place.surface == "rail"
     never = stage(
         robot, scenario, Filter(bad={"strip"}), options=planner.PlannerOptions(db_samples=2000, hand_policy="never")
     )

@@ -37,7 +37,7 @@ class Moves:
     robot = Robot()
 
     def __init__(self, dead=(), grasp=False):
-        self.dead, self.grasp, self.calls, self.targets = set(dead), grasp, [], []
+        self.dead, self.grasp, self.calls, self.targets, self.thens = set(dead), grasp, [], [], []
 
     def kind(self, limb):
         return self.robot.limbs[limb].kind
@@ -49,6 +49,7 @@ class Moves:
         self.calls.append((round(float(pose[0]), 2), kind, limb))
         if target is not None and q[0] != "dead":  # a planned step: the planned contact, then one 5 cm on
             self.targets.append((limb, float(target.contact.position[0])))
+            self.thens.append(then)
             for alt, dx in enumerate((0.0, 0.05)):
                 new = dict(contacts)
                 new[limb] = contact(target.contact.position[0] + dx, target.contact.position[1])
@@ -132,10 +133,14 @@ def test_the_time_budget_counts_from_the_search_start():
     assert search.run(np.array(["ok"], dtype=object), start) is not None
 
 
-def guided(moves, plan, goal=0.35):
-    """A search along planned footsteps ``plan`` ((limb, x, y) per key pose)."""
+def guided(moves, plan, goal=0.35, grasps=None):
+    """A search along planned footsteps ``plan`` ((limb, x, y) per key pose); ``grasps``:
+    key pose -> (hand, Contact) where the plan says a hand must hold."""
+    grasps = grasps or {}
     schedule = [(np.array([x, 0.0, 0.9]), 0.0) for _, x, _ in plan]
-    guide = {k: Footstep(limb, contact(x, y), 0.0, False, k, -1) for k, (limb, x, y) in enumerate(plan)}
+    guide = {
+        k: Footstep(limb, contact(x, y), 0.0, k in grasps, k, -1, grasps.get(k)) for k, (limb, x, y) in enumerate(plan)
+    }
 
     def at_goal(c):
         return all(c[f].position[0] >= goal for f in ("left_leg", "right_leg"))
@@ -165,3 +170,17 @@ def test_a_planned_step_that_dead_ends_is_named_after_its_alternatives():
     # the step is tried once under each realisation of the first step (GUIDED_ALTERNATIVES
     # of them: the staged search replans rather than backtracks), no more
     assert moves.targets.count(("left_leg", 0.4)) == GUIDED_ALTERNATIVES
+
+
+def test_a_planned_grasp_aims_at_the_plan_s_hand_place_before_the_step():
+    """The plan says the second step needs the left hand at x = 0.5: the hand grasps there
+    first (its look-ahead lifts the planned foot), then the foot steps."""
+    plan = [("right_leg", 0.2, -0.1), ("left_leg", 0.4, 0.1), ("right_leg", 0.45, -0.1)]
+    moves = Moves(grasp=True)
+    search, states = guided(moves, plan, goal=0.4, grasps={1: ("left_arm", contact(0.5, 0.4))})
+    assert states is not None
+    assert [s.moving for s in states[:3]] == ["right_leg", "left_arm", "left_leg"]
+    assert states[1].contacts["left_arm"].position[0] == 0.5
+    assert moves.targets[:3] == [("right_leg", 0.2), ("left_arm", 0.5), ("left_leg", 0.4)]
+    then = moves.thens[1]  # the grasp's look-ahead: the planned step, its foot lifted
+    assert then.limb == "left_leg" and not then.hand
