@@ -39,7 +39,7 @@ from robots import LimbRole
 from scenarios.rules import Number, check_fields
 
 from .bounds import SurfaceBounds
-from .contacts import oriented_frame, patch_extent, project
+from .contacts import on_surface, oriented_frame, patch_extent, project
 from .headings import heading, mean_yaw, wrap_angle, yaw_rotation
 from .plan import Contact
 
@@ -352,7 +352,6 @@ class FootstepPlanner:
         self._contact.clear()
         self._ok.clear()
         self.xy = np.array([h.position[:2] for h in self.holds]).reshape(-1, 2)
-        self.keys = [hold_key(h.surface.label, h.position) for h in self.holds]
         self._starts: set = set()  # the footholds of every start stance planned from
         self.bounds = SurfaceBounds(robot, stability.generators)
         self.sections = 0
@@ -369,13 +368,23 @@ class FootstepPlanner:
             self._contact[key] = project(self.robot, limb, h.surface, h.position, foot[1])[1]
         return self._contact[key]
 
+    def key(self, limb: str, foot: tuple[int, float]) -> tuple:
+        """The :func:`hold_key` of ``limb``'s patch on ``foot`` (footholds whose patches are
+        clamped to one place on a small face share it)."""
+        c = self.contact(limb, foot)
+        return hold_key(c.surface, c.position)
+
     def clear(self, limb: str, foot: tuple[int, float]) -> bool:
-        """Whether the volume of ``limb``'s foot on ``foot`` (its patch, ``FOOT_MARGIN``
-        wider, from 1 mm to ``FOOT_HEIGHT`` above the face) is clear of the scenario's
-        other solids (a neighbouring block's edge, a step's riser)."""
+        """Whether ``limb``'s patch on ``foot`` lies whole on its face (a face smaller than
+        the sole cannot hold it) and the foot's volume (its patch, ``FOOT_MARGIN`` wider,
+        from 1 mm to ``FOOT_HEIGHT`` above the face) is clear of the scenario's other solids
+        (a neighbouring block's edge, a step's riser)."""
         key = ("clear", limb, foot)
         if key not in self._ok:
             c = self.contact(limb, foot)
+            if not on_surface(c, self.holds[foot[0]].surface):
+                self._ok[key] = False
+                return False
             R = c.rotation
             half = np.abs((c.points - c.position) @ R).max(axis=0) + FOOT_MARGIN
             half[2] = (FOOT_HEIGHT - 1e-3) / 2
@@ -585,7 +594,6 @@ class FootstepPlanner:
             surface = next(x for x in self.supports[LimbRole.FOOT] if x.label == c.surface)
             yaw = float(np.arctan2(c.rotation[1, 0], c.rotation[0, 0]))
             self.holds.append(_Hold(surface, c.position, yaw, float(s[0])))
-            self.keys.append(hold_key(c.surface, c.position))
             foot = (len(self.holds) - 1, yaw)
             self._contact[(limb, foot)] = c
             state0.append(foot)
@@ -652,12 +660,12 @@ class FootstepPlanner:
             # pre-filter on the footholds, then the exact conditions on the planned patches)
             b = state[stay]
             for i, yaw_i in self._landings(b, self.side[feet[mover]], state[mover][0], start_ids):
-                if (feet[mover], self.keys[i], self.holds[b[0]].surface.label) in self.banned:
-                    continue
                 if not self.surfaces_can(self.holds[i].surface, self.holds[b[0]].surface):
                     continue
                 a = (i, yaw_i)
                 if not self.pair_ok(a, b, feet[mover], feet[stay]):
+                    continue
+                if (feet[mover], self.key(feet[mover], a), self.holds[b[0]].surface.label) in self.banned:
                     continue
                 new = (a, b) if mover == 0 else (b, a)
                 if _key(new, stay) in closed:
@@ -700,7 +708,7 @@ class FootstepPlanner:
             (_, mover0), (state1, _) = prev, cur
             limb = self.feet[mover0]
             foot, stay = state1[mover0], state1[1 - mover0]
-            hold, kept = self.keys[foot[0]], self.keys[stay[0]]
+            hold, kept = self.key(limb, foot), self.key(self.feet[1 - mover0], stay)
             grasp = parents[cur][1]
             steps.append(Footstep(limb, self.contact(limb, foot), foot[1], grasp is not None, hold, kept, grasp))
         return Footsteps(tuple(steps), expansions, sections)

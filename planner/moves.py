@@ -462,6 +462,7 @@ class Moves:
         """
         opts = self.options
         foot = self.kind(limb) == LimbRole.FOOT
+        guided = target is not None  # (``target`` is reused below for each candidate's)
         with self.timers("candidates"):
             cands = self.dbs[limb].query(
                 yaw_rotation(yaw), pose, self.supports[self.kind(limb)], opts.contact_distance, 0.8 if foot else 0.5
@@ -528,7 +529,15 @@ class Moves:
             attempts += 1
             self.counts["candidates"] += 1
             found = self._place_one(
-                limb, q, remaining, Candidate(surface, target, planned, cands.index[j]), pose, yaw, sink, then
+                limb,
+                q,
+                remaining,
+                Candidate(surface, target, planned, cands.index[j]),
+                pose,
+                yaw,
+                sink,
+                then,
+                reseed=guided and i == 0,
             )
             if found is None:
                 continue
@@ -601,33 +610,27 @@ class Moves:
         yaw,
         sink: Rejections,
         then=None,
+        reseed: bool = False,
     ) -> Placement | None:
         """One ``candidate`` of ``limb`` from posture ``q`` (the other contacts ``remaining``
         held) made exact and checked: its :class:`Placement`, or None (rejected, counted in
-        ``sink``). The IK first keeps the CoM's xy at ``q``'s, then lets it move."""
+        ``sink``). The IK starts from the candidate's database sample and first keeps the
+        CoM's xy at ``q``'s, then lets it move; with ``reseed`` (a planned contact: no other
+        candidate stands in for it), a failed or colliding result is solved again from the
+        limb's reference joints."""
         surface, target, planned = candidate.surface, candidate.target, candidate.planned
-        com_xy = self.robot.com(q)[:2]
         L = self.robot.limbs[limb]
-        q0 = q.copy()
-        q0[list(L.idx_q)] = self.dbs[limb].joints[candidate.sample]
-        fixed = sorted(remaining)
-        root = self.root_rotation({**remaining, limb: planned})
-        r = self.solve(q0, {limb: target}, fixed, com_xy, root)
-        if not r.success:  # the CoM may have to move once the new contact is made
-            r = self.solve(q0, {limb: target}, fixed, None, root)
-        if not r.success:
-            self.reject("place_ik_failed", sink)
+        seeds = [self.dbs[limb].joints[candidate.sample]] + ([self.robot.q_ref[list(L.idx_q)]] if reseed else [])
+        reason = ""
+        for joints in seeds:
+            reached = self._reach(limb, q, joints, target, remaining, planned, surface, reseed)
+            if not isinstance(reached, str):
+                break
+            reason = reached
+        else:
+            self.reject(reason, sink)
             return None
-        contact = contact_of(self.robot, limb, r.q, surface)
-        if not on_surface(contact, surface):
-            self.reject("place_off_surface", sink)
-            return None
-        contacts = dict(remaining)
-        contacts[limb] = contact
-        q_new = self.clear_posture(r.q, contacts)
-        if q_new is None:
-            self.reject("place_collision", sink)
-            return None
+        q_new, contacts = reached
         com = self.robot.com(q_new)
         q_ok = q_new if self.stable(contacts, com) else self.recentre(q_new, contacts)
         if q_ok is None:
@@ -639,6 +642,34 @@ class Moves:
             return None
         fit = Fit.OK if self.liftable(q_ok, contacts, limb, pose, yaw, then) else Fit.SECOND
         return Placement(fit, q_ok, contacts)
+
+    def _reach(self, limb, q, joints, target, remaining, planned, surface, again: bool = False):
+        """``limb`` to ``target`` by IK from ``q`` with its joints at ``joints``: (q, contacts)
+        when the contact is made on ``surface`` without collision, else why not (``again``:
+        a colliding posture is solved once more with the CoM free)."""
+        q0 = q.copy()
+        q0[list(self.robot.limbs[limb].idx_q)] = joints
+        fixed = sorted(remaining)
+        root = self.root_rotation({**remaining, limb: planned})
+        reason = "place_ik_failed"
+        # the CoM kept, then free (it may have to move once the new contact is made); with
+        # ``reseed`` also when the first posture collides
+        for com in (self.robot.com(q)[:2], None):
+            r = self.solve(q0, {limb: target}, fixed, com, root)
+            if not r.success:
+                reason = "place_ik_failed"
+                continue
+            contact = contact_of(self.robot, limb, r.q, surface)
+            if not on_surface(contact, surface):
+                return "place_off_surface"
+            contacts = {**remaining, limb: contact}
+            q_new = self.clear_posture(r.q, contacts)
+            if q_new is not None:
+                return q_new, contacts
+            reason = "place_collision"
+            if not again:
+                break
+        return reason
 
     @staticmethod
     def _new(offered: list, contact: Contact) -> bool:
