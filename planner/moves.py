@@ -620,10 +620,18 @@ class Moves:
         limb's reference joints."""
         surface, target, planned = candidate.surface, candidate.target, candidate.planned
         L = self.robot.limbs[limb]
-        seeds = [self.dbs[limb].joints[candidate.sample]] + ([self.robot.q_ref[list(L.idx_q)]] if reseed else [])
+        first = q.copy()
+        first[list(L.idx_q)] = self.dbs[limb].joints[candidate.sample]
+        seeds = [first]
+        if reseed:  # every leg at its reference joints (the feet held are brought back by the IK)
+            legs = q.copy()
+            for x in self.robot.feet:
+                idx = list(self.robot.limbs[x].idx_q)
+                legs[idx] = self.robot.q_ref[idx]
+            seeds.append(legs)
         reason = ""
-        for joints in seeds:
-            reached = self._reach(limb, q, joints, target, remaining, planned, surface, reseed)
+        for q0 in seeds:
+            reached = self._reach(limb, q, q0, target, remaining, planned, surface, reseed)
             if not isinstance(reached, str):
                 break
             reason = reached
@@ -643,12 +651,11 @@ class Moves:
         fit = Fit.OK if self.liftable(q_ok, contacts, limb, pose, yaw, then) else Fit.SECOND
         return Placement(fit, q_ok, contacts)
 
-    def _reach(self, limb, q, joints, target, remaining, planned, surface, again: bool = False):
-        """``limb`` to ``target`` by IK from ``q`` with its joints at ``joints``: (q, contacts)
-        when the contact is made on ``surface`` without collision, else why not (``again``:
-        a colliding posture is solved once more with the CoM free)."""
-        q0 = q.copy()
-        q0[list(self.robot.limbs[limb].idx_q)] = joints
+    def _reach(self, limb, q, q0, target, remaining, planned, surface, again: bool = False):
+        """``limb`` to ``target`` by IK from ``q0`` (``q`` with some joints reseeded; the CoM
+        first kept at ``q``'s): (q, contacts) when the contact is made on ``surface`` without
+        collision, else why not (``again``: a colliding posture is solved once more with the
+        CoM free)."""
         fixed = sorted(remaining)
         root = self.root_rotation({**remaining, limb: planned})
         reason = "place_ik_failed"
