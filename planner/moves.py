@@ -28,6 +28,7 @@ from dataclasses import dataclass
 from typing import NamedTuple
 
 import numpy as np
+import pinocchio as pin
 
 import equilibrium as eq
 from robots import CollisionChecker, IKOptions, LimbRole, Robot, Target, solve_ik
@@ -623,11 +624,17 @@ class Moves:
         first = q.copy()
         first[list(L.idx_q)] = self.dbs[limb].joints[candidate.sample]
         seeds = [first]
-        if reseed:  # every leg at its reference joints (the feet held are brought back by the IK)
+        if reseed:  # every leg at its reference joints and the root turned to the stance's
+            # heading, over the feet (the feet held are brought back by the IK)
             legs = q.copy()
             for x in self.robot.feet:
                 idx = list(self.robot.limbs[x].idx_q)
                 legs[idx] = self.robot.q_ref[idx]
+            turn = self.root_rotation({**remaining, limb: planned})
+            if turn is not None:
+                legs[3:7] = pin.Quaternion(turn).coeffs()
+            feet = [c.position for x, c in {**remaining, limb: planned}.items() if self.kind(x) == LimbRole.FOOT]
+            legs[:2] = np.mean(feet, axis=0)[:2]
             seeds.append(legs)
         reason = ""
         for q0 in seeds:

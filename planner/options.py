@@ -73,8 +73,9 @@ class PlannerOptions:
         weights: :class:`~planner.ranking.RankingWeights` of the candidate and limb order.
         search: the contact search, one of :data:`SEARCHES` (default "staged").
         footsteps: :class:`~planner.footsteps.FootstepOptions` of the staged search's first stage.
-        restarts: the staged search plans the footsteps again at most this many times, each
-            time without a step the whole-body stage could not realise (default 4).
+        restarts: the staged search plans the footsteps again, each time without a step the
+            whole-body stage could not realise, until this many replans in a row kept no
+            more states than the best before (default 4; at most ``MAX_REPLANS`` in all).
         staged_work_budget: IK solves the staged search may spend (default 800); the
             depth-first search it falls back to then gets its own ``work_budget``.
         bounds: before any search, bound the robustness of the stances across each cut of

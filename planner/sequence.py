@@ -41,6 +41,9 @@ from .world import World
 
 log = logging.getLogger("planner")
 
+#: The staged search plans the footsteps at most this many times again (whatever its progress).
+MAX_REPLANS = 20
+
 
 def unreachable_goal(scenario: Scenario, validity: RootValidity) -> str | None:
     """Why no plan can reach the goal whatever the search does (its height), or None."""
@@ -101,7 +104,9 @@ def _staged(
     states made up to the last whole stance before it are kept, and the footsteps are planned
     again from there (the realised contacts, not the planned ones); when no footsteps are
     found from there, again from the start (a restart: an early foothold may be what dead-
-    ends later). At most ``options.restarts`` times. Returns (states after the start or None,
+    ends later). Until ``options.restarts`` replans in a row keep no more states than the
+    best attempt (a replan that gets farther starts the count again), at most
+    ``MAX_REPLANS`` in all. Returns (states after the start or None,
     the last guided search or None, its key pose count)."""
     banned: set = set()
     search, n = None, len(path.points)
@@ -110,7 +115,10 @@ def _staged(
     q_at, contacts_at = q, contacts
     with moves.timers("footsteps"):
         footsteps = FootstepPlanner(robot, scenario, stability, validity, dbs, options, supports, path.points)
-    for attempt in range(options.restarts + 1):
+    best, stalls = 0, 0
+    for attempt in range(MAX_REPLANS + 1):
+        if stalls > options.restarts:
+            break
         with moves.timers("footsteps"):
             steps = footsteps.plan(contacts_at, at_goal, banned)
         staged["footstep_expansions"] += steps.expansions
@@ -128,6 +136,7 @@ def _staged(
                 return None, search, n
             prefix, steps_made, q_at, contacts_at = [], [], q, contacts  # from the start again
             staged["restarts"] += 1
+            stalls += 1
             continue
         staged["footstep_sections"] += steps.sections
         log.info(
@@ -181,6 +190,9 @@ def _staged(
             prefix += kept
             steps_made += made
             q_at, contacts_at = kept[-1].q, kept[-1].contacts
+        reached = len(prefix) + len(search.deepest) - len(kept)  # the states this attempt got to
+        stalls = 0 if reached > best else stalls + 1
+        best = max(best, reached)
     return None, search, n
 
 
