@@ -663,13 +663,22 @@ class Moves:
         first kept at ``q``'s): (q, contacts) when the contact is made on ``surface`` without
         collision, else why not (``again``: a colliding posture is solved once more with the
         CoM free)."""
-        fixed = sorted(remaining)
+        # the held limbs keep their placements at ``q`` (a reseeded ``q0`` has moved them:
+        # there they are targets, not "fixed" at ``q0``'s)
+        reseeded = q0 is not q and not np.array_equal(
+            np.concatenate([q0[:7]] + [q0[list(self.robot.limbs[x].idx_q)] for x in remaining]),
+            np.concatenate([q[:7]] + [q[list(self.robot.limbs[x].idx_q)] for x in remaining]),
+        )
+        targets = {limb: target}
+        if reseeded:
+            targets.update({x: Target.from_placement(self.robot.frame_placement(x, q)) for x in remaining})
+        fixed = [] if reseeded else sorted(remaining)
         root = self.root_rotation({**remaining, limb: planned})
         reason = "place_ik_failed"
         # the CoM kept, then free (it may have to move once the new contact is made); with
         # ``reseed`` also when the first posture collides
         for com in (self.robot.com(q)[:2], None):
-            r = self.solve(q0, {limb: target}, fixed, com, root)
+            r = self.solve(q0, targets, fixed, com, root)
             if not r.success:
                 reason = "place_ik_failed"
                 continue
