@@ -164,23 +164,26 @@ def test_the_bound_never_refuses_a_crossing_the_planner_makes(robot, name, e_max
 
 @pytest.mark.slow
 @pytest.mark.parametrize(
-    "name",
+    "name, seed",
     [
-        "corridor",
-        "turned_rubble",
-        "rubbles_stairs_1",  # hpp-environments' mesh scene: 0/20 along the root path alone, 20/20 staged
+        ("corridor", 0),
+        ("turned_rubble", 0),
+        ("rubbles_stairs_1", 0),  # hpp-environments' mesh scene: 0/20 along the root path alone, 20/20 staged
+        ("lanes", 0),  # SL1M's stepping scene: lanes, steps, the bridge back
+        ("wall_walkway", 1),  # only a hand on the wall holds: robust at the scene's e_max
         pytest.param(
             "lanes",
+            1,
             marks=pytest.mark.xfail(
                 strict=True,
-                reason="issue 30 open: the footsteps are found (47 stances) but their realisation and the "
-                "depth-first fallback fail on the steps and the bridge back",
+                reason="issue 30 open: on the 0.30 m bridge, after the turn off the steps, the planned "
+                "narrow stances' postures fail (IK, knees) in every replan",
             ),
         ),
     ],
 )
-def test_the_planner_crosses_and_the_plan_checks(name, robot):
-    plan = planner.plan(name, robot, seed=0)
+def test_the_planner_crosses_and_the_plan_checks(name, seed, robot):
+    plan = planner.plan(name, robot, seed=seed)
     assert plan.success, plan.reason
     report = check_plan(plan, robot)
     assert report.ok, report.problems

@@ -236,3 +236,27 @@ def test_the_back_foot_of_a_long_stride_lifts_with_the_shortest_com_shift(robot)
     section = moves.section(remaining)
     centre = np.mean(section, axis=0)
     assert np.linalg.norm(robot.com(q_up)[:2] - centre) > 0.03  # not at the centre: nearer the back foot
+
+
+def test_a_reseeded_placement_keeps_the_other_foot_where_it_stands(robot):
+    """A planned contact solved again from the legs' reference joints, the root turned and
+    moved (``reseed``): the foot held stays on its contact (it is a target at its realised
+    placement, not "fixed" where the reseeded posture put it)."""
+    from planner.contacts import project
+
+    moves = make_moves(robot)
+    q, contacts = standing(robot)
+    q_up, remaining = moves.lift("left_leg", q, contacts)
+    q0 = q_up.copy()
+    for leg in robot.feet:
+        idx = list(robot.limbs[leg].idx_q)
+        q0[idx] = robot.q_ref[idx]
+    q0[0] += 0.05  # the root over the feet's mean, a few cm from where it was
+    q0[3:7] = [0.0, 0.0, np.sin(0.1), np.cos(0.1)]  # turned 0.2 rad
+    target, planned = project(robot, "left_leg", FLAT, np.array([0.25, 0.1, 0.0]), 0.0)
+    reached = moves._reach("left_leg", q_up, q0, target, remaining, planned, FLAT)
+    assert not isinstance(reached, str), reached
+    q_new, new = reached
+    held = robot.frame_placement("right_leg", q_new).translation
+    assert np.linalg.norm(held - remaining["right_leg"].position) < 1e-4
+    assert np.linalg.norm(new["left_leg"].position - planned.position) < 1e-4
