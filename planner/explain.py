@@ -116,7 +116,8 @@ def _clipped_face(surface, hip: np.ndarray, radius: float) -> np.ndarray | None:
 
 
 #: A hand face within this (m) of the region of a cut may hold (the arm's reach, generously),
-#: when its top is at least ``footsteps.HAND_MIN_RISE`` above the lowest foot face there.
+#: when its top is at least ``footsteps.HAND_MIN_RISE`` above the lowest foot face there
+#: (more than ``footsteps.HAND_REACH``: a bound must not leave out a face the search may use).
 HAND_REACH = 0.85
 
 

@@ -481,9 +481,7 @@ class FootstepPlanner:
     def _reaches(self, hand: str, point: np.ndarray, root_xy, yaw: float, z: float) -> bool:
         """Whether a sample of ``hand``'s database lies within ``contact_distance`` of
         ``point`` with the root over ``root_xy`` (the root path's height there, else ``z``)."""
-        root = self.validity.root(np.asarray(root_xy, float))
-        if root is None:
-            root = np.array([root_xy[0], root_xy[1], z])
+        root = self.validity.root_or(np.asarray(root_xy, float), z)
         local = (np.asarray(point, float) - root) @ yaw_rotation(yaw)
         d = np.min(np.linalg.norm(self.dbs[hand].position - local, axis=1))
         return bool(d <= self.opt.contact_distance)
@@ -500,9 +498,7 @@ class FootstepPlanner:
         if key in self._ok:
             return self._ok[key]
         xy, yaw = cell_xy * ROOT_GRID, float(np.round(yaw / grid) * grid)
-        root = self.validity.root(xy)
-        if root is None:
-            root = np.array([xy[0], xy[1], np.round(z / ROOT_GRID) * ROOT_GRID])
+        root = self.validity.root_or(xy, np.round(z / ROOT_GRID) * ROOT_GRID)
         R = yaw_rotation(yaw)
         out = []
         for hand in self.hands:

@@ -118,8 +118,15 @@ class RootValidity:
         return max(heights)
 
     def root(self, xy: np.ndarray) -> np.ndarray | None:
+        """The root (3,) standing over ``xy`` at the root height above the support there, or
+        None when no support is under it."""
         h = self.height(xy)
         return None if h is None else np.array([xy[0], xy[1], h + self.root_height])
+
+    def root_or(self, xy: np.ndarray, z: float) -> np.ndarray:
+        """:meth:`root` over ``xy``, else the root at height ``z`` (m, world) there."""
+        root = self.root(xy)
+        return np.array([xy[0], xy[1], z], float) if root is None else root
 
     def valid(self, xy: np.ndarray, yaw: float) -> bool:
         root = self.root(xy)

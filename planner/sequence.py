@@ -223,9 +223,7 @@ def footstep_schedule(steps, validity, robot, options, start: dict) -> tuple[lis
         feet[step.limb] = step
         held = list(feet.values())
         xy = np.mean([f.contact.position[:2] for f in held], axis=0)
-        root = validity.root(xy)
-        if root is None:
-            root = np.array([xy[0], xy[1], np.mean([f.contact.position[2] for f in held]) + robot.root_height])
+        root = validity.root_or(xy, np.mean([f.contact.position[2] for f in held]) + robot.root_height)
         yaw = mean_yaw([f.yaw for f in held])
         schedule.append((root, yaw))
         guide[k] = step
