@@ -191,10 +191,12 @@ def test_hazards_are_a_scenario_fact_counted_for_feet_only(rubble_plan, robot):
     assert scenario.hazard_deg == 17.5 and scenario.hazards == {
         s.label for s in scenario.surfaces if s.inclination_deg > 17.5
     }
-    assert "foot contacts on hazards (surfaces inclined > 17.5 deg): 0 / 25" in _summary(rubble_plan, scenario, robot)
+    placed = [s.contacts[s.moving].surface for s in rubble_plan.states if s.kind == "place" and s.moving in robot.feet]
+    on_red = sum(scenario.surface(f).inclination_deg > 17.5 for f in placed)  # from the geometry
+    expected = f"foot contacts on hazards (surfaces inclined > 17.5 deg): {on_red} / {len(placed)}"
+    assert on_red == 0 and expected in _summary(rubble_plan, scenario, robot)
     # a lower bound makes the 15-degree blocks hazards: counted from the geometry, independently
     lower = dataclasses.replace(scenario, parameters={**scenario.parameters, "hazard_deg": 10.0})
-    placed = [s.contacts[s.moving].surface for s in rubble_plan.states if s.kind == "place" and s.moving in robot.feet]
     n = sum(lower.surface(f).inclination_deg > 10.0 for f in placed)
     assert n > 0
     plan = dataclasses.replace(rubble_plan, scenario=lower)
