@@ -131,20 +131,23 @@ _NON_NEGATIVE = ("path_weight", "hand_cost", "yaw_weight", "width_weight", "tand
 @dataclass(frozen=True)
 class Footstep:
     """One planned step: ``limb`` lands as ``contact`` (its patch on the surface, heading
-    ``yaw`` rad); ``hand``: the stance (or the single support before it) needs a hand;
-    ``hold`` and ``stay``: the footholds of the landing and of the staying foot, as
+    ``yaw`` rad); ``hold`` and ``stay``: the footholds of the landing and of the staying foot, as
     :func:`hold_key` gives them (:attr:`ban` is what a replan bans when the step cannot be
     realised)."""
 
     limb: str
     contact: Contact
     yaw: float
-    hand: bool
     hold: tuple | None
     stay: tuple | None
     #: where a hand holds when the step needs one: ``(hand limb, its planned Contact)``, the
     #: place the stage found that gives the single support (else the stance) a section
     grasp: tuple | None = None
+
+    @property
+    def hand(self) -> bool:
+        """The stance (or the single support before it) needs a hand (at :attr:`grasp`)."""
+        return self.grasp is not None
 
     @property
     def ban(self) -> tuple:
@@ -661,7 +664,10 @@ class FootstepPlanner:
                 a = (i, yaw_i)
                 if not self.pair_ok(a, b, feet[mover], feet[stay]):
                     continue
-                if (feet[mover], self.key(feet[mover], a), self.holds[b[0]].surface.label) in self.banned:
+                if (
+                    self.banned
+                    and (feet[mover], self.key(feet[mover], a), self.holds[b[0]].surface.label) in self.banned
+                ):
                     continue
                 new = (a, b) if mover == 0 else (b, a)
                 if _key(new, stay) in closed:
@@ -705,6 +711,5 @@ class FootstepPlanner:
             limb = self.feet[mover0]
             foot, stay = state1[mover0], state1[1 - mover0]
             hold, kept = self.key(limb, foot), self.key(self.feet[1 - mover0], stay)
-            grasp = parents[cur][1]
-            steps.append(Footstep(limb, self.contact(limb, foot), foot[1], grasp is not None, hold, kept, grasp))
+            steps.append(Footstep(limb, self.contact(limb, foot), foot[1], hold, kept, parents[cur][1]))
         return Footsteps(tuple(steps), expansions, sections)

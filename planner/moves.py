@@ -617,8 +617,9 @@ class Moves:
         held) made exact and checked: its :class:`Placement`, or None (rejected, counted in
         ``sink``). The IK starts from the candidate's database sample and first keeps the
         CoM's xy at ``q``'s, then lets it move; with ``reseed`` (a planned contact: no other
-        candidate stands in for it), a failed or colliding result is solved again from the
-        limb's reference joints."""
+        candidate stands in for it), a failed or colliding result is solved again with the
+        CoM free, then from every leg at its reference joints, the root over the feet and
+        turned to the stance's heading."""
         surface, target, planned = candidate.surface, candidate.target, candidate.planned
         L = self.robot.limbs[limb]
         first = q.copy()
@@ -638,7 +639,8 @@ class Moves:
             seeds.append(legs)
         reason = ""
         for q0 in seeds:
-            reached = self._reach(limb, q, q0, target, remaining, planned, surface, reseed)
+            held_moved = q0 is not first  # the legs' seed moved the root and the feet held
+            reached = self._reach(limb, q, q0, target, remaining, planned, surface, reseed, held_moved)
             if not isinstance(reached, str):
                 break
             reason = reached
@@ -658,21 +660,16 @@ class Moves:
         fit = Fit.OK if self.liftable(q_ok, contacts, limb, pose, yaw, then) else Fit.SECOND
         return Placement(fit, q_ok, contacts)
 
-    def _reach(self, limb, q, q0, target, remaining, planned, surface, again: bool = False):
+    def _reach(self, limb, q, q0, target, remaining, planned, surface, again: bool = False, held_moved: bool = False):
         """``limb`` to ``target`` by IK from ``q0`` (``q`` with some joints reseeded; the CoM
         first kept at ``q``'s): (q, contacts) when the contact is made on ``surface`` without
         collision, else why not (``again``: a colliding posture is solved once more with the
-        CoM free)."""
-        # the held limbs keep their placements at ``q`` (a reseeded ``q0`` has moved them:
-        # there they are targets, not "fixed" at ``q0``'s)
-        reseeded = q0 is not q and not np.array_equal(
-            np.concatenate([q0[:7]] + [q0[list(self.robot.limbs[x].idx_q)] for x in remaining]),
-            np.concatenate([q[:7]] + [q[list(self.robot.limbs[x].idx_q)] for x in remaining]),
-        )
+        CoM free). ``held_moved``: ``q0`` moved the root or the limbs held, which then keep
+        their placements at ``q`` as targets (not "fixed" at ``q0``'s)."""
         targets = {limb: target}
-        if reseeded:
+        if held_moved:
             targets.update({x: Target.from_placement(self.robot.frame_placement(x, q)) for x in remaining})
-        fixed = [] if reseeded else sorted(remaining)
+        fixed = [] if held_moved else sorted(remaining)
         root = self.root_rotation({**remaining, limb: planned})
         reason = "place_ik_failed"
         # the CoM kept, then free (it may have to move once the new contact is made); with

@@ -219,7 +219,7 @@ class Search:
             return planned, self.guide.get(k + 1)
         if hand and move.kind == "grasp" and planned.grasp is not None and planned.grasp[0] == move.limb:
             aim = dataclasses.replace(planned, limb=move.limb, contact=planned.grasp[1], grasp=None)
-            return aim, dataclasses.replace(planned, hand=False)
+            return aim, dataclasses.replace(planned, grasp=None)
         return None, None
 
     def _over_staying_foot(self, pose: np.ndarray, planned, contacts: dict) -> np.ndarray:

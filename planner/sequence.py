@@ -217,7 +217,7 @@ def footstep_schedule(steps, validity, robot, options, start: dict) -> tuple[lis
     the stance the step makes (the root at the robot's root height above the support there,
     else above the feet's mean height), headed as the feet's mean; then the goal attempts;
     and the guide (schedule index -> footstep)."""
-    feet = {x: Footstep(x, c, frame_yaw(c.rotation), False, None, None) for x, c in start.items() if x in robot.feet}
+    feet = {x: Footstep(x, c, frame_yaw(c.rotation), None, None) for x, c in start.items() if x in robot.feet}
     schedule, guide = [], {}
     for k, step in enumerate(steps):
         feet[step.limb] = step

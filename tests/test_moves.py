@@ -254,7 +254,7 @@ def test_a_reseeded_placement_keeps_the_other_foot_where_it_stands(robot):
     q0[0] += 0.05  # the root over the feet's mean, a few cm from where it was
     q0[3:7] = [0.0, 0.0, np.sin(0.1), np.cos(0.1)]  # turned 0.2 rad
     target, planned = project(robot, "left_leg", FLAT, np.array([0.25, 0.1, 0.0]), 0.0)
-    reached = moves._reach("left_leg", q_up, q0, target, remaining, planned, FLAT)
+    reached = moves._reach("left_leg", q_up, q0, target, remaining, planned, FLAT, held_moved=True)
     assert not isinstance(reached, str), reached
     q_new, new = reached
     held = robot.frame_placement("right_leg", q_new).translation

@@ -138,9 +138,7 @@ def guided(moves, plan, goal=0.35, grasps=None):
     key pose -> (hand, Contact) where the plan says a hand must hold."""
     grasps = grasps or {}
     schedule = [(np.array([x, 0.0, 0.9]), 0.0) for _, x, _ in plan]
-    guide = {
-        k: Footstep(limb, contact(x, y), 0.0, k in grasps, k, -1, grasps.get(k)) for k, (limb, x, y) in enumerate(plan)
-    }
+    guide = {k: Footstep(limb, contact(x, y), 0.0, k, -1, grasps.get(k)) for k, (limb, x, y) in enumerate(plan)}
 
     def at_goal(c):
         return all(c[f].position[0] >= goal for f in ("left_leg", "right_leg"))
