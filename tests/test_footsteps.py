@@ -173,7 +173,8 @@ def test_a_surface_that_cannot_hold_a_foot_alone_is_only_crossed_otherwise(robot
 
 
 def test_no_footsteps_over_a_pit_wider_than_a_step(robot):
-    scenario = scene([box("start", -1.0, 0.25, -0.6, 0.6), box("goal", 1.0, 3.0, -0.6, 0.6)])
+    # (a start ground just wide enough for the stance: every stance on it is expanded)
+    scenario = scene([box("start", -0.6, 0.25, -0.4, 0.4), box("goal", 1.0, 3.0, -0.6, 0.6)])
     options = planner.PlannerOptions(db_samples=2000, footsteps=FootstepOptions(max_expansions=20000))
     out = stage(robot, scenario, Filter(), options=options)
     assert isinstance(out, NoFootsteps) and out.exhausted
