@@ -31,6 +31,7 @@ from __future__ import annotations
 
 import heapq
 import itertools
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -40,7 +41,7 @@ from scenarios.rules import Number, check_fields
 
 from .bounds import SurfaceBounds
 from .contacts import on_surface, oriented_frame, patch_extent, project
-from .headings import heading, mean_yaw, wrap_angle, yaw_rotation
+from .headings import mean_yaw, wrap_angle, yaw_rotation
 from .plan import Contact
 
 __all__ = ["FootstepOptions", "FootstepPlanner", "Footstep", "Footsteps", "NoFootsteps", "hold_key"]
@@ -403,6 +404,15 @@ class FootstepPlanner:
             self._ok[key] = self.validity.valid(self.xy[foot[0]], foot[1])
         return self._ok[key]
 
+    def _trunk_clear(self, state: tuple, mid: np.ndarray, yaw: float) -> bool:
+        """Whether the trunk is clear of the world with the root over the stance ``state``'s
+        midpoint ``mid`` at heading ``yaw`` (cached per stance: a stance is reached with either
+        foot to move next)."""
+        key = ("mid", state)
+        if key not in self._ok:
+            self._ok[key] = self.validity.valid(mid, yaw)
+        return self._ok[key]
+
     def _refuse(self, reason: str) -> None:
         self.blocked[reason] = self.blocked.get(reason, 0) + 1
 
@@ -521,26 +531,27 @@ class FootstepPlanner:
 
     def _across(self, a: tuple, b: tuple, la: str) -> float:
         """The offset of foothold ``a`` (``la``'s) from ``b`` towards ``la``'s side, m."""
-        d = self.holds[a[0]].position - self.holds[b[0]].position
-        _, left = heading(mean_yaw([a[1], b[1]]))
-        return float(d @ left * self.side[la])
+        pa, pb = self.holds[a[0]].position, self.holds[b[0]].position
+        m = mean_yaw((a[1], b[1]))
+        return ((pb[0] - pa[0]) * math.sin(m) + (pa[1] - pb[1]) * math.cos(m)) * self.side[la]
 
     def pair_ok(self, a: tuple, b: tuple, la: str, lb: str) -> bool:
         """The cheap conditions of a stance with ``la`` on foothold ``a``, ``lb`` on ``b``
         (their patches as planned: clamped onto their faces)."""
         pa, pb = self.contact(la, a).position, self.contact(lb, b).position
-        d = pa - pb
-        dist = float(np.hypot(d[0], d[1]))
+        dx, dy, dz = float(pa[0] - pb[0]), float(pa[1] - pb[1]), float(pa[2] - pb[2])
+        dist = math.hypot(dx, dy)
         w = self.opt.weights
         if not w.min_foot_gap <= dist <= self.opt.max_foot_distance + self.fs.reach_slack:
             return False
-        if abs(d[2]) > self.fs.max_rise:
+        if abs(dz) > self.fs.max_rise:
             return False
-        if abs(wrap_angle(a[1] - b[1])) > np.deg2rad(self.fs.max_yaw_gap):
+        if abs(wrap_angle(a[1] - b[1])) > math.radians(self.fs.max_yaw_gap):
             return False
-        ahead, left = heading(mean_yaw([a[1], b[1]]))
-        across = float(d @ left * self.side[la])  # la's offset towards its own side
-        along = abs(float(d @ ahead))
+        m = mean_yaw((a[1], b[1]))
+        cm, sm = math.cos(m), math.sin(m)
+        across = (-dx * sm + dy * cm) * self.side[la]  # la's offset towards its own side
+        along = abs(dx * cm + dy * sm)
         if across > self.fs.max_width or along > self.fs.max_stride or across < w.cross_margin:
             return False
         if along >= self.fs.inline_stride:  # far enough apart along: in line, the knees clear
@@ -628,7 +639,7 @@ class FootstepPlanner:
                 if not self.clear(feet[moved], state[moved]):
                     self._refuse("patch_blocked")
                     continue
-                if not self.validity.valid(mid, yaw):
+                if not self._trunk_clear(state, mid, yaw):
                     self._refuse("trunk_blocked")
                     continue
                 held = self.holds_up(state, contacts, mid, yaw)
@@ -658,6 +669,7 @@ class FootstepPlanner:
             # successors: ``mover`` lands within reach of the staying foot (a vectorised
             # pre-filter on the footholds, then the exact conditions on the planned patches)
             b = state[stay]
+            landings = []
             for i, yaw_i in self._landings(b, self.side[feet[mover]], state[mover][0], start_ids):
                 if not self.surfaces_can(self.holds[i].surface, self.holds[b[0]].surface):
                     continue
@@ -670,26 +682,30 @@ class FootstepPlanner:
                 ):
                     continue
                 new = (a, b) if mover == 0 else (b, a)
-                if _key(new, stay) in closed:
-                    continue
-                new_mid = 0.5 * (self.xy[i] + self.xy[b[0]])
-                along, off = self.guide.locate(new_mid[None])
+                if _key(new, stay) not in closed:
+                    landings.append((a, new))
+            if not landings:
+                continue
+            mids = 0.5 * (self.xy[[a[0] for a, _ in landings]] + self.xy[b[0]])
+            alongs, offs = self.guide.locate(mids)
+            for (a, new), new_mid, along, off in zip(landings, mids, alongs.tolist(), offs.tolist(), strict=True):
+                i, yaw_i = a
                 step_cost = (
                     1.0
-                    + self.fs.path_weight * float(off[0])
+                    + self.fs.path_weight * off
                     + self.fs.width_weight * abs(self._across(a, b, feet[mover]) - self.nominal_width)
                     + self.fs.yaw_weight * abs(wrap_angle(yaw_i - self.holds[i].yaw))
                     + (self.fs.hand_cost if held1 is not True else 0.0)
                 )
                 g2 = g + step_cost
                 turns = max(abs(wrap_angle(f[1] - self.goal_yaw)) for f in new) / turn
-                rest = max(self.guide.total - float(along[0]), float(np.linalg.norm(new_mid - goal)))
+                rest = max(self.guide.total - along, math.hypot(*(new_mid - goal)))
                 h = max(rest / stride, turns)
                 heapq.heappush(
                     open_,
-                    (
-                        g2 + self.fs.greed * h,
-                        -g2,
+                    (  # keys to 1e-9: round-off never orders stances of equal cost
+                        round(g2 + self.fs.greed * h, 9),
+                        -round(g2, 9),
                         next(counter),
                         new,
                         stay,

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import pinocchio as pin
 
@@ -22,9 +24,17 @@ def frame_yaw(R: np.ndarray) -> float:
     return float(np.arctan2(R[1, 0], R[0, 0]))
 
 
-def mean_yaw(yaws: list[float]) -> float:
-    """Circular mean of headings (rad)."""
-    return float(np.arctan2(np.mean(np.sin(yaws)), np.mean(np.cos(yaws))))
+def mean_yaw(yaws) -> float:
+    """Circular mean of headings (rad): the heading of the mean of their unit vectors (in
+    plain floats: the footstep stage asks this of two headings some 10^5 times a plan)."""
+    n = len(yaws)
+    if n == 0:
+        raise ValueError("mean_yaw: yaws is empty; expected at least one heading")
+    s = c = 0.0
+    for y in yaws:
+        s += math.sin(y)
+        c += math.cos(y)
+    return math.atan2(s / n, c / n)
 
 
 def wrap_angle(a: float) -> float:

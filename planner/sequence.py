@@ -106,13 +106,16 @@ def _staged(
     found from there, again from the start (a restart: an early foothold may be what dead-
     ends later). Until ``options.restarts`` replans in a row keep no more states than the
     best attempt (a replan that gets farther starts the count again), at most
-    ``MAX_REPLANS`` in all. Returns (states after the start or None,
+    ``MAX_REPLANS`` in all. Accepting non-robust states, the footsteps are planned at
+    e_max 0 (the moves still prefer robust states). Returns (states after the start or None,
     the last guided search or None, its key pose count)."""
     banned: set = set()
     search, n = None, len(path.points)
     prefix: list = []
     steps_made: list = []  # the footsteps the kept states realise, in order
     q_at, contacts_at = q, contacts
+    if options.accept_non_robust and stability.e_max > 0:  # footsteps need stances that balance (e_max 0)
+        stability = Stability(stability.method, 0.0, stability.generators, stability.mass)
     with moves.timers("footsteps"):
         footsteps = FootstepPlanner(robot, scenario, stability, validity, dbs, options, supports, path.points)
     best, stalls = 0, 0

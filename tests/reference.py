@@ -3,7 +3,7 @@
 Written from the paper's formulas without importing the library's cone code: the
 linearised cone faces come from cross products of adjacent generators (eq. (6) for
 m = 4), robustness is the appendix's ``B (f + e) <= 0`` for every error in the box,
-i.e. ``b . f <= -e_max ||R b||_1`` per face, and the wrench is built with ``np.cross``
+i.e. ``b . f <= -e_max ||R b||_1`` per face, and the wrench is built with cross products written out
 in the world frame (no centroid shift, no scaling).
 """
 
@@ -15,21 +15,27 @@ from scipy.optimize import linprog
 G = 9.81
 
 
+def _cross(a, b) -> np.ndarray:
+    """``a x b`` of two 3-vectors (written out: ``np.cross`` costs ~15 us a call)."""
+    return np.array([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]])
+
+
+def _cross_matrix(p) -> np.ndarray:
+    """The matrix of ``f -> p x f``."""
+    return np.array([[0.0, -p[2], p[1]], [p[2], 0.0, -p[0]], [-p[1], p[0], 0.0]])
+
+
 def generators(n, t1, t2, mu, m):
     theta = np.pi / 4 + 2 * np.pi * np.arange(m) / m
-    return np.array([n + mu * (np.sin(a) * t1 + np.cos(a) * t2) for a in theta])
+    return n + mu * (np.sin(theta)[:, None] * t1 + np.cos(theta)[:, None] * t2)
 
 
 def faces(n, t1, t2, mu, m):
     """Outward face normals b_j (b . f <= 0 inside) from adjacent generator cross products."""
     g = generators(n, t1, t2, mu, m)
-    rows = []
-    for j in range(m):
-        b = np.cross(g[j], g[(j + 1) % m])
-        if b @ n > 0:
-            b = -b
-        rows.append(b / np.linalg.norm(b))
-    return np.array(rows)
+    b = np.cross(g, np.roll(g, -1, axis=0))
+    b[b @ n > 0] *= -1.0
+    return b / np.linalg.norm(b, axis=1, keepdims=True)
 
 
 def robust_face_bounds(n, t1, t2, mu, m, e_max):
@@ -52,10 +58,9 @@ def reference_stable(points, normals, t1, t2, mu, mass, m, e_max, com) -> bool:
     A_eq = np.zeros((6, 3 * k))
     for i in range(k):
         A_eq[:3, 3 * i : 3 * i + 3] = np.eye(3)
-        # p x f as a matrix acting on f
-        A_eq[3:, 3 * i : 3 * i + 3] = np.array([np.cross(points[i], e) for e in np.eye(3)]).T
+        A_eq[3:, 3 * i : 3 * i + 3] = _cross_matrix(points[i])  # p x f as a matrix acting on f
     g = np.array([0.0, 0.0, -G])
-    w0 = np.concatenate([-mass * g, -mass * np.cross(com, g)])
+    w0 = np.concatenate([-mass * g, -mass * _cross(com, g)])
     problem = {"A_ub": np.vstack(A_ub), "b_ub": np.concatenate(b_ub), "A_eq": A_eq, "b_eq": w0}
     # HiGHS' default (dual simplex after presolve) can end with "model status unknown" on a
     # nearly degenerate draw; its interior point, then its simplex without presolve, decide it
@@ -114,9 +119,9 @@ def _shift_lp(points, normals, t1, t2, mu, mass, m, com, e_max):
     A_eq = np.zeros((6, n_var))
     for i in range(k):
         A_eq[:3, 3 * i : 3 * i + 3] = np.eye(3)
-        A_eq[3:, 3 * i : 3 * i + 3] = np.array([np.cross(points[i], e) for e in np.eye(3)]).T
+        A_eq[3:, 3 * i : 3 * i + 3] = _cross_matrix(points[i])
     g = np.array([0.0, 0.0, -G])
-    w0 = np.concatenate([-mass * g, -mass * np.cross(com, g)])
+    w0 = np.concatenate([-mass * g, -mass * _cross(com, g)])
     cost = np.zeros(n_var)
     if e_max is None:
         cost[-1] = -1.0

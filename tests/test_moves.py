@@ -154,6 +154,9 @@ def test_timers_add_up_and_count_exceptions_too():
 def test_mean_heading_wraps_round():
     assert abs(abs(mean_yaw([np.pi - 0.1, -np.pi + 0.1])) - np.pi) < 1e-12
     assert mean_yaw([0.2, 0.4]) == pytest.approx(0.3)
+    assert mean_yaw((0.1, 0.5, 0.9)) == pytest.approx(0.5)
+    with pytest.raises(ValueError, match="yaws is empty"):
+        mean_yaw([])
 
 
 def test_a_move_context_is_checked_when_it_is_made(robot):

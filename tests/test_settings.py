@@ -80,7 +80,7 @@ def test_a_name_loads_the_built_in_with_its_layout_drawn_by_the_plans_seed():
     assert scenario_of("rubble", 1).to_dict() != sc.load("rubble", seed=0).to_dict()
     given = sc.load("rubble", seed=0)
     assert scenario_of(given, 1) is given  # a scenario value is planned as it is
-    quick = planner.PlannerOptions(search_budget=1, db_samples=200)
+    quick = planner.PlannerOptions(search="dfs", search_budget=1, db_samples=200)  # one move: the plan is not the point
     p = planner.plan("rubble", load_humanoid(), seed=1, options=quick)
     assert p.scenario.to_dict() == sc.load("rubble", seed=1).to_dict() and p.settings["seed"] == 1
     with pytest.raises(TypeError, match="scenario must be a scenarios.Scenario"):
