@@ -36,6 +36,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+import equilibrium as eq
 from robots import LimbRole
 from scenarios.rules import Number, check_fields
 
@@ -224,9 +225,15 @@ YAW_BUCKET = 15.0
 HOLD_GRID = 0.01
 
 
-def _key(state: tuple, mover: int) -> tuple:
-    """The closed-set key of a stance: footholds, headings to ``YAW_BUCKET``, the next mover."""
-    return (*(f[0] for f in state), *(round(np.degrees(f[1]) / YAW_BUCKET) for f in state), mover)
+def _place_key(hold) -> tuple | None:
+    """A hand place (hand, Contact) as (hand, its :func:`hold_key`), or None."""
+    return None if hold is None else (hold[0], hold_key(hold[1].surface, hold[1].position))
+
+
+def _key(state: tuple, mover: int, hold=None) -> tuple:
+    """The closed-set key of a stance: footholds, headings to ``YAW_BUCKET``, the next mover,
+    the hand place held (:func:`_place_key`)."""
+    return (*(f[0] for f in state), *(round(np.degrees(f[1]) / YAW_BUCKET) for f in state), mover, _place_key(hold))
 
 
 class Guide:
@@ -473,23 +480,54 @@ class FootstepPlanner:
             self._ok[hand] = self._hand_helps(contacts, root_xy, yaw, grasp_from)
         return self._ok[hand]
 
+    def _holds_with(self, key: tuple, contacts: dict, place: tuple, root_xy, yaw: float) -> bool:
+        """Whether the hand place ``place`` = (hand, Contact), held already, gives ``contacts``
+        a (robust) section and its hand's database still reaches it from a root over
+        ``root_xy`` (heading ``yaw``); cached under ``key`` and the place."""
+        hand, c = place
+        cell = tuple(np.round(np.asarray(root_xy) / ROOT_GRID).astype(int).tolist())
+        k = ("with", key, hand, hold_key(c.surface, c.position), cell)
+        if k not in self._ok:
+            z = np.mean([x.position[2] for x in contacts.values()]) + self.robot.root_height
+            ok = self._reaches(hand, c.position, root_xy, yaw, z)
+            if ok:
+                self.sections += 1
+                ok = len(self.stability.support_polygon({**contacts, hand: c})) > 0
+            self._ok[k] = ok
+        return self._ok[k]
+
     def _hand_helps(self, contacts: dict, root_xy, yaw: float, grasp_from=None) -> tuple | None:
         """A hand on a surface its database reaches from the root at ``root_xy`` (heading
         ``yaw``) that gives ``contacts`` a (robust) section: ``(hand, its Contact)``, or None
         (at most ``HAND_TRIES`` distinct places per hand, nearest their surface first: the
         places of :meth:`_hand_places` from ``grasp_from`` when given, those the hand's
-        database also reaches from ``root_xy``)."""
+        database also reaches from ``root_xy``).
+
+        With ``grasp_from`` (a single support: ``contacts`` is the foot left alone), of the
+        places that hold it the one whose section lies nearest that foot (the CoM's shift
+        from over the sole, m, to 1 mm; ties: the order above): the farther the section, the
+        farther the trunk leans off the sole with the hand held, and the lift's IK fails
+        (a hand high on a wall beside a rolled walkway: its section 0.10-0.24 m off the sole,
+        the arm at its joint limits; low on the wall, 0.0-0.03 m)."""
         if not self.hands:
             return None
         z = np.mean([c.position[2] for c in contacts.values()]) + self.robot.root_height
         places = self._hand_places(root_xy if grasp_from is None else grasp_from, yaw, z)
+        sole = np.mean([c.position[:2] for c in contacts.values()], axis=0)
+        best, best_shift = None, np.inf
         for hand, planned in places:
             if grasp_from is not None and not self._reaches(hand, planned.position, root_xy, yaw, z):
                 continue
             self.sections += 1
-            if len(self.stability.support_polygon({**contacts, hand: planned})) > 0:
+            poly = self.stability.support_polygon({**contacts, hand: planned})
+            if not len(poly):
+                continue
+            if grasp_from is None:
                 return hand, planned
-        return None
+            shift = round(max(float(eq.polygon.signed_distance(poly, sole[None])[0]), 0.0), 3)
+            if shift < best_shift:
+                best, best_shift = (hand, planned), shift
+        return best
 
     def _reaches(self, hand: str, point: np.ndarray, root_xy, yaw: float, z: float) -> bool:
         """Whether a sample of ``hand``'s database lies within ``contact_distance`` of
@@ -619,7 +657,7 @@ class FootstepPlanner:
         counter = itertools.count()
         open_: list = []
         for mover in (0, 1):
-            heapq.heappush(open_, (0.0, -0.0, next(counter), tuple(state0), mover, None, None))
+            heapq.heappush(open_, (0.0, -0.0, next(counter), tuple(state0), mover, None, None, None))
         parents: dict = {}
         self.parents = parents
         closed = set()
@@ -627,9 +665,9 @@ class FootstepPlanner:
         while open_:
             if expansions >= self.fs.max_expansions:
                 return NoFootsteps(False, best_s, self.guide.total, expansions, dict(self.blocked))
-            _, neg_g, _, state, mover, parent, grasp = heapq.heappop(open_)
+            _, neg_g, _, state, mover, parent, grasp, hold = heapq.heappop(open_)
             g = -neg_g
-            if _key(state, mover) in closed:
+            if _key(state, mover, hold) in closed:
                 continue
             contacts = {feet[0]: self.contact(feet[0], state[0]), feet[1]: self.contact(feet[1], state[1])}
             mid = 0.5 * (self.xy[state[0][0]] + self.xy[state[1][0]])
@@ -646,26 +684,44 @@ class FootstepPlanner:
                 if held is None:
                     self._refuse("stance_no_section")
                     continue
-                if grasp is None and held is not True:  # the stance needs a hand (its swing did not)
-                    grasp = held
+                if held is not True:  # the stance needs a hand
+                    if hold is None:
+                        hold = held
+                    elif not self._holds_with(state, contacts, hold, mid, yaw):
+                        self._refuse("stance_hand_held")  # the hand held cannot hold it, nor let go
+                        continue
+                    if grasp is None:  # (its swing did not need one)
+                        grasp = hold
+            lets_go = parent is None or held is True  # the stance holds without a hand: a hand may move
             stay = 1 - mover  # the foot that stays while ``mover`` swings
             alone = {feet[stay]: contacts[feet[stay]]}
             if not self.trunk_over(state[stay]):
                 self._refuse("trunk_blocked_over_foot")
                 continue
-            held1 = self.holds_up((feet[stay], state[stay]), alone, self.xy[state[stay][0]], state[stay][1], mid)
+            single = (feet[stay], state[stay])
+            over = self.xy[state[stay][0]]
+            held1 = self.holds_up(single, alone, over, state[stay][1], mid)
             if held1 is None:
                 self._refuse("single_no_section")
                 continue
-            closed.add(_key(state, mover))
-            parents[(state, mover)] = (parent, grasp)
+            if held1 is not True and hold is not None:
+                # a hand already holds: the single support keeps it, or the stance lets it move
+                if self._holds_with(single, alone, hold, over, state[stay][1]):
+                    held1 = hold
+                elif not lets_go:
+                    self._refuse("single_hand_held")
+                    continue
+            then_hold = hold if held1 is True else held1  # the hand held after the step
+            closed.add(_key(state, mover, hold))
+            node = (state, mover, _place_key(hold))
+            parents[node] = (parent, grasp)
             expansions += 1
             s_mid = float(self.guide.locate(mid[None])[0][0])
             if s_mid > best_s:
                 best_s, self.frontier = s_mid, (state, mover)
             facing = all(abs(wrap_angle(f[1] - self.goal_yaw)) <= GOAL_YAW for f in state)
             if parent is not None and facing and at_goal(contacts):
-                return self._result(parents, (state, mover), expansions, self.sections - sections0)
+                return self._result(parents, node, expansions, self.sections - sections0)
             # successors: ``mover`` lands within reach of the staying foot (a vectorised
             # pre-filter on the footholds, then the exact conditions on the planned patches)
             b = state[stay]
@@ -682,7 +738,7 @@ class FootstepPlanner:
                 ):
                     continue
                 new = (a, b) if mover == 0 else (b, a)
-                if _key(new, stay) not in closed:
+                if _key(new, stay, then_hold) not in closed:
                     landings.append((a, new))
             if not landings:
                 continue
@@ -709,8 +765,9 @@ class FootstepPlanner:
                         next(counter),
                         new,
                         stay,
-                        (state, mover),
+                        node,
                         None if held1 is True else held1,
+                        then_hold,
                     ),
                 )
         return NoFootsteps(True, best_s, self.guide.total, expansions, dict(self.blocked))
@@ -723,7 +780,7 @@ class FootstepPlanner:
         chain.reverse()
         steps = []
         for prev, cur in itertools.pairwise(chain):
-            (_, mover0), (state1, _) = prev, cur
+            (_, mover0, _), (state1, _, _) = prev, cur
             limb = self.feet[mover0]
             foot, stay = state1[mover0], state1[1 - mover0]
             hold, kept = self.key(limb, foot), self.key(self.feet[1 - mover0], stay)
