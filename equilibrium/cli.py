@@ -52,6 +52,19 @@ def at_least(minimum: int) -> Callable[[str], int]:
     return parse
 
 
+def seed_list(text: str) -> tuple[int, ...]:
+    """An argparse type: distinct comma-separated integers >= 0 (``0,1,2``)."""
+    try:
+        seeds = tuple(int(part) for part in text.split(","))
+    except ValueError:
+        raise argparse.ArgumentTypeError(
+            f"expected integers separated by commas, such as 0,1,2, got {text!r}"
+        ) from None
+    if any(s < 0 for s in seeds) or len(set(seeds)) != len(seeds):
+        raise argparse.ArgumentTypeError(f"expected distinct integers >= 0, got {text!r}")
+    return seeds
+
+
 def _finite_float(text: str, strict: bool) -> float:
     try:
         value = float(text)

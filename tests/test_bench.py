@@ -1,5 +1,6 @@
 """The benchmark commands (small runs) and the exact ground truth of Test 1."""
 
+import argparse
 import json
 import subprocess
 import sys
@@ -81,3 +82,63 @@ def test_test2_command_writes_tables_json_csv_and_figures(tmp_path):
     if "agreement" in data["summary"]:  # the library is installed (the bench extra)
         assert all(a["lp_vs_DLP_mismatches"] == 0 for a in data["summary"]["agreement"].values())
         assert all(a["oneshot_vs_lp_mismatches"] == 0 for a in data["summary"]["agreement"].values())
+
+
+def _fake_result(scale: dict, configs: int = 3) -> dict:
+    """A Test 2 result whose times are known: method ``meth`` takes ``scale[meth]`` ms on
+    every configuration and k, times (1, 2, 3, ...) per configuration (so the per-configuration
+    ratios are exact), its verdicts all stable."""
+    from equilibrium.bench import test2
+
+    k_values = list(test2.K_VALUES)
+    per_cfg = np.arange(1, configs + 1, dtype=float)
+    times = {
+        f"{n}/{m}": {meth: {str(k): list(1e-3 * s * per_cfg) for k in k_values} for meth, s in scale.items()}
+        for n, m in test2.GROUPS
+    }
+    ones = [[1] * 100 for _ in range(configs)]
+    verdicts = {
+        f"{n}/{m}": {"lp": ones, "oneshot": ones, "DLP": ones, "PP": ones, "robustness": [[5.0] * 100] * configs}
+        for n, m in test2.GROUPS
+    }
+    lps = {g: {meth: {str(k): [3] * configs for k in k_values} for meth in ("ip", "ipr")} for g in times}
+    return {"k_values": k_values, "times": times, "lp_counts": lps, "verdicts": verdicts}
+
+
+def test_the_speed_ratios_of_both_paths_are_computed_from_the_times():
+    """By construction: the library's fastest (PP, 2 ms) over the lean path (0.25 ms) is 8x,
+    over the object path's fastest (sv, 0.5 ms) 4x, in every cell; across seeds, min /
+    median / max of the per-seed ratios."""
+    from equilibrium.bench import test2
+
+    base = {"lp": 0.8, "pp": 0.6, "ip": 3.0, "ipr": 2.0, "sv": 0.5, "oneshot": 0.25, "DLP": 2.5, "PP": 2.0}
+    summary = test2.summarise(_fake_result(base))
+    for cell in summary["cells"].values():
+        assert cell["fastest_library"] == "PP" and cell["fastest_object"] == "sv" and cell["fastest_ours"] == "oneshot"
+        assert cell["ratio_lean"] == pytest.approx(8.0) and cell["ratio_object"] == pytest.approx(4.0)
+        assert cell["ratio"] == pytest.approx(8.0)  # the fastest of ours is the lean path here
+    ours = set(test2.OURS)
+    slower = {m: v * (2.0 if m in ours else 1.0) for m, v in base.items()}  # another seed: ours half as fast
+    faster = {m: v * (0.8 if m in ours else 1.0) for m, v in base.items()}
+    sp = test2.spread({0: summary, 1: test2.summarise(_fake_result(slower)), 2: test2.summarise(_fake_result(faster))})
+    assert sp["seeds"] == [0, 1, 2]
+    for row in sp["cells"].values():
+        assert (row["lean"]["min"], row["lean"]["median"], row["lean"]["max"]) == pytest.approx((4.0, 8.0, 10.0))
+        assert (row["object"]["min"], row["object"]["median"], row["object"]["max"]) == pytest.approx((2.0, 4.0, 5.0))
+        assert row["lean"]["per_seed"] == pytest.approx({0: 8.0, 1: 4.0, 2: 10.0})
+    table = test2.spread_table(sp)
+    assert "| 2 / 4 | 1 | 4.0 / 8.0 / 10.0x | 2.0 / 4.0 / 5.0x |" in table
+    with pytest.raises(ValueError, match="at least one seed"):
+        test2.spread({})
+    no_library = {m: v for m, v in base.items() if m not in ("DLP", "PP")}
+    with pytest.raises(ValueError, match="no library columns"):
+        test2.spread({0: test2.summarise(_fake_result(no_library))})
+
+
+def test_the_bench_takes_a_list_of_seeds_and_refuses_a_bad_one():
+    from equilibrium.cli import seed_list
+
+    assert seed_list("0,1,2") == (0, 1, 2)
+    for bad in ("0,,1", "a", "1,1", "-1"):
+        with pytest.raises(argparse.ArgumentTypeError):
+            seed_list(bad)

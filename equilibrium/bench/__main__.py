@@ -1,4 +1,6 @@
-"""``python -m equilibrium.bench test1|test2 [--configs N] [--seed S] [--out DIR] [--quick]``."""
+"""``python -m equilibrium.bench test1|test2 [--configs N] [--seed S] [--out DIR] [--quick]``;
+``test2 --seeds 0,1,2`` runs Test 2 once per seed (each in ``DIR/seed_S``) and reports the
+spread of both paths' speed ratios over the seeds (``DIR/test2_seeds.md``)."""
 
 from __future__ import annotations
 
@@ -6,7 +8,7 @@ import sys
 import time
 from pathlib import Path
 
-from ..cli import Parser, at_least, check_output, run
+from ..cli import Parser, at_least, check_output, run, seed_list
 from .library import reexec_with_library_path
 
 PROG = "python -m equilibrium.bench"
@@ -34,6 +36,12 @@ def main(argv: list[str] | None = None) -> int:
         p.add_argument("--quick", action="store_true", help="a small run (about a minute)")
         if name == "test2":
             p.add_argument("--per-com", action="store_true", help="time our methods with one is_stable call per CoM")
+            p.add_argument(
+                "--seeds",
+                type=seed_list,
+                default=None,
+                help="seeds such as 0,1,2: one run each, then the ratios' spread over them (instead of --seed)",
+            )
     args = parser.parse_args(argv)
     check_output(args.out, "--out", directory=True)
     reexec_with_library_path(argv)
@@ -42,10 +50,21 @@ def main(argv: list[str] | None = None) -> int:
         from . import test2
 
         configs = min(args.configs, 12) if args.quick else args.configs
-        result = test2.run(test2.Test2Options(configs=configs, seed=args.seed, per_com=args.per_com))
-        summary = test2.summarise(result)
-        print(test2.tables(result, summary))
-        paths = test2.save(result, summary, args.out) + test2.figures(result, summary, args.out)
+        seeds = args.seeds or (args.seed,)
+        summaries, paths = {}, []
+        for seed in seeds:
+            out = args.out if args.seeds is None else args.out / f"seed_{seed}"
+            result = test2.run(test2.Test2Options(configs=configs, seed=seed, per_com=args.per_com))
+            summaries[seed] = summary = test2.summarise(result)
+            print(f"\n== seed {seed} ==" if args.seeds else "", test2.tables(result, summary), sep="\n")
+            paths += test2.save(result, summary, out) + test2.figures(result, summary, out)
+        if args.seeds is not None:
+            if "agreement" not in summaries[seeds[0]]:
+                print("\nno spread of the speed ratios: the library columns were skipped")
+            else:
+                spread = test2.spread(summaries)
+                print("\n" + test2.spread_table(spread))
+                paths += test2.save_spread(spread, args.out)
     else:
         from . import test1
 

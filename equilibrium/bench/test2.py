@@ -38,6 +38,8 @@ from .sampling import MASS, MU, Configuration, coms_around, feet
 K_VALUES = (1, 2, 5, 10, 20, 50, 100)
 TABLE_K = (1, 10, 100)
 OURS = ("lp", "pp", "ip", "ipr", "sv", "oneshot")
+#: The object path: a contact set and a test built, then ``are_stable`` (every method but the lean one).
+OBJECT = ("lp", "pp", "ip", "ipr", "sv")
 LIBRARY = ("DLP", "PP")
 GROUPS = ((2, 4), (2, 8), (4, 4), (4, 8))
 #: Contact tilts drawn in [0, MAX_TILT] (rad).
@@ -178,6 +180,11 @@ def summarise(result: dict) -> dict:
                 per_cfg_lib = np.min([t[a][k] for a in lib], axis=0)
                 cell["ratio_per_config_fastest"] = float(np.median(per_cfg_lib / np.array(t[best_ours][k])))
                 cell["sv_ratio"] = float(np.median(np.array(t[best_lib][k]) / np.array(t["sv"][k])))
+                # the two paths a user calls: the lean one and the object API's fastest method
+                cell["ratio_lean"] = float(np.median(np.array(t[best_lib][k]) / np.array(t["oneshot"][k])))
+                best_object = min(OBJECT, key=lambda meth: med[meth])
+                cell["fastest_object"] = best_object
+                cell["ratio_object"] = float(np.median(np.array(t[best_lib][k]) / np.array(t[best_object][k])))
             cells[f"{group}@{k}"] = cell
     out["cells"] = cells
     counts = {}
@@ -302,6 +309,61 @@ def tables(result: dict, summary: dict) -> str:
     else:
         lines.append(f"\nLibrary columns skipped: {result['library']}")
     return "\n".join(lines)
+
+
+def spread(summaries: dict[int, dict]) -> dict:
+    """The speed ratios of several seeds' summaries (seed -> :func:`summarise`), per cell
+    (``group@k``) and path (``lean``: :func:`equilibrium.are_stable`; ``object``: the
+    fastest of ``OBJECT``): their ``min``, ``median`` and ``max`` over the seeds, and the
+    ratio of each seed. ``ValueError`` when a summary has no library columns."""
+    if not summaries:
+        raise ValueError("summaries must hold at least one seed's summary")
+    out: dict = {"seeds": sorted(summaries), "cells": {}}
+    first = summaries[min(summaries)]["cells"]
+    for cell in first:
+        row = {}
+        for path, key in (("lean", "ratio_lean"), ("object", "ratio_object")):
+            try:
+                values = [summaries[seed]["cells"][cell][key] for seed in out["seeds"]]
+            except KeyError:
+                raise ValueError(f"summaries: cell {cell!r} has no {key!r} (no library columns?)") from None
+            row[path] = {
+                "min": float(np.min(values)),
+                "median": float(np.median(values)),
+                "max": float(np.max(values)),
+                "per_seed": dict(zip(out["seeds"], map(float, values), strict=True)),
+            }
+        out["cells"][cell] = row
+    return out
+
+
+def spread_table(sp: dict) -> str:
+    """:func:`spread` as Markdown: per group and k, min / median / max of both paths' ratios."""
+    seeds = ", ".join(map(str, sp["seeds"]))
+    lines = [
+        f"Speed ratio, library's fastest / ours (median over configurations), over seeds {seeds}: min / median / max",
+        "",
+        "| group | k | lean path (`are_stable`) | object path (fastest of " + ", ".join(OBJECT) + ") |",
+        "|---|---|---|---|",
+    ]
+    for cell, row in sp["cells"].items():
+        group, k = cell.split("@")
+        if int(k) not in TABLE_K:
+            continue
+        lean, obj = row["lean"], row["object"]
+        lines.append(
+            f"| {group.replace('/', ' / ')} | {k} | {lean['min']:.1f} / {lean['median']:.1f} / {lean['max']:.1f}x "
+            f"| {obj['min']:.1f} / {obj['median']:.1f} / {obj['max']:.1f}x |"
+        )
+    return "\n".join(lines) + "\n"
+
+
+def save_spread(sp: dict, out: Path) -> list[Path]:
+    """``test2_seeds.json`` and ``test2_seeds.md`` (atomic)."""
+    return [
+        write_text_atomic(out / "test2_seeds.json", json.dumps(sp, indent=1)),
+        write_text_atomic(out / "test2_seeds.md", spread_table(sp)),
+    ]
 
 
 def figures(result: dict, summary: dict, out: Path) -> list[Path]:
