@@ -76,11 +76,16 @@ class LimbDatabase:
         lo, hi = self._face_boxes(surfaces)
         near = np.all((lo <= P.max(axis=0) + distance) & (hi >= P.min(axis=0) - distance), axis=1)
         for k in np.flatnonzero(near).tolist():
+            # only the samples within ``distance`` of the face's box can be within
+            # ``distance`` of the face (the others' nearest surface is another, or none)
+            sel = np.flatnonzero(np.all((P >= lo[k] - distance) & (P <= hi[k] + distance), axis=1))
+            if not len(sel):
+                continue
             s = surfaces[k]
-            d = s.face_distances(P)
-            ok = (Z @ s.rotation[:, 2] >= min_alignment) & (d < best_d)
-            best_d[ok] = d[ok]
-            best_s[ok] = k
+            d = s.face_distances(P[sel])
+            ok = (Z[sel] @ s.rotation[:, 2] >= min_alignment) & (d < best_d[sel])
+            best_d[sel[ok]] = d[ok]
+            best_s[sel[ok]] = k
         keep = np.flatnonzero(best_d <= distance)
         return Candidates(
             keep,

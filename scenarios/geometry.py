@@ -23,10 +23,12 @@ def face_frame(normal) -> np.ndarray:
     return np.column_stack([x, np.cross(n, x), n])
 
 
-def halfplanes(poly: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def halfplanes(poly: np.ndarray, edges: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
     """Unit outward edge normals ``A`` (v, 2) and offsets ``b`` (v,) of the counter-clockwise
-    convex polygon ``poly`` (v, 2): ``A x <= b`` inside."""
-    edges = np.roll(poly, -1, axis=0) - poly
+    convex polygon ``poly`` (v, 2): ``A x <= b`` inside (``edges``: its edge vectors, when
+    the caller has them)."""
+    if edges is None:
+        edges = np.roll(poly, -1, axis=0) - poly
     normals = np.column_stack([edges[:, 1], -edges[:, 0]])
     normals /= np.linalg.norm(normals, axis=1, keepdims=True)
     return normals, np.einsum("ij,ij->i", normals, poly)
@@ -92,14 +94,19 @@ def closest(poly: np.ndarray, points: np.ndarray) -> np.ndarray:
     points = np.asarray(points, float)
     if len(poly) == 1:
         return np.repeat(poly, len(points), axis=0)
-    inside = outside(poly, points) <= 0 if len(poly) >= 3 else np.zeros(len(points), dtype=bool)
-    a = poly
     d = np.roll(poly, -1, axis=0) - poly
+    if len(poly) >= 3:
+        A, b = halfplanes(poly, d)
+        inside = np.max(points @ A.T - b, axis=1) <= 0
+    else:
+        inside = np.zeros(len(points), dtype=bool)
     dd = np.maximum(np.einsum("ij,ij->i", d, d), 1e-300)
-    t = np.clip(np.einsum("nij,ij->ni", points[:, None, :] - a[None], d) / dd, 0.0, 1.0)
-    cand = a[None] + t[..., None] * d[None]
-    k = np.argmin(np.linalg.norm(cand - points[:, None, :], axis=2), axis=1)
-    out = cand[np.arange(len(points)), k]
+    rel = points[:, None, :] - poly[None]
+    t = np.clip(np.einsum("nij,ij->ni", rel, d) / dd, 0.0, 1.0)
+    gap = rel - t[..., None] * d[None]  # from each edge's nearest point to the query point
+    k = np.argmin(np.einsum("nij,nij->ni", gap, gap), axis=1)
+    rows = np.arange(len(points))
+    out = poly[k] + t[rows, k, None] * d[k]
     out[inside] = points[inside]
     return out
 
