@@ -24,6 +24,7 @@ posture.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 
@@ -137,25 +138,37 @@ def _skew(v: np.ndarray) -> np.ndarray:
     return np.array([[0.0, -v[2], v[1]], [v[2], 0.0, -v[0]], [-v[1], v[0], 0.0]])
 
 
+def _norm(v: np.ndarray) -> float:
+    """``np.linalg.norm`` of a real vector (the same float: the root of its dot product),
+    without its checks (the IK asks it some 10^6 times a plan)."""
+    return math.sqrt(v.dot(v))
+
+
 def _tasks_error(robot: Robot, q: np.ndarray, tasks, with_jacobian: bool, com_xy=None, root_rotation=None):
+    """The stacked task error at ``q`` (CoM xy, root orientation, each task's position and
+    orientation or normal), its Jacobian when ``with_jacobian``, and the largest position
+    and orientation errors. Kinematics once: only the tasks' frames are placed, the CoM
+    and its Jacobian read from the joints already placed (the same numbers as pinocchio's
+    ``q`` overloads, which recompute them)."""
     model, data = robot.model, robot.data
     pin.forwardKinematics(model, data, q)
-    pin.updateFramePlacements(model, data)
+    for fid, _ in tasks:
+        pin.updateFramePlacement(model, data, fid)
     if with_jacobian:
         pin.computeJointJacobians(model, data, q)
     errs, jacs, pos_err, rot_err = [], [], 0.0, 0.0
     if com_xy is not None:
-        c = pin.centerOfMass(model, data, q, False)
+        c = pin.centerOfMass(model, data, pin.KinematicLevel.POSITION, False)
         ec = c[:2] - com_xy
-        pos_err = max(pos_err, float(np.linalg.norm(ec)))
+        pos_err = max(pos_err, _norm(ec))
         errs.append(ec)
         if with_jacobian:
-            jacs.append(pin.jacobianCenterOfMass(model, data, q, False)[:2])
+            jacs.append(pin.jacobianCenterOfMass(model, data, False)[:2])
     if root_rotation is not None:
         R = pin.Quaternion(q[3:7]).normalized().toRotationMatrix()
         E = root_rotation.T @ R
         er = pin.log3(E)
-        rot_err = max(rot_err, float(np.linalg.norm(er)))
+        rot_err = max(rot_err, _norm(er))
         errs.append(er)
         if with_jacobian:
             Jr = np.zeros((3, model.nv))
@@ -167,12 +180,12 @@ def _tasks_error(robot: Robot, q: np.ndarray, tasks, with_jacobian: bool, com_xy
         if target.rotation is not None:
             E = target.rotation.T @ M.rotation
             er = pin.log3(E)
-            rot_err = max(rot_err, float(np.linalg.norm(er)))
+            rot_err = max(rot_err, _norm(er))
         else:
             z = M.rotation[:, 2]
             er = z - target.normal
             rot_err = max(rot_err, float(np.arccos(np.clip(z @ target.normal, -1.0, 1.0))))
-        pos_err = max(pos_err, float(np.linalg.norm(ep)))
+        pos_err = max(pos_err, _norm(ep))
         errs.append(np.concatenate([ep, er]))
         if with_jacobian:
             J = pin.getFrameJacobian(model, data, fid, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)
@@ -248,8 +261,8 @@ def solve_ik(
     qp = BoxQP(n)  # proxsuite, answers polished to the same bits in every process
     extra = {"com_xy": com_xy, "root_rotation": root_rotation}
     e, J, pos_err, rot_err = _tasks_error(robot, q, tasks, True, **extra)
-    best = (np.linalg.norm(e), q.copy(), pos_err, rot_err)
-    history = [np.linalg.norm(e)]
+    best = (_norm(e), q.copy(), pos_err, rot_err)
+    history = [_norm(e)]
     it = 0
     for it in range(1, opts.max_iterations + 1):  # noqa: B007 (read after the loop)
         if pos_err <= opts.position_tolerance and rot_err <= opts.orientation_tolerance:
@@ -269,16 +282,16 @@ def solve_ik(
             cand = pin.integrate(model, q, step * dq)
             cand[qi] = np.clip(cand[qi], model.lowerPositionLimit[qi], model.upperPositionLimit[qi])
             e_c, _, p_c, r_c = _tasks_error(robot, cand, tasks, False, **extra)
-            if np.linalg.norm(e_c) < np.linalg.norm(e):
+            if _norm(e_c) < _norm(e):
                 break
             step *= 0.5
         else:
             break  # no descent: a local minimum or an unreachable target
         q = cand
         e, J, pos_err, rot_err = _tasks_error(robot, q, tasks, True, **extra)
-        if np.linalg.norm(e) < best[0]:
-            best = (np.linalg.norm(e), q.copy(), pos_err, rot_err)
-        history.append(np.linalg.norm(e))
+        if _norm(e) < best[0]:
+            best = (_norm(e), q.copy(), pos_err, rot_err)
+        history.append(_norm(e))
         if (
             len(history) > _STALL_WINDOW
             and history[-1] > (1 - _STALL_RATE) * history[-1 - _STALL_WINDOW]
