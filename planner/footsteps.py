@@ -225,15 +225,9 @@ YAW_BUCKET = 15.0
 HOLD_GRID = 0.01
 
 
-def _place_key(hold) -> tuple | None:
-    """A hand place (hand, Contact) as (hand, its :func:`hold_key`), or None."""
-    return None if hold is None else (hold[0], hold_key(hold[1].surface, hold[1].position))
-
-
-def _key(state: tuple, mover: int, hold=None) -> tuple:
-    """The closed-set key of a stance: footholds, headings to ``YAW_BUCKET``, the next mover,
-    the hand place held (:func:`_place_key`)."""
-    return (*(f[0] for f in state), *(round(np.degrees(f[1]) / YAW_BUCKET) for f in state), mover, _place_key(hold))
+def _key(state: tuple, mover: int) -> tuple:
+    """The closed-set key of a stance: footholds, headings to ``YAW_BUCKET``, the next mover."""
+    return (*(f[0] for f in state), *(round(np.degrees(f[1]) / YAW_BUCKET) for f in state), mover)
 
 
 class Guide:
@@ -480,22 +474,6 @@ class FootstepPlanner:
             self._ok[hand] = self._hand_helps(contacts, root_xy, yaw, grasp_from)
         return self._ok[hand]
 
-    def _holds_with(self, key: tuple, contacts: dict, place: tuple, root_xy, yaw: float) -> bool:
-        """Whether the hand place ``place`` = (hand, Contact), held already, gives ``contacts``
-        a (robust) section and its hand's database still reaches it from a root over
-        ``root_xy`` (heading ``yaw``); cached under ``key`` and the place."""
-        hand, c = place
-        cell = tuple(np.round(np.asarray(root_xy) / ROOT_GRID).astype(int).tolist())
-        k = ("with", key, hand, hold_key(c.surface, c.position), cell)
-        if k not in self._ok:
-            z = np.mean([x.position[2] for x in contacts.values()]) + self.robot.root_height
-            ok = self._reaches(hand, c.position, root_xy, yaw, z)
-            if ok:
-                self.sections += 1
-                ok = len(self.stability.support_polygon({**contacts, hand: c})) > 0
-            self._ok[k] = ok
-        return self._ok[k]
-
     def _hand_helps(self, contacts: dict, root_xy, yaw: float, grasp_from=None) -> tuple | None:
         """A hand on a surface its database reaches from the root at ``root_xy`` (heading
         ``yaw``) that gives ``contacts`` a (robust) section: ``(hand, its Contact)``, or None
@@ -657,7 +635,7 @@ class FootstepPlanner:
         counter = itertools.count()
         open_: list = []
         for mover in (0, 1):
-            heapq.heappush(open_, (0.0, -0.0, next(counter), tuple(state0), mover, None, None, None))
+            heapq.heappush(open_, (0.0, -0.0, next(counter), tuple(state0), mover, None, None))
         parents: dict = {}
         self.parents = parents
         closed = set()
@@ -665,9 +643,9 @@ class FootstepPlanner:
         while open_:
             if expansions >= self.fs.max_expansions:
                 return NoFootsteps(False, best_s, self.guide.total, expansions, dict(self.blocked))
-            _, neg_g, _, state, mover, parent, grasp, hold = heapq.heappop(open_)
+            _, neg_g, _, state, mover, parent, grasp = heapq.heappop(open_)
             g = -neg_g
-            if _key(state, mover, hold) in closed:
+            if _key(state, mover) in closed:
                 continue
             contacts = {feet[0]: self.contact(feet[0], state[0]), feet[1]: self.contact(feet[1], state[1])}
             mid = 0.5 * (self.xy[state[0][0]] + self.xy[state[1][0]])
@@ -684,44 +662,26 @@ class FootstepPlanner:
                 if held is None:
                     self._refuse("stance_no_section")
                     continue
-                if held is not True:  # the stance needs a hand
-                    if hold is None:
-                        hold = held
-                    elif not self._holds_with(state, contacts, hold, mid, yaw):
-                        self._refuse("stance_hand_held")  # the hand held cannot hold it, nor let go
-                        continue
-                    if grasp is None:  # (its swing did not need one)
-                        grasp = hold
-            lets_go = parent is None or held is True  # the stance holds without a hand: a hand may move
+                if grasp is None and held is not True:  # the stance needs a hand (its swing did not)
+                    grasp = held
             stay = 1 - mover  # the foot that stays while ``mover`` swings
             alone = {feet[stay]: contacts[feet[stay]]}
             if not self.trunk_over(state[stay]):
                 self._refuse("trunk_blocked_over_foot")
                 continue
-            single = (feet[stay], state[stay])
-            over = self.xy[state[stay][0]]
-            held1 = self.holds_up(single, alone, over, state[stay][1], mid)
+            held1 = self.holds_up((feet[stay], state[stay]), alone, self.xy[state[stay][0]], state[stay][1], mid)
             if held1 is None:
                 self._refuse("single_no_section")
                 continue
-            if held1 is not True and hold is not None:
-                # a hand already holds: the single support keeps it, or the stance lets it move
-                if self._holds_with(single, alone, hold, over, state[stay][1]):
-                    held1 = hold
-                elif not lets_go:
-                    self._refuse("single_hand_held")
-                    continue
-            then_hold = hold if held1 is True else held1  # the hand held after the step
-            closed.add(_key(state, mover, hold))
-            node = (state, mover, _place_key(hold))
-            parents[node] = (parent, grasp)
+            closed.add(_key(state, mover))
+            parents[(state, mover)] = (parent, grasp)
             expansions += 1
             s_mid = float(self.guide.locate(mid[None])[0][0])
             if s_mid > best_s:
                 best_s, self.frontier = s_mid, (state, mover)
             facing = all(abs(wrap_angle(f[1] - self.goal_yaw)) <= GOAL_YAW for f in state)
             if parent is not None and facing and at_goal(contacts):
-                return self._result(parents, node, expansions, self.sections - sections0)
+                return self._result(parents, (state, mover), expansions, self.sections - sections0)
             # successors: ``mover`` lands within reach of the staying foot (a vectorised
             # pre-filter on the footholds, then the exact conditions on the planned patches)
             b = state[stay]
@@ -738,7 +698,7 @@ class FootstepPlanner:
                 ):
                     continue
                 new = (a, b) if mover == 0 else (b, a)
-                if _key(new, stay, then_hold) not in closed:
+                if _key(new, stay) not in closed:
                     landings.append((a, new))
             if not landings:
                 continue
@@ -765,9 +725,8 @@ class FootstepPlanner:
                         next(counter),
                         new,
                         stay,
-                        node,
+                        (state, mover),
                         None if held1 is True else held1,
-                        then_hold,
                     ),
                 )
         return NoFootsteps(True, best_s, self.guide.total, expansions, dict(self.blocked))
@@ -780,7 +739,7 @@ class FootstepPlanner:
         chain.reverse()
         steps = []
         for prev, cur in itertools.pairwise(chain):
-            (_, mover0, _), (state1, _, _) = prev, cur
+            (_, mover0), (state1, _) = prev, cur
             limb = self.feet[mover0]
             foot, stay = state1[mover0], state1[1 - mover0]
             hold, kept = self.key(limb, foot), self.key(self.feet[1 - mover0], stay)

@@ -11,8 +11,6 @@ stance is the relaxation's optimum.
 
 from __future__ import annotations
 
-import itertools
-
 import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
@@ -202,15 +200,6 @@ def test_a_stance_that_needs_a_hand_is_marked_and_refused_without_hands(robot):
     for step in on_strip:  # the hand place the stage found: on the rail, and it holds the stance
         hand, place = step.grasp
         assert robot.limbs[hand].kind == LimbRole.HAND and place.surface == "rail"
-    # a hand that holds a stance no foot alone holds cannot let go there: the next step keeps
-    # its place (a plan that regrasps with both feet on the strip cannot be realised)
-    where, kept = {f: "start" for f in robot.feet}, 0
-    for step, after in itertools.pairwise(steps.steps):
-        where[step.limb] = step.contact.surface
-        if "strip" in where.values() and after.grasp is not None:  # the next swing needs the hand too
-            assert after.grasp[0] == step.grasp[0] and np.allclose(after.grasp[1].position, step.grasp[1].position)
-            kept += 1
-    assert kept >= 1
     never = stage(
         robot, scenario, Filter(bad={"strip"}), options=planner.PlannerOptions(db_samples=2000, hand_policy="never")
     )
