@@ -59,3 +59,23 @@ def cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     a0, a1, a2 = a[..., 0], a[..., 1], a[..., 2]
     b0, b1, b2 = b[..., 0], b[..., 1], b[..., 2]
     return np.stack([a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0], axis=-1)
+
+
+def seeds_of(text: str) -> tuple[int, ...]:
+    """Seeds from ``"0-99"``, ``"3"`` or ``"0-9,20,30-34"`` (ranges inclusive), in order, once
+    each; ``ValueError`` naming ``--seeds`` otherwise."""
+    seeds: list[int] = []
+    for part in str(text).split(","):
+        part = part.strip()
+        try:
+            lo, _, hi = part.partition("-")
+            lo_i = int(lo)
+            hi_i = int(hi) if hi else lo_i
+        except ValueError:
+            raise ValueError(f"--seeds: expected integers and ranges such as 0-99 or 0,3,7-9, got {text!r}") from None
+        if lo_i < 0 or hi_i < lo_i:
+            raise ValueError(f"--seeds: {part!r} is an empty or negative range (expected a-b with 0 <= a <= b)")
+        seeds.extend(s for s in range(lo_i, hi_i + 1) if s not in seeds)
+    if not seeds:
+        raise ValueError(f"--seeds: no seeds in {text!r}")
+    return tuple(seeds)

@@ -21,6 +21,7 @@ import tempfile
 from collections.abc import Callable, Sequence
 from pathlib import Path
 
+from ._validate import seeds_of
 from .errors import UsageError
 
 #: Exceptions that mean "the input was wrong": ValueError covers the packages' own
@@ -52,17 +53,16 @@ def at_least(minimum: int) -> Callable[[str], int]:
     return parse
 
 
+#: The help of every ``--seeds`` option (``{default}``: its default).
+SEEDS_HELP = "seeds: N (that seed), A-B (inclusive) or a list such as 0,3,7-9 (default {default})"
+
+
 def seed_list(text: str) -> tuple[int, ...]:
-    """An argparse type: distinct comma-separated integers >= 0 (``0,1,2``)."""
+    """An argparse type: :func:`equilibrium._validate.seeds_of`."""
     try:
-        seeds = tuple(int(part) for part in text.split(","))
-    except ValueError:
-        raise argparse.ArgumentTypeError(
-            f"expected integers separated by commas, such as 0,1,2, got {text!r}"
-        ) from None
-    if any(s < 0 for s in seeds) or len(set(seeds)) != len(seeds):
-        raise argparse.ArgumentTypeError(f"expected distinct integers >= 0, got {text!r}")
-    return seeds
+        return seeds_of(text)
+    except ValueError as exc:
+        raise argparse.ArgumentTypeError(str(exc)) from None
 
 
 def _finite_float(text: str, strict: bool) -> float:

@@ -138,7 +138,8 @@ def test_the_speed_ratios_of_both_paths_are_computed_from_the_times():
 def test_the_bench_takes_a_list_of_seeds_and_refuses_a_bad_one():
     from equilibrium.cli import seed_list
 
-    assert seed_list("0,1,2") == (0, 1, 2)
-    for bad in ("0,,1", "a", "1,1", "-1"):
+    assert seed_list("0,1,2") == seed_list("0-2") == (0, 1, 2)  # the planner's seed syntax
+    assert seed_list("5,0-1,1") == (5, 0, 1)
+    for bad in ("0,,1", "a", "3-1", "-1", ""):
         with pytest.raises(argparse.ArgumentTypeError):
             seed_list(bad)

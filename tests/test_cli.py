@@ -117,7 +117,7 @@ def test_every_argument_and_option_has_help():
 def test_seeds_have_one_syntax_and_output_defaults_are_documented():
     actions = _parsers()
     seeds = [(where, a.help) for where, a in actions if "--seeds" in a.option_strings]
-    assert len(seeds) == 3 and all("N (that seed), A-B (inclusive)" in h for _, h in seeds), seeds
+    assert len(seeds) == 4 and all("N (that seed), A-B (inclusive)" in h for _, h in seeds), seeds
     outs = [(where, a.help, a.required) for where, a in actions if {"--out", "-o", "--output"} & set(a.option_strings)]
     assert len(outs) >= 10 and all("default" in h or required for _, h, required in outs), outs
 

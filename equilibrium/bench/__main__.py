@@ -1,5 +1,5 @@
 """``python -m equilibrium.bench test1|test2 [--configs N] [--seed S] [--out DIR] [--quick]``;
-``test2 --seeds 0,1,2`` runs Test 2 once per seed (each in ``DIR/seed_S``) and reports the
+``test2 --seeds 0-2`` runs Test 2 once per seed (each in ``DIR/seed_S``) and reports the
 spread of both paths' speed ratios over the seeds (``DIR/test2_seeds.md``)."""
 
 from __future__ import annotations
@@ -8,7 +8,7 @@ import sys
 import time
 from pathlib import Path
 
-from ..cli import Parser, at_least, check_output, run, seed_list
+from ..cli import SEEDS_HELP, Parser, at_least, check_output, run, seed_list
 from .library import reexec_with_library_path
 
 PROG = "python -m equilibrium.bench"
@@ -40,7 +40,8 @@ def main(argv: list[str] | None = None) -> int:
                 "--seeds",
                 type=seed_list,
                 default=None,
-                help="seeds such as 0,1,2: one run each, then the ratios' spread over them (instead of --seed)",
+                help=SEEDS_HELP.format(default="none: --seed")
+                + "; one run each, then the spread of the speed ratios over them",
             )
     args = parser.parse_args(argv)
     check_output(args.out, "--out", directory=True)

@@ -10,8 +10,6 @@ from pathlib import Path
 from equilibrium.cli import at_least
 from equilibrium.errors import UsageError
 
-#: The one seed syntax of every command that takes several seeds.
-SEEDS_HELP = "seeds: N (that seed), A-B (inclusive) or a list such as 0,3,7-9 (default {default})"
 TRIALS_HELP = (
     "also simulate every plan in MuJoCo: trials per state at 0, 0.5, 1, 1.5 x the scenario's e_max (default 0: none)"
 )

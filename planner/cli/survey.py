@@ -4,10 +4,11 @@ from __future__ import annotations
 
 from pathlib import Path
 
+from equilibrium.cli import SEEDS_HELP
 from equilibrium.errors import UsageError
 
 from ..settings import DEFAULT_METHOD
-from .common import SEEDS_HELP, executor, executor_options
+from .common import executor, executor_options
 
 
 def add_parser(sub) -> None:

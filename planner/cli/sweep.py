@@ -4,12 +4,12 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from equilibrium.cli import at_least
+from equilibrium.cli import SEEDS_HELP, at_least
 from robots import DEFAULT_ROBOT
 
 from ..lab.sweep.grid import OWN
 from ..settings import DEFAULT_METHOD
-from .common import SEEDS_HELP, TRIALS_HELP, executor, executor_options, stderr
+from .common import TRIALS_HELP, executor, executor_options, stderr
 
 
 def add_parser(sub) -> None:

@@ -4,10 +4,10 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from equilibrium.cli import at_least
+from equilibrium.cli import SEEDS_HELP, at_least
 
 from ..settings import DEFAULT_METHOD
-from .common import SEEDS_HELP, TRIALS_HELP, executor, executor_options
+from .common import TRIALS_HELP, executor, executor_options
 
 
 def add_parser(sub) -> None:

@@ -14,6 +14,7 @@ import math
 from dataclasses import dataclass
 from pathlib import Path
 
+from equilibrium._validate import seeds_of
 from robots import DEFAULT_ROBOT
 
 from ...errors import SweepError
@@ -86,22 +87,12 @@ class Cell:
 
 
 def parse_seeds(text: str) -> tuple[int, ...]:
-    """Seeds from ``"0-99"``, ``"3"`` or ``"0-9,20,30-34"`` (ranges inclusive), in order, once each."""
-    seeds: list[int] = []
-    for part in str(text).split(","):
-        part = part.strip()
-        try:
-            lo, _, hi = part.partition("-")
-            lo_i = int(lo)
-            hi_i = int(hi) if hi else lo_i
-        except ValueError:
-            raise SweepError(f"--seeds: expected integers and ranges such as 0-99 or 0,3,7-9, got {text!r}") from None
-        if lo_i < 0 or hi_i < lo_i:
-            raise SweepError(f"--seeds: {part!r} is an empty or negative range (expected a-b with 0 <= a <= b)")
-        seeds.extend(s for s in range(lo_i, hi_i + 1) if s not in seeds)
-    if not seeds:
-        raise SweepError(f"--seeds: no seeds in {text!r}")
-    return tuple(seeds)
+    """Seeds from ``"0-99"``, ``"3"`` or ``"0-9,20,30-34"`` (ranges inclusive), in order, once each
+    (:func:`equilibrium._validate.seeds_of`; a bad one is a :class:`SweepError`)."""
+    try:
+        return seeds_of(text)
+    except ValueError as exc:
+        raise SweepError(str(exc)) from None
 
 
 def parse_values(text: str, option: str, positive: bool) -> tuple[float | str, ...]:
