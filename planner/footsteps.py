@@ -397,21 +397,14 @@ class FootstepPlanner:
             self._ok[key] = not self.scenario.boxes_overlapping(centre, R, half, exclude=(c.surface,))
         return self._ok[key]
 
-    def trunk_over(self, foot: tuple[int, float]) -> bool:
-        """Whether the trunk is clear of the world with the root over ``foot`` (where a
-        single support on it puts the body), heading as the foot."""
-        key = ("over", foot)
+    def trunk_clear(self, key: tuple, xy: np.ndarray, yaw: float) -> bool:
+        """Whether the trunk is clear of the world with the root over ``xy`` at heading
+        ``yaw`` (:meth:`RootValidity.valid`), cached under ``key``: a foothold (the root over
+        the foot a single support leaves, heading as the foot) or a stance (over its
+        midpoint: a stance is reached with either foot to move next)."""
+        key = ("trunk", key)
         if key not in self._ok:
-            self._ok[key] = self.validity.valid(self.xy[foot[0]], foot[1])
-        return self._ok[key]
-
-    def _trunk_clear(self, state: tuple, mid: np.ndarray, yaw: float) -> bool:
-        """Whether the trunk is clear of the world with the root over the stance ``state``'s
-        midpoint ``mid`` at heading ``yaw`` (cached per stance: a stance is reached with either
-        foot to move next)."""
-        key = ("mid", state)
-        if key not in self._ok:
-            self._ok[key] = self.validity.valid(mid, yaw)
+            self._ok[key] = self.validity.valid(xy, yaw)
         return self._ok[key]
 
     def _refuse(self, reason: str) -> None:
@@ -655,7 +648,7 @@ class FootstepPlanner:
                 if not self.clear(feet[moved], state[moved]):
                     self._refuse("patch_blocked")
                     continue
-                if not self._trunk_clear(state, mid, yaw):
+                if not self.trunk_clear(state, mid, yaw):
                     self._refuse("trunk_blocked")
                     continue
                 held = self.holds_up(state, contacts, mid, yaw)
@@ -666,7 +659,7 @@ class FootstepPlanner:
                     grasp = held
             stay = 1 - mover  # the foot that stays while ``mover`` swings
             alone = {feet[stay]: contacts[feet[stay]]}
-            if not self.trunk_over(state[stay]):
+            if not self.trunk_clear(state[stay], self.xy[state[stay][0]], state[stay][1]):
                 self._refuse("trunk_blocked_over_foot")
                 continue
             held1 = self.holds_up((feet[stay], state[stay]), alone, self.xy[state[stay][0]], state[stay][1], mid)

@@ -261,8 +261,9 @@ def solve_ik(
     qp = BoxQP(n)  # proxsuite, answers polished to the same bits in every process
     extra = {"com_xy": com_xy, "root_rotation": root_rotation}
     e, J, pos_err, rot_err = _tasks_error(robot, q, tasks, True, **extra)
-    best = (_norm(e), q.copy(), pos_err, rot_err)
-    history = [_norm(e)]
+    e_norm = _norm(e)
+    best = (e_norm, q.copy(), pos_err, rot_err)
+    history = [e_norm]
     it = 0
     for it in range(1, opts.max_iterations + 1):  # noqa: B007 (read after the loop)
         if pos_err <= opts.position_tolerance and rot_err <= opts.orientation_tolerance:
@@ -282,16 +283,17 @@ def solve_ik(
             cand = pin.integrate(model, q, step * dq)
             cand[qi] = np.clip(cand[qi], model.lowerPositionLimit[qi], model.upperPositionLimit[qi])
             e_c, _, p_c, r_c = _tasks_error(robot, cand, tasks, False, **extra)
-            if _norm(e_c) < _norm(e):
+            if _norm(e_c) < e_norm:
                 break
             step *= 0.5
         else:
             break  # no descent: a local minimum or an unreachable target
         q = cand
         e, J, pos_err, rot_err = _tasks_error(robot, q, tasks, True, **extra)
-        if _norm(e) < best[0]:
-            best = (_norm(e), q.copy(), pos_err, rot_err)
-        history.append(_norm(e))
+        e_norm = _norm(e)
+        if e_norm < best[0]:
+            best = (e_norm, q.copy(), pos_err, rot_err)
+        history.append(e_norm)
         if (
             len(history) > _STALL_WINDOW
             and history[-1] > (1 - _STALL_RATE) * history[-1 - _STALL_WINDOW]

@@ -82,10 +82,10 @@ def shrink(poly: np.ndarray, extent: np.ndarray, margin: float = 0.0) -> np.ndar
     return out
 
 
-def outside(poly: np.ndarray, points: np.ndarray) -> np.ndarray:
+def outside(poly: np.ndarray, points: np.ndarray, edges: np.ndarray | None = None) -> np.ndarray:
     """(n,) how far each of ``points`` (n, 2) lies beyond the edges of ``poly`` (m; <= 0 inside:
-    minus its distance to the nearest edge line)."""
-    A, b = halfplanes(poly)
+    minus its distance to the nearest edge line; ``edges`` as for :func:`halfplanes`)."""
+    A, b = halfplanes(poly, edges)
     return np.max(np.asarray(points, float) @ A.T - b, axis=1)
 
 
@@ -95,11 +95,7 @@ def closest(poly: np.ndarray, points: np.ndarray) -> np.ndarray:
     if len(poly) == 1:
         return np.repeat(poly, len(points), axis=0)
     d = np.roll(poly, -1, axis=0) - poly
-    if len(poly) >= 3:
-        A, b = halfplanes(poly, d)
-        inside = np.max(points @ A.T - b, axis=1) <= 0
-    else:
-        inside = np.zeros(len(points), dtype=bool)
+    inside = outside(poly, points, d) <= 0 if len(poly) >= 3 else np.zeros(len(points), dtype=bool)
     dd = np.maximum(np.einsum("ij,ij->i", d, d), 1e-300)
     rel = points[:, None, :] - poly[None]
     t = np.clip(np.einsum("nij,ij->ni", rel, d) / dd, 0.0, 1.0)
