@@ -1,15 +1,18 @@
-"""Stage 1: a collision-free root path under the reachability condition (seeded RRT).
+"""Stage 1: a collision-free root path under the reachability condition (seeded RRT, and
+a grid search where the RRT's samples run out).
 
 A root configuration is ``(x, y)``; its height is the highest supporting surface under
 it plus the robot's root height and its heading points towards the goal. It is
 valid when (i) the trunk volume (a box around torso and head) does not collide with the
 environment and (ii) the reachable volume of each leg (a sphere around its hip) meets a
 surface that can support it (normal z >= ``min_normal_z``), as in Tonneau et al. The
-path from an RRT is then shortened by random shortcuts.
+path from an RRT, or where it finds none from an A* over a lattice of roots (which then
+shows that no lattice path exists), is shortened by random shortcuts.
 """
 
 from __future__ import annotations
 
+import heapq
 import time
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -93,12 +96,20 @@ class RootValidity:
         self._env_lo, self._env_hi = world.lo, world.hi
         self._trunk = coal.CollisionObject(coal.Box(*reach.trunk_size))
         self._env = world.collision_objects()
+        self._heights: dict[tuple[float, float], float | None] = {}  # memo of height(): a search asks again
+        self._valid: dict[tuple[float, float, float], bool] = {}  # and of valid()
 
     def height(self, xy: np.ndarray) -> float | None:
         """Support height under ``xy``, or None: the highest top face within 0.25 m
         horizontally (a gap between stones or blocks is stepped over), but not more than
         ``_MAX_RISE`` above the highest face right under ``xy`` when there is one (the top
         of a wall beside a corridor is not the corridor's floor)."""
+        key = (float(xy[0]), float(xy[1]))
+        if key not in self._heights:
+            self._heights[key] = self._height(np.array(key))
+        return self._heights[key]
+
+    def _height(self, xy: np.ndarray) -> float | None:
         near = np.flatnonzero(
             np.all((self._face_lo[:, :2] - _NEAR <= xy) & (xy <= self._face_hi[:, :2] + _NEAR), axis=1)
         )
@@ -129,6 +140,14 @@ class RootValidity:
         return np.array([xy[0], xy[1], z], float) if root is None else root
 
     def valid(self, xy: np.ndarray, yaw: float) -> bool:
+        """True when the root over ``xy`` (m, world) heading ``yaw`` (rad) meets the
+        reachability condition (the module's (i) and (ii))."""
+        key = (float(xy[0]), float(xy[1]), float(yaw))
+        if key not in self._valid:
+            self._valid[key] = self._valid_root(np.array(key[:2]), key[2])
+        return self._valid[key]
+
+    def _valid_root(self, xy: np.ndarray, yaw: float) -> bool:
         root = self.root(xy)
         if root is None:
             return False
@@ -192,15 +211,51 @@ def plan_root_path(
     validity: RootValidity,
     log: Callable[[str], None] | None = None,
 ) -> RootPath | None:
-    """RRT from start to goal xy (goal bias 0.2), then shortcuts; None when not found.
+    """A root path from start to goal: the seeded RRT of :func:`rrt_path`, else (when its
+    samples run out) the grid search of :func:`grid_path`; shortcut either way. None when
+    neither finds one (the grid search has then visited every root its cells reach).
 
     ``validity``: the scenario's reachability condition for the robot. ``log``, when
     given, receives a line every ``_LOG_EVERY`` s of search.
     """
+    path = rrt_path(scenario, options, rng, validity, log)
+    if path is None:
+        if log is not None:
+            log(f"  root path: no RRT path in {options.rrt_iterations} samples; a grid search at {GRID_CELL:g} m")
+        path = grid_path(scenario, validity, log=log)
+    if path is None:
+        return None
+    for _ in range(options.shortcut_tries):
+        if len(path) <= 2:
+            break
+        i, j = sorted(rng.choice(len(path), size=2, replace=False))
+        if j - i >= 2 and _edge_ok(validity, path[i], path[j]):
+            path = path[: i + 1] + path[j:]
+    pts = np.array([validity.root(p) for p in path])
+    seg = np.diff(pts[:, :2], axis=0)
+    yaw = np.append(np.arctan2(seg[:, 1], seg[:, 0]), np.arctan2(seg[-1, 1], seg[-1, 0]))
+    return RootPath(pts, yaw)
+
+
+def _ends(scenario: Scenario) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Start and goal xy, and the lower and upper corners of the scenario's footprint (m)."""
     start = np.array(scenario.start.position[:2], float)
     goal = np.array(scenario.goal.position[:2], float)
     lo = np.min([s.footprint_xy()[0] for s in scenario.surfaces], axis=0)
     hi = np.max([s.footprint_xy()[1] for s in scenario.surfaces], axis=0)
+    return start, goal, lo, hi
+
+
+def rrt_path(
+    scenario: Scenario,
+    options: PlannerOptions,
+    rng: np.random.Generator,
+    validity: RootValidity,
+    log: Callable[[str], None] | None = None,
+) -> list[np.ndarray] | None:
+    """RRT from start to goal xy (goal bias 0.2, ``options.rrt_iterations`` samples, steps of
+    ``options.rrt_step`` m): the xy waypoints (m, world), or None when not found."""
+    start, goal, lo, hi = _ends(scenario)
     nodes, parent = [start], [-1]
     found = None
     t0 = last = time.monotonic()
@@ -231,14 +286,78 @@ def plan_root_path(
     while k != -1:
         path.append(nodes[k])
         k = parent[k]
-    path = path[::-1]
-    for _ in range(options.shortcut_tries):
-        if len(path) <= 2:
-            break
-        i, j = sorted(rng.choice(len(path), size=2, replace=False))
-        if j - i >= 2 and _edge_ok(validity, path[i], path[j]):
-            path = path[: i + 1] + path[j:]
-    pts = np.array([validity.root(p) for p in path])
-    seg = np.diff(pts[:, :2], axis=0)
-    yaw = np.append(np.arctan2(seg[:, 1], seg[:, 0]), np.arctan2(seg[-1, 1], seg[-1, 0]))
-    return RootPath(pts, yaw)
+    return path[::-1]
+
+
+#: The grid search's cell, m: roots on a lattice this far apart, joined to their 8 neighbours.
+GRID_CELL = 0.10
+#: The 8 moves between neighbouring cells (cells along x, along y).
+_MOVES = ((1, 0), (1, 1), (0, 1), (-1, 1), (-1, 0), (-1, -1), (0, -1), (1, -1))
+
+
+def grid_path(
+    scenario: Scenario,
+    validity: RootValidity,
+    cell: float = GRID_CELL,
+    log: Callable[[str], None] | None = None,
+) -> list[np.ndarray] | None:
+    """A* over a lattice of roots ``cell`` m apart from the start, within the scenario's
+    footprint: each move between neighbours is an :func:`_edge_ok` segment (valid roots
+    heading along it, no climb steeper than ``_MAX_CLIMB``), and the goal is joined from a
+    cell within ``1.5 cell`` of it by one more such segment. The xy waypoints (m, world),
+    or None when no lattice path exists: then every cell the start reaches was visited.
+
+    Deterministic: ties in the A* order are broken by insertion order, never by round-off
+    (costs are counted in moves: straight 2, diagonal 3, about ``cell`` and ``1.5 cell``).
+    """
+    if not (isinstance(cell, (int, float)) and np.isfinite(cell) and cell > 0):
+        raise ValueError(f"cell must be a positive length in m, got {cell!r}")
+    start, goal, lo, hi = _ends(scenario)
+    span = np.floor((hi - lo) / cell).astype(int) + 1
+    origin = np.floor((lo - start) / cell).astype(int)  # the lattice holds the start exactly
+
+    def xy(c: tuple[int, int]) -> np.ndarray:
+        return start + cell * np.array(c, float)
+
+    def inside(c: tuple[int, int]) -> bool:
+        return all(origin[k] <= c[k] <= origin[k] + span[k] + 1 for k in (0, 1))
+
+    def h(c: tuple[int, int]) -> int:  # admissible in the move counts: 2 per cell straight, 3 diagonal
+        dx, dy = sorted(np.abs(np.round((goal - xy(c)) / cell)).astype(int).tolist())
+        return max(3 * dx + 2 * (dy - dx) - 3, 0)
+
+    root = (0, 0)
+    cost = {root: 0}
+    parent: dict[tuple[int, int], tuple[int, int] | None] = {root: None}
+    heap = [(h(root), 0, root)]
+    closed = set()
+    order = 0
+    t0 = last = time.monotonic()
+    reach_goal = 1.5 * cell + 1e-9
+    while heap:
+        _, _, c = heapq.heappop(heap)
+        if c in closed:
+            continue
+        closed.add(c)
+        p = xy(c)
+        if log is not None and time.monotonic() - last >= _LOG_EVERY:
+            last = time.monotonic()
+            log(f"  root path: grid search, {len(closed)} cells visited, {last - t0:.0f} s")
+        if np.linalg.norm(goal - p) <= reach_goal and _edge_ok(validity, p, goal):
+            path = [goal]
+            k: tuple[int, int] | None = c
+            while k is not None:
+                path.append(xy(k))
+                k = parent[k]
+            return path[::-1]
+        for dx, dy in _MOVES:
+            n = (c[0] + dx, c[1] + dy)
+            g = cost[c] + (3 if dx and dy else 2)
+            if n in closed or not inside(n) or g >= cost.get(n, g + 1):
+                continue
+            if not _edge_ok(validity, p, xy(n)):
+                continue
+            cost[n], parent[n] = g, c
+            order += 1
+            heapq.heappush(heap, (g + h(n), order, n))
+    return None

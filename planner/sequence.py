@@ -31,7 +31,7 @@ from .limb_db import LimbDatabase
 from .moves import Deadline, MoveContext, Moves
 from .options import PlannerOptions
 from .plan import Plan
-from .root_path import RootValidity, plan_root_path, with_turns
+from .root_path import GRID_CELL, RootValidity, plan_root_path, with_turns
 from .search import Search
 from .settings import Settings, resolve, scenario_of
 from .stability import Stability
@@ -337,7 +337,12 @@ def _plan(scenario, robot, settings: Settings, options: PlannerOptions, tests) -
     with timers("root_path"):
         path = plan_root_path(scenario, options, rng, validity, log=log.info)
     if path is None:
-        return finish("failure", "no root path from start to goal", ())
+        return finish(
+            "failure",
+            f"no root path from start to goal: none in the RRT's {options.rrt_iterations} samples, and none "
+            f"on a lattice of roots {GRID_CELL:g} m apart (every root the start reaches on it visited)",
+            (),
+        )
     with timers("database"):
         dbs = {limb: LimbDatabase(robot, limb, options.db_samples, rng) for limb in options.limbs}
     deadline = Deadline(options.search_budget, options.time_budget, options.work_budget)

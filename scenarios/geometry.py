@@ -82,20 +82,35 @@ def shrink(poly: np.ndarray, extent: np.ndarray, margin: float = 0.0) -> np.ndar
     return out
 
 
-def outside(poly: np.ndarray, points: np.ndarray, edges: np.ndarray | None = None) -> np.ndarray:
+def prepared(poly: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The edge vectors (v, 2) and the half-planes ``A``, ``b`` of :func:`halfplanes` of the
+    polygon ``poly`` (v, 2): what :func:`outside` and :func:`closest` compute for each query,
+    for a caller that asks many about one polygon."""
+    edges = np.roll(poly, -1, axis=0) - poly
+    return (edges, *halfplanes(poly, edges))
+
+
+def outside(
+    poly: np.ndarray,
+    points: np.ndarray,
+    edges: np.ndarray | None = None,
+    planes: tuple[np.ndarray, np.ndarray] | None = None,
+) -> np.ndarray:
     """(n,) how far each of ``points`` (n, 2) lies beyond the edges of ``poly`` (m; <= 0 inside:
-    minus its distance to the nearest edge line; ``edges`` as for :func:`halfplanes`)."""
-    A, b = halfplanes(poly, edges)
+    minus its distance to the nearest edge line; ``edges`` as for :func:`halfplanes`, and
+    ``planes`` its ``A, b`` when the caller has them)."""
+    A, b = halfplanes(poly, edges) if planes is None else planes
     return np.max(np.asarray(points, float) @ A.T - b, axis=1)
 
 
-def closest(poly: np.ndarray, points: np.ndarray) -> np.ndarray:
-    """(n, 2) points of the convex polygon ``poly`` (v >= 1, 2) nearest ``points`` (n, 2)."""
+def closest(poly: np.ndarray, points: np.ndarray, prep: tuple | None = None) -> np.ndarray:
+    """(n, 2) points of the convex polygon ``poly`` (v >= 1, 2) nearest ``points`` (n, 2)
+    (``prep``: :func:`prepared` of ``poly``, when the caller keeps it)."""
     points = np.asarray(points, float)
     if len(poly) == 1:
         return np.repeat(poly, len(points), axis=0)
-    d = np.roll(poly, -1, axis=0) - poly
-    inside = outside(poly, points, d) <= 0 if len(poly) >= 3 else np.zeros(len(points), dtype=bool)
+    d, A, b = prepared(poly) if prep is None else prep
+    inside = outside(poly, points, planes=(A, b)) <= 0 if len(poly) >= 3 else np.zeros(len(points), dtype=bool)
     dd = np.maximum(np.einsum("ij,ij->i", d, d), 1e-300)
     rel = points[:, None, :] - poly[None]
     t = np.clip(np.einsum("nij,ij->ni", rel, d) / dd, 0.0, 1.0)

@@ -514,6 +514,11 @@ class PolygonSurface(_Face):
         out.setflags(write=False)
         return out
 
+    @functools.cached_property
+    def _prepared(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """:func:`geometry.prepared` of ``face``: its edges and half-planes, computed once."""
+        return geometry.prepared(self.face)
+
     @property
     def area(self) -> float:
         """Area of the face, m^2."""
@@ -551,7 +556,7 @@ class PolygonSurface(_Face):
 
     def closest_point(self, point) -> tuple[np.ndarray, np.ndarray]:
         """Closest point of the face to ``point`` (m, world) and the face normal."""
-        xy = geometry.closest(self.face, self._local(point)[:, :2])[0]
+        xy = geometry.closest(self.face, self._local(point)[:, :2], self._prepared)[0]
         return self.top_center + self.rotation[:, :2] @ xy, self.normal
 
     def distance(self, point) -> float:
@@ -561,19 +566,22 @@ class PolygonSurface(_Face):
     def face_distances(self, points) -> np.ndarray:
         """(n,) distances (m) from ``points`` (n, 3, world) to the face."""
         local = self._local(points)
-        xy = geometry.closest(self.face, local[:, :2])
+        xy = geometry.closest(self.face, local[:, :2], self._prepared)
         return np.sqrt(np.sum((local[:, :2] - xy) ** 2, axis=1) + local[:, 2] ** 2)
 
     def contains(self, point, tol: float = 1e-3, margin: float = 0.0) -> bool:
         """True when ``point`` lies on the face within ``tol`` (m), ``margin`` inside its edges."""
         local = self._local(point)[0]
-        return bool(abs(local[2]) <= tol and geometry.outside(self.face, local[None, :2])[0] <= tol - margin)
+        return bool(
+            abs(local[2]) <= tol
+            and geometry.outside(self.face, local[None, :2], planes=self._prepared[1:])[0] <= tol - margin
+        )
 
     def offsets(self, points) -> tuple[float, float]:
         """How far ``points`` (k, 3, world) are from lying on the face, m: the largest distance
         along its normal, and the largest overshoot beyond its edges (0 inside)."""
         local = self._local(points)
-        beyond = float(np.max(geometry.outside(self.face, local[:, :2])))
+        beyond = float(np.max(geometry.outside(self.face, local[:, :2], planes=self._prepared[1:])))
         return float(np.max(np.abs(local[:, 2]))), max(0.0, beyond)
 
     def clamp(self, points, extent, margin: float) -> np.ndarray:
