@@ -188,6 +188,8 @@ class NoFootsteps:
 
 #: Distinct hand places tried per hand where the feet alone have no section.
 HAND_TRIES = 6
+#: A hand's frame z axis holds a surface with its normal within arccos of this (60 degrees).
+HAND_ALIGNMENT = 0.5
 #: A hand face within this of a standing root's height, and horizontally of a foot's
 #: face, may hold with that foot (m): the arm's reach, generously.
 HAND_REACH = 0.75
@@ -467,7 +469,41 @@ class FootstepPlanner:
             self._ok[hand] = self._hand_helps(contacts, root_xy, yaw, grasp_from)
         return self._ok[hand]
 
-    def _hand_helps(self, contacts: dict, root_xy, yaw: float, grasp_from=None) -> tuple | None:
+    def _holds_with(self, key: tuple, contacts: dict, place: tuple, root_xy, yaw: float) -> bool:
+        """Whether the hand place ``place`` = (hand, Contact), held already, gives ``contacts``
+        a (robust) section and its hand's database still reaches it (:meth:`_reaches`, the
+        root over the section's point nearest the feet); cached under ``key``, the place and
+        the cell of ``root_xy``."""
+        hand, c = place
+        cell = tuple(np.round(np.asarray(root_xy) / ROOT_GRID).astype(int).tolist())
+        k = ("with", key, hand, hold_key(c.surface, c.position), cell)
+        if k not in self._ok:
+            z = np.mean([x.position[2] for x in contacts.values()]) + self.robot.root_height
+            ok = self._reaches(hand, c, root_xy, yaw, z, aligned=False)
+            if ok:
+                self.sections += 1
+                poly = self.stability.support_polygon({**contacts, hand: c})
+                ok = bool(len(poly)) and self._reaches(hand, c, self._com_over(poly, contacts), yaw, z)
+            self._ok[k] = ok
+        return self._ok[k]
+
+    @staticmethod
+    def _com_over(poly: np.ndarray, contacts: dict) -> np.ndarray:
+        """The point of the section ``poly`` nearest over the feet ``contacts`` (their mean):
+        where the CoM, and over it the root, goes the least far (m, world xy)."""
+        feet = np.mean([c.position[:2] for c in contacts.values()], axis=0)
+        return eq.polygon.nearest_point(poly, feet)
+
+    def _other_hand(self, key: tuple, contacts: dict, root_xy, yaw: float, busy: str, grasp_from=None):
+        """:meth:`_hand_helps` with the hands other than ``busy`` (the one that holds now and
+        cannot let go): the place another hand takes over at, or None; cached under ``key``."""
+        cell = None if grasp_from is None else tuple(np.round(np.asarray(grasp_from) / ROOT_GRID).astype(int).tolist())
+        k = ("other", key, busy, cell)
+        if k not in self._ok:
+            self._ok[k] = self._hand_helps(contacts, root_xy, yaw, grasp_from, exclude=busy)
+        return self._ok[k]
+
+    def _hand_helps(self, contacts: dict, root_xy, yaw: float, grasp_from=None, exclude=None) -> tuple | None:
         """A hand on a surface its database reaches from the root at ``root_xy`` (heading
         ``yaw``) that gives ``contacts`` a (robust) section: ``(hand, its Contact)``, or None
         (at most ``HAND_TRIES`` distinct places per hand, nearest their surface first: the
@@ -479,7 +515,8 @@ class FootstepPlanner:
         from over the sole, m, to 1 mm; ties: the order above): the farther the section, the
         farther the trunk leans off the sole with the hand held, and the lift's IK fails
         (a hand high on a wall beside a rolled walkway: its section 0.10-0.24 m off the sole,
-        the arm at its joint limits; low on the wall, 0.0-0.03 m)."""
+        the arm at its joint limits; low on the wall, 0.0-0.03 m). ``exclude``: a hand not
+        tried."""
         if not self.hands:
             return None
         z = np.mean([c.position[2] for c in contacts.values()]) + self.robot.root_height
@@ -487,26 +524,39 @@ class FootstepPlanner:
         sole = np.mean([c.position[:2] for c in contacts.values()], axis=0)
         best, best_shift = None, np.inf
         for hand, planned in places:
-            if grasp_from is not None and not self._reaches(hand, planned.position, root_xy, yaw, z):
+            if hand == exclude:
                 continue
+            if grasp_from is not None and not self._reaches(hand, planned, root_xy, yaw, z, aligned=False):
+                continue  # (cheap, before the section: its position out of reach from over the sole)
             self.sections += 1
             poly = self.stability.support_polygon({**contacts, hand: planned})
             if not len(poly):
                 continue
             if grasp_from is None:
                 return hand, planned
+            if not self._reaches(hand, planned, self._com_over(poly, contacts), yaw, z):
+                continue
             shift = round(max(float(eq.polygon.signed_distance(poly, sole[None])[0]), 0.0), 3)
             if shift < best_shift:
                 best, best_shift = (hand, planned), shift
         return best
 
-    def _reaches(self, hand: str, point: np.ndarray, root_xy, yaw: float, z: float) -> bool:
-        """Whether a sample of ``hand``'s database lies within ``contact_distance`` of
-        ``point`` with the root over ``root_xy`` (the root path's height there, else ``z``)."""
+    def _reaches(self, hand: str, contact, root_xy, yaw: float, z: float, aligned: bool = True) -> bool:
+        """Whether a sample of ``hand``'s database lies within ``contact_distance`` of the
+        ``contact``'s position with its frame's z axis within ``arccos(HAND_ALIGNMENT)`` of
+        the contact's normal, the root over ``root_xy`` (the root path's height there, else
+        ``z``) heading ``yaw``. The normal matters: a hand that reaches a wall's point with
+        its palm turned away does not hold it (a hand beside a walkway, 0.3 m behind the
+        CoM: within 5 cm in position from both, aligned only from the root over the CoM).
+        ``aligned`` False: the position alone (a cheap first test)."""
         root = self.validity.root_or(np.asarray(root_xy, float), z)
-        local = (np.asarray(point, float) - root) @ yaw_rotation(yaw)
-        d = np.min(np.linalg.norm(self.dbs[hand].position - local, axis=1))
-        return bool(d <= self.opt.contact_distance)
+        R = yaw_rotation(yaw)
+        local, normal = (np.asarray(contact.position, float) - root) @ R, contact.normal @ R
+        db = self.dbs[hand]
+        near = np.einsum("ij,ij->i", db.position - local, db.position - local) <= self.opt.contact_distance**2
+        if not aligned:
+            return bool(np.any(near))
+        return bool(np.any(db.rotation[near, :, 2] @ normal >= HAND_ALIGNMENT))
 
     def _hand_places(self, root_xy: np.ndarray, yaw: float, z: float) -> list:
         """The hands' places tried from a root over ``root_xy`` (at the root path's height
@@ -524,7 +574,9 @@ class FootstepPlanner:
         R = yaw_rotation(yaw)
         out = []
         for hand in self.hands:
-            cands = self.dbs[hand].query(R, root, self.supports[LimbRole.HAND], self.opt.contact_distance, 0.5)
+            cands = self.dbs[hand].query(
+                R, root, self.supports[LimbRole.HAND], self.opt.contact_distance, HAND_ALIGNMENT
+            )
             seen = set()
             for j in np.lexsort((np.arange(len(cands.distance)), cands.distance)).tolist():
                 surface = cands.surface[j]
@@ -628,7 +680,7 @@ class FootstepPlanner:
         counter = itertools.count()
         open_: list = []
         for mover in (0, 1):
-            heapq.heappush(open_, (0.0, -0.0, next(counter), tuple(state0), mover, None, None))
+            heapq.heappush(open_, (0.0, -0.0, next(counter), tuple(state0), mover, None, None, None))
         parents: dict = {}
         self.parents = parents
         closed = set()
@@ -636,7 +688,7 @@ class FootstepPlanner:
         while open_:
             if expansions >= self.fs.max_expansions:
                 return NoFootsteps(False, best_s, self.guide.total, expansions, dict(self.blocked))
-            _, neg_g, _, state, mover, parent, grasp = heapq.heappop(open_)
+            _, neg_g, _, state, mover, parent, grasp, hold = heapq.heappop(open_)
             g = -neg_g
             if _key(state, mover) in closed:
                 continue
@@ -655,17 +707,37 @@ class FootstepPlanner:
                 if held is None:
                     self._refuse("stance_no_section")
                     continue
-                if grasp is None and held is not True:  # the stance needs a hand (its swing did not)
-                    grasp = held
+                if held is not True:  # the stance needs a hand: the one held, else the other hand's
+                    # place, else any (the realisation finds its own way, or fails and bans the step)
+                    if hold is None:
+                        hold = held
+                    elif not self._holds_with(state, contacts, hold, mid, yaw):
+                        other = self._other_hand(state, contacts, mid, yaw, hold[0])
+                        hold = held if other is None else other
+                    if grasp is None:  # (its swing did not need one)
+                        grasp = hold
+            lets_go = parent is None or held is True  # the stance holds without a hand: a hand may move
             stay = 1 - mover  # the foot that stays while ``mover`` swings
             alone = {feet[stay]: contacts[feet[stay]]}
             if not self.trunk_clear(state[stay], self.xy[state[stay][0]], state[stay][1]):
                 self._refuse("trunk_blocked_over_foot")
                 continue
-            held1 = self.holds_up((feet[stay], state[stay]), alone, self.xy[state[stay][0]], state[stay][1], mid)
+            single, over = (feet[stay], state[stay]), self.xy[state[stay][0]]
+            held1 = self.holds_up(single, alone, over, state[stay][1], mid)
             if held1 is None:
                 self._refuse("single_no_section")
                 continue
+            if held1 is not True and hold is not None:
+                # a hand holds already: the single support keeps its place, else (where the
+                # stance needs it: the realisation releases a hand only where it is not
+                # needed) the other hand takes over, else any place holds it
+                if self._holds_with(single, alone, hold, over, state[stay][1]):
+                    held1 = hold
+                elif not lets_go:
+                    other = self._other_hand(single, alone, over, state[stay][1], hold[0], mid)
+                    held1 = held1 if other is None else other
+            # the hand held after the step: none where nothing needs one (a hand is free to move)
+            then_hold = held1 if held1 is not True else None if lets_go else hold
             closed.add(_key(state, mover))
             parents[(state, mover)] = (parent, grasp)
             expansions += 1
@@ -720,6 +792,7 @@ class FootstepPlanner:
                         stay,
                         (state, mover),
                         None if held1 is True else held1,
+                        then_hold,
                     ),
                 )
         return NoFootsteps(True, best_s, self.guide.total, expansions, dict(self.blocked))

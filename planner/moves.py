@@ -657,8 +657,57 @@ class Moves:
         if not self.supportable(contacts, limb, pose, yaw, then):
             self.reject("place_dead_end", sink)
             return None
-        fit = Fit.OK if self.liftable(q_ok, contacts, limb, pose, yaw, then) else Fit.SECOND
-        return Placement(fit, q_ok, contacts)
+        if self.liftable(q_ok, contacts, limb, pose, yaw, then):
+            return Placement(Fit.OK, q_ok, contacts)
+        if self.kind(limb) == LimbRole.HAND:  # the hand turned about its normal as the next lift needs
+            turned = self._grasp_for_lift(limb, q_ok, contacts, surface, pose, yaw, then)
+            if turned is not None:
+                return Placement(Fit.OK, *turned)
+        return Placement(Fit.SECOND, q_ok, contacts)
+
+    def _grasp_for_lift(self, hand, q, contacts, surface, pose, yaw, then=None):
+        """A grasp of ``hand`` (placed at ``q``: ``contacts[hand]``) from which the next foot
+        lifts, when the grasp as made cannot: (q, contacts) or None.
+
+        A hand's target fixes its normal, not its turn about it, and a held hand keeps its
+        whole placement: a grasp turned the wrong way locks the arm where the lift needs it
+        to reach (the lift's IK then fails: a hand on a wall beside a rolled walkway). So the
+        lift is solved with the hand's turn free (its position and normal kept), and the foot
+        put back down from that posture with the hand held: the grasp at the turn the lift
+        found, checked like any placement (on the surface, collision-free, stable)."""
+        nxt = self.next_foot(contacts, hand, pose, yaw, then)
+        if nxt is None:
+            return None
+        remaining = {k: c for k, c in contacts.items() if k != nxt}
+        poly = self.section(remaining)
+        if len(poly) == 0:
+            return None
+        now = self.robot.com(q)[:2]
+        edge = eq.polygon.nearest_point(poly, now)
+        centre = eq.polygon.centroid(poly)
+        gap = float(np.linalg.norm(centre - edge))
+        coms = [edge + min(LIFT_MARGIN / gap, 1.0) * (centre - edge) if gap > 0 else centre, centre]
+        old, held = contacts[nxt], contacts[hand]
+        up = Target(position=old.position + self.options.lift_height * old.normal, rotation=old.rotation)
+        grip = Target(position=held.position, normal=held.normal)
+        feet = sorted(k for k in remaining if k != hand)
+        for com in coms:
+            r = self.solve(q, {nxt: up, hand: grip}, feet, com)
+            if not r.success:
+                continue
+            down = self.solve(r.q, {nxt: Target(position=old.position, rotation=old.rotation)}, sorted(remaining), None)
+            if not down.success:
+                continue
+            contact = contact_of(self.robot, hand, down.q, surface)
+            if not on_surface(contact, surface):
+                continue
+            new = {**contacts, hand: contact}  # the foot back on its place (to the IK's tolerance)
+            q_new = self.clear_posture(down.q, new)
+            if q_new is None or not self.stable(new, self.robot.com(q_new)):
+                continue
+            if self.lift(nxt, q_new, new) is not None:
+                return q_new, new
+        return None
 
     def _reach(self, limb, q, q0, target, remaining, planned, surface, again: bool = False, held_moved: bool = False):
         """``limb`` to ``target`` by IK from ``q0`` (``q`` with some joints reseeded; the CoM

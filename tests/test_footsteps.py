@@ -11,6 +11,8 @@ stance is the relaxation's optimum.
 
 from __future__ import annotations
 
+import itertools
+
 import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
@@ -50,7 +52,8 @@ class Filter:
             return np.empty((0, 2))
         if len(feet) == 2 and frozenset(feet) in self.bad_pairs:
             return np.empty((0, 2))
-        return np.array([[0.0, 0.0], [1.0, 0.0], [0.0, 1.0]])
+        centre = np.mean([c.position[:2] for c in contacts.values()], axis=0)  # a section over the contacts
+        return centre + np.array([[-0.05, -0.05], [0.05, -0.05], [0.05, 0.05], [-0.05, 0.05]])
 
 
 def box(label, x0, x1, y0, y1, top=0.0, kind="ground"):
@@ -200,6 +203,20 @@ def test_a_stance_that_needs_a_hand_is_marked_and_refused_without_hands(robot):
     for step in on_strip:  # the hand place the stage found: on the rail, and it holds the stance
         hand, place = step.grasp
         assert robot.limbs[hand].kind == LimbRole.HAND and place.surface == "rail"
+    # a hand that holds a stance no foot alone holds cannot let go there: the next swing
+    # keeps its place while it still holds (a plan that regrasps with both feet on the strip
+    # cannot be realised); a place that changes moves on along the rail, with the robot
+    kept = moved = 0
+    for step, after in itertools.pairwise(steps.steps):
+        if step.grasp is None or after.grasp is None:
+            continue
+        (hand, a), (hand_after, b) = step.grasp, after.grasp
+        if hand == hand_after and np.allclose(a.position, b.position):
+            kept += 1
+        else:
+            moved += 1
+            assert b.position[0] > a.position[0] + 0.1
+    assert kept >= 1
     never = stage(
         robot, scenario, Filter(bad={"strip"}), options=planner.PlannerOptions(db_samples=2000, hand_policy="never")
     )

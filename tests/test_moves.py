@@ -1,16 +1,21 @@
 """The moves stage on a flat floor, and the stance cache, timers and budgets it uses."""
 
+import json
 import time
+from pathlib import Path
 
 import numpy as np
 import pytest
 
+import equilibrium as eq
 import planner
 import scenarios as sc
 from planner.contacts import contact_of
 from planner.headings import mean_yaw
 from planner.limb_db import LimbDatabase
 from planner.moves import Deadline, Fit, MoveContext, Moves, Placement, Rejections
+from planner.plan import Contact
+from planner.settings import resolve
 from planner.stability import Stability
 from planner.stance import stance_key
 from planner.timing import Timers
@@ -263,3 +268,57 @@ def test_a_reseeded_placement_keeps_the_other_foot_where_it_stands(robot):
     held = robot.frame_placement("right_leg", q_new).translation
     assert np.linalg.norm(held - remaining["right_leg"].position) < 1e-4
     assert np.linalg.norm(new["left_leg"].position - planned.position) < 1e-4
+
+
+def test_a_grasp_turned_about_its_normal_lets_the_next_foot_lift(robot):
+    """A case from the wall walkway (seed 7, robust): the right hand grasps the wall beside
+    the rolled walkway, and the back foot, still on the start ground, cannot lift with the
+    hand held at the turn the grasp's IK found. The grasp solved again for the lift (its
+    turn about the wall's normal free) holds the same place, keeps the feet, balances,
+    and the foot lifts from it."""
+    case = json.loads((Path(__file__).parent / "data" / "walkway_grasp_for_lift.json").read_text())
+    s = sc.load("wall_walkway")
+    settings, options = resolve(s, seed=7)
+    stability = Stability(settings.method, settings.e_max, settings.generators, robot.mass)
+    supports = {
+        LimbRole.FOOT: s.contact_surfaces(options.min_normal_z),
+        LimbRole.HAND: s.contact_surfaces(options.hand_min_normal_z),
+    }
+    context = MoveContext(
+        robot,
+        stability,
+        CollisionChecker(robot, World.of(s).obstacles),
+        supports,
+        {},
+        options,
+        Timers(),
+        Deadline(100, 60.0, 10**6),
+        s,
+    )
+    moves = Moves(context)
+    contacts = {}
+    for limb, c in case["contacts"].items():
+        R, p = np.array(c["rotation"]), np.array(c["position"])
+        contacts[limb] = Contact(
+            c["surface"], p, R, s.surface(c["surface"]).mu, robot.limbs[limb].contact_points @ R.T + p
+        )
+    q = np.array(case["q"])
+    hand, foot = case["hand"], case["then"]
+    assert moves.lift(foot, q, contacts) is None  # as grasped: the foot cannot lift
+    turned = moves._grasp_for_lift(hand, q, contacts, s.surface(case["surface"]), np.array(case["pose"]), case["yaw"])
+    assert turned is not None
+    q_new, new = turned
+    old, now = contacts[hand], new[hand]
+    assert np.linalg.norm(now.position - old.position) < 1e-4 and np.allclose(now.normal, old.normal, atol=1e-6)
+    assert abs(np.arccos(np.clip(now.rotation[:, 0] @ old.rotation[:, 0], -1, 1))) > np.deg2rad(1)  # turned
+    for limb in contacts:  # every frame at its contact, by forward kinematics
+        M = robot.frame_placement(limb, q_new)
+        assert np.linalg.norm(M.translation - new[limb].position) < 1e-4
+        assert new[limb] is contacts[limb] or limb == hand
+    # balanced at e_max by the library's LP (not the planner's filter), and the foot lifts
+    points = np.vstack([c.points for c in new.values()])
+    normals = np.vstack([np.tile(c.normal, (len(c.points), 1)) for c in new.values()])
+    mus = np.concatenate([np.full(len(c.points), c.mu) for c in new.values()])
+    test = eq.make_test("lp", eq.ContactSet(points, normals, mus), mass=robot.mass, generators=settings.generators)
+    assert test.robustness(robot.com(q_new)) >= settings.e_max - 1e-6
+    assert moves.lift(foot, q_new, new) is not None
