@@ -171,6 +171,8 @@ def test_the_bound_never_refuses_a_crossing_the_planner_makes(robot, name, e_max
         ("rubbles_stairs_1", 0),  # hpp-environments' mesh scene: 0/20 along the root path alone, 20/20 staged
         ("lanes", 0),  # SL1M's stepping scene: lanes, steps, the bridge back
         ("wall_walkway", 1),  # only a hand on the wall holds: robust at the scene's e_max
+        ("wall_walkway", 7),  # ... by a grasp turned about the wall's normal for the next lift
+        ("ramp_posts", 2),  # the hands on the posts: robust, by the staged search alone
         pytest.param(
             "lanes",
             1,
