@@ -53,6 +53,9 @@ ALTERNATIVE = 0.08
 GUIDE_RADIUS = 0.05
 #: a lift's second CoM target must be this far inside the section (m)
 LIFT_MARGIN = 0.02
+#: A lift whose posture collides is solved again with the trunk turned this much about z
+#: either way (rad: 20 degrees; the legs of a turned stance clear each other).
+TRUNK_TURN = np.deg2rad(20.0)
 
 
 #: Database samples scanned for an arm's tucked posture (the first ones: seeded).
@@ -374,15 +377,22 @@ class Moves:
             mid[2] = max(old.position[2], stance[2]) + h
             spots.append(mid)
         reason = "lift_ik_failed"
-        for up, com in ((u, c) for c in coms for u in spots):
+        tries = [(u, c, None) for c in coms for u in spots]
+        if foot:  # then, for a posture whose legs collide, the trunk turned either way
+            R = pin.Quaternion(q[3:7]).normalized().toRotationMatrix()
+            tries += [(u, c, yaw_rotation(t) @ R) for t in (TRUNK_TURN, -TRUNK_TURN) for c in coms for u in spots]
+        collided = False
+        for up, com, trunk in tries:
+            if trunk is not None and not collided:
+                break
             target = Target(position=up, rotation=old.rotation) if foot else Target(position=up, normal=old.normal)
-            r = self.solve(q, {limb: target}, sorted(remaining), com)
+            r = self.solve(q, {limb: target}, sorted(remaining), com, trunk)
             if not r.success:
                 reason = "lift_ik_failed"
                 continue
             q_up = self.clear_posture(r.q, remaining)
             if q_up is None:
-                reason = "lift_collision"
+                reason, collided = "lift_collision", True
                 continue
             if not self.stable(remaining, self.robot.com(q_up)):
                 reason = "lift_unstable"

@@ -167,11 +167,12 @@ def test_the_bound_never_refuses_a_crossing_the_planner_makes(robot, name, e_max
     "name, seed",
     [
         ("corridor", 0),
+        ("corridor", 9),  # a lift at the corner: the legs clear each other with the trunk turned
         ("turned_rubble", 0),
         ("rubbles_stairs_1", 0),  # hpp-environments' mesh scene: 0/20 along the root path alone, 20/20 staged
         ("lanes", 0),  # SL1M's stepping scene: lanes, steps, the bridge back
         ("wall_walkway", 1),  # only a hand on the wall holds: robust at the scene's e_max
-        ("wall_walkway", 7),  # ... by a grasp turned about the wall's normal for the next lift
+        ("wall_walkway", 4),  # ... and seed 4
         ("ramp_posts", 2),  # the hands on the posts: robust, by the staged search alone
         pytest.param(
             "lanes",

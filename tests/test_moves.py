@@ -5,13 +5,15 @@ import time
 from pathlib import Path
 
 import numpy as np
+import pinocchio as pin
 import pytest
 
 import equilibrium as eq
 import planner
+import planner.moves as moves_module
 import scenarios as sc
 from planner.contacts import contact_of
-from planner.headings import mean_yaw
+from planner.headings import frame_yaw, mean_yaw, wrap_angle
 from planner.limb_db import LimbDatabase
 from planner.moves import Deadline, Fit, MoveContext, Moves, Placement, Rejections
 from planner.plan import Contact
@@ -270,39 +272,49 @@ def test_a_reseeded_placement_keeps_the_other_foot_where_it_stands(robot):
     assert np.linalg.norm(new["left_leg"].position - planned.position) < 1e-4
 
 
+def scene_moves(robot, name, seed, e_max=None):
+    """The moves of a plan of built-in scene ``name`` (its settings for ``seed``), and the
+    settings."""
+    s = sc.load(name)
+    settings, options = resolve(s, seed=seed, e_max=e_max)
+    stability = Stability(settings.method, settings.e_max, settings.generators, robot.mass)
+    supports = {
+        LimbRole.FOOT: s.contact_surfaces(options.min_normal_z),
+        LimbRole.HAND: s.contact_surfaces(options.hand_min_normal_z),
+    }
+    collisions = CollisionChecker(robot, World.of(s).obstacles)
+    context = MoveContext(robot, stability, collisions, supports, {}, options, Timers(), Deadline(100, 60.0, 10**6), s)
+    return Moves(context), s, settings
+
+
+def case_of(robot, s, file):
+    """A failing input kept in ``tests/data``: the posture and contacts it was met at."""
+    case = json.loads((Path(__file__).parent / "data" / file).read_text())
+    contacts = {}
+    for limb, c in case["contacts"].items():
+        R, p = np.array(c["rotation"]), np.array(c["position"])
+        points = robot.limbs[limb].contact_points @ R.T + p
+        contacts[limb] = Contact(c["surface"], p, R, s.surface(c["surface"]).mu, points)
+    return case, np.array(case["q"]), contacts
+
+
+def lp_robustness(robot, contacts, com, generators):
+    """The library's ``lp`` robustness (N) of ``contacts`` at ``com`` (not the planner's filter)."""
+    points = np.vstack([c.points for c in contacts.values()])
+    normals = np.vstack([np.tile(c.normal, (len(c.points), 1)) for c in contacts.values()])
+    mus = np.concatenate([np.full(len(c.points), c.mu) for c in contacts.values()])
+    test = eq.make_test("lp", eq.ContactSet(points, normals, mus), mass=robot.mass, generators=generators)
+    return test.robustness(com)
+
+
 def test_a_grasp_turned_about_its_normal_lets_the_next_foot_lift(robot):
     """A case from the wall walkway (seed 7, robust): the right hand grasps the wall beside
     the rolled walkway, and the back foot, still on the start ground, cannot lift with the
     hand held at the turn the grasp's IK found. The grasp solved again for the lift (its
     turn about the wall's normal free) holds the same place, keeps the feet, balances,
     and the foot lifts from it."""
-    case = json.loads((Path(__file__).parent / "data" / "walkway_grasp_for_lift.json").read_text())
-    s = sc.load("wall_walkway")
-    settings, options = resolve(s, seed=7)
-    stability = Stability(settings.method, settings.e_max, settings.generators, robot.mass)
-    supports = {
-        LimbRole.FOOT: s.contact_surfaces(options.min_normal_z),
-        LimbRole.HAND: s.contact_surfaces(options.hand_min_normal_z),
-    }
-    context = MoveContext(
-        robot,
-        stability,
-        CollisionChecker(robot, World.of(s).obstacles),
-        supports,
-        {},
-        options,
-        Timers(),
-        Deadline(100, 60.0, 10**6),
-        s,
-    )
-    moves = Moves(context)
-    contacts = {}
-    for limb, c in case["contacts"].items():
-        R, p = np.array(c["rotation"]), np.array(c["position"])
-        contacts[limb] = Contact(
-            c["surface"], p, R, s.surface(c["surface"]).mu, robot.limbs[limb].contact_points @ R.T + p
-        )
-    q = np.array(case["q"])
+    moves, s, settings = scene_moves(robot, "wall_walkway", 7)
+    case, q, contacts = case_of(robot, s, "walkway_grasp_for_lift.json")
     hand, foot = case["hand"], case["then"]
     assert moves.lift(foot, q, contacts) is None  # as grasped: the foot cannot lift
     turned = moves._grasp_for_lift(hand, q, contacts, s.surface(case["surface"]), np.array(case["pose"]), case["yaw"])
@@ -315,10 +327,32 @@ def test_a_grasp_turned_about_its_normal_lets_the_next_foot_lift(robot):
         M = robot.frame_placement(limb, q_new)
         assert np.linalg.norm(M.translation - new[limb].position) < 1e-4
         assert new[limb] is contacts[limb] or limb == hand
-    # balanced at e_max by the library's LP (not the planner's filter), and the foot lifts
-    points = np.vstack([c.points for c in new.values()])
-    normals = np.vstack([np.tile(c.normal, (len(c.points), 1)) for c in new.values()])
-    mus = np.concatenate([np.full(len(c.points), c.mu) for c in new.values()])
-    test = eq.make_test("lp", eq.ContactSet(points, normals, mus), mass=robot.mass, generators=settings.generators)
-    assert test.robustness(robot.com(q_new)) >= settings.e_max - 1e-6
+    # balanced at e_max by the library's LP, and the foot lifts
+    assert lp_robustness(robot, new, robot.com(q_new), settings.generators) >= settings.e_max - 1e-6
     assert moves.lift(foot, q_new, new) is not None
+
+
+def test_a_lift_whose_legs_collide_turns_the_trunk(robot, monkeypatch):
+    """A case from the corridor (seed 9, e_max 0), at its corner: feet turned 50 and 60
+    degrees, the back foot to lift. Every posture with the trunk at its heading has the legs
+    (or an arm and the far wall) collide; with the trunk turned 20 degrees the foot lifts,
+    collision-free (by a checker of its own) and balanced (the library's LP)."""
+    moves, s, settings = scene_moves(robot, "corridor", 9, e_max=0.0)
+    _, q, contacts = case_of(robot, s, "corridor_turned_lift.json")
+    limb = "left_leg"
+    monkeypatch.setattr(moves_module, "TRUNK_TURN", 0.0)
+    assert moves._compute_lift(limb, q, contacts) is None  # the trunk not turned: every posture collides
+    monkeypatch.undo()
+    lifted = moves._compute_lift(limb, q, contacts)
+    assert lifted is not None
+    q_up, remaining = lifted
+    assert set(remaining) == {"right_leg"}
+    up = robot.frame_placement(limb, q_up).translation
+    assert up[2] - contacts[limb].position[2] == pytest.approx(moves.options.lift_height, abs=1e-4)
+    stay = robot.frame_placement("right_leg", q_up).translation
+    assert np.linalg.norm(stay - contacts["right_leg"].position) < 1e-4
+    own = CollisionChecker(robot, World.of(s).obstacles)
+    assert own.is_collision_free(q_up, [("right_leg", contacts["right_leg"].surface)])
+    assert lp_robustness(robot, remaining, robot.com(q_up), settings.generators) >= -1e-6
+    yaw = [frame_yaw(pin.Quaternion(x[3:7]).normalized().toRotationMatrix()) for x in (q, q_up)]
+    assert abs(abs(np.degrees(wrap_angle(yaw[1] - yaw[0]))) - 20.0) < 1.0  # the trunk turned 20 degrees
