@@ -227,6 +227,11 @@ YAW_BUCKET = 15.0
 HOLD_GRID = 0.01
 
 
+def _cell(xy) -> tuple[int, ...]:
+    """The cell of a root position ``xy`` (m) on the ``ROOT_GRID``: what the hand caches key on."""
+    return tuple(np.round(np.asarray(xy) / ROOT_GRID).astype(int).tolist())
+
+
 def _key(state: tuple, mover: int) -> tuple:
     """The closed-set key of a stance: footholds, headings to ``YAW_BUCKET``, the next mover."""
     return (*(f[0] for f in state), *(round(np.degrees(f[1]) / YAW_BUCKET) for f in state), mover)
@@ -463,7 +468,7 @@ class FootstepPlanner:
             self._ok[bare] = len(self.stability.support_polygon(contacts)) > 0
         if self._ok[bare]:
             return True
-        cell = None if grasp_from is None else tuple(np.round(np.asarray(grasp_from) / ROOT_GRID).astype(int).tolist())
+        cell = None if grasp_from is None else _cell(grasp_from)
         hand = ("hand", key, cell)
         if hand not in self._ok:
             self._ok[hand] = self._hand_helps(contacts, root_xy, yaw, grasp_from)
@@ -475,7 +480,7 @@ class FootstepPlanner:
         root over the section's point nearest the feet); cached under ``key``, the place and
         the cell of ``root_xy``."""
         hand, c = place
-        cell = tuple(np.round(np.asarray(root_xy) / ROOT_GRID).astype(int).tolist())
+        cell = _cell(root_xy)
         k = ("with", key, hand, hold_key(c.surface, c.position), cell)
         if k not in self._ok:
             z = np.mean([x.position[2] for x in contacts.values()]) + self.robot.root_height
@@ -497,7 +502,7 @@ class FootstepPlanner:
     def _other_hand(self, key: tuple, contacts: dict, root_xy, yaw: float, busy: str, grasp_from=None):
         """:meth:`_hand_helps` with the hands other than ``busy`` (the one that holds now and
         cannot let go): the place another hand takes over at, or None; cached under ``key``."""
-        cell = None if grasp_from is None else tuple(np.round(np.asarray(grasp_from) / ROOT_GRID).astype(int).tolist())
+        cell = None if grasp_from is None else _cell(grasp_from)
         k = ("other", key, busy, cell)
         if k not in self._ok:
             self._ok[k] = self._hand_helps(contacts, root_xy, yaw, grasp_from, exclude=busy)
@@ -553,7 +558,8 @@ class FootstepPlanner:
         R = yaw_rotation(yaw)
         local, normal = (np.asarray(contact.position, float) - root) @ R, contact.normal @ R
         db = self.dbs[hand]
-        near = np.einsum("ij,ij->i", db.position - local, db.position - local) <= self.opt.contact_distance**2
+        gap = db.position - local
+        near = np.einsum("ij,ij->i", gap, gap) <= self.opt.contact_distance**2
         if not aligned:
             return bool(np.any(near))
         return bool(np.any(db.rotation[near, :, 2] @ normal >= HAND_ALIGNMENT))

@@ -58,6 +58,15 @@ LIFT_MARGIN = 0.02
 TRUNK_TURN = np.deg2rad(20.0)
 
 
+def _near_inside(poly: np.ndarray, com: np.ndarray, centre: np.ndarray) -> tuple[np.ndarray, float]:
+    """The point of the section ``poly`` nearest ``com`` (xy, m), moved ``LIFT_MARGIN`` towards
+    its ``centre`` (the centre when nearer): the shortest CoM shift of a lift; and the
+    distance from that nearest point to the centre (m)."""
+    edge = eq.polygon.nearest_point(poly, com)
+    gap = float(np.linalg.norm(centre - edge))
+    return (edge + min(LIFT_MARGIN / gap, 1.0) * (centre - edge) if gap > 0 else centre), gap
+
+
 #: Database samples scanned for an arm's tucked posture (the first ones: seeded).
 TUCK_SAMPLES = 3000
 
@@ -358,12 +367,9 @@ class Moves:
         now = self.robot.com(q)[:2]
         half = 0.5 * (now + centre)
         coms = [centre] + ([half] if eq.polygon.signed_distance(poly, half[None])[0] < -LIFT_MARGIN else [])
-        edge = eq.polygon.nearest_point(poly, now)
-        gap = float(np.linalg.norm(centre - edge))
-        if gap > 2 * LIFT_MARGIN:
-            near = edge + LIFT_MARGIN / gap * (centre - edge)
-            if all(np.linalg.norm(near - c) > LIFT_MARGIN for c in coms):
-                coms.append(near)
+        near, gap = _near_inside(poly, now, centre)
+        if gap > 2 * LIFT_MARGIN and all(np.linalg.norm(near - c) > LIFT_MARGIN for c in coms):
+            coms.append(near)
         if self.kind(limb) == LimbRole.HAND and eq.polygon.signed_distance(poly, now[None])[0] < -LIFT_MARGIN:
             coms.append(now)  # a hand can let go without the trunk moving
         old = contacts[limb]
@@ -692,11 +698,8 @@ class Moves:
         poly = self.section(remaining)
         if len(poly) == 0:
             return None
-        now = self.robot.com(q)[:2]
-        edge = eq.polygon.nearest_point(poly, now)
         centre = eq.polygon.centroid(poly)
-        gap = float(np.linalg.norm(centre - edge))
-        coms = [edge + min(LIFT_MARGIN / gap, 1.0) * (centre - edge) if gap > 0 else centre, centre]
+        coms = [_near_inside(poly, self.robot.com(q)[:2], centre)[0], centre]
         old, held = contacts[nxt], contacts[hand]
         up = Target(position=old.position + self.options.lift_height * old.normal, rotation=old.rotation)
         grip = Target(position=held.position, normal=held.normal)

@@ -90,16 +90,11 @@ def prepared(poly: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     return (edges, *halfplanes(poly, edges))
 
 
-def outside(
-    poly: np.ndarray,
-    points: np.ndarray,
-    edges: np.ndarray | None = None,
-    planes: tuple[np.ndarray, np.ndarray] | None = None,
-) -> np.ndarray:
+def outside(poly: np.ndarray, points: np.ndarray, planes: tuple[np.ndarray, np.ndarray] | None = None) -> np.ndarray:
     """(n,) how far each of ``points`` (n, 2) lies beyond the edges of ``poly`` (m; <= 0 inside:
-    minus its distance to the nearest edge line; ``edges`` as for :func:`halfplanes`, and
-    ``planes`` its ``A, b`` when the caller has them)."""
-    A, b = halfplanes(poly, edges) if planes is None else planes
+    minus its distance to the nearest edge line; ``planes``: its :func:`halfplanes`, when the
+    caller has them)."""
+    A, b = halfplanes(poly) if planes is None else planes
     return np.max(np.asarray(points, float) @ A.T - b, axis=1)
 
 
