@@ -187,7 +187,9 @@ class NoFootsteps:
 
 
 #: Distinct hand places tried per hand where the feet alone have no section.
-HAND_TRIES = 6
+HAND_TRIES = 10
+#: Hand places tried are one per cell of this size (m) on their face.
+PLACE_CELL = 0.15
 #: A hand's frame z axis holds a surface with its normal within arccos of this (60 degrees).
 HAND_ALIGNMENT = 0.5
 #: A hand face within this of a standing root's height, and horizontally of a foot's
@@ -213,6 +215,16 @@ SLACK = 0.05
 GOAL_YAW = np.deg2rad(15.0)
 
 
+#: Fresh hand places a single support may grasp at, each a branch of the search ...
+HAND_BRANCHES = 3
+#: ... the k-th (best first) at this extra cost (a step costs 1)
+HAND_RANK_COST = 0.25
+#: The cost of giving up a hand's place while it must hold (no stance without it on the way,
+#: and no other hand to take over): the realisation cannot make that, except by a way of its
+#: own, so the search first looks for a place that serves on, or other footholds
+BREAK_COST = 12.0
+
+
 #: The second row of footholds from a face's edge is this far inside the first (m).
 EDGE_ROW = 0.04
 #: A face narrower than this (m) and more than twice as long is a beam: where the guide runs
@@ -230,6 +242,12 @@ HOLD_GRID = 0.01
 def _cell(xy) -> tuple[int, ...]:
     """The cell of a root position ``xy`` (m) on the ``ROOT_GRID``: what the hand caches key on."""
     return tuple(np.round(np.asarray(xy) / ROOT_GRID).astype(int).tolist())
+
+
+def _place_id(place) -> tuple | None:
+    """A hand place ``(hand, Contact)`` as a node of the search tells it: the hand and
+    :func:`hold_key` of the contact (None: no hand held)."""
+    return None if place is None else (place[0], hold_key(place[1].surface, place[1].position))
 
 
 def _key(state: tuple, mover: int) -> tuple:
@@ -458,10 +476,11 @@ class FootstepPlanner:
         return self._ok[key]
 
     def holds_up(self, key: tuple, contacts: dict, root_xy, yaw: float, grasp_from=None) -> bool | tuple | None:
-        """True: ``contacts`` have a (robust) section; ``(hand, Contact)``: only with that hand
-        there, reachable from a root at ``root_xy`` (:meth:`_hand_helps`) and, when given,
-        from one at ``grasp_from`` (where the hand grasps: the stance before a single
-        support); None: neither (cached under ``key``)."""
+        """True: ``contacts`` have a (robust) section; a tuple of ``(hand, Contact)`` places
+        (at least one): only with one of those hands there, reachable from a root at
+        ``root_xy`` (:meth:`_hand_options`) and, when given, from one at ``grasp_from``
+        (where the hand grasps: the stance before a single support), best first; None:
+        neither (cached under ``key``)."""
         bare = ("section", key)
         if bare not in self._ok:
             self.sections += 1
@@ -471,7 +490,7 @@ class FootstepPlanner:
         cell = None if grasp_from is None else _cell(grasp_from)
         hand = ("hand", key, cell)
         if hand not in self._ok:
-            self._ok[hand] = self._hand_helps(contacts, root_xy, yaw, grasp_from)
+            self._ok[hand] = self._hand_options(contacts, root_xy, yaw, grasp_from) or None
         return self._ok[hand]
 
     def _holds_with(self, key: tuple, contacts: dict, place: tuple, root_xy, yaw: float) -> bool:
@@ -500,34 +519,35 @@ class FootstepPlanner:
         return eq.polygon.nearest_point(poly, feet)
 
     def _other_hand(self, key: tuple, contacts: dict, root_xy, yaw: float, busy: str, grasp_from=None):
-        """:meth:`_hand_helps` with the hands other than ``busy`` (the one that holds now and
+        """:meth:`_hand_options` with the hands other than ``busy`` (the one that holds now and
         cannot let go): the place another hand takes over at, or None; cached under ``key``."""
         cell = None if grasp_from is None else _cell(grasp_from)
         k = ("other", key, busy, cell)
         if k not in self._ok:
-            self._ok[k] = self._hand_helps(contacts, root_xy, yaw, grasp_from, exclude=busy)
+            options = self._hand_options(contacts, root_xy, yaw, grasp_from, exclude=busy)
+            self._ok[k] = options[0] if options else None
         return self._ok[k]
 
-    def _hand_helps(self, contacts: dict, root_xy, yaw: float, grasp_from=None, exclude=None) -> tuple | None:
-        """A hand on a surface its database reaches from the root at ``root_xy`` (heading
-        ``yaw``) that gives ``contacts`` a (robust) section: ``(hand, its Contact)``, or None
-        (at most ``HAND_TRIES`` distinct places per hand, nearest their surface first: the
+    def _hand_options(self, contacts: dict, root_xy, yaw: float, grasp_from=None, exclude=None) -> tuple:
+        """Hands on a surface its database reaches from the root at ``root_xy`` (heading
+        ``yaw``) that give ``contacts`` a (robust) section: ``(hand, its Contact)`` places, or
+        () (at most ``HAND_TRIES`` distinct places per hand, nearest their surface first: the
         places of :meth:`_hand_places` from ``grasp_from`` when given, those the hand's
-        database also reaches from ``root_xy``).
+        database also reaches from ``root_xy``). Without ``grasp_from``, the first such place.
 
-        With ``grasp_from`` (a single support: ``contacts`` is the foot left alone), of the
-        places that hold it the one whose section lies nearest that foot (the CoM's shift
-        from over the sole, m, to 1 mm; ties: the order above): the farther the section, the
+        With ``grasp_from`` (a single support: ``contacts`` is the foot left alone), every
+        place that holds it, the one whose section lies nearest that foot first (the CoM's
+        shift from over the sole, m, to 1 mm; ties: the order above): the farther the section, the
         farther the trunk leans off the sole with the hand held, and the lift's IK fails
         (a hand high on a wall beside a rolled walkway: its section 0.10-0.24 m off the sole,
         the arm at its joint limits; low on the wall, 0.0-0.03 m). ``exclude``: a hand not
         tried."""
         if not self.hands:
-            return None
+            return ()
         z = np.mean([c.position[2] for c in contacts.values()]) + self.robot.root_height
         places = self._hand_places(root_xy if grasp_from is None else grasp_from, yaw, z)
         sole = np.mean([c.position[:2] for c in contacts.values()], axis=0)
-        best, best_shift = None, np.inf
+        found = []
         for hand, planned in places:
             if hand == exclude:
                 continue
@@ -538,13 +558,12 @@ class FootstepPlanner:
             if not len(poly):
                 continue
             if grasp_from is None:
-                return hand, planned
+                return ((hand, planned),)
             if not self._reaches(hand, planned, self._com_over(poly, contacts), yaw, z):
                 continue
             shift = round(max(float(eq.polygon.signed_distance(poly, sole[None])[0]), 0.0), 3)
-            if shift < best_shift:
-                best, best_shift = (hand, planned), shift
-        return best
+            found.append((shift, len(found), (hand, planned)))
+        return tuple(place for _, _, place in sorted(found, key=lambda x: x[:2]))
 
     def _reaches(self, hand: str, contact, root_xy, yaw: float, z: float, aligned: bool = True) -> bool:
         """Whether a sample of ``hand``'s database lies within ``contact_distance`` of the
@@ -567,7 +586,8 @@ class FootstepPlanner:
     def _hand_places(self, root_xy: np.ndarray, yaw: float, z: float) -> list:
         """The hands' places tried from a root over ``root_xy`` (at the root path's height
         there, else ``z``), heading ``yaw``: per hand, its database's samples near a hand
-        surface, one per 15 cm cell, nearest their surface first, at most ``HAND_TRIES``.
+        surface, one per ``PLACE_CELL`` of their face, nearest their surface first (to the
+        cm), then the lowest, at most ``HAND_TRIES``.
         The root is snapped to a ``ROOT_GRID`` m and ``YAW_GRID`` degree grid, and the
         places cached per cell (stances a few cm apart try the same places)."""
         grid = np.deg2rad(YAW_GRID)
@@ -584,13 +604,20 @@ class FootstepPlanner:
                 R, root, self.supports[LimbRole.HAND], self.opt.contact_distance, HAND_ALIGNMENT
             )
             seen = set()
-            for j in np.lexsort((np.arange(len(cands.distance)), cands.distance)).tolist():
+            # on its surface to the cm first, then the lowest: a hand's push acts at its
+            # height, and the lower it is the less the trunk leans to balance its moment
+            # (a wall beside a rolled walkway: 0-1 cm off the sole at 0.6-0.7 m, 5-10 cm at 1.0-1.1 m)
+            position = np.asarray(cands.position, float).reshape(-1, 3)
+            near = np.round(np.asarray(cands.distance, float) / 0.01)
+            for j in np.lexsort((np.arange(len(near)), np.round(position[:, 2] / 0.01), near)).tolist():
                 surface = cands.surface[j]
-                cell = (surface.label, *np.floor(cands.position[j] / 0.15).astype(int).tolist())
+                # the cell of the sample's foot on the face's plane (samples a few cm off a wall share it)
+                on_plane = position[j] - ((position[j] - surface.top_center) @ surface.normal) * surface.normal
+                cell = (surface.label, *np.floor(on_plane / PLACE_CELL).astype(int).tolist())
                 if cell in seen:
                     continue
                 seen.add(cell)
-                out.append((hand, project(self.robot, hand, surface, cands.position[j], yaw)[1]))
+                out.append((hand, project(self.robot, hand, surface, position[j], yaw)[1]))
                 if len(seen) >= HAND_TRIES:
                     break
         self._ok[key] = out
@@ -696,11 +723,16 @@ class FootstepPlanner:
                 return NoFootsteps(False, best_s, self.guide.total, expansions, dict(self.blocked))
             _, neg_g, _, state, mover, parent, grasp, hold = heapq.heappop(open_)
             g = -neg_g
-            if _key(state, mover) in closed:
+            plain = _key(state, mover)
+            # a stance that needs a hand is one node per place held (the search may branch on
+            # where a hand grasps); one that holds without is one node
+            node = (*plain, _place_id(hold))
+            if plain in closed or node in closed:
                 continue
             contacts = {feet[0]: self.contact(feet[0], state[0]), feet[1]: self.contact(feet[1], state[1])}
             mid = 0.5 * (self.xy[state[0][0]] + self.xy[state[1][0]])
             yaw = mean_yaw([state[0][1], state[1][1]])
+            penalty = 0.0  # a hand place given up while it must hold (``BREAK_COST``)
             if parent is not None:  # the start stance is given; a new one must be clear and hold
                 moved = 1 - mover  # the foot that moved last (``mover`` moves next)
                 if not self.clear(feet[moved], state[moved]):
@@ -716,13 +748,15 @@ class FootstepPlanner:
                 if held is not True:  # the stance needs a hand: the one held, else the other hand's
                     # place, else any (the realisation finds its own way, or fails and bans the step)
                     if hold is None:
-                        hold = held
+                        hold = held[0]
                     elif not self._holds_with(state, contacts, hold, mid, yaw):
                         other = self._other_hand(state, contacts, mid, yaw, hold[0])
-                        hold = held if other is None else other
+                        hold, penalty = (held[0], BREAK_COST) if other is None else (other, 0.0)
                     if grasp is None:  # (its swing did not need one)
                         grasp = hold
             lets_go = parent is None or held is True  # the stance holds without a hand: a hand may move
+            if lets_go:
+                node = plain
             stay = 1 - mover  # the foot that stays while ``mover`` swings
             alone = {feet[stay]: contacts[feet[stay]]}
             if not self.trunk_clear(state[stay], self.xy[state[stay][0]], state[stay][1]):
@@ -733,26 +767,29 @@ class FootstepPlanner:
             if held1 is None:
                 self._refuse("single_no_section")
                 continue
+            # the places a hand may hold the single support at: the one held, where it still
+            # does (or, where the stance needs it: the realisation releases a hand only where
+            # it is not needed, the other hand's, taking over), else the best ``HAND_BRANCHES``
+            # fresh ones, each a branch of the search
+            places = (None,) if held1 is True else held1[:HAND_BRANCHES]
             if held1 is not True and hold is not None:
-                # a hand holds already: the single support keeps its place, else (where the
-                # stance needs it: the realisation releases a hand only where it is not
-                # needed) the other hand takes over, else any place holds it
                 if self._holds_with(single, alone, hold, over, state[stay][1]):
-                    held1 = hold
+                    places = (hold,)
                 elif not lets_go:
                     other = self._other_hand(single, alone, over, state[stay][1], hold[0], mid)
-                    held1 = held1 if other is None else other
-            # the hand held after the step: none where nothing needs one (a hand is free to move)
-            then_hold = held1 if held1 is not True else None if lets_go else hold
-            closed.add(_key(state, mover))
-            parents[(state, mover)] = (parent, grasp)
+                    if other is not None:
+                        places = (other,)
+                    else:
+                        penalty += BREAK_COST
+            closed.add(node)
+            parents[node] = (parent, grasp, state, mover)
             expansions += 1
             s_mid = float(self.guide.locate(mid[None])[0][0])
             if s_mid > best_s:
                 best_s, self.frontier = s_mid, (state, mover)
             facing = all(abs(wrap_angle(f[1] - self.goal_yaw)) <= GOAL_YAW for f in state)
             if parent is not None and facing and at_goal(contacts):
-                return self._result(parents, (state, mover), expansions, self.sections - sections0)
+                return self._result(parents, node, expansions, self.sections - sections0)
             # successors: ``mover`` lands within reach of the staying foot (a vectorised
             # pre-filter on the footholds, then the exact conditions on the planned patches)
             b = state[stay]
@@ -779,41 +816,45 @@ class FootstepPlanner:
                 i, yaw_i = a
                 step_cost = (
                     1.0
+                    + penalty
                     + self.fs.path_weight * off
                     + self.fs.width_weight * abs(self._across(a, b, feet[mover]) - self.nominal_width)
                     + self.fs.yaw_weight * abs(wrap_angle(yaw_i - self.holds[i].yaw))
                     + (self.fs.hand_cost if held1 is not True else 0.0)
                 )
-                g2 = g + step_cost
                 turns = max(abs(wrap_angle(f[1] - self.goal_yaw)) for f in new) / turn
                 rest = max(self.guide.total - along, math.hypot(*(new_mid - goal)))
                 h = max(rest / stride, turns)
-                heapq.heappush(
-                    open_,
-                    (  # keys to 1e-9: round-off never orders stances of equal cost
-                        round(g2 + self.fs.greed * h, 9),
-                        -round(g2, 9),
-                        next(counter),
-                        new,
-                        stay,
-                        (state, mover),
-                        None if held1 is True else held1,
-                        then_hold,
-                    ),
-                )
+                for rank, place in enumerate(places):
+                    g2 = g + step_cost + HAND_RANK_COST * rank
+                    # the hand held after the step: none where nothing needs one (a hand is free to move)
+                    then_hold = place if place is not None else None if lets_go else hold
+                    heapq.heappush(
+                        open_,
+                        (  # keys to 1e-9: round-off never orders stances of equal cost
+                            round(g2 + self.fs.greed * h, 9),
+                            -round(g2, 9),
+                            next(counter),
+                            new,
+                            stay,
+                            node,
+                            place,
+                            then_hold,
+                        ),
+                    )
         return NoFootsteps(True, best_s, self.guide.total, expansions, dict(self.blocked))
 
     def _result(self, parents, node, expansions, sections) -> Footsteps:
         chain = []
         while node is not None:
-            chain.append(node)
+            chain.append(parents[node])
             node = parents[node][0]
         chain.reverse()
         steps = []
         for prev, cur in itertools.pairwise(chain):
-            (_, mover0), (state1, _) = prev, cur
+            (_, _, _, mover0), (_, grasp, state1, _) = prev, cur
             limb = self.feet[mover0]
             foot, stay = state1[mover0], state1[1 - mover0]
             hold, kept = self.key(limb, foot), self.key(self.feet[1 - mover0], stay)
-            steps.append(Footstep(limb, self.contact(limb, foot), foot[1], hold, kept, parents[cur][1]))
+            steps.append(Footstep(limb, self.contact(limb, foot), foot[1], hold, kept, grasp))
         return Footsteps(tuple(steps), expansions, sections)

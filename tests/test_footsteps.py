@@ -286,3 +286,68 @@ def test_the_bound_refuses_bad_faces():
         robustness_bound([], 60.0, 4)
     with pytest.raises(ValueError, match="n_points"):
         robustness_bound([(SOLE, np.array([0, 0, 1.0]), 0.5, 0)], 60.0, 4)
+
+
+class Reach(Filter):
+    """A stub whose hand holds a single support only within ``REACH`` m of the sole along
+    x, and a stance only between its feet (``REACH / 3`` beyond them): the arm's reach
+    as the planner's stability test would see it on a strip only a hand holds."""
+
+    REACH = 0.2
+
+    def support_polygon(self, contacts):
+        feet = [c.position[0] for k, c in contacts.items() if k.endswith("leg")]
+        hands = [c.position[0] for k, c in contacts.items() if k.endswith("arm")]
+        if hands and any(c.surface == "strip" for c in contacts.values()):
+            x = hands[0]
+            lo, hi = (feet[0] - self.REACH, feet[0] + self.REACH) if len(feet) == 1 else (min(feet), max(feet))
+            if len(feet) == 2:
+                lo, hi = lo - self.REACH / 3, hi + self.REACH / 3
+            if not lo <= x <= hi:
+                return np.empty((0, 2))
+        return super().support_polygon(contacts)
+
+
+def test_one_hand_place_serves_every_single_support_it_must_hold(robot, monkeypatch):
+    """A strip only a hand holds, 0.62 m long: both feet stand on it, so the hand that
+    holds the first single support on it must hold the stance and the second single
+    support too. The place nearest the first sole is out of reach of the second where the
+    second foot lands a full stride on; the search (branching on where the hand grasps, a
+    place given up at ``BREAK_COST``) keeps one place for all three, by the place or by the
+    footholds (checked against the stub's own reach rule). Without both (the nearest place
+    only, free to change) the place changes while both feet are on the strip: a plan the
+    realisation cannot make."""
+    rail = sc.Surface("rail", "handrail", (0.7, -0.42, 0.925), (1.6, 0.05, 0.05), (0, 0, 0), 0.6, GREY)
+    scenario = scene(
+        [
+            box("start", -1.0, 0.3, -0.6, 0.6),
+            box("strip", 0.32, 0.94, -0.4, 0.4, 0.0, "slope"),
+            box("goal", 0.96, 3.0, -0.6, 0.6),
+            rail,
+        ]
+    )
+
+    def on_strip_grasps(steps):
+        """The places that hold while a foot is on the strip, in order, and the single
+        supports (the staying foot's x) each held."""
+        held = []
+        for before, step in itertools.pairwise(steps.steps):
+            if step.grasp is not None and before.contact.surface == "strip":
+                held.append((step.grasp, before.contact.position[0]))
+        return held
+
+    steps = stage(robot, scenario, Reach(bad={"strip"}))
+    assert isinstance(steps, Footsteps), steps
+    held = on_strip_grasps(steps)
+    assert len(held) >= 2, [(s.limb, s.contact.surface, s.grasp) for s in steps.steps]
+    places = {(hand, tuple(np.round(c.position, 3))) for (hand, c), _ in held}
+    assert len(places) == 1, places  # one place for every single support on the strip
+    for (_, c), sole_x in held:  # and it holds each (the stub's rule, independently)
+        assert abs(c.position[0] - sole_x) <= Reach.REACH
+    import planner.footsteps as fs
+
+    monkeypatch.setattr(fs, "HAND_BRANCHES", 1)
+    monkeypatch.setattr(fs, "BREAK_COST", 0.0)
+    greedy = stage(robot, scenario, Reach(bad={"strip"}))
+    assert isinstance(greedy, Footsteps)
+    assert len({(h, tuple(np.round(c.position, 3))) for (h, c), _ in on_strip_grasps(greedy)}) > 1
