@@ -19,7 +19,14 @@ from planner.lab.presets.survey import survey_row
 from planner.lab.stats import bootstrap_median, bootstrap_ratio, wilson
 from planner.lab.sweep import Cell, Store, execute, make_grid, parse_seeds, parse_values, read_table, run_sweep
 from planner.lab.sweep.cell import COLUMNS, TIME_COLUMNS, run_cell
-from planner.lab.sweep.executors import DaskExecutor, LocalExecutor, SerialExecutor
+from planner.lab.sweep.executors import (
+    QUIET_WORKERS,
+    WORKER_THREADS,
+    DaskExecutor,
+    LocalExecutor,
+    SerialExecutor,
+    noisy,
+)
 
 #: A 2 x 2 grid of quick plans: the turn scenario, two seeds, nominal and robust.
 GRID = dict(scenario_names=["turn"], seeds=(0, 1), e_max=(0.0, 10.0))
@@ -146,6 +153,19 @@ def test_dask_local_cluster_gives_the_local_rows(local_rows, tmp_path):
         crashed = execute(
             (Cell("turn", 0, 0.0, None, "no_such_method"),), executor, Store(tmp_path / "bad"), progress=False
         )
+        # the same workers through --scheduler: quiet, no warning; with Dask's profiler
+        # switched on in them, one warning per worker, naming it and the setting
+        address = executor.cluster.scheduler_address
+        remote = DaskExecutor(scheduler=address)
+        remote.close()
+        assert remote.warnings == ()
+        executor.client.run(_profiler_on)
+        remote = DaskExecutor(scheduler=address)
+        remote.close()
+        workers = sorted(executor.client.nthreads())
+        assert len(remote.warnings) == len(workers) == 2
+        for worker, line in zip(workers, remote.warnings, strict=True):
+            assert worker in line and "distributed.worker.profile.enabled" in line
     finally:
         executor.close()
     assert stats.ran == 4 and stats.slots == 2
@@ -153,6 +173,37 @@ def test_dask_local_cluster_gives_the_local_rows(local_rows, tmp_path):
     assert crashed.crashed == 1
     (row,) = read_rows(tmp_path / "bad")
     assert row["status"] == "crashed" and "no_such_method" in row["reason"]
+
+
+def _profiler_on() -> None:
+    """(Run on a Dask worker.) Dask's statistical profiler on, as its defaults have it."""
+    import dask
+
+    dask.config.set({"distributed.worker.profile.enabled": True})
+
+
+def test_local_workers_run_one_blas_thread_and_keep_a_users_setting(monkeypatch):
+    """The spawned workers see WORKER_THREADS (a value the user set wins); this process's
+    environment is as it was once the executor is closed."""
+    for name in WORKER_THREADS:
+        monkeypatch.delenv(name, raising=False)
+    monkeypatch.setenv("MKL_NUM_THREADS", "3")
+    executor = LocalExecutor(1)
+    try:
+        seen = {name: executor.submit(os.getenv, name).result(timeout=120) for name in WORKER_THREADS}
+    finally:
+        executor.close()
+    assert seen == {"OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1", "MKL_NUM_THREADS": "3"}
+    assert "OMP_NUM_THREADS" not in os.environ and os.environ["MKL_NUM_THREADS"] == "3"
+
+
+def test_noisy_names_the_diagnostics_that_cost_plan_time():
+    assert noisy(dict(QUIET_WORKERS)) == []
+    assert noisy({}) == ["the statistical profiler on (distributed.worker.profile.enabled)"]
+    loud = {**QUIET_WORKERS, "distributed.worker.profile.enabled": True, "distributed.admin.tick.interval": "20ms"}
+    loud = noisy(loud)
+    assert len(loud) == 2 and "20ms" in loud[1]
+    assert noisy({**QUIET_WORKERS, "distributed.worker.profile.enabled": "False"}) == []
 
 
 def read_rows(folder):

@@ -41,6 +41,8 @@ def executor(args):
     else:
         chosen = LocalExecutor(args.jobs or DEFAULT_JOBS)
     stderr(f"running on {chosen.describe()}")
+    for line in chosen.warnings:
+        stderr(f"warning: {line}")
     try:
         yield chosen
     finally:

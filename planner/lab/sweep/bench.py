@@ -12,12 +12,18 @@ It also checks that every executor gave the same rows (times aside).
 from __future__ import annotations
 
 import argparse
+import math
 import tempfile
 from pathlib import Path
 
 from . import OWN, make_grid, parse_seeds, run_sweep
 from .cell import TIME_COLUMNS
 from .executors import DaskExecutor, LocalExecutor
+
+
+def _comparable(value):
+    """A row's value as rows compare: NaN (no value, e.g. no trial) equal to itself."""
+    return "nan" if isinstance(value, float) and math.isnan(value) else value
 
 
 def _executors(dask: bool):
@@ -43,7 +49,7 @@ def main(argv: list[str] | None = None) -> int:
                 records, _, stats, _ = run_sweep(cells, Path(tmp), executor, figures=False)
             finally:
                 executor.close()
-        rows = [{k: v for k, v in r["row"].items() if k not in TIME_COLUMNS} for r in records]
+        rows = [{k: _comparable(v) for k, v in r["row"].items() if k not in TIME_COLUMNS} for r in records]
         results.append((label, workers, stats, rows))
         print(stats.line(), flush=True)
     print(f"\n{len(cells)} plans ({args.scenario}, seeds {args.seeds}, e_max 0 and the scenario's)")
@@ -68,6 +74,13 @@ def main(argv: list[str] | None = None) -> int:
             )
     same = all(rows == results[0][3] for _, _, _, rows in results)
     print(f"same rows on every executor (times aside): {same}")
+    first_label, first = results[0][0], {r["key"]: r for r in results[0][3]}
+    for label, _, _, rows in results[1:]:  # where they differ: the cell, the columns, both values
+        for row in rows:
+            ref = first.get(row["key"], {})
+            diff = {k: (ref.get(k), v) for k, v in row.items() if ref.get(k) != v}
+            if diff:
+                print(f"  {row['key']}: {label} differs from {first_label}: {diff}")
     return 0 if same else 1
 
 

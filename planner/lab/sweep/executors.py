@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import concurrent.futures as cf
 import multiprocessing
+import os
 from collections.abc import Callable
 
 from ...errors import SweepError
@@ -42,12 +43,35 @@ QUIET_WORKERS = {
 }
 
 
+def _worker_diagnostics() -> dict:
+    """(Run on a Dask worker.) The settings of :data:`QUIET_WORKERS` as that worker has them."""
+    import dask
+
+    return {name: dask.config.get(name, None) for name in QUIET_WORKERS}
+
+
+def noisy(settings: dict) -> list[str]:
+    """The diagnostics of a worker's ``settings`` (:func:`_worker_diagnostics`) that cost
+    its plans time: the statistical profiler on, or an event-loop tick under 1 s."""
+    out = []
+    if settings.get("distributed.worker.profile.enabled", True) not in (False, "False", "false", 0):
+        out.append("the statistical profiler on (distributed.worker.profile.enabled)")
+    tick = settings.get("distributed.admin.tick.interval")
+    if tick is not None:
+        import dask.utils
+
+        if dask.utils.parse_timedelta(tick) < 1.0:
+            out.append(f"an event-loop tick of {tick} (distributed.admin.tick.interval)")
+    return out
+
+
 class SerialExecutor:
     """Runs each cell in this process when it is submitted."""
 
     name = "serial"
     slots = 1
     window = 1
+    warnings: tuple[str, ...] = ()
 
     def submit(self, fn: Callable, cell) -> cf.Future:
         future: cf.Future = cf.Future()
@@ -70,15 +94,29 @@ class SerialExecutor:
         return "this process"
 
 
+#: The BLAS and OpenMP thread pools of a worker process: one thread each, as Dask's nanny
+#: sets them (a plan is single-threaded Python over small matrices; two workers on two
+#: cores with an OpenBLAS pool of two threads each oversubscribe them), so that local and
+#: Dask workers run alike. Its effect on throughput is not measured: 40 stones plans on
+#: 2 local processes gave 53.5-94.1 plans/min over six runs in one hour either way (the
+#: machine's speed varied 2x). A value the user set is kept.
+WORKER_THREADS = {"OMP_NUM_THREADS": "1", "OPENBLAS_NUM_THREADS": "1", "MKL_NUM_THREADS": "1"}
+
+
 class LocalExecutor:
-    """``workers`` spawned processes (``concurrent.futures``)."""
+    """``workers`` spawned processes (``concurrent.futures``), their BLAS pools one thread
+    each (:data:`WORKER_THREADS`: the spawned processes take this process's environment,
+    which the executor sets while it lives)."""
 
     name = "local"
+    warnings: tuple[str, ...] = ()
 
     def __init__(self, workers: int) -> None:
         if isinstance(workers, bool) or not isinstance(workers, int) or workers < 1:
             raise SweepError(f"--jobs: expected an integer >= 1, got {workers!r}")
         self.slots = self.window = workers
+        self._set = {k: v for k, v in WORKER_THREADS.items() if k not in os.environ}
+        os.environ.update(self._set)
         self._pool = self._new_pool()
 
     def _new_pool(self) -> cf.ProcessPoolExecutor:
@@ -101,6 +139,9 @@ class LocalExecutor:
 
     def close(self) -> None:
         self._pool.shutdown(wait=False, cancel_futures=True)
+        for name in self._set:
+            os.environ.pop(name, None)
+        self._set = {}
 
     def describe(self) -> str:
         return f"{self.slots} local process(es)"
@@ -129,6 +170,8 @@ class DaskExecutor:
             raise SweepError(f"Dask distributed is not installed: {DASK_HINT}") from None
         self._distributed = distributed
         self.cluster = None
+        #: what the user should know about the workers (a remote worker's noisy diagnostics)
+        self.warnings: tuple[str, ...] = ()
         if local_workers is not None:
             if isinstance(local_workers, bool) or not isinstance(local_workers, int) or local_workers < 1:
                 raise SweepError(f"--dask-local: expected an integer >= 1, got {local_workers!r}")
@@ -153,6 +196,21 @@ class DaskExecutor:
             except TimeoutError:
                 self.client.close()
                 raise SweepError(f"--scheduler {scheduler}: no worker joined within 60 s") from None
+            self.warnings = self._check_workers()
+
+    def _check_workers(self) -> tuple[str, ...]:
+        """One line per worker of the scheduler whose diagnostics cost plans time (:func:`noisy`:
+        with Dask's defaults, plans ran 19-27 % slower than in plain processes here)."""
+        out = []
+        for address, settings in sorted(self.client.run(_worker_diagnostics).items()):
+            costly = noisy(settings)
+            if costly:
+                out.append(
+                    f"Dask worker {address} runs with {' and '.join(costly)}: plans take up to a quarter "
+                    "longer; start the workers with DASK_DISTRIBUTED__WORKER__PROFILE__ENABLED=False "
+                    "DASK_DISTRIBUTED__ADMIN__TICK__INTERVAL=1s (docs/test3.md)"
+                )
+        return tuple(out)
 
     @property
     def slots(self) -> int:
