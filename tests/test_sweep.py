@@ -143,6 +143,7 @@ def test_the_rows_are_whole_and_every_plan_is_a_file(local_rows):
     assert len(plan.states) == rows[0]["states"]
 
 
+@pytest.mark.slow  # a LocalCluster's start and the remote checks: 10-20 s of the quick suite
 def test_dask_local_cluster_gives_the_local_rows(local_rows, tmp_path):
     pytest.importorskip("distributed")
     _, rows = local_rows
