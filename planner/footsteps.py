@@ -12,7 +12,8 @@ steps. A step moves the feet alternately; a stance is admitted when
   within ``max_rise`` in height, headings within ``max_yaw_gap``, not crossed (each foot
   on its own side of the other: ``cross_margin``);
 - the trunk is free of the world at its midpoint and over the foot that stays alone (the
-  root path's reachability condition: a wall beside the body);
+  root path's reachability condition (i): a wall beside the body; not its hips' reach, which
+  the footholds themselves bound);
 - its contact set has a (robust) support section at the plan's e_max (the planner's own
   test, ``Stability.support_polygon``), and so does the foot that stays alone while the
   other swings. Where the feet alone have none, a hand on a surface its database reaches
@@ -429,7 +430,11 @@ class FootstepPlanner:
         midpoint: a stance is reached with either foot to move next)."""
         key = ("trunk", key)
         if key not in self._ok:
-            self._ok[key] = self.validity.valid(xy, yaw)
+            # the trunk alone: the stance's own footholds bound the legs, where the root
+            # path's hip test (the root at its height over the face under the midpoint, a
+            # tilted block's high side) refuses stances the legs reach (rubble: hips 0.901-
+            # 0.909 m from the faces against a 0.9 m reach, 1184 refusals on seed 15)
+            self._ok[key] = self.validity.valid(xy, yaw, hips=False)
         return self._ok[key]
 
     def _refuse(self, reason: str) -> None:

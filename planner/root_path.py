@@ -139,15 +139,16 @@ class RootValidity:
         root = self.root(xy)
         return np.array([xy[0], xy[1], z], float) if root is None else root
 
-    def valid(self, xy: np.ndarray, yaw: float) -> bool:
+    def valid(self, xy: np.ndarray, yaw: float, hips: bool = True) -> bool:
         """True when the root over ``xy`` (m, world) heading ``yaw`` (rad) meets the
-        reachability condition (the module's (i) and (ii))."""
-        key = (float(xy[0]), float(xy[1]), float(yaw))
+        reachability condition (the module's (i) and (ii); ``hips`` False: (i) alone, for a
+        stance whose footholds are known)."""
+        key = (float(xy[0]), float(xy[1]), float(yaw), hips)
         if key not in self._valid:
-            self._valid[key] = self._valid_root(np.array(key[:2]), key[2])
+            self._valid[key] = self._valid_root(np.array(key[:2]), key[2], hips)
         return self._valid[key]
 
-    def _valid_root(self, xy: np.ndarray, yaw: float) -> bool:
+    def _valid_root(self, xy: np.ndarray, yaw: float, hips: bool = True) -> bool:
         root = self.root(xy)
         if root is None:
             return False
@@ -162,6 +163,8 @@ class RootValidity:
             res = coal.CollisionResult()
             if coal.collide(self._trunk, self._env[k], req, res):
                 return False
+        if not hips:
+            return True
         for side in (1.0, -1.0):
             hip = root + R @ (np.array(reach.hip_offset) * [1.0, side, 1.0])
             r = reach.leg_reach

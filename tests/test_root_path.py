@@ -125,3 +125,27 @@ def test_lanes_seed_7_whose_rrt_runs_out_gets_a_root_path(robot):
     root = plan_root_path(s, options, np.random.default_rng(7), v)
     assert root is not None
     assert _joined([p[:2] for p in root.points], v, np.array(s.start.position[:2]), np.array(s.goal.position[:2]))
+
+
+def test_the_footstep_stage_tests_the_trunk_alone_where_the_hips_fall_just_short(robot):
+    """Over the rubble field of seed 15 at (1.94, 0.215), the root stands at its height above
+    the tilted block right under it, and its hips lie 0.901 m from every foot surface,
+    against a leg reach of 0.9 m: the root path's condition (ii) refuses it, though the
+    trunk is clear. A stance there has its footholds, which bound the legs: the footstep
+    stage tests the trunk alone (condition (i)), and the trunk collides nowhere."""
+    from planner.settings import resolve, scenario_of
+
+    scenario = scenario_of("rubble", 15)
+    options = resolve(scenario, seed=15)[1]
+    validity = RootValidity(scenario, options, robot.reachability, robot.root_height)
+    xy = np.array([1.941, 0.215])
+    root = validity.root(xy)
+    assert root is not None
+    hips = [root + np.array(robot.reachability.hip_offset) * [1.0, s, 1.0] for s in (1.0, -1.0)]
+    gaps = [min(f.distance(h) for f in validity.supports) for h in hips]
+    assert max(gaps) > robot.reachability.leg_reach  # (ii) fails, by a few mm
+    assert not validity.valid(xy, 0.0)
+    assert validity.valid(xy, 0.0, hips=False)
+    # ... and with a wall beside it through the trunk, (i) alone still refuses
+    walled = dataclasses.replace(scenario, surfaces=(*scenario.surfaces, wall("w", 1.8, 2.1, 0.33, 0.45, 2.0)))
+    assert not RootValidity(walled, options, robot.reachability, robot.root_height).valid(xy, 0.0, hips=False)
