@@ -815,6 +815,12 @@ class FootstepPlanner:
                     landings.append((a, new))
             if not landings:
                 continue
+            # each place a branch: its rank's cost, the place, the hand held after the step
+            # (none where nothing needs one: a hand is free to move)
+            branches = [
+                (HAND_RANK_COST * rank, place, place if place is not None else None if lets_go else hold)
+                for rank, place in enumerate(places)
+            ]
             mids = 0.5 * (self.xy[[a[0] for a, _ in landings]] + self.xy[b[0]])
             alongs, offs = self.guide.locate(mids)
             for (a, new), new_mid, along, off in zip(landings, mids, alongs.tolist(), offs.tolist(), strict=True):
@@ -830,10 +836,8 @@ class FootstepPlanner:
                 turns = max(abs(wrap_angle(f[1] - self.goal_yaw)) for f in new) / turn
                 rest = max(self.guide.total - along, math.hypot(*(new_mid - goal)))
                 h = max(rest / stride, turns)
-                for rank, place in enumerate(places):
-                    g2 = g + step_cost + HAND_RANK_COST * rank
-                    # the hand held after the step: none where nothing needs one (a hand is free to move)
-                    then_hold = place if place is not None else None if lets_go else hold
+                for rank_cost, place, then_hold in branches:
+                    g2 = g + step_cost + rank_cost
                     heapq.heappush(
                         open_,
                         (  # keys to 1e-9: round-off never orders stances of equal cost

@@ -184,18 +184,26 @@ def test_no_footsteps_over_a_pit_wider_than_a_step(robot):
     assert out.expansions < 20000 and out.progress < 0.6  # every stance on the start ground, then none
 
 
-def test_a_stance_that_needs_a_hand_is_marked_and_refused_without_hands(robot):
-    """A strip no foot alone can stand on, a rail above it: the steps onto it need a hand;
-    with ``hand_policy="never"`` there are no footsteps."""
-    rail = sc.Surface("rail", "handrail", (0.9, -0.42, 0.925), (2.0, 0.05, 0.05), (0, 0, 0), 0.6, GREY)
-    scenario = scene(
+def strip_scene(strip_end, rail_end):
+    """Start and goal grounds with a strip between them from x 0.32 to ``strip_end`` (a
+    "slope": the stubs make it one no foot alone holds), a rail beside it from x -0.1 to
+    ``rail_end``, its top 0.95 m up."""
+    centre, length = round((rail_end - 0.1) / 2, 6), round(rail_end + 0.1, 6)
+    rail = sc.Surface("rail", "handrail", (centre, -0.42, 0.925), (length, 0.05, 0.05), (0, 0, 0), 0.6, GREY)
+    return scene(
         [
             box("start", -1.0, 0.3, -0.6, 0.6),
-            box("strip", 0.32, 1.3, -0.4, 0.4, 0.0, "slope"),
-            box("goal", 1.32, 3.0, -0.6, 0.6),
+            box("strip", 0.32, strip_end, -0.4, 0.4, 0.0, "slope"),
+            box("goal", strip_end + 0.02, 3.0, -0.6, 0.6),
             rail,
         ]
     )
+
+
+def test_a_stance_that_needs_a_hand_is_marked_and_refused_without_hands(robot):
+    """A strip no foot alone can stand on, a rail above it: the steps onto it need a hand;
+    with ``hand_policy="never"`` there are no footsteps."""
+    scenario = strip_scene(1.3, 1.9)
     steps = stage(robot, scenario, Filter(bad={"strip"}))
     assert isinstance(steps, Footsteps), steps
     on_strip = [s for s in steps.steps if s.contact.surface == "strip"]
@@ -317,15 +325,7 @@ def test_one_hand_place_serves_every_single_support_it_must_hold(robot, monkeypa
     footholds (checked against the stub's own reach rule). Without both (the nearest place
     only, free to change) the place changes while both feet are on the strip: a plan the
     realisation cannot make."""
-    rail = sc.Surface("rail", "handrail", (0.7, -0.42, 0.925), (1.6, 0.05, 0.05), (0, 0, 0), 0.6, GREY)
-    scenario = scene(
-        [
-            box("start", -1.0, 0.3, -0.6, 0.6),
-            box("strip", 0.32, 0.94, -0.4, 0.4, 0.0, "slope"),
-            box("goal", 0.96, 3.0, -0.6, 0.6),
-            rail,
-        ]
-    )
+    scenario = strip_scene(0.94, 1.5)
 
     def on_strip_grasps(steps):
         """The places that hold while a foot is on the strip, in order, and the single

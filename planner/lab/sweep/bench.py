@@ -12,18 +12,13 @@ It also checks that every executor gave the same rows (times aside).
 from __future__ import annotations
 
 import argparse
-import math
 import tempfile
 from pathlib import Path
 
 from . import OWN, make_grid, parse_seeds, run_sweep
 from .cell import TIME_COLUMNS
 from .executors import DaskExecutor, LocalExecutor
-
-
-def _comparable(value):
-    """A row's value as rows compare: NaN (no value, e.g. no trial) equal to itself."""
-    return "nan" if isinstance(value, float) and math.isnan(value) else value
+from .store import _encode
 
 
 def _executors(dask: bool):
@@ -49,7 +44,8 @@ def main(argv: list[str] | None = None) -> int:
                 records, _, stats, _ = run_sweep(cells, Path(tmp), executor, figures=False)
             finally:
                 executor.close()
-        rows = [{k: _comparable(v) for k, v in r["row"].items() if k not in TIME_COLUMNS} for r in records]
+        # as the store writes them: NaN (no value, e.g. no trial) equal to itself
+        rows = [{k: _encode(v) for k, v in r["row"].items() if k not in TIME_COLUMNS} for r in records]
         results.append((label, workers, stats, rows))
         print(stats.line(), flush=True)
     print(f"\n{len(cells)} plans ({args.scenario}, seeds {args.seeds}, e_max 0 and the scenario's)")
