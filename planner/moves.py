@@ -67,6 +67,10 @@ def _near_inside(poly: np.ndarray, com: np.ndarray, centre: np.ndarray) -> tuple
     return (edge + min(LIFT_MARGIN / gap, 1.0) * (centre - edge) if gap > 0 else centre), gap
 
 
+#: A turned grasp's lift (:meth:`Moves._grasp_for_lift`) whose IK from the posture fails or
+#: collides is solved again from this many arm postures of the hand's database.
+GRASP_SEEDS = 6
+
 #: Database samples scanned for an arm's tucked posture (the first ones: seeded).
 TUCK_SAMPLES = 3000
 
@@ -524,6 +528,13 @@ class Moves:
             reach = opts.max_foot_distance + (opts.footsteps.reach_slack if target is not None else 0.0)
             far = np.max([np.linalg.norm((targets - f)[:, :2], axis=1) for f in feet], axis=0) > reach
             reject[far & (reject == "")] = "place_too_far"
+        next_foot = None if then is None or then.limb == limb else then.limb
+        if foot and target is not None and next_foot is not None and self.kind(next_foot) == LimbRole.FOOT:
+            # a stand-in for the planned contact keeps the planned next step (another foot's)
+            # in reach: else the next step fails as too far, and only a replan undoes this one
+            reach = opts.max_foot_distance + opts.footsteps.reach_slack
+            apart = np.linalg.norm((targets - then.contact.position)[:, :2], axis=1) > reach
+            reject[apart & (reject == "")] = "place_breaks_next_step"
         tried = np.empty((0, 3))
         strict = not opts.accept_non_robust  # (lenient: a stance without a robust section may serve)
         for i, j in enumerate(order):
@@ -704,9 +715,10 @@ class Moves:
         up = Target(position=old.position + self.options.lift_height * old.normal, rotation=old.rotation)
         grip = Target(position=held.position, normal=held.normal)
         feet = sorted(k for k in remaining if k != hand)
-        for com in coms:
-            r = self.solve(q, {nxt: up, hand: grip}, feet, com)
-            if not r.success:
+        starts = [(c, q) for c in coms] + [(c, s) for c in coms for s in self._arm_seeds(hand, q)]
+        for com, q0 in starts:
+            r = self.solve(q0, {nxt: up, hand: grip}, feet, com)
+            if not r.success or (q0 is not q and not self.collision_free(r.q, remaining)):
                 continue
             down = self.solve(r.q, {nxt: Target(position=old.position, rotation=old.rotation)}, sorted(remaining), None)
             if not down.success:
@@ -721,6 +733,21 @@ class Moves:
             if self.lift(nxt, q_new, new) is not None:
                 return q_new, new
         return None
+
+    def _arm_seeds(self, hand: str, q: np.ndarray) -> Iterator[np.ndarray]:
+        """``q`` with ``hand``'s arm at each of its database's first ``GRASP_SEEDS`` samples
+        (seeded draws within the joint limits): starts for an IK whose answer from ``q``
+        collides (the upper arm against the torso: the arm's local minimum; measured on the
+        wall walkway, 10 of 40 such starts gave a free posture where ``q`` gave none), each
+        from another branch of the arm's joint space."""
+        db = self.dbs.get(hand)
+        if db is None:
+            return
+        idx = list(self.robot.limbs[hand].idx_q)
+        for joints in db.joints[:GRASP_SEEDS]:
+            out = q.copy()
+            out[idx] = joints
+            yield out
 
     def _reach(self, limb, q, q0, target, remaining, planned, surface, again: bool = False, held_moved: bool = False):
         """``limb`` to ``target`` by IK from ``q0`` (``q`` with some joints reseeded; the CoM

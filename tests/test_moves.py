@@ -272,6 +272,47 @@ def test_a_reseeded_placement_keeps_the_other_foot_where_it_stands(robot):
     assert np.linalg.norm(new["left_leg"].position - planned.position) < 1e-4
 
 
+def test_a_stand_in_for_a_planned_contact_keeps_the_next_planned_step_in_reach(robot, monkeypatch):
+    """The staged search's planned contact, then (when it fails: here a stub refuses it) the
+    database's stand-ins within ``GUIDE_RADIUS`` of it. With the next planned step (the other
+    foot's) at the edge of reach from the planned contact, a stand-in on its far side would
+    leave that step beyond reach (it then fails as too far, and only a replan undoes this
+    one): it is refused and counted; one on the near side is offered; and without the next
+    step the far one is offered."""
+    from planner.contacts import project
+    from planner.footsteps import Footstep
+
+    moves = make_moves(robot)
+    q, contacts = standing(robot)
+    q_up, remaining = moves.lift("left_leg", q, contacts)
+    _, planned = project(robot, "left_leg", FLAT, np.array([0.25, 0.1, 0.0]), 0.0)
+    reach = OPTIONS.max_foot_distance + OPTIONS.footsteps.reach_slack
+    place_one = moves._place_one
+
+    def refuse_planned(limb, q, remaining, candidate, *args, **kwargs):
+        if np.linalg.norm(candidate.target.position - planned.position) < 1e-6:
+            return None
+        return place_one(limb, q, remaining, candidate, *args, **kwargs)
+
+    monkeypatch.setattr(moves, "_place_one", refuse_planned)
+
+    def offered(then):
+        sink = Rejections()
+        pose = np.array([0.15, 0, 0.9265])
+        found = moves.placements("left_leg", q_up, remaining, pose, 0.0, None, sink, target=planned, then=then)
+        return [c["left_leg"].position for _, c, _ in found], sink
+
+    free, sink = offered(None)  # the stand-in, a few cm off the planned contact
+    assert len(free) == 1 and 0.01 < np.linalg.norm(free[0] - planned.position) <= 0.05 + 1e-6
+    off = (free[0] - planned.position)[:2] / np.linalg.norm((free[0] - planned.position)[:2])
+    for side, ok in ((-off, False), (off, True)):  # the next step away from the stand-in, then towards it
+        _, landing = project(robot, "right_leg", FLAT, planned.position + (reach - 0.005) * np.r_[side, 0.0], 0.0)
+        kept, sink = offered(Footstep("right_leg", landing, 0.0, None, None))
+        assert (np.linalg.norm((free[0] - landing.position)[:2]) > reach) is not ok
+        assert len(kept) == int(ok) and sink["place_breaks_next_step"] == int(not ok)
+        assert all(np.linalg.norm((p - landing.position)[:2]) <= reach for p in kept)
+
+
 def scene_moves(robot, name, seed, e_max=None):
     """The moves of a plan of built-in scene ``name`` (its settings for ``seed``), and the
     settings."""
@@ -328,6 +369,31 @@ def test_a_grasp_turned_about_its_normal_lets_the_next_foot_lift(robot):
         assert np.linalg.norm(M.translation - new[limb].position) < 1e-4
         assert new[limb] is contacts[limb] or limb == hand
     # balanced at e_max by the library's LP, and the foot lifts
+    assert lp_robustness(robot, new, robot.com(q_new), settings.generators) >= settings.e_max - 1e-6
+    assert moves.lift(foot, q_new, new) is not None
+
+
+def test_a_turned_grasp_whose_lift_collides_is_solved_again_from_other_arm_postures(robot):
+    """A case from the wall walkway (seed 0, robust): the hand grasped the wall beside the
+    walkway and the back foot cannot lift; the lift solved from the grasp's posture with the
+    hand's turn free converges with the upper arm in the torso. Started again from arm
+    postures of the hand's database (its first ``GRASP_SEEDS`` samples), the lift is free
+    of collision, and the grasp it gives holds the same place, balances at e_max (the
+    library's LP) and lets the foot lift."""
+    moves, s, settings = scene_moves(robot, "wall_walkway", 0)
+    case, q, contacts = case_of(robot, s, "walkway_arm_seeds.json")
+    hand, foot = case["hand"], case["then"]
+    args = (hand, q, contacts, s.surface(case["surface"]), np.array(case["pose"]), case["yaw"])
+    assert moves.lift(foot, q, contacts) is None
+    assert moves._grasp_for_lift(*args) is None  # no database: from the grasp's posture alone
+    moves.dbs[hand] = LimbDatabase(robot, hand, 100, np.random.default_rng(0))
+    turned = moves._grasp_for_lift(*args)
+    assert turned is not None
+    q_new, new = turned
+    assert np.linalg.norm(new[hand].position - contacts[hand].position) < 1e-4
+    for limb in contacts:  # every frame at its contact, by forward kinematics
+        assert np.linalg.norm(robot.frame_placement(limb, q_new).translation - new[limb].position) < 1e-4
+    assert moves.collisions.is_collision_free(q_new, [(limb, c.surface) for limb, c in new.items()])
     assert lp_robustness(robot, new, robot.com(q_new), settings.generators) >= settings.e_max - 1e-6
     assert moves.lift(foot, q_new, new) is not None
 
