@@ -420,6 +420,8 @@ def _plan(scenario, robot, settings: Settings, options: PlannerOptions, tests) -
         poses_n = len(poses)
         with timers("search"):
             rest = search.run(q, contacts)
+    if search is None:  # the time guard ran out in the footstep stage, before any move was searched
+        search = Search(moves, schedule, len(poses), at_goal, deadline, options)
     extra["counts"] = dict(
         moves.counts,
         key_poses=poses_n,

@@ -179,6 +179,25 @@ def test_a_failure_reports_the_budget_that_stopped_it(robot):
     assert not p.success and "time guard of 2 s spent (this outcome depends on the machine" in p.reason
 
 
+def test_a_time_guard_spent_in_the_footstep_stage_is_a_failure_that_says_so(robot, monkeypatch):
+    """The footstep stage takes longer than the wall-clock guard and finds no footsteps: no
+    move is searched (neither the guided search nor the depth-first fallback ran), and the
+    plan is a failure naming the guard, not an exception."""
+    import time
+
+    from planner.footsteps import FootstepPlanner, NoFootsteps
+
+    def slow_and_empty(self, start, at_goal, banned=()):
+        time.sleep(0.3)
+        return NoFootsteps(True, 0.0, 1.0, 0, {})
+
+    monkeypatch.setattr(FootstepPlanner, "plan", slow_and_empty)
+    options = planner.PlannerOptions(time_budget=0.2, search="staged", bounds=False)
+    p = planner.plan(sc.slope(), robot, e_max=0.0, seed=0, options=options)
+    assert not p.success and "time guard of 0.2 s spent" in p.reason
+    assert p.stats["counts"]["key_pose_visits"] == 0 and len(p.states) == 1
+
+
 @pytest.mark.slow
 def test_no_null_moves(robot):
     """No limb is placed again within 2 cm of where it was lifted, on the same surface."""
