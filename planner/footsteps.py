@@ -220,6 +220,11 @@ GOAL_YAW = np.deg2rad(15.0)
 HAND_BRANCHES = 3
 #: ... the k-th (best first) at this extra cost (a step costs 1)
 HAND_RANK_COST = 0.25
+#: A stance whose legs collided rules out those as narrow, to this (m), with a heading gap as
+#: large, to this (rad: 5 degrees): :meth:`FootstepPlanner.learn_clash`.
+CLASH_WIDTH = 0.01
+CLASH_TURN = math.radians(5.0)
+
 #: The cost of giving up a hand's place while it must hold (no stance without it on the way,
 #: and no other hand to take over): the realisation cannot make that, except by a way of its
 #: own, so the search first looks for a place that serves on, or other footholds
@@ -385,6 +390,8 @@ class FootstepPlanner:
         self.xy = np.array([h.position[:2] for h in self.holds]).reshape(-1, 2)
         self._starts: set = set()  # the footholds of every start stance planned from
         self.bounds = SurfaceBounds(robot, stability.generators)
+        #: (across m, heading gap rad) of planned stances whose legs collided (:meth:`learn_clash`)
+        self.clashes: list[tuple[float, float]] = []
         self.sections = 0
         self.blocked: dict = {}
         #: the expanded stance farthest along the guide, and its next mover
@@ -634,24 +641,45 @@ class FootstepPlanner:
         m = mean_yaw((a[1], b[1]))
         return ((pb[0] - pa[0]) * math.sin(m) + (pa[1] - pb[1]) * math.cos(m)) * self.side[la]
 
+    def _shape(self, pa, yaw_a: float, pb, yaw_b: float, la: str) -> tuple[float, float, float, float, float]:
+        """A stance's shape, ``la`` at ``pa`` heading ``yaw_a`` and the other foot at ``pb``
+        heading ``yaw_b``: (horizontal distance, rise, heading gap rad, ``la``'s offset across
+        the mean heading towards its own side, offset along it), m."""
+        dx, dy, dz = float(pa[0] - pb[0]), float(pa[1] - pb[1]), float(pa[2] - pb[2])
+        m = mean_yaw((yaw_a, yaw_b))
+        cm, sm = math.cos(m), math.sin(m)
+        across = (-dx * sm + dy * cm) * self.side[la]
+        return math.hypot(dx, dy), dz, abs(wrap_angle(yaw_a - yaw_b)), across, abs(dx * cm + dy * sm)
+
+    def learn_clash(self, limb: str, landing: Contact, yaw: float, stay: Contact, stay_yaw: float) -> None:
+        """A planned stance whose legs collided when it was made (``limb`` landing as
+        ``landing``, heading ``yaw``; the other foot as ``stay``): from now on, no stance at
+        least as narrow (within ``CLASH_WIDTH``) with a heading gap at least as large (within
+        ``CLASH_TURN``) is planned. The collision meshes of the thighs decide, not a width
+        fixed per robot: a stance 0.08-0.10 m across and 0.39-0.40 m along on a 0.30 m bridge
+        put Talos's thighs into each other, one 0.14 m across did not."""
+        _, _, gap, across, _ = self._shape(landing.position, yaw, stay.position, stay_yaw, limb)
+        self.clashes.append((across, gap))
+
+    def _clashes(self, across: float, gap: float) -> bool:
+        """Whether a stance of this shape is one :meth:`learn_clash` refuses."""
+        return any(across <= a + CLASH_WIDTH and gap >= g - CLASH_TURN for a, g in self.clashes)
+
     def pair_ok(self, a: tuple, b: tuple, la: str, lb: str) -> bool:
         """The cheap conditions of a stance with ``la`` on foothold ``a``, ``lb`` on ``b``
         (their patches as planned: clamped onto their faces)."""
         pa, pb = self.contact(la, a).position, self.contact(lb, b).position
-        dx, dy, dz = float(pa[0] - pb[0]), float(pa[1] - pb[1]), float(pa[2] - pb[2])
-        dist = math.hypot(dx, dy)
+        dist, dz, gap, across, along = self._shape(pa, a[1], pb, b[1], la)
         w = self.opt.weights
         if not w.min_foot_gap <= dist <= self.opt.max_foot_distance + self.fs.reach_slack:
             return False
         if abs(dz) > self.fs.max_rise:
             return False
-        if abs(wrap_angle(a[1] - b[1])) > math.radians(self.fs.max_yaw_gap):
+        if gap > math.radians(self.fs.max_yaw_gap):
             return False
-        m = mean_yaw((a[1], b[1]))
-        cm, sm = math.cos(m), math.sin(m)
-        across = (-dx * sm + dy * cm) * self.side[la]  # la's offset towards its own side
-        along = abs(dx * cm + dy * sm)
         if across > self.fs.max_width or along > self.fs.max_stride or across < w.cross_margin:
+            return False
+        if self.clashes and self._clashes(across, gap):
             return False
         if along >= self.fs.inline_stride:  # far enough apart along: in line, the knees clear
             return True

@@ -267,6 +267,7 @@ class Moves:
         self._lifts: dict[bytes, tuple | None] = {}
         #: each limb's nominal lateral offset from the root (m, root frame)
         self.lateral = context.robot.nominal_lateral
+        self._leg_geometries: frozenset | None = None  # (the legs' geometry names, when first asked)
         self._self_collisions: CollisionChecker | None = None  # (the tucked arms' check, built when needed)
 
     def kind(self, limb: str) -> str:
@@ -775,10 +776,22 @@ class Moves:
             q_new = self.clear_posture(r.q, contacts)
             if q_new is not None:
                 return q_new, contacts
-            reason = "place_collision"
+            # (a foot's leg against the other leg: the stance's shape, which the footstep stage learns)
+            legs = self.kind(limb) == LimbRole.FOOT and self._legs_collide(r.q, contacts)
+            reason = "place_legs_collide" if legs else "place_collision"
             if not again:
                 break
         return reason
+
+    def _legs_collide(self, q: np.ndarray, contacts: dict[str, Contact]) -> bool:
+        """Whether a pair colliding at ``q`` is the robot against itself, a leg against a leg
+        (both geometries hang from joints of foot limbs)."""
+        if self._leg_geometries is None:
+            joints = {self.robot.model.getJointId(j) for x in self.robot.feet for j in self.robot.limbs[x].joints}
+            objs = self.robot.collision_model.geometryObjects
+            self._leg_geometries = frozenset(o.name for o in objs if o.parentJoint in joints)
+        pairs = self.collisions.colliding_pairs(q, [(limb, c.surface) for limb, c in contacts.items()])
+        return any(a in self._leg_geometries and b in self._leg_geometries for a, b in pairs)
 
     @staticmethod
     def _new(offered: list, contact: Contact) -> bool:

@@ -163,6 +163,9 @@ def _staged(
             return None, search, n
         step = guide[k]
         banned.add(step.ban)
+        if search.rejections.get(k, {}).get("place_legs_collide"):  # the stance's legs collided
+            stay = _feet_before(guide, k, contacts_at, robot)[next(f for f in robot.feet if f != step.limb)]
+            footsteps.learn_clash(step.limb, step.contact, step.yaw, stay.contact, stay.yaw)
         staged["restarts"] += 1
         kept = _whole_stances(search.deepest, robot)
         made = [guide[i] for i in range(sum(s.kind == "place" and s.moving in robot.feet for s in kept))]
@@ -213,6 +216,15 @@ def _whole_stances(states: list, robot) -> list:
         if all(f in states[i].contacts for f in robot.feet) and states[i].kind == "place":
             return list(states[: i + 1])
     return []
+
+
+def _feet_before(guide: dict, k: int, start: dict, robot) -> dict:
+    """Each foot's planned footstep before footstep ``k`` of ``guide`` (the ``start`` contacts
+    as footsteps where none moved yet)."""
+    feet = {x: Footstep(x, c, frame_yaw(c.rotation), None, None) for x, c in start.items() if x in robot.feet}
+    for i in range(k):
+        feet[guide[i].limb] = guide[i]
+    return feet
 
 
 def footstep_schedule(steps, validity, robot, options, start: dict) -> tuple[list, dict]:

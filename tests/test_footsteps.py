@@ -351,3 +351,35 @@ def test_one_hand_place_serves_every_single_support_it_must_hold(robot, monkeypa
     greedy = stage(robot, scenario, Reach(bad={"strip"}))
     assert isinstance(greedy, Footsteps)
     assert len({(h, tuple(np.round(c.position, 3))) for (h, c), _ in on_strip_grasps(greedy)}) > 1
+
+
+def test_a_stance_whose_legs_collided_rules_out_those_as_narrow_and_as_turned(robot):
+    """:meth:`FootstepPlanner.learn_clash`: once a planned stance's legs collided (the
+    whole-body stage says so), the stage plans no stance at least as narrow with a heading
+    gap at least as large; a wider one, or one less turned, it still plans. The shapes are
+    the lanes bridge's (seed 1): nearly in line, 0.40 m along, headings 25 degrees apart."""
+    planner_, _, _ = footstep_planner(robot, lanes_scene(), Filter())
+    holds = {}
+
+    def foothold(limb, xy, yaw_deg):
+        planner_.holds.append(planner_.holds[0].__class__(planner_.holds[0].surface, np.array([*xy, 0.0]), 0.0, 0.0))
+        key = (len(planner_.holds) - 1, np.deg2rad(yaw_deg))
+        holds[key] = planner_.contact(limb, key)
+        return key
+
+    def beside(yaw_deg, across, along=0.40):  # the left foot ``across`` to its side, ``along`` ahead of the right
+        m = np.deg2rad(0.5 * (yaw_deg - 155.0))
+        ahead, side = np.array([np.cos(m), np.sin(m)]), np.array([-np.sin(m), np.cos(m)])
+        return np.array([0.0, -0.08]) + along * ahead + across * side
+
+    # on "start" (x -1.0 to 0.25): the right foot heading -155 degrees, the left ahead of it
+    stay = foothold("right_leg", (0.0, -0.08), -155)
+    clash = foothold("left_leg", beside(-180, 0.013), -180)
+    wider = foothold("left_leg", beside(-180, 0.07), -180)  # 6 cm more to its side
+    straighter = foothold("left_leg", beside(-165, 0.013), -165)  # as narrow, 15 degrees less turned
+    cases = (clash, wider, straighter)
+    assert all(planner_.pair_ok(a, stay, "left_leg", "right_leg") for a in cases)  # before: all planned
+    planner_.learn_clash("left_leg", holds[clash], clash[1], holds[stay], stay[1])
+    assert not planner_.pair_ok(clash, stay, "left_leg", "right_leg")
+    assert planner_.pair_ok(wider, stay, "left_leg", "right_leg")
+    assert planner_.pair_ok(straighter, stay, "left_leg", "right_leg")

@@ -4,6 +4,7 @@ import json
 import time
 from pathlib import Path
 
+import coal
 import numpy as np
 import pinocchio as pin
 import pytest
@@ -22,7 +23,7 @@ from planner.stability import Stability
 from planner.stance import stance_key
 from planner.timing import Timers
 from planner.world import World
-from robots import CollisionChecker, LimbRole, load_humanoid
+from robots import CollisionChecker, LimbRole, Obstacle, load_humanoid
 
 FLAT = sc.Surface("ground", "ground", (0.5, 0.0, -0.05), (3.0, 2.0, 0.1), (0, 0, 0), 0.6, (0.6, 0.6, 0.6))
 OPTIONS = planner.PlannerOptions(db_samples=3000, candidates=15)
@@ -311,6 +312,37 @@ def test_a_stand_in_for_a_planned_contact_keeps_the_next_planned_step_in_reach(r
         assert (np.linalg.norm((free[0] - landing.position)[:2]) > reach) is not ok
         assert len(kept) == int(ok) and sink["place_breaks_next_step"] == int(not ok)
         assert all(np.linalg.norm((p - landing.position)[:2]) <= reach for p in kept)
+
+
+def test_a_foot_placed_into_the_other_leg_is_told_from_other_collisions(robot):
+    """A foot placed across the other (the left foot 0.15 m ahead, 0.1 m to the right of the
+    right foot's line): its leg collides with the other leg, and the placement says so
+    ("place_legs_collide", which the staged search hands to the footstep stage); a target
+    beside it is made; that posture, against a block at the other knee, collides, but not
+    leg against leg."""
+    from planner.contacts import project
+
+    moves = make_moves(robot)
+    q, contacts = standing(robot)
+    q_up, remaining = moves.lift("left_leg", q, contacts)
+
+    def reach(xy):
+        target, planned = project(robot, "left_leg", FLAT, np.array([*xy, 0.0]), 0.0)
+        return moves._reach("left_leg", q_up, q_up, target, remaining, planned, FLAT, again=True)
+
+    assert reach((0.15, -0.10)) == "place_legs_collide"
+    made = reach((0.25, 0.10))
+    assert not isinstance(made, str)
+    q_made, placed = made
+    # the same posture against a block where the right knee is: a collision, not of the legs
+    knee = pin.SE3(np.eye(3), robot.frame_placement("right_leg", q_made).translation + np.array([0.05, 0.0, 0.45]))
+    block = Obstacle("block", coal.Box(0.1, 0.1, 0.1), knee)
+    moves.collisions = CollisionChecker(
+        robot,
+        [*World.of(sc.Scenario("flat", (FLAT,), sc.Pose((0, 0, 0.9265)), sc.Pose((1, 0, 0.9265)))).obstacles, block],
+    )
+    assert not moves.collisions.is_collision_free(q_made, [(x, c.surface) for x, c in placed.items()])
+    assert not moves._legs_collide(q_made, placed)
 
 
 def scene_moves(robot, name, seed, e_max=None):
