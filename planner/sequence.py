@@ -166,6 +166,7 @@ def _staged(
         if search.rejections.get(k, {}).get("place_legs_collide"):  # the stance's legs collided
             stay = _feet_before(guide, k, contacts_at, robot)[next(f for f in robot.feet if f != step.limb)]
             footsteps.learn_clash(step.limb, step.contact, step.yaw, stay.contact, stay.yaw)
+            staged["leg_clashes"] += 1
         staged["restarts"] += 1
         kept = _whole_stances(search.deepest, robot)
         made = [guide[i] for i in range(sum(s.kind == "place" and s.moving in robot.feet for s in kept))]
@@ -402,7 +403,7 @@ def _plan(scenario, robot, settings: Settings, options: PlannerOptions, tests) -
             "(an LP over every placement on those faces and every CoM: an upper bound)",
             states,
         )
-    staged = {"restarts": 0, "footstep_expansions": 0, "footstep_sections": 0}
+    staged = {"restarts": 0, "leg_clashes": 0, "footstep_expansions": 0, "footstep_sections": 0}
     rest, search, poses_n = None, None, len(poses)
     if options.search == "staged":
         deadline.work = options.staged_work_budget
