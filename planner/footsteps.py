@@ -711,7 +711,11 @@ class FootstepPlanner:
         ok &= (self.hold_s >= self.hold_s[old] - BACK) & (self.hold_s >= self.hold_s[b[0]] - fs.max_stride / 2)
         ok &= np.hypot(*(self.pos[:, :2] - self.pos[old, :2]).T) >= NULL_STEP  # a step moves the foot
         ok[[old, b[0], *start_ids]] = False
-        return [(int(i), float(yaw[i])) for i in np.flatnonzero(ok)]
+        out = [(int(i), float(yaw[i])) for i in np.flatnonzero(ok)]
+        if self.clashes:  # where legs collided: the foot may also turn half as far
+            half = np.round((b[1] + dyaw / 2) / grid) * grid
+            out += [(int(i), float(half[i])) for i in np.flatnonzero(ok & (half != yaw))]
+        return out
 
     # -- the search ----------------------------------------------------------------------------------
     def plan(self, start: dict[str, Contact], at_goal, banned=()) -> Footsteps | NoFootsteps:

@@ -174,15 +174,8 @@ def test_the_bound_never_refuses_a_crossing_the_planner_makes(robot, name, e_max
         ("wall_walkway", 1),  # only a hand on the wall holds: robust at the scene's e_max
         ("wall_walkway", 4),  # ... and seed 4
         ("ramp_posts", 2),  # the hands on the posts: robust, by the staged search alone
-        pytest.param(
-            "lanes",
-            1,
-            marks=pytest.mark.xfail(
-                strict=True,
-                reason="issue 30 open: on the 0.30 m bridge, after the turn off the steps, the planned "
-                "narrow stances' postures fail (IK, knees) in every replan",
-            ),
-        ),
+        ("lanes", 1),  # the bridge after the turn: the in-line stance collided, the half turn clears
+        ("lanes", 3),  # ... and seed 3
     ],
 )
 def test_the_planner_crosses_and_the_plan_checks(name, seed, robot):

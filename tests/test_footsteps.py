@@ -24,6 +24,7 @@ from planner.bounds import robustness_bound
 from planner.contacts import project
 from planner.footsteps import FootstepOptions, FootstepPlanner, Footsteps, NoFootsteps
 from planner.goal import goal_miss
+from planner.headings import wrap_angle
 from planner.limb_db import LimbDatabase
 from planner.root_path import RootValidity
 from robots import LimbRole, load_humanoid
@@ -383,3 +384,42 @@ def test_a_stance_whose_legs_collided_rules_out_those_as_narrow_and_as_turned(ro
     assert not planner_.pair_ok(clash, stay, "left_leg", "right_leg")
     assert planner_.pair_ok(wider, stay, "left_leg", "right_leg")
     assert planner_.pair_ok(straighter, stay, "left_leg", "right_leg")
+
+
+def test_after_a_clash_a_foot_may_also_land_turned_half_as_far(robot):
+    """Where the guide turns, a landing's heading is the guide's there, clipped to the step's
+    turn. Once legs collided (:meth:`FootstepPlanner.learn_clash`), the turn that collided is
+    refused, and the foot may also land turned half as far from the staying foot (to the
+    5-degree grid), which the stance conditions then admit: here the right foot, on the
+    inside of a turn to the right, lands 0.42 m ahead and 1.3 cm across (the lanes bridge's
+    stances, seeds 1 and 3: the guide at -180 degrees, the staying foot at -155)."""
+    planner_, _, _ = footstep_planner(robot, lanes_scene(), Filter())
+    surface = planner_.holds[0].surface
+
+    def foothold(xy, guide_yaw_deg):
+        hold = planner_.holds[0].__class__(surface, np.array([*xy, 0.0]), np.deg2rad(guide_yaw_deg), 0.0)
+        planner_.holds.append(hold)
+        return len(planner_.holds) - 1
+
+    m = np.deg2rad(0.5 * (-180.0 - 155.0))  # the mean heading of the turned stance
+    ahead, left = np.array([np.cos(m), np.sin(m)]), np.array([-np.sin(m), np.cos(m)])
+    stay = (foothold((0.0, 0.08), -155), np.deg2rad(-155))  # the left foot
+    land = foothold(np.array([0.0, 0.08]) + 0.42 * ahead - 0.013 * left, -180)
+    old = foothold((0.35, -0.10), -155)  # where the right foot was
+    planner_.pos = np.array([h.position for h in planner_.holds])
+    planner_.hold_yaw = np.array([h.yaw for h in planner_.holds])
+    planner_.hold_s = np.array([h.s for h in planner_.holds])
+
+    def headings():
+        landings = planner_._landings(stay, -1.0, old, set())
+        return sorted(round(float(np.degrees(wrap_angle(y)))) for i, y in landings if i == land)
+
+    assert headings() == [-180]  # the guide's heading, 25 degrees from the staying foot
+    full, half = (land, np.deg2rad(-180.0)), (land, np.deg2rad(-170.0))
+    assert planner_.pair_ok(full, stay, "right_leg", "left_leg")
+    planner_.learn_clash(
+        "right_leg", planner_.contact("right_leg", full), full[1], planner_.contact("left_leg", stay), stay[1]
+    )
+    assert not planner_.pair_ok(full, stay, "right_leg", "left_leg")
+    assert headings() == [-180, -170]  # and half the turn: -155 - 12.5, to the grid
+    assert planner_.pair_ok(half, stay, "right_leg", "left_leg")  # 5 cm across now, 15 degrees turned
