@@ -15,10 +15,13 @@ def float_array(name: str, value, ndim: int, last: int | None = None, finite: bo
     """
     if isinstance(value, (str, bytes)) or value is None:
         raise TypeError(f"{name} must be an array of numbers, got {type(value).__name__}")
-    try:
-        arr = np.array(value, dtype=np.float64)
-    except (TypeError, ValueError) as exc:
-        raise TypeError(f"{name} must be an array of numbers ({exc})") from None
+    if type(value) is np.ndarray and value.dtype == np.float64:
+        arr = value.copy()  # the common case: half the cost of np.array's conversion
+    else:
+        try:
+            arr = np.array(value, dtype=np.float64)
+        except (TypeError, ValueError) as exc:
+            raise TypeError(f"{name} must be an array of numbers ({exc})") from None
     if arr.ndim != ndim or (last is not None and arr.shape[-1] != last):
         want = f"({'n, ' if ndim == 2 else ''}{last})" if last is not None else f"{ndim}-D"
         raise ValueError(f"{name} must have shape {want}, got shape {arr.shape}")
@@ -43,7 +46,7 @@ def positive_float(name: str, value, allow_zero: bool = False) -> float:
 
 def freeze(arr: np.ndarray) -> np.ndarray:
     """Mark a freshly computed array read-only in place (no copy: nothing else refers to it)."""
-    arr.flags.writeable = False
+    arr.setflags(write=False)  # (half the cost of ``arr.flags.writeable = False``)
     return arr
 
 

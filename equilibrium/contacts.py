@@ -173,10 +173,16 @@ class ContactSet:
         )
         if status != _OK:
             raise frame_error(status, i, value)
-        # every array here is a fresh copy: freezing it in place is enough
-        for name, value in (("points", points), ("normals", normals), ("mu", mu_arr), ("t1", t1), ("t2", t2)):
-            object.__setattr__(self, name, freeze(value))
-        object.__setattr__(self, "tangents", t1 if self.tangents is not None else None)
+        # every array here is a fresh copy: freezing it in place is enough (the frozen fields
+        # set at once: one dict update, not six object.__setattr__ calls)
+        self.__dict__.update(
+            points=freeze(points),
+            normals=freeze(normals),
+            mu=freeze(mu_arr),
+            t1=freeze(t1),
+            t2=freeze(t2),
+            tangents=t1 if self.tangents is not None else None,
+        )
 
     def __len__(self) -> int:
         return self.points.shape[0]

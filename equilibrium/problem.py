@@ -199,19 +199,22 @@ class EquilibriumProblem:
             c.points, c.normals, c.t1, c.t2, c.mu, sin, cos, cos_m, l1_max
         )
         weight = mass * g0
-        object.__setattr__(self, "mass", mass)
-        object.__setattr__(self, "generators", m)
-        object.__setattr__(self, "e_max", e_max)
-        object.__setattr__(self, "gravity", gravity)
-        object.__setattr__(self, "origin", freeze(origin))
-        object.__setattr__(self, "weight", weight)
-        object.__setattr__(self, "generator_dirs", freeze(gens))
-        object.__setattr__(self, "kappa", freeze(kappa))
-        object.__setattr__(self, "exact_shift", exact)
-        object.__setattr__(self, "V_w", freeze(V_w))
-        object.__setattr__(self, "unit_shift_wrench", freeze(unit_shift_wrench))
         shift = _ZERO_WRENCH if e_max == 0.0 else freeze(unit_shift_wrench * (e_max / weight))
-        object.__setattr__(self, "shift_wrench", shift)
+        # (the frozen fields set at once: one dict update, not twelve object.__setattr__ calls)
+        self.__dict__.update(
+            mass=mass,
+            generators=m,
+            e_max=e_max,
+            gravity=gravity,
+            origin=freeze(origin),
+            weight=weight,
+            generator_dirs=freeze(gens),
+            kappa=freeze(kappa),
+            exact_shift=exact,
+            V_w=freeze(V_w),
+            unit_shift_wrench=freeze(unit_shift_wrench),
+            shift_wrench=shift,
+        )
 
     @functools.cached_property
     def faces(self) -> np.ndarray:
