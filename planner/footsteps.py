@@ -30,6 +30,7 @@ hold) that the whole-body stage realises; a :class:`NoFootsteps` says why none w
 
 from __future__ import annotations
 
+import dataclasses
 import heapq
 import itertools
 import math
@@ -392,6 +393,9 @@ class FootstepPlanner:
         self.bounds = SurfaceBounds(robot, stability.generators)
         #: (across m, heading gap rad) of planned stances whose legs collided (:meth:`learn_clash`)
         self.clashes: list[tuple[float, float]] = []
+        #: landings may also turn half as far as the guide asks (:meth:`plan`: set when a
+        #: search without found no footsteps)
+        self.half_turns = False
         self.sections = 0
         self.blocked: dict = {}
         #: the expanded stance farthest along the guide, and its next mover
@@ -712,7 +716,7 @@ class FootstepPlanner:
         ok &= np.hypot(*(self.pos[:, :2] - self.pos[old, :2]).T) >= NULL_STEP  # a step moves the foot
         ok[[old, b[0], *start_ids]] = False
         out = [(int(i), float(yaw[i])) for i in np.flatnonzero(ok)]
-        if self.clashes:  # where legs collided: the foot may also turn half as far
+        if self.clashes or self.half_turns:  # (legs collided, or no footsteps without): half as far
             half = np.round((b[1] + dyaw / 2) / grid) * grid
             out += [(int(i), float(half[i])) for i in np.flatnonzero(ok & (half != yaw))]
         return out
@@ -721,7 +725,20 @@ class FootstepPlanner:
     def plan(self, start: dict[str, Contact], at_goal, banned=()) -> Footsteps | NoFootsteps:
         """The footsteps from the ``start`` contacts to the goal (``at_goal(contacts)``), or
         why none was found; ``banned``: the :attr:`Footstep.ban` of steps the whole-body stage
-        could not realise."""
+        could not realise. Where none is found, the search runs once more with every landing
+        also turned half as far (:attr:`half_turns`, kept for the replans): a turn the guide
+        asks for within a step's 30 degrees can leave only stances that cross or are too
+        narrow (the lanes bridge after the turn back, seeds 12 and 18: 4000 stances expanded
+        and no footsteps, then 3037 and footsteps to the goal). The expansions of both count."""
+        found = self._search(start, at_goal, banned)
+        if isinstance(found, Footsteps) or self.half_turns:
+            return found
+        self.half_turns = True
+        again = self._search(start, at_goal, banned)
+        return dataclasses.replace(again, expansions=again.expansions + found.expansions)
+
+    def _search(self, start: dict[str, Contact], at_goal, banned) -> Footsteps | NoFootsteps:
+        """The A* over stances of :meth:`plan`."""
         feet = self.feet
         if len(feet) != 2 or not len(self.holds):
             return NoFootsteps(True, 0.0, self.guide.total, 0, {"not a biped, or no foothold": 1})

@@ -183,3 +183,15 @@ def test_the_planner_crosses_and_the_plan_checks(name, seed, robot):
     assert plan.success, plan.reason
     report = check_plan(plan, robot)
     assert report.ok, report.problems
+
+
+@pytest.mark.slow
+def test_lanes_whose_first_footstep_search_finds_nothing_cross_with_half_turns(robot):
+    """The lanes of seed 12, non-robust: the footstep search without half turns spends its
+    4000 stances and finds no footsteps (the depth-first fallback then fails); run again
+    with half turns it finds them, and the plan crosses and checks."""
+    plan = planner.plan("lanes", robot, seed=12, e_max=0.0)
+    assert plan.success, plan.reason
+    assert plan.stats["counts"].get("dfs_fallback") is None
+    report = check_plan(plan, robot)
+    assert report.ok, report.problems

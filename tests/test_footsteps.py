@@ -423,3 +423,45 @@ def test_after_a_clash_a_foot_may_also_land_turned_half_as_far(robot):
     assert not planner_.pair_ok(full, stay, "right_leg", "left_leg")
     assert headings() == [-180, -170]  # and half the turn: -155 - 12.5, to the grid
     assert planner_.pair_ok(half, stay, "right_leg", "left_leg")  # 5 cm across now, 15 degrees turned
+
+
+def test_where_no_footsteps_are_found_the_search_runs_again_with_half_turns(robot, monkeypatch):
+    """:meth:`FootstepPlanner.plan`: a search that finds no footsteps runs once more with
+    every landing also turned half as far (``half_turns``, then kept), and the expansions of
+    both count; a search that finds footsteps, or one already with half turns, runs once."""
+    planner_, start, at_goal = footstep_planner(robot, lanes_scene(), Filter())
+    calls = []
+
+    def search(start, at_goal, banned):
+        calls.append(planner_.half_turns)
+        if planner_.half_turns:
+            return Footsteps((), 7, 0)
+        return NoFootsteps(False, 1.0, 2.0, 4000, {})
+
+    monkeypatch.setattr(planner_, "_search", search)
+    found = planner_.plan(start, at_goal)
+    assert calls == [False, True] and isinstance(found, Footsteps) and found.expansions == 4007
+    calls.clear()
+    assert isinstance(planner_.plan(start, at_goal), Footsteps) and calls == [True]  # kept for the replans
+    # with half turns, a landing beside a foot turned from the guide is offered at both headings
+    fresh, _, _ = footstep_planner(robot, lanes_scene(), Filter())
+    surface = fresh.holds[0].surface
+    for xy, yaw in (
+        ((0.0, 0.08), -155),
+        ((0.0, 0.08) + 0.42 * np.array([-0.954, -0.301]), -180),
+        ((0.35, -0.10), -155),
+    ):
+        fresh.holds.append(fresh.holds[0].__class__(surface, np.array([*xy, 0.0]), np.deg2rad(yaw), 0.0))
+    fresh.pos = np.array([h.position for h in fresh.holds])
+    fresh.hold_yaw = np.array([h.yaw for h in fresh.holds])
+    fresh.hold_s = np.array([h.s for h in fresh.holds])
+    stay, land, old = (len(fresh.holds) - 3, np.deg2rad(-155)), len(fresh.holds) - 2, len(fresh.holds) - 1
+
+    def headings():
+        return sorted(
+            round(float(np.degrees(wrap_angle(y)))) for i, y in fresh._landings(stay, -1.0, old, set()) if i == land
+        )
+
+    assert headings() == [-180]
+    fresh.half_turns = True
+    assert headings() == [-180, -170]
