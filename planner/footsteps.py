@@ -639,21 +639,24 @@ class FootstepPlanner:
         self._ok[key] = out
         return out
 
+    def _offsets(self, dx: float, dy: float, m: float, la: str) -> tuple[float, float]:
+        """``la``'s foot ``(dx, dy)`` from the other: its offset across heading ``m`` towards
+        ``la``'s own side, and along it (unsigned), m."""
+        cm, sm = math.cos(m), math.sin(m)
+        return (-dx * sm + dy * cm) * self.side[la], abs(dx * cm + dy * sm)
+
     def _across(self, a: tuple, b: tuple, la: str) -> float:
         """The offset of foothold ``a`` (``la``'s) from ``b`` towards ``la``'s side, m."""
         pa, pb = self.holds[a[0]].position, self.holds[b[0]].position
-        m = mean_yaw((a[1], b[1]))
-        return ((pb[0] - pa[0]) * math.sin(m) + (pa[1] - pb[1]) * math.cos(m)) * self.side[la]
+        return self._offsets(float(pa[0] - pb[0]), float(pa[1] - pb[1]), mean_yaw((a[1], b[1])), la)[0]
 
     def _shape(self, pa, yaw_a: float, pb, yaw_b: float, la: str) -> tuple[float, float, float, float, float]:
         """A stance's shape, ``la`` at ``pa`` heading ``yaw_a`` and the other foot at ``pb``
         heading ``yaw_b``: (horizontal distance, rise, heading gap rad, ``la``'s offset across
         the mean heading towards its own side, offset along it), m."""
         dx, dy, dz = float(pa[0] - pb[0]), float(pa[1] - pb[1]), float(pa[2] - pb[2])
-        m = mean_yaw((yaw_a, yaw_b))
-        cm, sm = math.cos(m), math.sin(m)
-        across = (-dx * sm + dy * cm) * self.side[la]
-        return math.hypot(dx, dy), dz, abs(wrap_angle(yaw_a - yaw_b)), across, abs(dx * cm + dy * sm)
+        across, along = self._offsets(dx, dy, mean_yaw((yaw_a, yaw_b)), la)
+        return math.hypot(dx, dy), dz, abs(wrap_angle(yaw_a - yaw_b)), across, along
 
     def learn_clash(self, limb: str, landing: Contact, yaw: float, stay: Contact, stay_yaw: float) -> None:
         """A planned stance whose legs collided when it was made (``limb`` landing as

@@ -219,10 +219,15 @@ def _whole_stances(states: list, robot) -> list:
     return []
 
 
+def _start_footsteps(start: dict, robot) -> dict:
+    """The feet of the ``start`` contacts as footsteps (limb -> :class:`Footstep`)."""
+    return {x: Footstep(x, c, frame_yaw(c.rotation), None, None) for x, c in start.items() if x in robot.feet}
+
+
 def _feet_before(guide: dict, k: int, start: dict, robot) -> dict:
     """Each foot's planned footstep before footstep ``k`` of ``guide`` (the ``start`` contacts
     as footsteps where none moved yet)."""
-    feet = {x: Footstep(x, c, frame_yaw(c.rotation), None, None) for x, c in start.items() if x in robot.feet}
+    feet = _start_footsteps(start, robot)
     for i in range(k):
         feet[guide[i].limb] = guide[i]
     return feet
@@ -233,7 +238,7 @@ def footstep_schedule(steps, validity, robot, options, start: dict) -> tuple[lis
     the stance the step makes (the root at the robot's root height above the support there,
     else above the feet's mean height), headed as the feet's mean; then the goal attempts;
     and the guide (schedule index -> footstep)."""
-    feet = {x: Footstep(x, c, frame_yaw(c.rotation), None, None) for x, c in start.items() if x in robot.feet}
+    feet = _start_footsteps(start, robot)
     schedule, guide = [], {}
     for k, step in enumerate(steps):
         feet[step.limb] = step

@@ -386,14 +386,11 @@ def test_a_stance_whose_legs_collided_rules_out_those_as_narrow_and_as_turned(ro
     assert planner_.pair_ok(straighter, stay, "left_leg", "right_leg")
 
 
-def test_after_a_clash_a_foot_may_also_land_turned_half_as_far(robot):
-    """Where the guide turns, a landing's heading is the guide's there, clipped to the step's
-    turn. Once legs collided (:meth:`FootstepPlanner.learn_clash`), the turn that collided is
-    refused, and the foot may also land turned half as far from the staying foot (to the
-    5-degree grid), which the stance conditions then admit: here the right foot, on the
-    inside of a turn to the right, lands 0.42 m ahead and 1.3 cm across (the lanes bridge's
-    stances, seeds 1 and 3: the guide at -180 degrees, the staying foot at -155)."""
-    planner_, _, _ = footstep_planner(robot, lanes_scene(), Filter())
+def turned_stance(planner_):
+    """Three footholds added to ``planner_`` on its first surface: the left foot staying
+    heading -155 degrees (``stay``, a (foothold, heading)); where the right foot may land,
+    0.42 m ahead and 1.3 cm across the mean of -155 and -180 degrees, under a guide at -180
+    (``land``); and where the right foot was (``old``)."""
     surface = planner_.holds[0].surface
 
     def foothold(xy, guide_yaw_deg):
@@ -403,16 +400,34 @@ def test_after_a_clash_a_foot_may_also_land_turned_half_as_far(robot):
 
     m = np.deg2rad(0.5 * (-180.0 - 155.0))  # the mean heading of the turned stance
     ahead, left = np.array([np.cos(m), np.sin(m)]), np.array([-np.sin(m), np.cos(m)])
-    stay = (foothold((0.0, 0.08), -155), np.deg2rad(-155))  # the left foot
+    stay = (foothold((0.0, 0.08), -155), np.deg2rad(-155))
     land = foothold(np.array([0.0, 0.08]) + 0.42 * ahead - 0.013 * left, -180)
-    old = foothold((0.35, -0.10), -155)  # where the right foot was
+    old = foothold((0.35, -0.10), -155)
     planner_.pos = np.array([h.position for h in planner_.holds])
     planner_.hold_yaw = np.array([h.yaw for h in planner_.holds])
     planner_.hold_s = np.array([h.s for h in planner_.holds])
+    return stay, land, old
+
+
+def landing_headings(planner_, stay, land, old) -> list[int]:
+    """The headings (degrees) at which the right foot may land on foothold ``land`` beside
+    ``stay`` (:meth:`FootstepPlanner._landings`), from ``old``."""
+    landings = planner_._landings(stay, -1.0, old, set())
+    return sorted(round(float(np.degrees(wrap_angle(y)))) for i, y in landings if i == land)
+
+
+def test_after_a_clash_a_foot_may_also_land_turned_half_as_far(robot):
+    """Where the guide turns, a landing's heading is the guide's there, clipped to the step's
+    turn. Once legs collided (:meth:`FootstepPlanner.learn_clash`), the turn that collided is
+    refused, and the foot may also land turned half as far from the staying foot (to the
+    5-degree grid), which the stance conditions then admit: here the right foot, on the
+    inside of a turn to the right, lands 0.42 m ahead and 1.3 cm across (the lanes bridge's
+    stances, seeds 1 and 3: the guide at -180 degrees, the staying foot at -155)."""
+    planner_, _, _ = footstep_planner(robot, lanes_scene(), Filter())
+    stay, land, old = turned_stance(planner_)
 
     def headings():
-        landings = planner_._landings(stay, -1.0, old, set())
-        return sorted(round(float(np.degrees(wrap_angle(y)))) for i, y in landings if i == land)
+        return landing_headings(planner_, stay, land, old)
 
     assert headings() == [-180]  # the guide's heading, 25 degrees from the staying foot
     full, half = (land, np.deg2rad(-180.0)), (land, np.deg2rad(-170.0))
@@ -445,23 +460,7 @@ def test_where_no_footsteps_are_found_the_search_runs_again_with_half_turns(robo
     assert isinstance(planner_.plan(start, at_goal), Footsteps) and calls == [True]  # kept for the replans
     # with half turns, a landing beside a foot turned from the guide is offered at both headings
     fresh, _, _ = footstep_planner(robot, lanes_scene(), Filter())
-    surface = fresh.holds[0].surface
-    for xy, yaw in (
-        ((0.0, 0.08), -155),
-        ((0.0, 0.08) + 0.42 * np.array([-0.954, -0.301]), -180),
-        ((0.35, -0.10), -155),
-    ):
-        fresh.holds.append(fresh.holds[0].__class__(surface, np.array([*xy, 0.0]), np.deg2rad(yaw), 0.0))
-    fresh.pos = np.array([h.position for h in fresh.holds])
-    fresh.hold_yaw = np.array([h.yaw for h in fresh.holds])
-    fresh.hold_s = np.array([h.s for h in fresh.holds])
-    stay, land, old = (len(fresh.holds) - 3, np.deg2rad(-155)), len(fresh.holds) - 2, len(fresh.holds) - 1
-
-    def headings():
-        return sorted(
-            round(float(np.degrees(wrap_angle(y)))) for i, y in fresh._landings(stay, -1.0, old, set()) if i == land
-        )
-
-    assert headings() == [-180]
+    stance = turned_stance(fresh)
+    assert landing_headings(fresh, *stance) == [-180]
     fresh.half_turns = True
-    assert headings() == [-180, -170]
+    assert landing_headings(fresh, *stance) == [-180, -170]
