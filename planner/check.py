@@ -78,7 +78,7 @@ def check_plan(plan: Plan, robot: Robot) -> CheckReport:
             problems += [f"{tag}: {p}" for p in _transition_problems(plan.states[i - 1], s)]
     problems += differences(plan, recompute(plan, robot))  # the stored numbers, never trusted
     if plan.success and plan.states:
-        miss = goal_miss(plan.states[-1].contacts, scenario, PlannerOptions().goal_tolerance, robot.feet)
+        miss = goal_miss(plan.states[-1].contacts, scenario, PlannerOptions().goal_tolerance, robot)
         if miss:
             problems.append(f"plan says success but its last state is not at the goal: {miss}")
     return CheckReport(tuple(problems), len(plan.states))
@@ -95,14 +95,21 @@ def _state_problems(s, robot: Robot, scenario, cc, m: int, e_max: float) -> list
     actual = {}  # limb -> Contact recomputed from q and the surface
     for limb, c in s.contacts.items():
         M = robot.frame_placement(limb, q)
-        R = np.asarray(M.rotation)
-        pts = robot.limbs[limb].contact_points @ R.T + M.translation
-        if np.linalg.norm(M.translation - c.position) > IK_TOLERANCE:
-            out.append(f"{limb} frame is {np.linalg.norm(M.translation - c.position):.2e} m from its stored contact")
+        surface = scenario.surface(c.surface)
+        radius = robot.limbs[limb].ball_radius
+        # a ball foot has no contact frame: its point is one radius below its centre along
+        # the surface's normal, its tangents the stored frame's (a modelling choice)
+        R = np.asarray(c.rotation if radius else M.rotation)
+        position = np.asarray(M.translation) - radius * np.asarray(surface.normal, float)
+        pts = robot.limbs[limb].contact_points @ R.T + position
+        if np.linalg.norm(position - c.position) > IK_TOLERANCE:
+            out.append(f"{limb} frame is {np.linalg.norm(position - c.position):.2e} m from its stored contact")
+        if c.points.shape != pts.shape:
+            out.append(f"{limb} stores {len(c.points)} contact points, its limb has {len(pts)}")
+            continue
         off = float(np.max(np.linalg.norm(pts - c.points, axis=1)))
         if off > IK_TOLERANCE:
             out.append(f"{limb} stored contact points are {off:.2e} m from forward kinematics")
-        surface = scenario.surface(c.surface)
         normal, beyond = patch_offsets(surface, pts)
         if normal > POSITION_TOLERANCE or beyond > POSITION_TOLERANCE:
             out.append(
@@ -112,7 +119,7 @@ def _state_problems(s, robot: Robot, scenario, cc, m: int, e_max: float) -> list
         blocked = patch_obstructions(scenario, c)
         if blocked:
             out.append(f"{limb} contact patch on {c.surface} intersects {', '.join(blocked)}")
-        angle = np.degrees(np.arccos(np.clip(R[:, 2] @ surface.normal, -1.0, 1.0)))
+        angle = 0.0 if radius else np.degrees(np.arccos(np.clip(R[:, 2] @ surface.normal, -1.0, 1.0)))
         if angle > ANGLE_TOLERANCE_DEG:
             out.append(f"{limb} normal {angle:.2f} deg from {c.surface}'s")
         if abs(c.mu - surface.mu) > 1e-9:
@@ -124,7 +131,7 @@ def _state_problems(s, robot: Robot, scenario, cc, m: int, e_max: float) -> list
         n = np.asarray(surface.normal, float)
         t1 = R[:, 0] - (R[:, 0] @ n) * n
         rot = np.column_stack([t1 / np.linalg.norm(t1), np.cross(n, t1 / np.linalg.norm(t1)), n])
-        actual[limb] = Contact(c.surface, np.asarray(M.translation), rot, float(surface.mu), pts)
+        actual[limb] = Contact(c.surface, position, rot, float(surface.mu), pts)
     hits = cc.colliding_pairs(q, [(limb, c.surface) for limb, c in s.contacts.items()])
     if hits:
         out.append(f"collisions {hits[:3]}")

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import numpy as np
+import pinocchio as pin
 
 from robots import LimbRole, Robot, Target
 from scenarios import Surface
@@ -36,6 +37,8 @@ def patch_extent(robot: Robot, limb: str, surface: Surface, frame: np.ndarray) -
     """Half-extent (2,) of the limb's contact patch along the surface's face axes, m, the
     patch's frame being ``frame`` (z the normal)."""
     L = robot.limbs[limb]
+    if L.ball_radius:  # the whole ball above the face
+        return np.full(2, L.ball_radius)
     if L.kind == LimbRole.FOOT:
         return np.abs((L.contact_points @ frame.T) @ surface.rotation)[:, :2].max(axis=0)
     # a hand may turn about the normal: keep its whole patch in, whatever the turn
@@ -58,8 +61,27 @@ def project(robot: Robot, limb: str, surface: Surface, point: np.ndarray, headin
     n = surface.normal
     frame = oriented_frame(n, heading)
     p = _clip_to_face(surface, np.asarray(point, float)[None], patch_extent(robot, limb, surface, frame))[0]
-    target = Target(position=p, rotation=frame) if L.kind == LimbRole.FOOT else Target(position=p, normal=n)
-    return target, Contact(surface.label, p, frame, surface.mu, L.contact_points @ frame.T + p)
+    contact = Contact(surface.label, p, frame, surface.mu, L.contact_points @ frame.T + p)
+    return target_of(robot, limb, contact), contact
+
+
+def target_of(robot: Robot, limb: str, contact: Contact, lift: float = 0.0) -> Target:
+    """The IK target that makes ``limb`` realise ``contact``, raised ``lift`` m along its
+    normal: the sole's pose (a foot), the position and normal (a hand), or the ball's
+    centre one radius above the contact point (a ball foot)."""
+    return target_at(robot, limb, contact, contact.position + lift * contact.normal)
+
+
+def target_at(robot: Robot, limb: str, contact: Contact, point: np.ndarray) -> Target:
+    """The IK target that puts ``limb``'s contact point at ``point`` (m, world), oriented as
+    ``contact`` (see :func:`target_of`)."""
+    L = robot.limbs[limb]
+    p = np.asarray(point, float) + L.ball_radius * contact.normal
+    if L.ball_radius:
+        return Target(position=p)
+    if L.kind == LimbRole.FOOT:
+        return Target(position=p, rotation=contact.rotation)
+    return Target(position=p, normal=contact.normal)
 
 
 def project_positions(robot: Robot, limb: str, surfaces, points: np.ndarray, heading: float) -> np.ndarray:
@@ -82,7 +104,7 @@ def project_positions(robot: Robot, limb: str, surfaces, points: np.ndarray, hea
 SNAP_ANGLE = 1e-4
 
 
-def contact_of(robot: Robot, limb: str, q: np.ndarray, surface: Surface) -> Contact:
+def contact_of(robot: Robot, limb: str, q: np.ndarray, surface: Surface, like: Contact | None = None) -> Contact:
     """The contact realised by ``limb`` at configuration ``q`` on ``surface``.
 
     The frame is the limb's by forward kinematics, turned (by the IK's residual, at most
@@ -90,11 +112,24 @@ def contact_of(robot: Robot, limb: str, q: np.ndarray, surface: Surface) -> Cont
     is the contact's (as ``planner check`` tests it), and the equilibrium problem then has
     exact axes instead of round-off tilts (a 1e-10 tilt of one sole defeated the section's
     certificates, ``tests/data/uncertified_section.json``).
+
+    A ball foot's contact is the ball's lowest point along the normal. A ball has no
+    heading: its frame is the surface's, turned as ``like``'s (the contact planned, whose
+    heading is the key pose's) or else to the trunk's (the root's x axis at ``q``).
     """
     M = robot.frame_placement(limb, q)
     R = np.array(M.rotation)
     p = np.array(M.translation)
     n = surface.normal
+    radius = robot.limbs[limb].ball_radius
+    if radius:
+        if like is not None and np.abs(like.normal - n).max() <= 1e-12:
+            R = np.array(like.rotation)  # (exactly: a frame projected again would turn)
+        else:
+            x = (like.rotation if like is not None else pin.Quaternion(q[3:7]).normalized().toRotationMatrix())[:, 0]
+            R = oriented_frame(n, float(np.arctan2(x[1], x[0])))
+        p = p - radius * n
+        return Contact(surface.label, p, R, surface.mu, robot.limbs[limb].contact_points @ R.T + p)
     if np.arccos(np.clip(R[:, 2] @ n, -1.0, 1.0)) <= SNAP_ANGLE:
         x = R[:, 0] - (R[:, 0] @ n) * n
         x /= np.linalg.norm(x)

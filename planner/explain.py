@@ -66,15 +66,14 @@ def lone_foot_cannot_balance(robot, key_pose, validity, generators: int) -> list
 
 
 def faces_in_reach(robot, key_pose, validity) -> dict[str, tuple[np.ndarray, np.ndarray, float]]:
-    """label -> (corners (k, 3), normal, mu) of the foot faces in reach of either hip at
+    """label -> (corners (k, 3), normal, mu) of the foot faces in reach of a hip at
     ``key_pose`` (the root where ``validity`` stands it), clipped to the reach."""
     reach = robot.reachability
     position = validity.root(np.asarray(key_pose[0], float)[:2])
     if position is None:
         return {}
     R = yaw_rotation(float(key_pose[1]))
-    hx, hy, hz = reach.hip_offset
-    hips = [position + R @ np.array([hx, s * hy, hz]) for s in (1.0, -1.0)]
+    hips = [position + R @ offset for offset in reach.hip_offsets()]
     out = {}
     for surface in validity.supports:
         corners = [c for c in (_clipped_face(surface, hip, reach.leg_reach) for hip in hips) if c is not None]

@@ -55,7 +55,7 @@ def recompute(plan: Plan, robot) -> tuple[StateMeasures, ...]:
     out = []
     for s in plan.states:
         contacts = {
-            limb: contact_of(robot, limb, s.q, plan.scenario.surface(c.surface)) for limb, c in s.contacts.items()
+            limb: contact_of(robot, limb, s.q, plan.scenario.surface(c.surface), c) for limb, c in s.contacts.items()
         }
         com = robot.com(s.q)
         if contacts:

@@ -31,10 +31,10 @@ import numpy as np
 import pinocchio as pin
 
 import equilibrium as eq
-from robots import CollisionChecker, IKOptions, LimbRole, Robot, Target, solve_ik
+from robots import CollisionChecker, IKOptions, LimbRole, Robot, Target, holding_target, solve_ik
 from scenarios import Scenario, Surface
 
-from .contacts import contact_of, on_surface, patch_obstructions, project, project_positions
+from .contacts import contact_of, on_surface, patch_obstructions, project, project_positions, target_at, target_of
 from .headings import frame_yaw, heading, mean_yaw, yaw_rotation
 from .limb_db import Candidates, LimbDatabase
 from .options import PlannerOptions
@@ -251,6 +251,20 @@ class Candidate(NamedTuple):
     sample: int
 
 
+def foot_distance_limits(robot: Robot, max_foot_distance: float) -> dict[tuple[str, str], float]:
+    """(foot, other foot) -> the largest horizontal distance between their contacts, m:
+    ``max_foot_distance``, or the feet's distance at the reference posture plus half of it
+    when that is larger (a quadruped's diagonal feet stand 0.98 m apart; a biped's two feet,
+    0.17 m, keep ``max_foot_distance`` itself)."""
+    out = {}
+    for a in robot.feet:
+        for b in robot.feet:
+            if a != b:
+                nominal = float(np.linalg.norm((robot.nominal_offsets[a] - robot.nominal_offsets[b])[:2]))
+                out[a, b] = max(max_foot_distance, nominal + max_foot_distance / 2)
+    return out
+
+
 class Moves:
     """Lift, place, grasp, release and recentre for one plan (a :class:`MoveContext`)."""
 
@@ -267,6 +281,8 @@ class Moves:
         self._lifts: dict[bytes, tuple | None] = {}
         #: each limb's nominal lateral offset from the root (m, root frame)
         self.lateral = context.robot.nominal_lateral
+        #: (foot, foot) -> the largest horizontal distance between their contacts, m
+        self.foot_limits = foot_distance_limits(context.robot, context.options.max_foot_distance)
         self._leg_geometries: frozenset | None = None  # (the legs' geometry names, when first asked)
         self._self_collisions: CollisionChecker | None = None  # (the tucked arms' check, built when needed)
 
@@ -396,7 +412,7 @@ class Moves:
         for up, com, trunk in tries:
             if trunk is not None and not collided:
                 break
-            target = Target(position=up, rotation=old.rotation) if foot else Target(position=up, normal=old.normal)
+            target = target_at(self.robot, limb, old, up)
             r = self.solve(q, {limb: target}, sorted(remaining), com, trunk)
             if not r.success:
                 reason = "lift_ik_failed"
@@ -489,7 +505,9 @@ class Moves:
             cands = self.dbs[limb].query(
                 yaw_rotation(yaw), pose, self.supports[self.kind(limb)], opts.contact_distance, 0.8 if foot else 0.5
             )
-            feet = [c.position for k, c in remaining.items() if self.kind(k) == LimbRole.FOOT]
+            others = [k for k in remaining if self.kind(k) == LimbRole.FOOT]
+            feet = [remaining[k].position for k in others]
+            limits = np.array([self.foot_limits[limb, k] for k in others]) if foot else np.zeros(len(others))
         if target is not None:
             with self.timers("candidates"):
                 cands, order = self._guided(limb, cands, target, pose, yaw)
@@ -506,8 +524,10 @@ class Moves:
                     old_position=None if old is None else old.position,
                     must_advance=must_advance,
                     feet=feet,
-                    max_foot_distance=opts.max_foot_distance,
+                    max_foot_distance=limits,
                     weights=opts.weights,
+                    feet_lateral=[self.lateral[k] for k in others],
+                    nominal_ahead=self.robot.nominal_ahead[limb],
                 )
                 order = candidate_order(scores)
         com = self.robot.com(q)
@@ -526,8 +546,9 @@ class Moves:
                 slow = (targets - old.position) @ ahead < opts.weights.forward_step
                 reject[slow & (reject == "")] = "place_no_progress"
         if foot and feet:
-            reach = opts.max_foot_distance + (opts.footsteps.reach_slack if target is not None else 0.0)
-            far = np.max([np.linalg.norm((targets - f)[:, :2], axis=1) for f in feet], axis=0) > reach
+            reach = limits + (opts.footsteps.reach_slack if target is not None else 0.0)
+            gaps = np.array([np.linalg.norm((targets - f)[:, :2], axis=1) for f in feet])
+            far = np.any(gaps > reach[:, None], axis=0)
             reject[far & (reject == "")] = "place_too_far"
         next_foot = None if then is None or then.limb == limb else then.limb
         if foot and target is not None and next_foot is not None and self.kind(next_foot) == LimbRole.FOOT:
@@ -713,15 +734,15 @@ class Moves:
         centre = eq.polygon.centroid(poly)
         coms = [_near_inside(poly, self.robot.com(q)[:2], centre)[0], centre]
         old, held = contacts[nxt], contacts[hand]
-        up = Target(position=old.position + self.options.lift_height * old.normal, rotation=old.rotation)
-        grip = Target(position=held.position, normal=held.normal)
+        up = target_of(self.robot, nxt, old, self.options.lift_height)
+        grip = target_of(self.robot, hand, held)
         feet = sorted(k for k in remaining if k != hand)
         starts = [(c, q) for c in coms] + [(c, s) for c in coms for s in self._arm_seeds(hand, q)]
         for com, q0 in starts:
             r = self.solve(q0, {nxt: up, hand: grip}, feet, com)
             if not r.success or (q0 is not q and not self.collision_free(r.q, remaining)):
                 continue
-            down = self.solve(r.q, {nxt: Target(position=old.position, rotation=old.rotation)}, sorted(remaining), None)
+            down = self.solve(r.q, {nxt: target_of(self.robot, nxt, old)}, sorted(remaining), None)
             if not down.success:
                 continue
             contact = contact_of(self.robot, hand, down.q, surface)
@@ -758,7 +779,7 @@ class Moves:
         their placements at ``q`` as targets (not "fixed" at ``q0``'s)."""
         targets = {limb: target}
         if held_moved:
-            targets.update({x: Target.from_placement(self.robot.frame_placement(x, q)) for x in remaining})
+            targets.update({x: holding_target(self.robot, x, q) for x in remaining})
         fixed = [] if held_moved else sorted(remaining)
         root = self.root_rotation({**remaining, limb: planned})
         reason = "place_ik_failed"
@@ -769,7 +790,7 @@ class Moves:
             if not r.success:
                 reason = "place_ik_failed"
                 continue
-            contact = contact_of(self.robot, limb, r.q, surface)
+            contact = contact_of(self.robot, limb, r.q, surface, planned)
             if not on_surface(contact, surface):
                 return "place_off_surface"
             contacts = {**remaining, limb: contact}

@@ -11,7 +11,7 @@ File (``format = "robust-equilibrium-plan"``, ``version = 1``)::
      "states": [{"kind": "start" | "lift" | "place", "moving": limb or null,
                  "q": [...nq], "com": [x, y, z],
                  "contacts": {limb: {"surface": label, "position": [..], "normal": [..],
-                                      "rotation": [[..]x3], "mu": 0.5, "points": [[..]x4]}},
+                                      "rotation": [[..]x3], "mu": 0.5, "points": [[..]xk]}},
                  "robustness": N, "border_distance": m, "robust": bool}],
      "stats": {...}}
 
@@ -60,7 +60,7 @@ CONTACT_RULE = Object(
         "normal": Field(Array((3,), description="contact normal (the rotation's z axis), world")),
         "rotation": Field(Array((3, 3), description="contact frame orientation, world")),
         "mu": Field(Number(lo=0, lo_open=True, noun="a finite friction coefficient")),
-        "points": Field(Array((4, 3), description="contact points, m (world)")),
+        "points": Field(Array((-1, 3), description="contact points, m (world): a patch's 4 corners, a ball's 1")),
     }
 )
 STATE_RULE = Object(

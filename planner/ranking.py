@@ -85,8 +85,10 @@ def candidate_scores(
     old_position: np.ndarray | None,
     must_advance: bool = False,
     feet: Sequence[np.ndarray],
-    max_foot_distance: float,
+    max_foot_distance: float | np.ndarray,
     weights: RankingWeights,
+    feet_lateral: Sequence[float] | None = None,
+    nominal_ahead: float = 0.0,
 ) -> np.ndarray:
     """Scores (n,) of contact candidates of one limb at the key pose ``(pose, yaw)``.
 
@@ -100,13 +102,18 @@ def candidate_scores(
             test, on the projected target, comes after).
         feet: positions of the other feet in contact (a foot may not land farther than
             ``max_foot_distance`` + ``weights.reach_slack`` from any of them: -inf).
+        max_foot_distance: m, one for all of ``feet`` or one per foot.
+        feet_lateral: the nominal lateral offsets of ``feet`` (m): the crossing rule holds
+            against the feet on the other side (all of them when None).
+        nominal_ahead: the limb's offset ahead of the key pose (m, 0 for a biped's feet),
+            added to the preferred ahead position.
     """
     w = weights
     h, side = heading(yaw)
     rel = positions - pose
     ahead, lat = rel @ h, rel @ side
     pref = w.ahead if foot else w.hand_ahead
-    score = -w.ahead_weight * np.abs(ahead - pref) - w.lateral_weight * np.abs(lat - lateral)
+    score = -w.ahead_weight * np.abs(ahead - (pref + nominal_ahead)) - w.lateral_weight * np.abs(lat - lateral)
     score -= w.surface_weight * distances
     if old_position is not None:
         forward = (positions - old_position) @ h
@@ -125,11 +132,15 @@ def candidate_scores(
         score[narrow] -= w.narrow_weight * off / (depth[narrow] / 2)
         if len(feet):
             gaps = np.array([np.linalg.norm((positions - f)[:, :2], axis=1) for f in feet])
-            score[gaps.max(axis=0) > max_foot_distance + w.reach_slack] = -np.inf
+            limit = np.broadcast_to(np.asarray(max_foot_distance, float), (len(feet),))[:, None]
+            score[np.any(gaps > limit + w.reach_slack, axis=0)] = -np.inf
             score[gaps.min(axis=0) < w.min_foot_gap] = -np.inf
-            if lateral != 0:  # no crossed legs: stay on this foot's side of the others
+            across = [
+                f for i, f in enumerate(feet) if feet_lateral is None or np.sign(feet_lateral[i]) != np.sign(lateral)
+            ]
+            if lateral != 0 and across:  # no crossed legs: stay on this foot's side of the others
                 own = np.sign(lateral) * side
-                beyond = np.min([(positions - f) @ own for f in feet], axis=0) < w.cross_margin
+                beyond = np.min([(positions - f) @ own for f in across], axis=0) < w.cross_margin
                 score[beyond] = -np.inf
     return score
 
@@ -166,6 +177,7 @@ def move_order(
     hand_policy: str,
     weights: RankingWeights,
     feet_yaw: float | None = None,
+    nominal_ahead: dict[str, float] | None = None,
 ) -> list[Move]:
     """The moves to try at a key pose, in order.
 
@@ -182,12 +194,15 @@ def move_order(
             ``robots.LimbRole``. held: limb -> contact position (m) of the limbs in contact.
         feet_yaw: the key pose's heading minus the held feet's mean heading, rad (None:
             not known): beyond ``weights.turn``, the foot on the side of the turn first.
+        nominal_ahead: limb -> its offset ahead of the key pose, m (None: 0 for every limb):
+            a foot is behind when it lags behind that offset.
     """
     if hand_policy not in HAND_POLICIES:
         raise ValueError(f"hand_policy must be one of {HAND_POLICIES}, got {hand_policy!r}")
     h, left = heading(yaw)
     rank = {x: i for i, x in enumerate(limbs)}
-    ahead = {x: float((held[x] - pose) @ h) for x in limbs if x in held}
+    offset = nominal_ahead or {}
+    ahead = {x: float((held[x] - pose) @ h) - offset.get(x, 0.0) for x in limbs if x in held}
     by_ahead = sorted(ahead, key=lambda x: (ahead[x], rank[x]))
     feet_behind = [x for x in by_ahead if kinds[x] == LimbRole.FOOT and ahead[x] < weights.behind]
     if feet_yaw is not None and abs(feet_yaw) > weights.turn and len(feet_behind) > 1:

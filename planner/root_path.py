@@ -86,6 +86,7 @@ class RootValidity:
         self.scenario = scenario
         self.options = options
         self.reach = reach
+        self._hips = reach.hip_offsets()
         self.supports = scenario.contact_surfaces(options.min_normal_z)
         self.root_height = float(root_height)
         # world boxes of the support faces and of the obstacles: broad phases of the queries
@@ -165,8 +166,8 @@ class RootValidity:
                 return False
         if not hips:
             return True
-        for side in (1.0, -1.0):
-            hip = root + R @ (np.array(reach.hip_offset) * [1.0, side, 1.0])
+        for offset in self._hips:
+            hip = root + R @ offset
             r = reach.leg_reach
             near = np.all((self._face_lo - r <= hip) & (hip <= self._face_hi + r), axis=1)
             if not any(self.supports[k].distance(hip) <= r for k in np.flatnonzero(near).tolist()):

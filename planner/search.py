@@ -126,6 +126,7 @@ class Search:
             hand_policy=self.options.hand_policy,
             weights=self.options.weights,
             feet_yaw=turn,
+            nominal_ahead=self.moves.robot.nominal_ahead,
         )
         planned = self.guide.get(k)
         if planned is not None:

@@ -78,7 +78,7 @@ def _failure_reason(search: Search, stability: Stability, why: str, n_states: in
             f"no stance of feet alone balances within reach of key pose {j} on {', '.join(labels)} "
             f"(an LP over those faces, at any CoM: best {best:.1f} N)",
         )
-    else:
+    elif len(robot.feet) == 2:  # (a biped's step leaves one foot alone)
         lone = lone_foot_cannot_balance(robot, search.schedule[k], validity, stability.generators)
         if lone:
             parts.append(
@@ -379,7 +379,7 @@ def _plan(scenario, robot, settings: Settings, options: PlannerOptions, tests) -
     schedule = poses + [poses[-1]] * options.max_key_pose_attempts
 
     def at_goal(c) -> bool:
-        return goal_miss(c, scenario, options.goal_tolerance, robot.feet) is None
+        return goal_miss(c, scenario, options.goal_tolerance, robot) is None
 
     with timers("bounds"):  # a fact of the faces along the root path, before any search
         hands = options.hand_policy != "never" and any(robot.limbs[x].kind == LimbRole.HAND for x in options.limbs)
@@ -395,7 +395,9 @@ def _plan(scenario, robot, settings: Settings, options: PlannerOptions, tests) -
         # (accepting non-robust states, a plan needs stances that balance: e_max 0)
         needed = 0.0 if options.accept_non_robust else e_max
         guide = Guide(path.points, options.footsteps.turn_window)
-        proof = no_robust_stance(bounds, guide, needed, options.step_length) if options.bounds else None
+        # (the bounds are over stances of two feet: a biped's; more feet, no bound)
+        biped = len(robot.feet) == 2
+        proof = no_robust_stance(bounds, guide, needed, options.step_length) if options.bounds and biped else None
     if proof is not None:
         extra["counts"] = {"bound_lps": bounds.lps}
         s, best, labels = proof
@@ -410,6 +412,9 @@ def _plan(scenario, robot, settings: Settings, options: PlannerOptions, tests) -
         )
     staged = {"restarts": 0, "leg_clashes": 0, "footstep_expansions": 0, "footstep_sections": 0}
     rest, search, poses_n = None, None, len(poses)
+    if options.search == "staged" and not biped:
+        log.info(f"  the staged search plans a biped's footsteps; {robot.name} has {len(robot.feet)} feet: dfs")
+        options = dataclasses.replace(options, search="dfs")
     if options.search == "staged":
         deadline.work = options.staged_work_budget
         rest, search, poses_n = _staged(

@@ -8,7 +8,7 @@ HRP-2-like default, and :mod:`robots.g1`) built into a :class:`Robot` by
 from .collision import CollisionChecker, Obstacle
 from .description import LimbDescription, LimbRole, Reachability, RobotDescription
 from .errors import RobotError, UnknownRobotError
-from .ik import IKOptions, IKResult, Target, solve_ik
+from .ik import IKOptions, IKResult, Target, holding_target, solve_ik
 from .registry import DEFAULT_ROBOT, describe, load_humanoid, load_robot, register_robot, robot_names
 from .robot import Limb, Robot
 
@@ -28,6 +28,7 @@ __all__ = [
     "Target",
     "UnknownRobotError",
     "describe",
+    "holding_target",
     "load_humanoid",
     "load_robot",
     "register_robot",

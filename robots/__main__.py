@@ -27,7 +27,10 @@ def main(argv: list[str] | None = None) -> int:
     print(
         f"mass {h.mass:.2f} kg, height {h.height:.3f} m, nq {h.model.nq}, nv {h.model.nv} (6 root + {h.model.nv - 6})"
     )
-    patches = ", ".join(f"{d.name} {d.patch[0]} x {d.patch[1]} m" for d in h.description.limbs)
+    patches = ", ".join(
+        f"{d.name} ball r {d.ball_radius} m" if d.ball_radius else f"{d.name} {d.patch[0]} x {d.patch[1]} m"
+        for d in h.description.limbs
+    )
     print(f"contact patches: {patches}; root height {h.root_height} m")
     cm = h.collision_model
     print(f"collision geometries {len(cm.geometryObjects)}, self pairs {len(cm.collisionPairs)}")

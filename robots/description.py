@@ -7,7 +7,9 @@ patches, and gives the volumes of the reachability condition of the root path
 the robot is written anywhere in the planner.
 
 Frames: world, z up, metres, kilograms, radians. A limb's contact frame has its z axis
-along the contact normal, pointing out of the sole or palm.
+along the contact normal, pointing out of the sole or palm. A ball foot (a quadruped's) has
+no such axis: its frame is the ball's centre, and its contact is the ball's lowest point
+along the surface's normal.
 """
 
 from __future__ import annotations
@@ -44,7 +46,12 @@ class LimbDescription:
         joints: joint names from the root outwards.
         frame: name of the contact frame (in the model, or added by ``frame_offset``).
         patch: (length, width) of the rectangular contact patch in the frame's x-y
-            plane, m, centred on its origin.
+            plane, m, centred on its origin (None for a ball foot).
+        ball_radius: when given (m, > 0), the limb touches as a ball of this radius centred
+            on the contact frame's origin, instead of a patch: one contact point, the
+            ball's lowest point along the surface normal, and the IK places the frame's
+            position only (a 3-DoF leg cannot orient its foot). Exactly one of ``patch``
+            and ``ball_radius`` is given.
         frame_parent: when given, the contact frame is added to the model at
             ``frame_offset`` (x, y, z, m, in this parent frame, axes parallel to it).
     """
@@ -53,9 +60,10 @@ class LimbDescription:
     role: LimbRole
     joints: tuple[str, ...]
     frame: str
-    patch: tuple[float, float]
+    patch: tuple[float, float] | None = None
     frame_parent: str | None = None
     frame_offset: tuple[float, float, float] = (0.0, 0.0, 0.0)
+    ball_radius: float | None = None
 
     def __post_init__(self) -> None:
         if not isinstance(self.name, str) or not self.name:
@@ -63,11 +71,22 @@ class LimbDescription:
         object.__setattr__(self, "role", LimbRole(self.role))
         if not self.joints or not all(isinstance(j, str) for j in self.joints):
             raise RobotError(f"limb {self.name}: joints must be a non-empty tuple of names, got {self.joints!r}")
-        if len(self.patch) != 2 or not all(_positive(x) for x in self.patch):
+        if (self.patch is None) == (self.ball_radius is None):
+            raise RobotError(f"limb {self.name}: give exactly one of patch (length, width) and ball_radius (m)")
+        if self.ball_radius is not None:
+            if not _positive(self.ball_radius):
+                raise RobotError(f"limb {self.name}: ball_radius must be > 0 (m), got {self.ball_radius!r}")
+            if self.role is not LimbRole.FOOT:
+                raise RobotError(f"limb {self.name}: a ball_radius is for a foot, not a {self.role}")
+        elif len(self.patch) != 2 or not all(_positive(x) for x in self.patch):
             raise RobotError(f"limb {self.name}: patch must be (length, width) > 0 m, got {self.patch!r}")
 
     def contact_points(self) -> np.ndarray:
-        """(4, 3) corners of the patch in the contact frame, m (counter-clockwise about z)."""
+        """The contact points in the contact frame, m: the patch's (4, 3) corners
+        (counter-clockwise about z), or the (1, 3) contact point of a ball foot (its frame's
+        axes being the surface's, the point is one radius below the centre)."""
+        if self.ball_radius is not None:
+            return np.array([[0.0, 0.0, 0.0]])
         a, b = self.patch[0] / 2, self.patch[1] / 2
         return np.array([[a, b, 0.0], [-a, b, 0.0], [-a, -b, 0.0], [a, -b, 0.0]])
 
@@ -80,14 +99,19 @@ class Reachability:
     Attributes:
         trunk_size: (x, y, z) full extents of a box around torso and head, m (root frame).
         trunk_offset: height of the box centre above the root, m.
-        hip_offset: the left hip from the root, m (root frame; mirrored in y for the right).
+        hip_offset: the left hip from the root, m (root frame; mirrored in y for the right):
+            a biped's two hips.
         leg_reach: radius of a leg's reachable volume around its hip, m.
+        hips: every leg's hip from the root, m (root frame), one per foot limb in the
+            description's order; when given it replaces ``hip_offset``'s mirrored pair
+            (a quadruped's four hips).
     """
 
     trunk_size: tuple[float, float, float]
     trunk_offset: float
     hip_offset: tuple[float, float, float]
     leg_reach: float
+    hips: tuple[tuple[float, float, float], ...] | None = None
 
     def __post_init__(self) -> None:
         if len(self.trunk_size) != 3 or not all(_positive(x) for x in self.trunk_size):
@@ -96,6 +120,17 @@ class Reachability:
             raise RobotError(f"reachability.hip_offset must be 3 finite numbers (m), got {self.hip_offset!r}")
         if not _positive(self.leg_reach):
             raise RobotError(f"reachability.leg_reach must be > 0 (m), got {self.leg_reach!r}")
+        if self.hips is not None:
+            if not self.hips or not all(len(h) == 3 and all(math.isfinite(x) for x in h) for h in self.hips):
+                raise RobotError(f"reachability.hips must be (x, y, z) triples of finite m, got {self.hips!r}")
+            object.__setattr__(self, "hips", tuple(tuple(float(x) for x in h) for h in self.hips))
+
+    def hip_offsets(self) -> np.ndarray:
+        """(n, 3) the hips from the root, m (root frame): ``hips``, or ``hip_offset`` and its
+        mirror in y (left, right)."""
+        if self.hips is not None:
+            return np.array(self.hips, dtype=float)
+        return np.array(self.hip_offset, dtype=float) * np.array([[1.0, 1.0, 1.0], [1.0, -1.0, 1.0]])
 
 
 @dataclass(frozen=True)
@@ -117,6 +152,13 @@ class RobotDescription:
         srdf: returns the SRDF path (self-collision pairs to drop, reference postures), or
             None: then pairs of geometries on the same or adjacent joints, and pairs in
             contact at the reference posture, are dropped.
+        feet_at_offsets: each foot is placed relative to its own offset from the root at
+            the reference posture: its preferred landing is that offset ahead of the key
+            pose, the foot lagging most behind its offset moves first, and its goal is its
+            place at the goal pose (the goal's xy plus the offset turned to the goal's
+            heading). For a robot whose feet stand far from its root (a quadruped's, 0.5 m).
+            Default False: a biped's feet are placed relative to the root's vertical (their
+            lateral offsets aside), and both feet's goal is the goal's xy.
     """
 
     name: str
@@ -127,6 +169,7 @@ class RobotDescription:
     root_height: float
     reachability: Reachability
     srdf: Callable[[], object] | None = None
+    feet_at_offsets: bool = False
 
     def __post_init__(self) -> None:
         if not isinstance(self.name, str) or not self.name:
@@ -138,6 +181,12 @@ class RobotDescription:
             raise RobotError(f"robot {self.name}: needs at least two limbs with role FOOT, got {names}")
         if not _positive(self.root_height):
             raise RobotError(f"robot {self.name}: root_height must be > 0 (m), got {self.root_height!r}")
+        feet = sum(limb.role is LimbRole.FOOT for limb in self.limbs)
+        hips = self.reachability.hips
+        if hips is not None and len(hips) != feet:
+            raise RobotError(f"robot {self.name}: reachability.hips must give one hip per foot ({feet}): {len(hips)}")
+        if hips is None and feet != 2:
+            raise RobotError(f"robot {self.name}: with {feet} feet, reachability.hips must give each foot's hip")
 
 
 def _positive(x) -> bool:

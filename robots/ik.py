@@ -13,7 +13,9 @@ moves, and the root when ``move_root``). Tasks, all in the world frame:
   ``(p - p*, log3(R*^T R))``, 6 rows;
 - ``"normal"`` (hands): position and the frame's z axis aligned with the target normal,
   error ``(p - p*, z - n*)``, 6 rows of rank 5 (rotation about the normal is free);
-- every limb listed in ``fixed`` keeps its current placement (pose task);
+- ``"point"`` (ball feet): the position alone, error ``p - p*``, 3 rows;
+- every limb listed in ``fixed`` keeps its current placement (pose task; its position
+  alone for a ball foot);
 - optionally the CoM's horizontal position (``com_xy``, 2 rows), and, when the root
   moves, the root's orientation is kept (3 rows) so that the trunk stays upright.
 
@@ -77,7 +79,8 @@ def _is_rotation(R: np.ndarray) -> bool:
 
 @dataclass(frozen=True)
 class Target:
-    """Where a limb's contact frame must go: a pose (feet) or a position and normal (hands).
+    """Where a limb's contact frame must go: a pose (feet), a position and normal (hands),
+    or a position alone (ball feet: neither ``rotation`` nor ``normal``).
 
     Attributes:
         position: (3,) m, world.
@@ -94,8 +97,8 @@ class Target:
         p = np.asarray(self.position, float)
         if p.shape != (3,) or not np.all(np.isfinite(p)):
             raise ValueError(f"position must be a finite (3,) array, got {self.position!r}")
-        if (self.rotation is None) == (self.normal is None):
-            raise ValueError("a Target needs exactly one of rotation (pose) or normal (position + normal)")
+        if self.rotation is not None and self.normal is not None:
+            raise ValueError("a Target takes at most one of rotation (pose) and normal (position + normal)")
         if self.rotation is not None:
             R = np.asarray(self.rotation, float)
             if R.shape != (3, 3) or not _is_rotation(R):
@@ -132,6 +135,14 @@ class IKResult:
     orientation_error: float
     iterations: int
     reason: str
+
+
+def holding_target(robot: Robot, limb: str, q: np.ndarray) -> Target:
+    """The target that keeps ``limb`` where it is at ``q``: its pose, or a ball foot's centre."""
+    M = robot.frame_placement(limb, q)
+    if robot.limbs[limb].ball_radius:
+        return Target(position=np.array(M.translation))
+    return Target.from_placement(M)
 
 
 def _skew(v: np.ndarray) -> np.ndarray:
@@ -177,6 +188,12 @@ def _tasks_error(robot: Robot, q: np.ndarray, tasks, with_jacobian: bool, com_xy
     for fid, target in tasks:
         M = data.oMf[fid]
         ep = M.translation - target.position
+        pos_err = max(pos_err, _norm(ep))
+        if target.rotation is None and target.normal is None:  # a point: the position alone
+            errs.append(ep)
+            if with_jacobian:
+                jacs.append(pin.getFrameJacobian(model, data, fid, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)[:3])
+            continue
         if target.rotation is not None:
             E = target.rotation.T @ M.rotation
             er = pin.log3(E)
@@ -185,7 +202,6 @@ def _tasks_error(robot: Robot, q: np.ndarray, tasks, with_jacobian: bool, com_xy
             z = M.rotation[:, 2]
             er = z - target.normal
             rot_err = max(rot_err, float(np.arccos(np.clip(z @ target.normal, -1.0, 1.0))))
-        pos_err = max(pos_err, _norm(ep))
         errs.append(np.concatenate([ep, er]))
         if with_jacobian:
             J = pin.getFrameJacobian(model, data, fid, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)
@@ -244,9 +260,7 @@ def solve_ik(
     if set(targets) & set(fixed):
         raise ValueError(f"limbs both targeted and fixed: {sorted(set(targets) & set(fixed))}")
     tasks = [(model.getFrameId(robot.limbs[n].frame), t) for n, t in targets.items()]
-    tasks += [
-        (model.getFrameId(robot.limbs[n].frame), Target.from_placement(robot.frame_placement(n, q0))) for n in fixed
-    ]
+    tasks += [(model.getFrameId(robot.limbs[n].frame), holding_target(robot, n, q0)) for n in fixed]
     cols = [v for n in targets for v in robot.limbs[n].idx_v]
     if opts.move_root:
         cols = list(range(6)) + cols + [v for n in fixed for v in robot.limbs[n].idx_v]

@@ -1,7 +1,8 @@
 """The robots the planner knows, by name; each is built once per process.
 
-Built in: ``hrp2-like-talos`` (the default, :mod:`robots.talos`) and ``unitree-g1``
-(:mod:`robots.g1`). :func:`register_robot` adds a user's :class:`RobotDescription`.
+Built in: ``hrp2-like-talos`` (the default, :mod:`robots.talos`), ``unitree-g1``
+(:mod:`robots.g1`) and the quadruped ``hyq`` (:mod:`robots.hyq`). :func:`register_robot` adds a
+user's :class:`RobotDescription`.
 """
 
 from __future__ import annotations
@@ -19,9 +20,9 @@ _DESCRIPTIONS: dict[str, RobotDescription] = {}
 
 def _builtins() -> dict[str, RobotDescription]:
     if not _DESCRIPTIONS:
-        from . import g1, talos
+        from . import g1, hyq, talos
 
-        for d in (talos.DESCRIPTION, g1.DESCRIPTION):
+        for d in (talos.DESCRIPTION, g1.DESCRIPTION, hyq.DESCRIPTION):
             _DESCRIPTIONS[d.name] = d
     return _DESCRIPTIONS
 

@@ -30,7 +30,10 @@ class Limb:
         joints: joint names from the root outwards.
         frame: name of the end-effector contact frame (z axis = contact normal, pointing
             out of the robot's sole/palm: the environment pushes along +z of this frame).
-        contact_points: (4, 3) contact points in ``frame`` (m).
+        contact_points: (k, 3) contact points in ``frame`` (m): a patch's 4 corners, or a
+            ball foot's one point (in a frame whose axes are the surface's).
+        ball_radius: a ball foot's radius (m; its frame is the ball's centre), or 0 for a
+            patch.
         idx_q, idx_v: indices of the joints in the configuration / velocity vectors.
         lower, upper: joint limits (rad), in ``joints`` order.
         links: names of the collision geometries carried by the last joint and beyond
@@ -47,6 +50,7 @@ class Limb:
     lower: np.ndarray
     upper: np.ndarray
     links: tuple[str, ...]
+    ball_radius: float = 0.0
 
 
 class Robot:
@@ -64,6 +68,10 @@ class Robot:
         reachability: the description's :class:`Reachability`.
         nominal_lateral: limb -> lateral offset (m, root frame, left > 0) of its contact
             frame from the root at ``q_ref``: the limb's nominal stance offset.
+        nominal_offsets: limb -> (3,) offset (m, root frame) of its contact points' centre
+            from the root at ``q_ref``.
+        nominal_ahead: limb -> how far ahead of the key pose the planner places it, m (its
+            nominal offset's x with the description's ``feet_at_offsets``, else 0).
     """
 
     def __init__(self, description: RobotDescription) -> None:
@@ -100,6 +108,12 @@ class Robot:
         self.reachability: Reachability = description.reachability
         self.height = self._height(q)
         R0 = pin.Quaternion(q[3:7]).normalized().toRotationMatrix()
+        self.nominal_offsets = {k: R0.T @ (self.contact_points_world(k, q).mean(axis=0) - q[:3]) for k in self.limbs}
+        #: limb -> the offset ahead (m, root frame) the planner places it at: its nominal
+        #: offset's x for a robot whose description says ``feet_at_offsets``, else 0
+        self.nominal_ahead = {
+            k: float(self.nominal_offsets[k][0]) if description.feet_at_offsets else 0.0 for k in self.limbs
+        }
         self.nominal_lateral = {
             k: float((R0.T @ (self.frame_placement(k, q).translation - q[:3]))[1]) for k in self.limbs
         }
@@ -128,6 +142,7 @@ class Robot:
             lower=model.lowerPositionLimit[list(idx_q)].copy(),
             upper=model.upperPositionLimit[list(idx_q)].copy(),
             links=links,
+            ball_radius=float(d.ball_radius or 0.0),
         )
 
     def _drop_adjacent_pairs(self) -> None:
@@ -168,9 +183,13 @@ class Robot:
         return self.data.oMf[fid].copy()
 
     def contact_points_world(self, limb: str, q: np.ndarray) -> np.ndarray:
-        """(4, 3) world contact points of a limb at ``q`` (m)."""
+        """(k, 3) world contact points of a limb at ``q`` (m): the patch's corners, or a ball
+        foot's lowest point (one radius below its centre along world z)."""
         M = self.frame_placement(limb, q)
-        return self.limbs[limb].contact_points @ M.rotation.T + M.translation
+        L = self.limbs[limb]
+        if L.ball_radius:
+            return (M.translation - [0.0, 0.0, L.ball_radius])[None]
+        return L.contact_points @ M.rotation.T + M.translation
 
     def com(self, q: np.ndarray) -> np.ndarray:
         """Centre of mass (m, world) at ``q``."""

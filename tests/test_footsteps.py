@@ -92,7 +92,7 @@ def footstep_planner(robot, scenario, stability, path=None, options=None, seed=0
         path = np.array([[-0.3, 0.0, ROOT], [scenario.goal.position[0], scenario.goal.position[1], ROOT]])
 
     def at_goal(c):
-        return goal_miss(c, scenario, options.goal_tolerance, robot.feet) is None
+        return goal_miss(c, scenario, options.goal_tolerance, robot) is None
 
     return FootstepPlanner(robot, scenario, stability, validity, dbs, options, supports, path), start, at_goal
 
@@ -125,7 +125,7 @@ def test_footsteps_take_the_lane_beside_the_root_path(robot):
         for c in feet.values():  # every planned patch lies on its face
             if c is not None:
                 assert all(scenario.surface(c.surface).contains(p, tol=1e-6) for p in c.points)
-    assert goal_miss(feet, scenario, opts.goal_tolerance, robot.feet) is None
+    assert goal_miss(feet, scenario, opts.goal_tolerance, robot) is None
 
 
 def test_the_same_inputs_give_the_same_footsteps(robot):

@@ -134,8 +134,8 @@ def test_ik_rejects_bad_arguments(robot):
         solve_ik(robot, robot.q_ref[:-1], {"left_leg": t})
     with pytest.raises(ValueError, match="both targeted and fixed"):
         solve_ik(robot, robot.q_ref, {"left_leg": t}, fixed=["left_leg"])
-    with pytest.raises(ValueError, match="exactly one"):
-        Target(position=np.zeros(3))
+    with pytest.raises(ValueError, match="at most one"):  # (neither: a point, a ball foot's target)
+        Target(position=np.zeros(3), rotation=np.eye(3), normal=np.array([0.0, 0.0, 1.0]))
     with pytest.raises(ValueError, match="unit"):
         Target(position=np.zeros(3), normal=np.array([0.0, 0.0, 2.0]))
     with pytest.raises(ValueError, match="max_iterations"):

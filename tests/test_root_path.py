@@ -141,7 +141,7 @@ def test_the_footstep_stage_tests_the_trunk_alone_where_the_hips_fall_just_short
     xy = np.array([1.941, 0.215])
     root = validity.root(xy)
     assert root is not None
-    hips = [root + np.array(robot.reachability.hip_offset) * [1.0, s, 1.0] for s in (1.0, -1.0)]
+    hips = [root + offset for offset in robot.reachability.hip_offsets()]
     gaps = [min(f.distance(h) for f in validity.supports) for h in hips]
     assert max(gaps) > robot.reachability.leg_reach  # (ii) fails, by a few mm
     assert not validity.valid(xy, 0.0)

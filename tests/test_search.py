@@ -23,6 +23,7 @@ class Limb:
 
 class Robot:
     limbs = {"left_leg": Limb("foot"), "right_leg": Limb("foot"), "left_arm": Limb("hand"), "right_arm": Limb("hand")}
+    nominal_ahead = dict.fromkeys(limbs, 0.0)
 
 
 def contact(x, y=0.0):

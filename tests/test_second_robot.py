@@ -63,7 +63,9 @@ def test_a_plan_is_checked_against_its_own_robot(g1_plan, tmp_path):
 
 
 def test_unknown_robots_and_descriptions_are_refused():
-    with pytest.raises(robots.UnknownRobotError, match="unknown robot 'nao'; available: hrp2-like-talos, unitree-g1"):
+    names = ", ".join(robots.robot_names())  # (the built-ins, and any a test registered)
+    assert {"hrp2-like-talos", "hyq", "unitree-g1"} <= set(robots.robot_names())
+    with pytest.raises(robots.UnknownRobotError, match=f"unknown robot 'nao'; available: {names}"):
         robots.load_robot("nao")
     with pytest.raises(robots.RobotError, match="already registered"):
         robots.register_robot(robots.describe("unitree-g1"))

@@ -5,6 +5,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from equilibrium.cli import SEEDS_HELP, at_least
+from robots import DEFAULT_ROBOT
 
 from ..settings import DEFAULT_METHOD
 from .common import TRIALS_HELP, executor, executor_options
@@ -22,6 +23,7 @@ def add_parser(sub) -> None:
         help="comma-separated built-ins or scenario files (default rubble,stairs,slope; e.g. stairs,stair_bauzil: "
         "the built-in stairs beside the paper's mesh)",
     )
+    t.add_argument("--robot", default=DEFAULT_ROBOT, help=f"robot every plan is for (default {DEFAULT_ROBOT})")
     executor_options(t)
 
 
@@ -30,5 +32,5 @@ def run(args) -> int:
 
     names = TEST3_SCENARIOS if args.scenarios is None else tuple(x.strip() for x in args.scenarios.split(",") if x)
     with executor(args) as chosen:  # args.seeds: parsed by planner.cli.main
-        run_test3(args.seeds, args.method, args.out, chosen, scenario_names=names, trials=args.trials)
+        run_test3(args.seeds, args.method, args.out, chosen, scenario_names=names, trials=args.trials, robot=args.robot)
     return 0

@@ -11,6 +11,8 @@ from __future__ import annotations
 import math
 from pathlib import Path
 
+from robots import DEFAULT_ROBOT
+
 from ..sweep import OWN, make_grid, run_sweep
 from ..sweep.cell import TRIAL_FACTORS
 
@@ -80,12 +82,19 @@ def _cell(value, fmt: str) -> str:
 
 
 def run_test3(
-    seeds: tuple[int, ...], method: str, out: Path, executor, scenario_names=TEST3_SCENARIOS, trials: int = 0
+    seeds: tuple[int, ...],
+    method: str,
+    out: Path,
+    executor,
+    scenario_names=TEST3_SCENARIOS,
+    trials: int = 0,
+    robot: str = DEFAULT_ROBOT,
 ) -> dict:
-    """Plan every scenario over ``seeds``, robust and not, on ``executor``; print the
-    tables (one per scenario) and the run's throughput; the sweep files go to ``out``.
-    With ``trials`` > 0 every plan is also simulated (:mod:`planner.lab.trial`)."""
-    cells = make_grid(scenario_names, tuple(seeds), e_max=(0.0, OWN), methods=(method,), trials=trials)
+    """Plan every scenario over ``seeds``, robust and not, on ``executor``, for ``robot`` (a
+    registered name); print the tables (one per scenario) and the run's throughput; the
+    sweep files go to ``out``. With ``trials`` > 0 every plan is also simulated
+    (:mod:`planner.lab.trial`)."""
+    cells = make_grid(scenario_names, tuple(seeds), e_max=(0.0, OWN), methods=(method,), trials=trials, robot=robot)
     records, summaries, stats, written = run_sweep(cells, out, executor)
     report = {}
     for name in scenario_names:

@@ -1,0 +1,229 @@
+"""A quadruped through the same planner (issue 31): HyQ's description, ball feet (a point
+contact, a position-only IK target), the per-robot foot rules, and plans that
+``planner check`` accepts, recomputing everything from the configurations."""
+
+import numpy as np
+import pinocchio as pin
+import pytest
+
+import planner
+import robots
+import scenarios as sc
+from planner.check import check_plan
+from planner.contacts import contact_of, project, target_of
+from planner.goal import goal_miss
+from planner.moves import foot_distance_limits
+from planner.ranking import RankingWeights, candidate_scores
+from robots import IKOptions, Target, solve_ik
+
+
+@pytest.fixture(scope="module")
+def hyq():
+    return robots.load_robot("hyq")
+
+
+def _flat(goal=(0.6, 0.0), yaw=0.0):
+    ground = sc.Surface("ground", "ground", (0.5, 0.0, -0.05), (4.0, 3.0, 0.1), (0.0, 0.0, 0.0), 0.6, (0.6,) * 3)
+    pose = sc.Pose((goal[0], goal[1], 0.9265), yaw)
+    return sc.Scenario("flat", (ground,), sc.Pose((0.0, 0.0, 0.9265)), pose, {"root_height": 0.9265})
+
+
+def test_hyq_is_built_from_its_description(hyq):
+    assert hyq.name == "hyq" and hyq.model.nq == 19 and len(hyq.feet) == 4 and hyq.hands == ()
+    assert 80 < hyq.mass < 95  # IIT: about 85 kg
+    for foot in hyq.feet:
+        limb = hyq.limbs[foot]
+        assert limb.ball_radius == robots.hyq.FOOT_RADIUS and limb.contact_points.shape == (1, 3)
+        # the ball's lowest point on z = 0, its centre one radius above
+        assert hyq.contact_points_world(foot, hyq.q_ref)[0, 2] == pytest.approx(0.0, abs=1e-4)
+        assert hyq.frame_placement(foot, hyq.q_ref).translation[2] == pytest.approx(limb.ball_radius, abs=1e-4)
+    assert robots.CollisionChecker(hyq).colliding_pairs(hyq.q_ref) == []
+    offsets = np.array([hyq.nominal_offsets[f][:2] for f in hyq.feet])
+    assert np.allclose(np.abs(offsets), np.abs(offsets[0]), atol=1e-3)  # a rectangle about the root
+    assert hyq.nominal_ahead["lf_leg"] > 0.3 and hyq.nominal_ahead["lh_leg"] < -0.3
+    assert len(hyq.reachability.hip_offsets()) == 4
+
+
+def test_a_ball_foot_is_placed_by_its_position_alone(hyq):
+    # a 3-DoF leg cannot hold an orientation: the other feet keep their centres while the
+    # root moves (a pose task on them would ask 6 constraints of 3 joints)
+    q = hyq.q_ref.copy()
+    goal = hyq.frame_placement("lf_leg", q).translation + [0.12, 0.03, 0.08]
+    r = solve_ik(
+        hyq, q, {"lf_leg": Target(position=goal)}, [f for f in hyq.feet if f != "lf_leg"], IKOptions(move_root=True)
+    )
+    assert r.success, r.reason
+    assert np.linalg.norm(hyq.frame_placement("lf_leg", r.q).translation - goal) < 1e-5
+    for f in hyq.feet[1:]:
+        assert np.linalg.norm(hyq.frame_placement(f, r.q).translation - hyq.frame_placement(f, q).translation) < 1e-5
+    with pytest.raises(ValueError, match="at most one of rotation"):
+        Target(position=goal, rotation=np.eye(3), normal=np.array([0.0, 0.0, 1.0]))
+
+
+def test_a_ball_contact_is_its_lowest_point_on_an_inclined_face(hyq):
+    # a 20-degree face: the ball's centre one radius along the normal from the contact
+    # point, the contact back from the IK's configuration to the same point and frame
+    block = sc.Surface("b", "block", (0.45, 0.3, 0.02), (0.4, 0.4, 0.04), (20.0, 0.0, 0.0), 0.5, (0.5,) * 3)
+    target, contact = project(hyq, "lf_leg", block, np.array([0.45, 0.3, 0.1]), 0.0)
+    assert target.rotation is None and target.normal is None
+    assert np.allclose(target.position, contact.position + robots.hyq.FOOT_RADIUS * block.normal)
+    assert contact.points.shape == (1, 3) and np.allclose(contact.points[0], contact.position)
+    assert block.distance(contact.position) < 1e-9
+    assert np.allclose(contact.normal, block.normal)
+    others = [f for f in hyq.feet if f != "lf_leg"]
+    r = solve_ik(hyq, hyq.q_ref, {"lf_leg": target}, others, IKOptions(move_root=True))
+    assert r.success, r.reason
+    back = contact_of(hyq, "lf_leg", r.q, block, contact)
+    assert np.linalg.norm(back.position - contact.position) < 1e-5 and np.array_equal(back.rotation, contact.rotation)
+    assert target_of(hyq, "lf_leg", back, lift=0.05).position == pytest.approx(
+        contact.position + (0.05 + robots.hyq.FOOT_RADIUS) * block.normal, abs=1e-5
+    )
+
+
+def test_foot_distance_limits_are_per_pair(hyq):
+    talos = robots.load_humanoid()
+    assert foot_distance_limits(talos, 0.45) == {("left_leg", "right_leg"): 0.45, ("right_leg", "left_leg"): 0.45}
+    limits = foot_distance_limits(hyq, 0.45)
+    diagonal = np.linalg.norm((hyq.nominal_offsets["lf_leg"] - hyq.nominal_offsets["rh_leg"])[:2])
+    assert diagonal > 0.9 and limits["lf_leg", "rh_leg"] == pytest.approx(diagonal + 0.225)
+    assert limits["lf_leg", "rf_leg"] < limits["lf_leg", "rh_leg"]
+
+
+def test_the_crossing_rule_holds_against_the_other_side_only():
+    # a left front foot landing beside the left hind foot's line is not "crossed"; landing
+    # beyond the right feet is
+    pos = np.array([[0.5, 0.05, 0.0], [0.5, -0.5, 0.0]])
+    common = dict(
+        distances=np.zeros(2),
+        surfaces=[None, None],
+        pose=np.zeros(3),
+        yaw=0.0,
+        foot=True,
+        lateral=0.3,
+        old_position=None,
+        max_foot_distance=np.array([2.0, 2.0]),
+        weights=RankingWeights(narrow_depth=0.0),
+    )
+    feet = [np.array([-0.4, 0.3, 0.0]), np.array([-0.4, -0.3, 0.0])]
+    surface = sc.Surface("g", "ground", (0.0, 0.0, -0.05), (4.0, 4.0, 0.1), (0.0, 0.0, 0.0), 0.6, (0.6,) * 3)
+    common["surfaces"] = [surface, surface]
+    by_side = candidate_scores(pos, feet=feet, feet_lateral=[0.3, -0.3], **common)
+    assert np.isfinite(by_side[0]) and by_side[1] == -np.inf  # beyond the right hind foot: crossed
+    # against every other foot (feet_lateral None) the first is refused: it lands right of
+    # the left hind foot
+    every = candidate_scores(pos, feet=feet, **common)
+    assert every[0] == -np.inf
+
+
+def test_each_foot_of_a_quadruped_has_its_own_goal(hyq):
+    scenario = _flat((1.0, 0.0), 90.0)
+    R = np.array([[0.0, -1.0], [1.0, 0.0]])
+    at = {}
+    for f in hyq.feet:
+        p = np.zeros(3)
+        p[:2] = np.array([1.0, 0.0]) + R @ hyq.nominal_offsets[f][:2]
+        at[f] = planner.Contact("ground", p, np.eye(3), 0.6, p[None])
+    assert goal_miss(at, scenario, 0.1, hyq) is None
+    # the same feet, unturned: the front feet are 0.5 m off their places at the goal
+    moved = {
+        f: planner.Contact("ground", c.position + [0.4, 0.0, 0.0], np.eye(3), 0.6, c.points) for f, c in at.items()
+    }
+    assert "from its place at the goal" in goal_miss(moved, scenario, 0.1, hyq)
+
+
+def test_description_rules_for_ball_feet_and_hips_are_checked():
+    with pytest.raises(robots.RobotError, match="exactly one of patch"):
+        robots.LimbDescription("leg", robots.LimbRole.FOOT, ("j",), "f", (0.1, 0.1), ball_radius=0.02)
+    with pytest.raises(robots.RobotError, match="exactly one of patch"):
+        robots.LimbDescription("leg", robots.LimbRole.FOOT, ("j",), "f")
+    with pytest.raises(robots.RobotError, match="ball_radius must be > 0"):
+        robots.LimbDescription("leg", robots.LimbRole.FOOT, ("j",), "f", ball_radius=-0.02)
+    with pytest.raises(robots.RobotError, match="for a foot, not a hand"):
+        robots.LimbDescription("arm", robots.LimbRole.HAND, ("j",), "f", ball_radius=0.02)
+    hyq = robots.describe("hyq")
+    reach = hyq.reachability
+    with pytest.raises(robots.RobotError, match="one hip per foot"):
+        three = robots.Reachability(
+            reach.trunk_size, reach.trunk_offset, reach.hip_offset, reach.leg_reach, reach.hips[:3]
+        )
+        robots.RobotDescription("q3", "", hyq.urdf, hyq.reference, hyq.limbs, 0.6, three)
+    with pytest.raises(robots.RobotError, match="must give each foot's hip"):
+        robots.RobotDescription(
+            "q4",
+            "",
+            hyq.urdf,
+            hyq.reference,
+            hyq.limbs,
+            0.6,
+            robots.Reachability(reach.trunk_size, reach.trunk_offset, reach.hip_offset, reach.leg_reach),
+        )
+    with pytest.raises(robots.RobotError, match="triples"):
+        robots.Reachability((1.0, 1.0, 1.0), 0.1, (0.0, 0.1, 0.0), 0.7, hips=((0.0, 0.1),))
+
+
+def test_hyq_turns_on_flat_ground_and_the_plan_checks(hyq):
+    # the staged search plans a biped's footsteps: a quadruped runs the depth-first search
+    p = planner.plan(_flat((-1.0, 0.0), 180.0), hyq, method="lp", e_max=0.0, seed=0)
+    assert p.success, p.reason
+    assert p.stats["search"] == "dfs"
+    report = check_plan(p, hyq)
+    assert report.ok, report.problems
+    moved = [s.moving for s in p.states if s.kind == "place"]
+    assert set(moved) == set(hyq.feet)  # every foot stepped
+    assert all(len(s.contacts) >= 3 for s in p.states)  # one foot at a time
+    last = p.states[-1]
+    R = pin.Quaternion(last.q[3:7]).normalized().toRotationMatrix()
+    yaw = np.arctan2(R[1, 0], R[0, 0])
+    assert abs(abs(yaw) - np.pi) < 0.35  # turned about to face the goal's heading
+
+
+def _anymal() -> robots.RobotDescription:
+    """ANYmal B (example-robot-data), described here and nowhere in the planner: a third
+    robot is data. Its ball (radius 0.031 m) is centred 0.02325 m up the foot link."""
+    from robots.assets import robot_file
+
+    legs = ("LF", "RF", "LH", "RH")
+
+    def reference(model):
+        q = np.array(model.referenceConfigurations["standing"], dtype=float)
+        q[2] = 0.48810  # the SRDF's 0.4792 m put the balls 8.9 mm into the ground
+        return q
+
+    limbs = tuple(
+        robots.LimbDescription(
+            f"{leg.lower()}_leg",
+            robots.LimbRole.FOOT,
+            tuple(f"{leg}_{j}" for j in ("HAA", "HFE", "KFE")),
+            f"{leg}_ball",
+            frame_parent=f"{leg}_FOOT",
+            frame_offset=(0.0, 0.0, 0.02325),
+            ball_radius=0.031,
+        )
+        for leg in legs
+    )
+    hips = tuple((0.277 * sx, 0.116 * sy, 0.0) for sx, sy in ((1, 1), (1, -1), (-1, 1), (-1, -1)))
+    return robots.RobotDescription(
+        name="anymal-b-in-a-test",
+        summary="ANYmal B, described by a test",
+        urdf=lambda: robot_file("anymal_b_simple_description", "robots", "anymal.urdf").read_text(),
+        reference=reference,
+        limbs=limbs,
+        root_height=0.48810,
+        reachability=robots.Reachability((0.6, 0.3, 0.3), 0.08, hips[0], 0.55, hips),
+        srdf=lambda: robot_file("anymal_b_simple_description", "srdf", "anymal.srdf"),
+        feet_at_offsets=True,
+    )
+
+
+def test_a_third_robot_needs_no_planner_edit():
+    robots.register_robot(_anymal())
+    anymal = robots.load_robot("anymal-b-in-a-test")
+    assert len(anymal.feet) == 4 and 25 < anymal.mass < 35
+    for foot in anymal.feet:
+        assert anymal.contact_points_world(foot, anymal.q_ref)[0, 2] == pytest.approx(0.0, abs=1e-3)
+    p = planner.plan(_flat((0.6, 0.0)), anymal, method="lp", e_max=0.0, seed=0)
+    assert p.success, p.reason
+    assert p.robot == "anymal-b-in-a-test"
+    report = check_plan(p, anymal)
+    assert report.ok, report.problems
+    assert all(p.states[-1].contacts[f].position[0] > p.states[0].contacts[f].position[0] + 0.3 for f in anymal.feet)
