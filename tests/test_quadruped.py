@@ -227,3 +227,55 @@ def test_a_third_robot_needs_no_planner_edit():
     report = check_plan(p, anymal)
     assert report.ok, report.problems
     assert all(p.states[-1].contacts[f].position[0] > p.states[0].contacts[f].position[0] + 0.3 for f in anymal.feet)
+
+
+@pytest.fixture(scope="module")
+def hyq_rubble(hyq):
+    return planner.plan("rubble", hyq, seed=0)
+
+
+def test_hyq_s_mujoco_model_is_pinocchio_s(hyq, hyq_rubble):
+    # the Collada meshes MuJoCo cannot read reach it as pinocchio's vertices; the balls are
+    # spheres on the planned contact points
+    mujoco = pytest.importorskip("mujoco")
+    from planner.lab.trial.model import build_model
+    from planner.lab.trial.options import TrialOptions
+
+    assert hyq_rubble.success, hyq_rubble.reason
+    sim = build_model(hyq, hyq_rubble.scenario, TrialOptions())
+    names = {mujoco.mj_id2name(sim.model, mujoco.mjtObj.mjOBJ_GEOM, i) for i in range(sim.model.ngeom)}
+    assert {"trunk_0", "lf_upperleg_0", "rh_hipassembly_0"} <= names
+    data = mujoco.MjData(sim.model)
+    state = hyq_rubble.states[13]
+    data.qpos[:] = sim.qpos(state.q)
+    mujoco.mj_forward(sim.model, data)
+    assert abs(float(sim.model.body_mass.sum()) - hyq.mass) < 1e-3
+    assert np.linalg.norm(data.subtree_com[1] - hyq.com(state.q)) < 1e-3
+    for limb, contact in state.contacts.items():
+        g = sim.contact_geoms[limb]
+        assert sim.model.geom_size[g][0] == pytest.approx(robots.hyq.FOOT_RADIUS)
+        bottom = data.geom_xpos[g] - robots.hyq.FOOT_RADIUS * contact.normal
+        assert np.linalg.norm(bottom - contact.points[0]) < 1e-5
+
+
+def test_hyq_s_stances_hold_in_simulation_at_zero_error(hyq, hyq_rubble):
+    # three-ball and four-ball stances of the rubble plan at zero error: held, once the
+    # ball feet's planned forces enter the feed-forward as the contacts load (applied at
+    # once, their tangential parts slid the balls 6-7 mm in the first 40 ms)
+    pytest.importorskip("mujoco")
+    from planner.lab.trial.control import setpoint
+    from planner.lab.trial.model import build_model
+    from planner.lab.trial.options import TrialOptions
+    from planner.lab.trial.simulate import simulate, unit_draws
+
+    opts = TrialOptions(seconds=1.0)
+    sim = build_model(hyq, hyq_rubble.scenario, opts)
+    outcomes = {}
+    for ramp in (opts.load_ramp, 0.0):
+        o = TrialOptions(seconds=1.0, load_ramp=ramp)
+        for k in (9, 13):
+            sp = setpoint(hyq, sim, hyq_rubble.states[k], int(hyq_rubble.settings["generators"]))
+            assert len(sp.points) == len(hyq_rubble.states[k].contacts)  # a point per ball
+            outcomes[ramp, k] = simulate(sim, sp, 0.0, unit_draws(0, k, 0, len(sp.points), o), o)[0].outcome
+    assert outcomes[opts.load_ramp, 9] == outcomes[opts.load_ramp, 13] == "held"
+    assert "slipped" in (outcomes[0.0, 9], outcomes[0.0, 13])

@@ -54,18 +54,21 @@ class Setpoint:
     Attributes:
         qpos: MuJoCo configuration of ``q*``.
         torque: (nv,) MuJoCo generalised feed-forward force (zero on the free joint), N m.
-        limbs: limb of each contact point (sorted limbs, 4 points each).
+        limbs: limb of each contact point (sorted limbs, 4 points each, 1 for a ball foot).
         points: (k, 3) contact points, m (world). rotations: (k, 3, 3) contact frames
             (columns t1, t2, n, world).
         forces: (k, 3) planned contact forces, N (world).
         margin: their robustness margin ``e*``, N (< 0: the CoM is not statically stable).
         base_residual: norm of the free-flyer rows of the torques, N / N m (round-off).
+        unloaded: (nv,) the feed-forward without the ball feet's planned forces (N m; the
+            ``torque`` itself for a robot with soles): where the trial's load ramp starts.
         com: CoM at ``q*`` (pinocchio), m.
         origins: (n, 3) contact-frame origin of each limb (``dict.fromkeys(limbs)`` order), m.
         wrenches: (n, 6) planned wrench of each limb (force, moment about its origin), N, N m.
         jacobians_T: (n, nv, 6) MuJoCo-dof rows of each limb's frame Jacobian transposed
             (linear, angular; world-aligned), at ``q*``.
-        internal: (6n, 6n) projector on the internal wrenches (zero resultant).
+        internal: (6n, 6n) projector on the internal wrenches (zero resultant), a ball
+            foot's moment rows excepted (zero).
     """
 
     qpos: np.ndarray
@@ -76,6 +79,7 @@ class Setpoint:
     forces: np.ndarray
     margin: float
     base_residual: float
+    unloaded: np.ndarray
     com: np.ndarray
     origins: np.ndarray
     wrenches: np.ndarray
@@ -105,31 +109,51 @@ def setpoint(robot, sim: SimModel, state: State, generators: int) -> Setpoint:
     pin.computeJointJacobians(model, data, q)
     pin.updateFramePlacements(model, data)
     tau = pin.rnea(model, data, q, np.zeros(model.nv), np.zeros(model.nv)).copy()
+    balls = np.zeros(model.nv)  # the ball feet's share of the contact forces' torques
     point_limbs = []
-    for j, limb in enumerate(limbs):
+    # each limb's rows in the contact set (4 for a patch, 1 for a ball foot)
+    ends = np.cumsum([len(state.contacts[limb].points) for limb in limbs])
+    rows_of = {limb: range(end - len(state.contacts[limb].points), end) for limb, end in zip(limbs, ends, strict=True)}
+    for limb in limbs:
         fid = model.getFrameId(robot.limbs[limb].frame)
-        for i in range(4 * j, 4 * j + 4):
-            tau -= _point_jacobian(model, data, fid, cs.points[i]).T @ forces[i]
+        for i in rows_of[limb]:
+            share = _point_jacobian(model, data, fid, cs.points[i]).T @ forces[i]
+            tau -= share
+            if robot.limbs[limb].ball_radius:
+                balls -= share
             point_limbs.append(limb)
     torque = np.zeros(sim.model.nv)
     torque[sim.dof_index] = tau[6:]
+    unloaded = torque.copy()
+    unloaded[sim.dof_index] -= balls[6:]
     rotations = np.stack([cs.t1, cs.t2, cs.normals], axis=2)
     origins, wrenches, jac_T, resultant = [], [], [], []
-    for j, limb in enumerate(limbs):
+    for limb in limbs:
         fid = model.getFrameId(robot.limbs[limb].frame)
-        o = np.array(data.oMf[fid].translation)
-        f = forces[4 * j : 4 * j + 4]
+        own = list(rows_of[limb])
+        f = forces[own]
+        if robot.limbs[limb].ball_radius:
+            # a ball foot: its wrench about its contact point, where every force on it acts
+            # (no moment to track), and its force through that point's Jacobian (a 3-DoF
+            # leg exerts no moment: angular rows 0)
+            o = np.array(cs.points[own[0]])
+            J = np.vstack([_point_jacobian(model, data, fid, o), np.zeros((3, model.nv))])
+        else:
+            o = np.array(data.oMf[fid].translation)
+            J = pin.getFrameJacobian(model, data, fid, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)
         origins.append(o)
-        wrenches.append(np.concatenate([f.sum(axis=0), np.cross(cs.points[4 * j : 4 * j + 4] - o, f).sum(axis=0)]))
-        J = pin.getFrameJacobian(model, data, fid, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)
+        wrenches.append(np.concatenate([f.sum(axis=0), np.cross(cs.points[own] - o, f).sum(axis=0)]))
         rows = np.zeros((sim.model.nv, 6))
         rows[sim.dof_index] = J[:, 6:].T
         jac_T.append(rows)
         A = np.eye(6)
         A[3:, :3] = pin.skew(o)  # wrench at o -> wrench at the world origin
         resultant.append(A)
-    A = np.hstack(resultant)
-    internal = np.eye(A.shape[1]) - np.linalg.pinv(A) @ A
+    # the loop tracks every wrench row but a ball foot's moment (a point contact has none
+    # to give): the projector onto the internal wrenches of the tracked rows
+    M = np.diag([0.0 if robot.limbs[limb].ball_radius and k >= 3 else 1.0 for limb in limbs for k in range(6)])
+    AM = np.hstack(resultant) @ M
+    internal = M @ (np.eye(AM.shape[1]) - np.linalg.pinv(AM) @ AM) @ M
     return Setpoint(
         sim.qpos(q),
         torque,
@@ -139,6 +163,7 @@ def setpoint(robot, sim: SimModel, state: State, generators: int) -> Setpoint:
         forces,
         float(margin),
         float(np.linalg.norm(tau[:6])),
+        unloaded,
         com,
         np.array(origins),
         np.array(wrenches),

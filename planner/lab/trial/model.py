@@ -7,11 +7,13 @@ How the URDF becomes a MuJoCo model (``build_model``):
   ``example-robot-data`` share folder, with ``discardvisual`` (the viewer draws
   pinocchio's visual model) and ``fusestatic="false"`` (every link stays a body). The
   root body gets a free joint: ``nq = 39``, ``nv = 38`` like pinocchio's free-flyer
-  model. Masses and inertias are the URDF's (58.045 kg); added geometries carry no mass.
+  model. Collision meshes MuJoCo cannot decode (HyQ's Collada files) are added as the
+  vertices pinocchio loaded, and inertias that are not positive definite (HyQ's 1e-6
+  placeholders) as their diagonals. Masses and inertias are the URDF's (58.045 kg); added geometries carry no mass.
 - **Contact geometry.** Each limb gets a thin box on the robot side of its contact
   frame: the sole rectangle (0.24 x 0.14 m) for a foot, the 3 cm hand patch for a hand,
   so that the simulated contact area is the rectangle whose corners the equilibrium
-  tests use. The collision meshes of the end effectors (``Limb.links``) do not touch the
+  tests use; a ball foot (HyQ's) gets a sphere of its radius on its centre. The collision meshes of the end effectors (``Limb.links``) do not touch the
   environment (the box stands for them); every other robot mesh does (an unplanned
   contact of a knee or an elbow is simulated, not ignored). Robot-robot collisions are
   off (the planner's postures are collision-free; contacts inside the robot would only
@@ -37,6 +39,7 @@ World frame, z up, gravity -9.81 m/s^2 along z; metres, kilograms, newtons.
 
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass
 
 import numpy as np
@@ -168,10 +171,62 @@ def add_terrain(spec, scenario) -> None:
             _convex(spec, f"mesh_{m.label}_{k}", np.vstack([t, t - TRIANGLE_DEPTH * n]), m.mu)
 
 
+#: Mesh files MuJoCo reads itself; the others (HyQ's Collada ``.dae``) reach it as the
+#: vertices pinocchio loaded (:func:`_add_loaded_meshes`).
+MUJOCO_MESHES = (".stl", ".obj", ".msh")
+_COLLISION = re.compile(r"<collision\b[^>]*>(?:(?!</collision>).)*?</collision>", re.S)
+_INERTIA = re.compile(r"<inertia\b[^>]*/>")
+
+
 def _urdf_text(robot: Robot) -> str:
+    """The URDF for MuJoCo: paths resolved, visuals discarded, the collision elements with
+    a mesh MuJoCo cannot decode taken out (added back by :func:`_add_loaded_meshes`), and
+    inertias that are not positive definite made diagonal (:func:`_definite`)."""
     text = robot.description.urdf().replace("package://", f"{share_dir()}/")
+
+    def keep(m: re.Match) -> str:
+        files = re.findall(r'filename="([^"]+)"', m.group(0))
+        return m.group(0) if all(f.lower().endswith(MUJOCO_MESHES) for f in files) else ""
+
+    text = _INERTIA.sub(_definite, _COLLISION.sub(keep, text))
     compiler = '<mujoco><compiler discardvisual="true" fusestatic="false" balanceinertia="true"/></mujoco>'
     return text.replace("</robot>", f"{compiler}</robot>", 1)
+
+
+def _definite(m: re.Match) -> str:
+    """An ``<inertia/>`` element as it is, or, when its tensor is not positive definite
+    (HyQ's placeholders of 1e-6 kg links: every entry 1e-6), its diagonal alone: MuJoCo
+    refuses such a body, pinocchio takes it."""
+    values = dict(re.findall(r'(i[xyz]{2})="([^"]+)"', m.group(0)))
+    try:
+        xx, yy, zz, xy, xz, yz = (float(values[k]) for k in ("ixx", "iyy", "izz", "ixy", "ixz", "iyz"))
+    except (KeyError, ValueError):
+        return m.group(0)
+    if np.linalg.eigvalsh(np.array([[xx, xy, xz], [xy, yy, yz], [xz, yz, zz]])).min() > 0:
+        return m.group(0)
+    return f'<inertia ixx="{xx!r}" ixy="0" ixz="0" iyy="{yy!r}" iyz="0" izz="{zz!r}"/>'
+
+
+def _add_loaded_meshes(spec, robot: Robot, bodies: dict) -> None:
+    """Each collision mesh of ``robot`` whose file MuJoCo cannot read, as a mesh geom of the
+    vertices pinocchio loaded (MuJoCo collides it by its convex hull), on its joint's body
+    (``bodies``: joint name -> MuJoCo body) at pinocchio's placement in that joint's frame."""
+    import pinocchio as pin
+
+    for g in robot.collision_model.geometryObjects:
+        path = str(getattr(g, "meshPath", "") or "")
+        if not path or path.lower().endswith(MUJOCO_MESHES) or not hasattr(g.geometry, "vertices"):
+            continue
+        mesh = spec.add_mesh()
+        mesh.name = f"loaded_{g.name}"
+        mesh.uservert = np.asarray(g.geometry.vertices(), float).reshape(-1).tolist()
+        geom = bodies[robot.model.names[g.parentJoint]].add_geom()
+        geom.name = g.name
+        geom.type = mujoco().mjtGeom.mjGEOM_MESH
+        geom.meshname = mesh.name
+        geom.pos = g.placement.translation
+        geom.quat = pin.Quaternion(g.placement.rotation).coeffs()[[3, 0, 1, 2]]
+        geom.mass = 0.0
 
 
 def build_model(robot: Robot, scenario, options: TrialOptions) -> SimModel:
@@ -188,6 +243,9 @@ def build_model(robot: Robot, scenario, options: TrialOptions) -> SimModel:
     spec.option.gravity = [0.0, 0.0, -9.81]
     root = spec.worldbody.first_body()
     root.add_freejoint()
+    by_joint = {j.name: b for b in spec.bodies for j in b.joints}
+    by_joint[robot.model.names[1]] = root  # (pinocchio's free flyer)
+    _add_loaded_meshes(spec, robot, by_joint)
 
     end_effector = {g for limb in robot.limbs.values() for g in limb.links}
     # pinocchio names collision geometries <link>_<k>; MuJoCo keeps the URDF link (body) names
@@ -205,16 +263,21 @@ def build_model(robot: Robot, scenario, options: TrialOptions) -> SimModel:
     for name, limb in robot.limbs.items():
         frame = robot.model.frames[robot.model.getFrameId(limb.frame)]
         joint_name = robot.model.names[frame.parentJoint]
-        body = next(b for b in spec.bodies if any(j.name == joint_name for j in b.joints))
+        body = by_joint[joint_name]
         placement = frame.placement
-        half = np.abs(limb.contact_points).max(axis=0)
-        t = CONTACT_BOX_THICKNESS / 2
         box = body.add_geom()
         box.name = f"contact_{name}"
-        box.type = mj.mjtGeom.mjGEOM_BOX
-        box.size = [half[0], half[1], t]
-        box.pos = placement.translation + placement.rotation @ np.array([0.0, 0.0, t])
-        box.quat = pin.Quaternion(placement.rotation).coeffs()[[3, 0, 1, 2]]
+        if limb.ball_radius:  # a ball foot: the ball, centred on its frame
+            box.type = mj.mjtGeom.mjGEOM_SPHERE
+            box.size = [limb.ball_radius, 0.0, 0.0]
+            box.pos = placement.translation
+        else:
+            half = np.abs(limb.contact_points).max(axis=0)
+            t = CONTACT_BOX_THICKNESS / 2
+            box.type = mj.mjtGeom.mjGEOM_BOX
+            box.size = [half[0], half[1], t]
+            box.pos = placement.translation + placement.rotation @ np.array([0.0, 0.0, t])
+            box.quat = pin.Quaternion(placement.rotation).coeffs()[[3, 0, 1, 2]]
         box.contype, box.conaffinity, box.condim = _ROBOT, 0, 3
         box.mass = 0.0
         box.group = 3

@@ -46,6 +46,12 @@ class TrialOptions:
             it ends in a fall, then stops (default 0.5).
         settle: seconds at the start of a trial without errors, while the robot settles
             into MuJoCo's soft contacts (default 0.2; counted in ``seconds``).
+        load_ramp: seconds over which a ball foot's planned force enters the feed-forward
+            torque (from 0 to all of it) while the contacts load (default 0.05). A trial
+            starts with its contacts touching and unloaded: HyQ's planned tangential forces
+            applied at once slid its balls 6-7 mm in 40 ms at zero error, on 40 % of its
+            rubble states (measured). Soles keep their whole feed-forward from the start
+            (a ramp made the Talos' own force error 3 times as large); 0: no ramp.
     """
 
     seconds: float = 2.0
@@ -63,11 +69,13 @@ class TrialOptions:
     fall: float = 0.05
     follow: float = 0.5
     settle: float = 0.2
+    load_ramp: float = 0.05
 
     def __post_init__(self) -> None:
         positive, non_negative = Number(lo=0, lo_open=True), Number(lo=0.0)
         rules = dict.fromkeys(("seconds", "timestep", "kp", "kd", "impratio", "error_period", "slip", "lift"), positive)
-        rules |= dict.fromkeys(("fall",), positive) | dict.fromkeys(("armature", "settle", "follow"), non_negative)
+        rules |= dict.fromkeys(("fall",), positive)
+        rules |= dict.fromkeys(("armature", "settle", "follow", "load_ramp"), non_negative)
         rules |= {"force_gain": non_negative, "noslip_iterations": Number(lo=0, integer=True)}
         check_fields(self, rules, TrialError, "TrialOptions")
         if self.error_draw not in ERROR_DRAWS:

@@ -163,6 +163,7 @@ def simulate(
     normals = sp.rotations[:, :, 2]
     com0 = data.subtree_com[1].copy()
     settle = int(round(options.settle / options.timestep))
+    ramp = int(round(options.load_ramp / options.timestep))
     period = max(1, int(round(options.error_period / options.timestep)))
     loop = options.force_gain > 0 and len(sp.wrenches) > 1
     z = np.zeros(sp.wrenches.size)  # the wrench loop's integral, N and N m per limb
@@ -191,10 +192,13 @@ def simulate(
             ref = p.copy()
             settled = limb_wrenches(sim, sp, data, np.zeros_like(applied), p)
             tracking = float(np.linalg.norm(settled[:, :3] - sp.wrenches[:, :3], axis=1).max())
+        # (while the contacts load, the ball feet's planned forces enter the feed-forward)
+        feed = sp.torque if step >= ramp else sp.unloaded + (step / ramp) * (sp.torque - sp.unloaded)
+        data.qfrc_applied[:] = feed
         if loop:
             measured = limb_wrenches(sim, sp, data, applied, p)
             z = sp.internal @ (z + gain * (sp.wrenches - measured).ravel())
-            data.qfrc_applied[:] = sp.torque - np.einsum("lvk,lk->v", sp.jacobians_T, z.reshape(-1, 6))
+            data.qfrc_applied[:] = feed - np.einsum("lvk,lk->v", sp.jacobians_T, z.reshape(-1, 6))
         if level > 0:
             data.xfrc_applied[:] = 0.0
             np.add.at(data.xfrc_applied[:, :3], bodies, applied)
