@@ -17,7 +17,17 @@ from conftest import default_sigint
 from planner.errors import SweepError, SweepFileError
 from planner.lab.presets.survey import survey_row
 from planner.lab.stats import bootstrap_median, bootstrap_ratio, wilson
-from planner.lab.sweep import Cell, Store, execute, make_grid, parse_seeds, parse_values, read_table, run_sweep
+from planner.lab.sweep import (
+    Cell,
+    Store,
+    execute,
+    group_records,
+    make_grid,
+    parse_seeds,
+    parse_values,
+    read_table,
+    run_sweep,
+)
 from planner.lab.sweep.cell import COLUMNS, TIME_COLUMNS, run_cell
 from planner.lab.sweep.executors import (
     QUIET_WORKERS,
@@ -73,13 +83,34 @@ def test_a_cell_plans_for_its_robot():
     """The robot is a setting of the cell: in its key (unless it is the default, so the keys
     of earlier sweeps stand), in its row, and the worker plans for it."""
     (default,) = make_grid(["turn"], (0,), e_max=(0.0,))
-    (g1,) = make_grid(["turn"], (0,), e_max=(0.0,), robot="unitree-g1")
+    (g1,) = make_grid(["turn"], (0,), e_max=(0.0,), robots=("unitree-g1",))
     assert default.key == "turn_s0_e0_muscenario_sv" and default.settings()["robot"] == "hrp2-like-talos"
     assert g1.key == "turn_s0_e0_muscenario_sv_runitree-g1" and g1.settings()["robot"] == "unitree-g1"
     record = run_cell(g1)
     assert record["row"]["status"] == "success", record["row"]["reason"]
     assert record["row"]["robot"] == "unitree-g1" and record["plan"]["robot"]["name"] == "unitree-g1"
     assert set(record["row"]) == set(COLUMNS)
+
+
+def test_the_robot_is_a_grid_axis():
+    # robots outermost, each its own group (the default's label unchanged), and a
+    # quadruped's cell plans and checks
+    cells = make_grid(["turn"], (0, 1), e_max=(0.0,), robots=("hrp2-like-talos", "hyq"))
+    assert [(c.robot, c.seed) for c in cells] == [
+        ("hrp2-like-talos", 0),
+        ("hrp2-like-talos", 1),
+        ("hyq", 0),
+        ("hyq", 1),
+    ]
+    assert len({c.key for c in cells}) == 4
+    rows = [{"row": {**c.settings(), "scenario": c.scenario}} for c in cells]
+    assert list(group_records(rows)) == [("turn", "scenario", "sv", 0.0), ("turn [hyq]", "scenario", "sv", 0.0)]
+    record = run_cell(cells[2])
+    assert record["row"]["status"] == "success" and record["row"]["checked"], record["row"]["reason"]
+    with pytest.raises(SweepError, match="unknown robot 'nobody'"):
+        make_grid(["turn"], (0,), robots=("hyq", "nobody"))
+    with pytest.raises(SweepError, match="tuple of robot names"):
+        make_grid(["turn"], (0,), robots="hyq")
 
 
 def test_a_scenario_file_travels_in_the_cell(tmp_path):

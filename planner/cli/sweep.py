@@ -21,7 +21,11 @@ def add_parser(sub) -> None:
     w.add_argument("--methods", default=DEFAULT_METHOD, help=f"equilibrium methods (default {DEFAULT_METHOD})")
     w.add_argument("--out", type=Path, default=Path("out/sweep"), help="result folder, resumable (default out/sweep)")
     w.add_argument("--trials", type=at_least(0), default=0, help=TRIALS_HELP)
-    w.add_argument("--robot", default=DEFAULT_ROBOT, help=f"robot every cell plans for (default {DEFAULT_ROBOT})")
+    w.add_argument(
+        "--robot",
+        default=DEFAULT_ROBOT,
+        help=f"robots, a grid axis: names, e.g. hrp2-like-talos,hyq (default {DEFAULT_ROBOT})",
+    )
     executor_options(w)
 
 
@@ -35,7 +39,7 @@ def run(args) -> int:
         mu=parse_values(args.mu, "--mu", positive=True),
         methods=tuple(x.strip() for x in args.methods.split(",") if x.strip()),
         trials=args.trials,
-        robot=args.robot,
+        robots=tuple(x.strip() for x in args.robot.split(",") if x.strip()),
     )
     stderr(f"{len(cells)} plan(s) in the grid; results in {args.out}")
     with executor(args) as chosen:

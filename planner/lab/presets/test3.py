@@ -13,7 +13,7 @@ from pathlib import Path
 
 from robots import DEFAULT_ROBOT
 
-from ..sweep import OWN, make_grid, run_sweep
+from ..sweep import OWN, group_label, make_grid, run_sweep
 from ..sweep.cell import TRIAL_FACTORS
 
 #: The scenarios of Test 3: the paper's two, and the one feet alone cannot cross.
@@ -94,17 +94,18 @@ def run_test3(
     registered name); print the tables (one per scenario) and the run's throughput; the
     sweep files go to ``out``. With ``trials`` > 0 every plan is also simulated
     (:mod:`planner.lab.trial`)."""
-    cells = make_grid(scenario_names, tuple(seeds), e_max=(0.0, OWN), methods=(method,), trials=trials, robot=robot)
+    cells = make_grid(scenario_names, tuple(seeds), e_max=(0.0, OWN), methods=(method,), trials=trials, robots=(robot,))
     records, summaries, stats, written = run_sweep(cells, out, executor)
     report = {}
-    for name in scenario_names:
+    for scenario in scenario_names:
+        name = group_label(scenario, robot)
         (nominal,) = [s for k, s in summaries.items() if k[0] == name and k[3] == 0]
         robust = [(k[3], s) for k, s in summaries.items() if k[0] == name and k[3] > 0]
         if not robust:  # a scenario whose own e_max is 0 has one mode only
             continue
         e_max, robust = robust[0]
-        report[name] = {"e_max": e_max, "nominal": nominal, "robust": robust}
-        print(table(name, report[name], e_max))
+        report[scenario] = {"e_max": e_max, "nominal": nominal, "robust": robust}
+        print(table(name, report[scenario], e_max))
     print(stats.line())
     for path in written:
         print(f"wrote {path}")

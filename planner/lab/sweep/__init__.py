@@ -14,6 +14,7 @@ import json
 import math
 from pathlib import Path
 
+from robots import DEFAULT_ROBOT
 from scenarios.files import write_text_atomic
 
 from .grid import OWN, Cell, make_grid, parse_seeds, parse_values
@@ -27,6 +28,7 @@ __all__ = [
     "RunStats",
     "Store",
     "execute",
+    "group_label",
     "group_records",
     "make_grid",
     "parse_seeds",
@@ -38,9 +40,15 @@ __all__ = [
 ]
 
 
+def group_label(scenario: str, robot: str) -> str:
+    """A group's scenario column: the scenario, with the robot in brackets when it is not
+    the default (``rubble [hyq]``)."""
+    return scenario if robot == DEFAULT_ROBOT else f"{scenario} [{robot}]"
+
+
 def group_key(row: dict) -> tuple:
-    """(scenario, mu, method, e_max) of a row: the cells that differ only by seed."""
-    return row["scenario"], row["mu"], row["method"], row["e_max"]
+    """(scenario and robot, mu, method, e_max) of a row: the cells that differ only by seed."""
+    return group_label(row["scenario"], row.get("robot", DEFAULT_ROBOT)), row["mu"], row["method"], row["e_max"]
 
 
 def group_records(records: list[dict]) -> dict[tuple, list[dict]]:

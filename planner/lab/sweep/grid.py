@@ -141,14 +141,14 @@ def make_grid(
     mu: tuple[float | str, ...] = (OWN,),
     methods: tuple[str, ...] = (DEFAULT_METHOD,),
     trials: int = 0,
-    robot: str = DEFAULT_ROBOT,
+    robots: tuple[str, ...] = (DEFAULT_ROBOT,),
 ) -> tuple[Cell, ...]:
-    """Every cell of the grid, in order: scenario, method, mu, e_max, then seed.
+    """Every cell of the grid, in order: robot, scenario, method, mu, e_max, then seed.
 
     ``e_max`` values of ``"scenario"`` take the scenario's ``parameters.e_max`` (0 when it
     has none), ``mu`` values of ``"scenario"`` keep its surfaces' friction. Raises
-    :class:`SweepError` (one line) for an unknown scenario, method or ``robot`` (a
-    registered name), a bad value or an empty seed list, or ``trials`` (simulated trials
+    :class:`SweepError` (one line) for an unknown scenario, method or robot (``robots``:
+    registered names), a bad value or an empty seed list, or ``trials`` (simulated trials
     per state and error level, 0: none) that is not an integer >= 0; a cell that two values
     name twice (``0`` and a scenario whose own e_max is 0) appears once.
     """
@@ -182,32 +182,36 @@ def make_grid(
             raise SweepError(f"--trials: {exc}") from None
     from robots import robot_names
 
-    if robot not in robot_names():
-        raise SweepError(f"--robot: unknown robot {robot!r}; available: {', '.join(robot_names())}")
+    if isinstance(robots, str) or not robots:
+        raise SweepError(f"--robot: expected a tuple of robot names, got {robots!r}")
+    unknown_robots = [r for r in robots if r not in robot_names()]
+    if unknown_robots:
+        raise SweepError(f"--robot: unknown robot {unknown_robots[0]!r}; available: {', '.join(robot_names())}")
     unknown = [m for m in methods if m not in eq.available_methods()]
     if unknown or not methods:
         raise SweepError(f"--methods: unknown method(s) {unknown}; available: {', '.join(eq.available_methods())}")
     cells: list[Cell] = []
     seen: set[str] = set()
-    for name in dict.fromkeys(scenario_names):
-        label, document, scenario = _scenario_entry(name)
-        own_e = scenario_e_max(scenario)
-        for method in methods:
-            for m in mu:
-                for e in e_max:
-                    for seed in seeds:
-                        cell = Cell(
-                            label,
-                            int(seed),
-                            own_e if e == OWN else float(e),
-                            None if m == OWN else float(m),
-                            method,
-                            document,
-                            name,
-                            trials,
-                            robot,
-                        )
-                        if cell.key not in seen:
-                            seen.add(cell.key)
-                            cells.append(cell)
+    entries = [_scenario_entry(name) + (name,) for name in dict.fromkeys(scenario_names)]
+    for robot in dict.fromkeys(robots):
+        for label, document, scenario, name in entries:
+            own_e = scenario_e_max(scenario)
+            for method in methods:
+                for m in mu:
+                    for e in e_max:
+                        for seed in seeds:
+                            cell = Cell(
+                                label,
+                                int(seed),
+                                own_e if e == OWN else float(e),
+                                None if m == OWN else float(m),
+                                method,
+                                document,
+                                name,
+                                trials,
+                                robot,
+                            )
+                            if cell.key not in seen:
+                                seen.add(cell.key)
+                                cells.append(cell)
     return tuple(cells)

@@ -9,12 +9,14 @@ How the URDF becomes a MuJoCo model (``build_model``):
   root body gets a free joint: ``nq = 39``, ``nv = 38`` like pinocchio's free-flyer
   model. Collision meshes MuJoCo cannot decode (HyQ's Collada files) are added as the
   vertices pinocchio loaded, and inertias that are not positive definite (HyQ's 1e-6
-  placeholders) as their diagonals. Masses and inertias are the URDF's (58.045 kg); added geometries carry no mass.
+  placeholders) as their diagonals. Masses and inertias are the URDF's (58.045 kg);
+  added geometries carry no mass.
 - **Contact geometry.** Each limb gets a thin box on the robot side of its contact
   frame: the sole rectangle (0.24 x 0.14 m) for a foot, the 3 cm hand patch for a hand,
   so that the simulated contact area is the rectangle whose corners the equilibrium
-  tests use; a ball foot (HyQ's) gets a sphere of its radius on its centre. The collision meshes of the end effectors (``Limb.links``) do not touch the
-  environment (the box stands for them); every other robot mesh does (an unplanned
+  tests use; a ball foot (HyQ's) gets a sphere of its radius on its centre. The
+  collision meshes of the end effectors (``Limb.links``) do not touch the environment
+  (the box stands for them); every other robot mesh does (an unplanned
   contact of a knee or an elbow is simulated, not ignored). Robot-robot collisions are
   off (the planner's postures are collision-free; contacts inside the robot would only
   slow the solver).
