@@ -53,7 +53,10 @@ class LimbDescription:
             position only (a 3-DoF leg cannot orient its foot). Exactly one of ``patch``
             and ``ball_radius`` is given.
         frame_parent: when given, the contact frame is added to the model at
-            ``frame_offset`` (x, y, z, m, in this parent frame, axes parallel to it).
+            ``frame_offset`` (x, y, z, m, in this parent frame), turned by
+            ``frame_rotation`` (roll, pitch, yaw about the parent's fixed x, y, z axes,
+            degrees; default none: axes parallel to the parent's): for a hand whose frames
+            have no palm-normal axis (the G1's).
     """
 
     name: str
@@ -64,6 +67,7 @@ class LimbDescription:
     frame_parent: str | None = None
     frame_offset: tuple[float, float, float] = (0.0, 0.0, 0.0)
     ball_radius: float | None = None
+    frame_rotation: tuple[float, float, float] = (0.0, 0.0, 0.0)
 
     def __post_init__(self) -> None:
         if not isinstance(self.name, str) or not self.name:
@@ -71,6 +75,10 @@ class LimbDescription:
         object.__setattr__(self, "role", LimbRole(self.role))
         if not self.joints or not all(isinstance(j, str) for j in self.joints):
             raise RobotError(f"limb {self.name}: joints must be a non-empty tuple of names, got {self.joints!r}")
+        if len(self.frame_rotation) != 3 or not all(math.isfinite(x) for x in self.frame_rotation):
+            raise RobotError(f"limb {self.name}: frame_rotation must be 3 finite angles, deg: {self.frame_rotation!r}")
+        if self.frame_parent is None and any(self.frame_rotation):
+            raise RobotError(f"limb {self.name}: frame_rotation needs frame_parent (the frame it turns)")
         if (self.patch is None) == (self.ball_radius is None):
             raise RobotError(f"limb {self.name}: give exactly one of patch (length, width) and ball_radius (m)")
         if self.ball_radius is not None:
@@ -152,6 +160,9 @@ class RobotDescription:
         srdf: returns the SRDF path (self-collision pairs to drop, reference postures), or
             None: then pairs of geometries on the same or adjacent joints, and pairs in
             contact at the reference posture, are dropped.
+        collision_from_visual: links whose visual meshes also serve as their collision
+            geometry, for a URDF that gives them none (the G1's rubber hands): a hand
+            without one would pass through what it should not touch.
         feet_at_offsets: each foot is placed relative to its own offset from the root at
             the reference posture: its preferred landing is that offset ahead of the key
             pose, the foot lagging most behind its offset moves first, and its goal is its
@@ -170,6 +181,7 @@ class RobotDescription:
     reachability: Reachability
     srdf: Callable[[], object] | None = None
     feet_at_offsets: bool = False
+    collision_from_visual: tuple[str, ...] = ()
 
     def __post_init__(self) -> None:
         if not isinstance(self.name, str) or not self.name:

@@ -5,9 +5,12 @@ SRDF: self-collision pairs on adjacent joints or touching at the reference postu
 dropped by :class:`robots.Robot`). The reference posture bends the knees (hip pitch
 -0.25, knee 0.5, ankle pitch -0.25 rad: the soles stay flat) with the elbows at 0.6 rad.
 
-Only the legs are described as limbs: the URDF's hands (``*_rubber_hand``) have no frame
-whose axis is a palm normal, so a hand contact frame would need a rotation we have not
-measured. The planner plans with the feet alone (hand policy ``never``).
+The hands (``*_rubber_hand``, fixed to the wrist yaw link): the URDF's hand frames have
+no palm-normal axis, the forearm running along their x. The contact frame is at the
+fingertips' pad, ``HAND_REACH`` along that x, turned so that its z axis points back
+towards the wrist (``frame_rotation`` pitch -90 degrees: z = -x), as the Talos hand's does:
+a rail pushes a hand that presses on it fingers first along that z. The URDF gives the
+rubber hands no collision geometry; their visual meshes serve (``collision_from_visual``).
 
 Frames: world, z up, metres. Sole: the four contact spheres of the URDF's ankle-roll
 link span x in [-0.05, 0.12] m and y in [-0.03, 0.03] m, 0.035 m below the link origin.
@@ -29,6 +32,11 @@ SOLE_CENTRE = (0.035, 0.0, -0.035)
 #: The root's height above the soles at the reference posture, m (0.1 mm).
 ROOT_HEIGHT = 0.7721
 _POSTURE = {"hip_pitch": -0.25, "knee": 0.5, "ankle_pitch": -0.25, "elbow": 0.6}
+#: The hand contact frame from ``*_rubber_hand``, along its x (the fingers: the rubber
+#: hand's mesh ends 0.131 m out), m.
+HAND_REACH = 0.12
+#: Side of the square contact patch of a hand, m (as the Talos').
+HAND_PATCH = 0.03
 
 
 def _urdf() -> str:
@@ -59,14 +67,32 @@ def _leg(side: str) -> LimbDescription:
     )
 
 
+def _arm(side: str) -> LimbDescription:
+    joints = tuple(
+        f"{side}_{j}_joint"
+        for j in ("shoulder_pitch", "shoulder_roll", "shoulder_yaw", "elbow", "wrist_roll", "wrist_pitch", "wrist_yaw")
+    )
+    return LimbDescription(
+        f"{side}_arm",
+        LimbRole.HAND,
+        joints,
+        f"{side}_hand_contact",
+        (HAND_PATCH, HAND_PATCH),
+        frame_parent=f"{side}_rubber_hand",
+        frame_offset=(HAND_REACH, 0.0, 0.0),
+        frame_rotation=(0.0, -90.0, 0.0),
+    )
+
+
 DESCRIPTION = RobotDescription(
     name=NAME,
-    summary="Unitree G1 (29 DoF, example-robot-data), legs only",
+    summary="Unitree G1 (29 DoF, example-robot-data)",
     urdf=_urdf,
     reference=_standing,
-    limbs=(_leg("left"), _leg("right")),
+    limbs=(_leg("left"), _leg("right"), _arm("left"), _arm("right")),
     root_height=ROOT_HEIGHT,
     reachability=Reachability(
         trunk_size=(0.22, 0.36, 0.45), trunk_offset=0.33, hip_offset=(0.0, 0.065, -0.10), leg_reach=0.75
     ),
+    collision_from_visual=("left_rubber_hand", "right_rubber_hand"),
 )

@@ -84,6 +84,7 @@ class Robot:
         pkg = [str(share_dir())]
         self.collision_model = pin.buildGeomFromUrdfString(model, text, pin.GeometryType.COLLISION, package_dirs=pkg)
         self.visual_model = pin.buildGeomFromUrdfString(model, text, pin.GeometryType.VISUAL, package_dirs=pkg)
+        _collide_visuals(self.collision_model, self.visual_model, description)
         self.collision_model.addAllCollisionPairs()
         if description.srdf is not None:
             srdf = str(description.srdf())
@@ -196,11 +197,24 @@ class Robot:
         return np.array(pin.centerOfMass(self.model, self.data, q))
 
 
+def _collide_visuals(collision: pin.GeometryModel, visual: pin.GeometryModel, description: RobotDescription) -> None:
+    """Copy into ``collision`` the visual geometries of the links the description names in
+    ``collision_from_visual`` (pinocchio names them ``<link>_<k>``)."""
+    for link in description.collision_from_visual:
+        copies = [g for g in visual.geometryObjects if g.name.rsplit("_", 1)[0] == link]
+        if not copies:
+            raise RobotError(f"robot {description.name}: collision_from_visual: no visual geometry on link {link!r}")
+        for g in copies:
+            collision.addGeometryObject(g.copy())
+
+
 def _add_frame(model: pin.Model, limb: LimbDescription) -> None:
-    """Add ``limb.frame`` at ``limb.frame_offset`` in ``limb.frame_parent`` (axes parallel)."""
+    """Add ``limb.frame`` at ``limb.frame_offset`` in ``limb.frame_parent``, turned by
+    ``limb.frame_rotation`` (roll, pitch, yaw, degrees)."""
     if not model.existFrame(limb.frame_parent):
         raise RobotError(f"limb {limb.name}: frame_parent {limb.frame_parent!r} not in the model")
     fid = model.getFrameId(limb.frame_parent)
     parent = model.frames[fid]
-    offset = pin.SE3(np.eye(3), np.asarray(limb.frame_offset, float))
+    turn = pin.rpy.rpyToMatrix(*np.deg2rad(np.asarray(limb.frame_rotation, float)))
+    offset = pin.SE3(turn, np.asarray(limb.frame_offset, float))
     model.addFrame(pin.Frame(limb.frame, parent.parentJoint, fid, parent.placement * offset, pin.FrameType.OP_FRAME))

@@ -279,3 +279,48 @@ def test_hyq_s_stances_hold_in_simulation_at_zero_error(hyq, hyq_rubble):
             outcomes[ramp, k] = simulate(sim, sp, 0.0, unit_draws(0, k, 0, len(sp.points), o), o)[0].outcome
     assert outcomes[opts.load_ramp, 9] == outcomes[opts.load_ramp, 13] == "held"
     assert "slipped" in (outcomes[0.0, 9], outcomes[0.0, 13])
+
+
+TURN_90 = str(__import__("pathlib").Path(__file__).parent / "data" / "turn_90.json")
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("scene", ["rubble", "stairs", TURN_90])
+@pytest.mark.parametrize("e_max", [None, 0.0])
+def test_hyq_crosses_the_built_ins(hyq, scene, e_max):
+    # seeds 0-2 here; the closing figures are over seeds 0-9 (python -m planner test3
+    # --robot hyq --scenarios rubble,stairs,tests/data/turn_90.json --seeds 0-9)
+    for seed in range(3):
+        p = planner.plan(scene, hyq, seed=seed, e_max=e_max)
+        assert p.success, (seed, p.reason)
+        report = check_plan(p, hyq)
+        assert report.ok, (seed, report.problems)
+        if e_max is None:
+            assert not any(s.robustness < float(p.settings["e_max"]) - 1e-9 for s in p.states[1:])
+
+
+@pytest.mark.slow
+def test_hyq_plans_are_deterministic_in_fresh_processes(tmp_path):
+    import subprocess
+    import sys
+
+    code = (
+        "import hashlib, numpy as np, planner, robots;"
+        "p = planner.plan('rubble', robots.load_robot('hyq'), seed=4);"
+        "print(hashlib.sha1(b''.join(np.round(s.q, 9).tobytes() for s in p.states)).hexdigest())"
+    )
+    runs = {
+        subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout for _ in "ab"
+    }
+    assert len(runs) == 1
+
+
+@pytest.mark.slow
+def test_the_g1_holds_the_slope_s_rails(tmp_path):
+    # its hands (turned contact frames, visual meshes as collision) on the rails: the slope
+    # at friction 0.15 is not crossed by feet alone
+    g1 = robots.load_robot("unitree-g1")
+    p = planner.plan("slope", g1, seed=2, e_max=0.0)
+    assert p.success, p.reason
+    assert check_plan(p, g1).ok
+    assert sum(any(k in g1.hands for k in s.contacts) for s in p.states) > len(p.states) / 3

@@ -1,7 +1,9 @@
 """A second robot needs no edit in the planner: the Unitree G1 plans a flat walk from its
 description alone (robots/g1.py), and its plan file names it."""
 
+import coal
 import numpy as np
+import pinocchio as pin
 import pytest
 
 import planner
@@ -30,7 +32,8 @@ def g1_plan(g1):
 
 
 def test_the_g1_is_built_from_its_description(g1):
-    assert g1.name == "unitree-g1" and g1.model.nq == 36 and g1.feet == ("left_leg", "right_leg") and g1.hands == ()
+    assert g1.name == "unitree-g1" and g1.model.nq == 36 and g1.feet == ("left_leg", "right_leg")
+    assert g1.hands == ("left_arm", "right_arm")
     assert 30 < g1.mass < 37 and 1.2 < g1.height < 1.4  # Unitree: 35 kg, 1.32 m
     for foot in g1.feet:  # soles flat on z = 0 at the reference posture
         pts = g1.contact_points_world(foot, g1.q_ref)
@@ -76,3 +79,33 @@ def test_unknown_robots_and_descriptions_are_refused():
         robots.LimbDescription("leg", robots.LimbRole.FOOT, ("j",), "f", (0.1, -0.1))
     with pytest.raises(ValueError, match="'wing' is not a valid LimbRole"):
         robots.LimbDescription("leg", "wing", ("j",), "f", (0.1, 0.1))
+
+
+def test_the_g1_s_hand_frame_is_turned_onto_its_fingers(g1):
+    # the URDF's hand frame has the forearm along x and no palm normal: the contact frame
+    # is HAND_REACH out along that x, its z pointing back to the wrist (z = -x)
+    for side in ("left", "right"):
+        hand = g1.frame_placement(f"{side}_arm", g1.q_ref)
+        fid = g1.model.getFrameId(f"{side}_rubber_hand")
+        pin.framesForwardKinematics(g1.model, g1.data, g1.q_ref)
+        M = g1.data.oMf[fid]
+        np.testing.assert_allclose(hand.rotation[:, 2], -M.rotation[:, 0], atol=1e-12)
+        np.testing.assert_allclose(
+            hand.translation, M.translation + robots.g1.HAND_REACH * M.rotation[:, 0], atol=1e-12
+        )
+        wrist = g1.data.oMf[g1.model.getFrameId(f"{side}_wrist_yaw_link")].translation
+        assert (wrist - hand.translation) @ hand.rotation[:, 2] > 0.1  # z towards the wrist
+    # the rubber hands collide (their visual meshes): a box at the fingertips is hit
+    links = g1.limbs["left_arm"].links
+    assert "left_rubber_hand_0" in links
+    tip = g1.frame_placement("left_arm", g1.q_ref).translation
+    box = robots.Obstacle("box", coal.Box(0.04, 0.04, 0.04), pin.SE3(np.eye(3), tip + [0.0, 0.0, 0.0]))
+    assert any(a == "left_rubber_hand_0" for a, _ in robots.CollisionChecker(g1, [box]).colliding_pairs(g1.q_ref))
+    with pytest.raises(robots.RobotError, match="frame_rotation needs frame_parent"):
+        robots.LimbDescription("arm", robots.LimbRole.HAND, ("j",), "f", (0.03, 0.03), frame_rotation=(0.0, -90.0, 0.0))
+    with pytest.raises(robots.RobotError, match="no visual geometry on link 'wing'"):
+        import dataclasses
+
+        robots.Robot(
+            dataclasses.replace(robots.describe("unitree-g1"), name="g1-wing", collision_from_visual=("wing",))
+        )
