@@ -76,7 +76,7 @@ def check_plan(plan: Plan, robot: Robot) -> CheckReport:
                 problems.append(f"{tag}: the first state must be the start")
         else:
             problems += [f"{tag}: {p}" for p in _transition_problems(plan.states[i - 1], s)]
-    problems += differences(plan, recompute(plan, robot))  # the stored numbers, never trusted
+    problems += differences(plan, recompute(plan, robot), robot)  # the stored numbers, never trusted
     if plan.success and plan.states:
         miss = goal_miss(plan.states[-1].contacts, scenario, PlannerOptions().goal_tolerance, robot)
         if miss:

@@ -75,13 +75,30 @@ def recomputed(plan: Plan, robot) -> Plan:
     return dataclasses.replace(plan, states=states)
 
 
-def differences(plan: Plan, measures: tuple[StateMeasures, ...]) -> list[str]:
-    """Where the numbers stored in ``plan`` disagree with ``measures`` (one line each)."""
+def differences(plan: Plan, measures: tuple[StateMeasures, ...], robot=None) -> list[str]:
+    """Where the numbers stored in ``plan`` disagree with ``measures`` (one line each).
+
+    With ``robot``, a stored robustness or border distance that disagrees is excused when it
+    is the one of the plan's own stored contacts (at the recomputed CoM): the stored contacts
+    are those the configuration realises to the IK's tolerance (``planner check`` tests that
+    apart, and re-tests equilibrium on the realised ones), and near a knife edge a
+    micrometre moves the number more than the tolerance (a quadruped's tripod whose feet are
+    almost in line: 0.05 N for 3e-6 m, 7e4 N per m; measured on HyQ's rubble plan, seed 7).
+    """
     out = []
+    own = None
+    if robot is not None:
+        settings = plan.settings
+        own = Stability("lp", float(settings["e_max"]), int(settings["generators"]), robot.mass)
     for i, (s, m) in enumerate(zip(plan.states, measures, strict=True)):
-        if not _close(s.robustness, m.robustness, ROBUSTNESS_TOLERANCE + 1e-4 * abs(m.robustness)):
+        rob_ok = _close(s.robustness, m.robustness, ROBUSTNESS_TOLERANCE + 1e-4 * abs(m.robustness))
+        border_ok = _close(s.border_distance, m.border_distance, BORDER_TOLERANCE)
+        if own is not None and s.contacts and not (rob_ok and border_ok):
+            rob_ok = rob_ok or _close(s.robustness, own.robustness(s.contacts, m.com), ROBUSTNESS_TOLERANCE)
+            border_ok = border_ok or _close(s.border_distance, own.border_distance(s.contacts, m.com), BORDER_TOLERANCE)
+        if not rob_ok:
             out.append(f"state {i}: stored robustness {s.robustness:.4g} N, recomputed {m.robustness:.4g} N")
-        if not _close(s.border_distance, m.border_distance, BORDER_TOLERANCE):
+        if not border_ok:
             out.append(
                 f"state {i}: stored CoM-border distance {s.border_distance:.4g} m, recomputed {m.border_distance:.4g} m"
             )

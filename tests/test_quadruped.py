@@ -324,3 +324,28 @@ def test_the_g1_holds_the_slope_s_rails(tmp_path):
     assert p.success, p.reason
     assert check_plan(p, g1).ok
     assert sum(any(k in g1.hands for k in s.contacts) for s in p.states) > len(p.states) / 3
+
+
+def test_a_knife_edge_tripod_is_checked_on_its_own_contacts(hyq):
+    # HyQ's rubble plan, seed 7, e_max 0: at state 49 three balls stand almost in line, the
+    # CoM 0.2 mm inside their triangle; a micrometre of IK moves lp's robustness by 0.05 N.
+    # The stored number is the stored contacts' (which forward kinematics realises to the
+    # IK's tolerance); an edited number is still caught
+    import dataclasses
+
+    from planner.measures import differences, recompute
+
+    p = planner.plan("rubble", hyq, seed=7, e_max=0.0)
+    assert p.success, p.reason
+    measures = recompute(p, hyq)
+    knife = [
+        i for i, (s, m) in enumerate(zip(p.states, measures, strict=True)) if abs(s.robustness - m.robustness) > 0.02
+    ]
+    assert knife, "no state where a micrometre matters: the test no longer exercises the excuse"
+    assert differences(p, measures) != [] and differences(p, measures, hyq) == []
+    assert check_plan(p, hyq).ok
+    i = knife[0]
+    edited = list(p.states)
+    edited[i] = dataclasses.replace(p.states[i], robustness=p.states[i].robustness + 1.0)
+    problems = check_plan(dataclasses.replace(p, states=tuple(edited)), hyq).problems
+    assert any(f"state {i}: stored robustness" in x for x in problems), problems

@@ -97,8 +97,9 @@ def run_test3(
     cells = make_grid(scenario_names, tuple(seeds), e_max=(0.0, OWN), methods=(method,), trials=trials, robots=(robot,))
     records, summaries, stats, written = run_sweep(cells, out, executor)
     report = {}
+    labels = {c.source: c.scenario for c in cells}  # (a file's group is its scenario's label)
     for scenario in scenario_names:
-        name = group_label(scenario, robot)
+        name = group_label(labels[scenario], robot)
         (nominal,) = [s for k, s in summaries.items() if k[0] == name and k[3] == 0]
         robust = [(k[3], s) for k, s in summaries.items() if k[0] == name and k[3] > 0]
         if not robust:  # a scenario whose own e_max is 0 has one mode only
