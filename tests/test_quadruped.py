@@ -349,3 +349,17 @@ def test_a_knife_edge_tripod_is_checked_on_its_own_contacts(hyq):
     edited[i] = dataclasses.replace(p.states[i], robustness=p.states[i].robustness + 1.0)
     problems = check_plan(dataclasses.replace(p, states=tuple(edited)), hyq).problems
     assert any(f"state {i}: stored robustness" in x for x in problems), problems
+
+
+def test_hyq_s_plan_is_reviewed_and_reported(hyq, hyq_rubble, tmp_path):
+    # the static review page (meshes, contacts, cones; glyphs scaled to HyQ's 0.87 m) and
+    # the report, drawn from the numbers recomputed for HyQ
+    from planner import view
+    from planner.view.report import write_report
+
+    assert view.ViewOptions().scale(hyq) == pytest.approx(hyq.height / 1.54)
+    page = view.write_page([hyq_rubble], hyq, tmp_path / "hyq.html")
+    html = page.read_text()
+    assert html.count("window.__handle(new Uint8Array(buffer))") > 100 and page.stat().st_size > 500_000
+    png, report = write_report([hyq_rubble], ["hyq"], tmp_path, hyq)
+    assert png.stat().st_size > 10_000 and png.name in report.read_text()
