@@ -327,15 +327,17 @@ def test_the_g1_holds_the_slope_s_rails(tmp_path):
 
 
 def test_a_knife_edge_tripod_is_checked_on_its_own_contacts(hyq):
-    # HyQ's rubble plan, seed 7, e_max 0: at state 49 three balls stand almost in line, the
-    # CoM 0.2 mm inside their triangle; a micrometre of IK moves lp's robustness by 0.05 N.
-    # The stored number is the stored contacts' (which forward kinematics realises to the
-    # IK's tolerance); an edited number is still caught
+    # HyQ's rubble plan, seed 7, e_max 0 (tests/data/hyq_knife_edge_tripod.json, a file: a
+    # planner change may plan that seed otherwise): at state 49 three balls stand
+    # almost in line, the CoM 0.2 mm inside their triangle; a micrometre of IK moves lp's
+    # robustness by 0.05 N. The stored number is the stored contacts' (which forward
+    # kinematics realises to the IK's tolerance); an edited number is still caught
     import dataclasses
+    from pathlib import Path
 
     from planner.measures import differences, recompute
 
-    p = planner.plan("rubble", hyq, seed=7, e_max=0.0)
+    p = planner.Plan.load(Path(__file__).parent / "data" / "hyq_knife_edge_tripod.json", nq=hyq.model.nq, robot="hyq")
     assert p.success, p.reason
     measures = recompute(p, hyq)
     knife = [
