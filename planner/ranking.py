@@ -89,6 +89,7 @@ def candidate_scores(
     weights: RankingWeights,
     feet_lateral: Sequence[float] | None = None,
     nominal_ahead: float = 0.0,
+    feet_ahead: Sequence[float] | None = None,
 ) -> np.ndarray:
     """Scores (n,) of contact candidates of one limb at the key pose ``(pose, yaw)``.
 
@@ -107,6 +108,11 @@ def candidate_scores(
             against the feet on the other side (all of them when None).
         nominal_ahead: the limb's offset ahead of the key pose (m, 0 for a biped's feet),
             added to the preferred ahead position.
+        feet_ahead: the nominal offsets ahead of ``feet`` (m; with ``feet_lateral``): a foot
+            landing beyond a foot of its own side that stands ahead of it at the reference
+            posture, or behind one that stands behind it, loses ``weights.backward_penalty``
+            (a quadruped's hind foot behind its front foot first); None: no such rule (a
+            biped's feet are on two sides).
     """
     w = weights
     h, side = heading(yaw)
@@ -142,6 +148,11 @@ def candidate_scores(
                 own = np.sign(lateral) * side
                 beyond = np.min([(positions - f) @ own for f in across], axis=0) < w.cross_margin
                 score[beyond] = -np.inf
+            if feet_ahead is not None and feet_lateral is not None:  # front and hind in order, first
+                for i, f in enumerate(feet):
+                    order = np.sign(nominal_ahead - feet_ahead[i])
+                    if np.sign(feet_lateral[i]) == np.sign(lateral) and order != 0:
+                        score[(positions - f) @ h * order < w.cross_margin] -= w.backward_penalty
     return score
 
 

@@ -89,29 +89,36 @@ def test_foot_distance_limits_are_per_pair(hyq):
     assert limits["lf_leg", "rf_leg"] < limits["lf_leg", "rh_leg"]
 
 
+def _landing_scores(positions, feet, lateral, **extra):
+    """candidate_scores of landings ``positions`` on flat ground at the key pose (0, 0, 0),
+    heading x, the other feet ``feet`` in reach."""
+    surface = sc.Surface("g", "ground", (0.0, 0.0, -0.05), (4.0, 4.0, 0.1), (0.0, 0.0, 0.0), 0.6, (0.6,) * 3)
+    return candidate_scores(
+        positions,
+        distances=np.zeros(len(positions)),
+        surfaces=[surface] * len(positions),
+        pose=np.zeros(3),
+        yaw=0.0,
+        foot=True,
+        lateral=lateral,
+        old_position=None,
+        feet=feet,
+        max_foot_distance=np.full(len(feet), 2.0),
+        weights=RankingWeights(narrow_depth=0.0, min_foot_gap=0.05),
+        **extra,
+    )
+
+
 def test_the_crossing_rule_holds_against_the_other_side_only():
     # a left front foot landing beside the left hind foot's line is not "crossed"; landing
     # beyond the right feet is
     pos = np.array([[0.5, 0.05, 0.0], [0.5, -0.5, 0.0]])
-    common = dict(
-        distances=np.zeros(2),
-        surfaces=[None, None],
-        pose=np.zeros(3),
-        yaw=0.0,
-        foot=True,
-        lateral=0.3,
-        old_position=None,
-        max_foot_distance=np.array([2.0, 2.0]),
-        weights=RankingWeights(narrow_depth=0.0),
-    )
     feet = [np.array([-0.4, 0.3, 0.0]), np.array([-0.4, -0.3, 0.0])]
-    surface = sc.Surface("g", "ground", (0.0, 0.0, -0.05), (4.0, 4.0, 0.1), (0.0, 0.0, 0.0), 0.6, (0.6,) * 3)
-    common["surfaces"] = [surface, surface]
-    by_side = candidate_scores(pos, feet=feet, feet_lateral=[0.3, -0.3], **common)
+    by_side = _landing_scores(pos, feet, 0.3, feet_lateral=[0.3, -0.3])
     assert np.isfinite(by_side[0]) and by_side[1] == -np.inf  # beyond the right hind foot: crossed
     # against every other foot (feet_lateral None) the first is refused: it lands right of
     # the left hind foot
-    every = candidate_scores(pos, feet=feet, **common)
+    every = _landing_scores(pos, feet, 0.3)
     assert every[0] == -np.inf
 
 
@@ -365,3 +372,14 @@ def test_hyq_s_plan_is_reviewed_and_reported(hyq, hyq_rubble, tmp_path):
     assert html.count("window.__handle(new Uint8Array(buffer))") > 100 and page.stat().st_size > 500_000
     png, report = write_report([hyq_rubble], ["hyq"], tmp_path, hyq)
     assert png.stat().st_size > 10_000 and png.name in report.read_text()
+
+
+def test_a_hind_foot_landing_ahead_of_its_front_foot_comes_last():
+    # the left hind foot (nominal 0.37 m behind the root) landing ahead of the left front
+    # foot (0.37 m ahead) loses the backward penalty: tried after every landing in order
+    pos = np.array([[0.50, 0.30, 0.0], [0.10, 0.30, 0.0]])
+    feet = [np.array([0.40, 0.30, 0.0]), np.array([0.40, -0.30, 0.0])]  # left front, right front
+    free = _landing_scores(pos, feet, 0.3, feet_lateral=[0.3, -0.3], nominal_ahead=-0.37)  # (a biped's: no order)
+    ordered = _landing_scores(pos, feet, 0.3, feet_lateral=[0.3, -0.3], nominal_ahead=-0.37, feet_ahead=[0.37, 0.37])
+    assert ordered[0] == pytest.approx(free[0] - RankingWeights().backward_penalty)
+    assert ordered[1] == free[1]  # behind the front foot: in order, unchanged
