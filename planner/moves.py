@@ -283,7 +283,6 @@ class Moves:
         self.lateral = context.robot.nominal_lateral
         #: (foot, foot) -> the largest horizontal distance between their contacts, m
         self.foot_limits = foot_distance_limits(context.robot, context.options.max_foot_distance)
-        self.feet_at_offsets = context.robot.description.feet_at_offsets
         self._leg_geometries: frozenset | None = None  # (the legs' geometry names, when first asked)
         self._self_collisions: CollisionChecker | None = None  # (the tucked arms' check, built when needed)
 
@@ -529,7 +528,7 @@ class Moves:
                     weights=opts.weights,
                     feet_lateral=[self.lateral[k] for k in others],
                     nominal_ahead=self.robot.nominal_ahead[limb],
-                    feet_ahead=[self.robot.nominal_ahead[k] for k in others] if self.feet_at_offsets else None,
+                    feet_ahead=[self.robot.nominal_ahead[k] for k in others],
                 )
                 order = candidate_order(scores)
         com = self.robot.com(q)

@@ -111,8 +111,8 @@ def candidate_scores(
         feet_ahead: the nominal offsets ahead of ``feet`` (m; with ``feet_lateral``): a foot
             landing beyond a foot of its own side that stands ahead of it at the reference
             posture, or behind one that stands behind it, loses ``weights.backward_penalty``
-            (a quadruped's hind foot behind its front foot first); None: no such rule (a
-            biped's feet are on two sides).
+            (a quadruped's hind foot behind its front foot first); feet as far ahead as the
+            limb (all of a biped's: 0), or None, take no part in the rule.
     """
     w = weights
     h, side = heading(yaw)
