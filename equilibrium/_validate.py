@@ -30,6 +30,17 @@ def float_array(name: str, value, ndim: int, last: int | None = None, finite: bo
     return arr
 
 
+_F64 = np.dtype(np.float64)
+
+
+def float_rows(name: str, value) -> np.ndarray:
+    """``value`` as a C-contiguous float64 (n, 3) array, the array itself when it is one
+    already (not copied; finiteness is left to the caller, a compiled kernel)."""
+    if type(value) is np.ndarray and value.dtype is _F64 and value.ndim == 2 and value.shape[1] == 3:
+        return value if value.flags.c_contiguous else np.ascontiguousarray(value)
+    return float_array(name, value, 2, 3, finite=False)
+
+
 def positive_float(name: str, value, allow_zero: bool = False) -> float:
     """``value`` as a finite float that is > 0 (or >= 0 when ``allow_zero``)."""
     if type(value) is float and value < math.inf and (value > 0.0 or (allow_zero and value == 0.0)):

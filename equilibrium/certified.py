@@ -19,12 +19,18 @@ to ``problem.origin`` (m) unless said otherwise; newtons out.
 
 from __future__ import annotations
 
+import functools
+import types
+
 import numpy as np
 
 from . import _simplex, shadow_vertex
+from ._jit import jit
 from ._lp import OPTIMAL, UNBOUNDED, solve_lp
+from ._simplex import feasible
 from ._validate import readonly
-from .problem import FEASIBILITY_TOLERANCE, EquilibriumProblem
+from .problem import FEASIBILITY_TOLERANCE, EquilibriumProblem, _cone_constants, span
+from .problem import _kernels as _problem_kernels
 
 #: Pivot limit of one phase-1 feasibility solve (a CoM beyond it is decided by NNLS).
 MAX_PIVOTS = 500
@@ -44,6 +50,37 @@ def decide(problem: EquilibriumProblem, rel_xy: np.ndarray, origin: np.ndarray |
     verdict, undecided = _simplex.compiled().feasible(
         p.V_w, rel_xy, origin, p.shift_wrench, FEASIBILITY_TOLERANCE, MAX_PIVOTS
     )
+    return _certified(p, verdict, undecided, rel_xy, origin)
+
+
+def decide_world(problem: EquilibriumProblem, coms: np.ndarray) -> np.ndarray:
+    """(n,) bool: :func:`decide` on the world CoMs ``coms`` (n, 3), the same verdicts.
+
+    When the problem's matrices are not built yet (a test asked for its first CoMs), one
+    compiled call builds the span form (kernel ``span``) and decides the CoMs
+    (``feasible``), as the lean path :func:`equilibrium.are_stable` does; the matrices are
+    built again only if something asks for them. A CoM that is not finite raises
+    ``ValueError``.
+    """
+    p = problem
+    if "span_form" in p.__dict__:
+        if not np.isfinite(coms).all():
+            raise ValueError("coms must be finite (no NaN or inf)")
+        return decide(p, coms, p.origin)
+    c = p.contacts
+    bad, verdict, undecided = _kernels().span_feasible(
+        c.points, c.normals, c.t1, c.t2, c.mu, packed_cone(p.generators), coms, p.e_max / p.weight,
+        FEASIBILITY_TOLERANCE, MAX_PIVOTS,
+    )  # fmt: skip
+    if bad >= 0:
+        raise ValueError(f"coms must be finite (no NaN or inf); coms[{bad}] is not")
+    if not undecided:
+        return verdict.view(np.bool_)
+    return _certified(p, verdict, undecided, coms, p.origin)
+
+
+def _certified(p: EquilibriumProblem, verdict: np.ndarray, undecided: int, rel_xy, origin) -> np.ndarray:
+    """The phase-1 verdicts as bools, NNLS for those it left undecided (-1)."""
     if not undecided:
         return verdict.view(np.bool_)  # 0 / 1 bytes
     out = verdict == 1
@@ -51,6 +88,39 @@ def decide(problem: EquilibriumProblem, rel_xy: np.ndarray, origin: np.ndarray |
         rel = rel_xy[i, :2] - origin[:2]
         out[i] = p.solve_span(p.wrench(rel)[0])[1] <= FEASIBILITY_TOLERANCE
     return out
+
+
+def span_feasible(points, normals, t1, t2, mu, cone, coms, shift_scale, tolerance, max_pivots):
+    """Kernel: the span form (kernel ``span``), then phase 1 (``feasible``) on world CoMs.
+
+    ``cone`` packs ``(sin (m), cos (m), cos(pi/m), l1_max)``; ``shift_scale`` is
+    ``e_max / (m g)``, and the shift is exactly the problem's ``shift_wrench``. Returns
+    ``(bad, verdicts, undecided)``: ``bad`` the first CoM that is not finite (-1: none),
+    then ``feasible``'s answer.
+    """
+    for i in range(coms.shape[0]):
+        for d in range(coms.shape[1]):
+            if not np.isfinite(coms[i, d]):
+                return i, np.zeros(0, np.int8), 0
+    m = (cone.shape[0] - 2) // 2
+    sin, cos, cos_m, l1_max = cone[:m], cone[m : 2 * m], cone[2 * m], cone[2 * m + 1]
+    _, V_w, _, origin, usw = span(points, normals, t1, t2, mu, sin, cos, cos_m, l1_max)
+    shift = usw * shift_scale if shift_scale != 0.0 else np.zeros(6)
+    verdicts, undecided = feasible(V_w, coms, origin, shift, tolerance, max_pivots)
+    return -1, verdicts, undecided
+
+
+@functools.lru_cache(maxsize=1)
+def _kernels() -> types.SimpleNamespace:
+    helpers = {"span": _problem_kernels().span, "feasible": _simplex.compiled().feasible}
+    return jit(globals(), ("span_feasible",), helpers)
+
+
+@functools.lru_cache(maxsize=64)
+def packed_cone(generators: int) -> np.ndarray:
+    """The kernel's packed cone constants for ``generators``."""
+    sin, cos, cos_m, l1_max, _ = _cone_constants(generators)
+    return readonly(np.concatenate([sin, cos, [cos_m, l1_max]]))
 
 
 def section(problem: EquilibriumProblem) -> np.ndarray:

@@ -15,7 +15,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ._jit import jit
-from ._validate import float_array, freeze
+from ._validate import float_rows, freeze
 
 #: Normals whose norm differs from 1 by at most this are normalised; others are refused.
 NORMAL_NORM_TOLERANCE = 1e-3
@@ -141,16 +141,19 @@ class ContactSet:
     t2: np.ndarray = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
-        points = float_array("points", self.points, 2, 3, finite=False)  # finiteness: in the kernel
+        points = float_rows("points", self.points)  # finiteness: in the kernel
+        if points is self.points:
+            points = points.copy()  # the set keeps its own read-only copy
         k = points.shape[0]
         if k == 0:
             raise ValueError("points must hold at least one contact point, got an empty (0, 3) array")
-        normals = float_array("normals", self.normals, 2, 3, finite=False)
+        normals = float_rows("normals", self.normals)  # read by the kernel, which returns its own
         if normals.shape[0] != k:
             raise ValueError(f"normals must have shape ({k}, 3) like points, got {normals.shape}")
         mu = self.mu
         if type(mu) is float:  # the common case: one coefficient for every contact
-            mu_arr = np.full(k, mu)
+            mu_arr = np.empty(k)
+            mu_arr.fill(mu)  # (a third of np.full's cost)
         elif isinstance(mu, (bool, str, bytes)) or mu is None:
             raise TypeError(f"mu must be a number or an array of numbers, got {type(mu).__name__}")
         else:
@@ -165,7 +168,7 @@ class ContactSet:
         if self.tangents is None:
             tangents = normals
         else:
-            tangents = float_array("tangents", self.tangents, 2, 3, finite=False)
+            tangents = float_rows("tangents", self.tangents)
             if tangents.shape[0] != k:
                 raise ValueError(f"tangents must have shape ({k}, 3) like points, got {tangents.shape}")
         status, i, value, normals, t1, t2 = _kernels().frames(

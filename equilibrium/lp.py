@@ -13,7 +13,7 @@ import numpy as np
 
 from . import certified
 from ._lp import OPTIMAL
-from ._validate import float_array
+from ._validate import float_array, float_rows
 from .base import BaseTest
 
 
@@ -28,8 +28,8 @@ class LPTest(BaseTest):
 
     def are_stable(self, coms) -> np.ndarray:
         """(n,) bool verdicts for the (n, 3) CoMs ``coms`` (the kernel takes world CoMs)."""
-        c = float_array("coms", coms, 2, 3)
-        return self._lp_decide(c, self.problem.origin) if len(c) else np.zeros(0, dtype=bool)
+        c = float_rows("coms", coms)
+        return certified.decide_world(self.problem, c) if len(c) else np.zeros(0, dtype=bool)
 
     def robustness(self, com) -> float:
         """Largest ``e`` (N) with ``V_w beta = w0(c) - e A l_1``, ``beta >= 0`` feasible.

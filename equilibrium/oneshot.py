@@ -25,11 +25,11 @@ import numpy as np
 from . import _simplex
 from ._jit import jit
 from ._simplex import feasible
-from ._validate import float_array, positive_float, readonly
-from .certified import MAX_PIVOTS  # lp's pivot limit of one phase-1 solve (beyond it: the object path)
+from ._validate import float_rows, positive_float
+from .certified import MAX_PIVOTS, packed_cone  # lp's pivot limit of one phase-1 solve (beyond it: the object path)
 from .contacts import ContactSet, frame_error, frames
 from .contacts import _kernels as _contact_kernels
-from .problem import FEASIBILITY_TOLERANCE, GRAVITY, _cone_constants, check_generators, check_gravity, span
+from .problem import FEASIBILITY_TOLERANCE, GRAVITY, check_generators, check_gravity, span
 from .problem import _kernels as _problem_kernels
 
 #: Status of a CoM that is not finite (the contacts' statuses are those of ``contacts``).
@@ -71,22 +71,7 @@ def _kernels() -> types.SimpleNamespace:
     return jit(globals(), ("decide",), helpers)
 
 
-_F64 = np.dtype(np.float64)
 _NO_MU = np.zeros(0)
-
-
-@functools.lru_cache(maxsize=64)
-def _cone(generators: int) -> np.ndarray:
-    """The kernel's packed cone constants for ``generators`` (those of the object path)."""
-    sin, cos, cos_m, l1_max, _ = _cone_constants(generators)
-    return readonly(np.concatenate([sin, cos, [cos_m, l1_max]]))
-
-
-def _rows(name: str, value) -> np.ndarray:
-    """``value`` as a C-contiguous float64 (n, 3) array (finiteness: in the kernel)."""
-    if type(value) is np.ndarray and value.dtype is _F64 and value.ndim == 2 and value.shape[1] == 3:
-        return value if value.flags.c_contiguous else np.ascontiguousarray(value)
-    return float_array(name, value, 2, 3, finite=False)
 
 
 def are_stable(
@@ -115,16 +100,16 @@ def are_stable(
         e_max: contact-force error bound, N, >= 0. tangents: optional (k, 3) ``t1``
             (else :func:`contacts.default_tangents`). gravity: m/s^2, along -z.
     """
-    points = _rows("points", points)
+    points = float_rows("points", points)
     k = points.shape[0]
-    normals = _rows("normals", normals)
-    coms = _rows("coms", coms)
+    normals = float_rows("normals", normals)
+    coms = float_rows("coms", coms)
     if k == 0 or normals.shape[0] != k:
         # the contact set's own checks name the argument and the expected shape
         ContactSet(points, normals, mu, tangents=tangents)
     given = tangents is not None
     if given:
-        tangents = _rows("tangents", tangents)
+        tangents = float_rows("tangents", tangents)
         if tangents.shape[0] != k:
             ContactSet(points, normals, mu, tangents=tangents)  # names the argument and the shape
     else:
@@ -139,7 +124,7 @@ def are_stable(
     e_max = positive_float("e_max", e_max, allow_zero=True)
     gravity, g0 = check_gravity(gravity)
     status, index, value, verdicts, undecided = _kernels().decide(
-        points, normals, tangents, given, mu_values, mu0, _cone(generators), coms, e_max / (mass * g0), MAX_PIVOTS
+        points, normals, tangents, given, mu_values, mu0, packed_cone(generators), coms, e_max / (mass * g0), MAX_PIVOTS
     )
     if status == _BAD_COM:
         raise ValueError(f"coms must be finite (no NaN or inf); coms[{index}] is not")

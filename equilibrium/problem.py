@@ -177,14 +177,8 @@ class EquilibriumProblem:
     generators: int = 4
     e_max: float = 0.0
     gravity: tuple[float, float, float] = GRAVITY
-    origin: np.ndarray = field(init=False, repr=False)
     weight: float = field(init=False, repr=False)
-    generator_dirs: np.ndarray = field(init=False, repr=False)
-    kappa: np.ndarray = field(init=False, repr=False)
     exact_shift: bool = field(init=False, repr=False)
-    V_w: np.ndarray = field(init=False, repr=False)
-    unit_shift_wrench: np.ndarray = field(init=False, repr=False)
-    shift_wrench: np.ndarray = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
         if not isinstance(self.contacts, ContactSet):
@@ -193,28 +187,51 @@ class EquilibriumProblem:
         m = check_generators(self.generators)
         e_max = positive_float("e_max", self.e_max, allow_zero=True)
         gravity, g0 = check_gravity(self.gravity)
-        c = self.contacts
-        sin, cos, cos_m, l1_max, exact = _cone_constants(m)
-        gens, V_w, kappa, origin, unit_shift_wrench = _kernels().span(
-            c.points, c.normals, c.t1, c.t2, c.mu, sin, cos, cos_m, l1_max
-        )
-        weight = mass * g0
-        shift = _ZERO_WRENCH if e_max == 0.0 else freeze(unit_shift_wrench * (e_max / weight))
-        # (the frozen fields set at once: one dict update, not twelve object.__setattr__ calls)
+        # every input is checked here; the matrices are built on first use (:attr:`span_form`):
+        # ``lp`` decides its first CoMs in one compiled call that builds what it needs itself.
+        # The frozen fields are set at once: one dict update.
         self.__dict__.update(
-            mass=mass,
-            generators=m,
-            e_max=e_max,
-            gravity=gravity,
-            origin=freeze(origin),
-            weight=weight,
-            generator_dirs=freeze(gens),
-            kappa=freeze(kappa),
-            exact_shift=exact,
-            V_w=freeze(V_w),
-            unit_shift_wrench=freeze(unit_shift_wrench),
-            shift_wrench=shift,
+            mass=mass, generators=m, e_max=e_max, gravity=gravity, weight=mass * g0, exact_shift=_cone_constants(m)[4]
         )
+
+    @functools.cached_property
+    def span_form(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """``(generator_dirs, V_w, kappa, origin, unit_shift_wrench)``, read-only (kernel ``span``)."""
+        c = self.contacts
+        sin, cos, cos_m, l1_max, _ = _cone_constants(self.generators)
+        return tuple(map(freeze, _kernels().span(c.points, c.normals, c.t1, c.t2, c.mu, sin, cos, cos_m, l1_max)))
+
+    @property
+    def generator_dirs(self) -> np.ndarray:
+        """(k, m, 3) unit generators of the linearised cones (world frame)."""
+        return self.span_form[0]
+
+    @property
+    def V_w(self) -> np.ndarray:
+        """(6, k m) scaled wrench matrix of the generators (forces; torques about ``origin``)."""
+        return self.span_form[1]
+
+    @property
+    def kappa(self) -> np.ndarray:
+        """(k,) apex shift per newton of error along each normal (section V-B)."""
+        return self.span_form[2]
+
+    @property
+    def origin(self) -> np.ndarray:
+        """(3,) the contact points' centroid, m (world): the torques' reference point."""
+        return self.span_form[3]
+
+    @property
+    def unit_shift_wrench(self) -> np.ndarray:
+        """(6,) wrench of the apex shifts ``kappa_i n_i`` for ``e_max`` = 1 N (newtons; metres)."""
+        return self.span_form[4]
+
+    @functools.cached_property
+    def shift_wrench(self) -> np.ndarray:
+        """(6,) scaled wrench ``A l / (m g)`` of the apex shifts at ``e_max``."""
+        if self.e_max == 0.0:
+            return _ZERO_WRENCH
+        return freeze(self.unit_shift_wrench * (self.e_max / self.weight))
 
     @functools.cached_property
     def faces(self) -> np.ndarray:

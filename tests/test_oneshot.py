@@ -99,3 +99,47 @@ def test_bad_input_names_the_argument(kwargs, exc, match):
         eq.are_stable(
             args.pop("points"), args.pop("normals"), args.pop("mu"), args.pop("coms"), mass=args.pop("mass"), **args
         )
+
+
+def test_lp_decides_its_first_coms_in_one_call_with_the_same_verdicts(monkeypatch):
+    """``lp``'s first ``are_stable`` builds the span form inside its compiled call; the
+    verdicts are those of a test whose matrices were built first (``decide``), of the
+    NNLS fallback, and of the face-form reference by construction (the flat foot)."""
+    from equilibrium import certified
+
+    for _, case in battery(seed=11, per_group=6):
+        for e_max in (0.0, 7.0):
+            contacts = eq.ContactSet(case.points, case.normals, case.mu)
+            first = eq.make_test("lp", contacts, mass=MASS, e_max=e_max)
+            assert "span_form" not in first.problem.__dict__  # nothing built before the first CoMs
+            got = first.are_stable(case.coms)
+            built = eq.make_test("lp", contacts, mass=MASS, e_max=e_max)
+            built.problem.V_w  # noqa: B018 (the matrices built first: the second branch)
+            np.testing.assert_array_equal(got, built.are_stable(case.coms))
+            np.testing.assert_array_equal(got, first.are_stable(case.coms))  # now with the matrices
+    _, case = battery(seed=5, per_group=1)[1]
+    contacts = eq.ContactSet(case.points, case.normals, case.mu)
+    want = eq.make_test("lp", contacts, mass=MASS).are_stable(case.coms)
+    monkeypatch.setattr(certified, "MAX_PIVOTS", 1)  # every CoM undecided: NNLS decides
+    np.testing.assert_array_equal(eq.make_test("lp", contacts, mass=MASS).are_stable(case.coms), want)
+    inside = eq.make_test("lp", eq.ContactSet(PTS, NRM, 0.5), mass=MASS).are_stable(COMS)
+    np.testing.assert_array_equal(inside, [True, False])
+
+
+@pytest.mark.parametrize("built", [False, True])
+def test_lp_refuses_a_com_that_is_not_finite_on_both_branches(built):
+    test = eq.make_test("lp", eq.ContactSet(PTS, NRM, 0.5), mass=MASS)
+    if built:
+        test.problem.V_w  # noqa: B018
+    with pytest.raises(ValueError, match="coms must be finite"):
+        test.are_stable(np.array([[0.0, 0.0, 0.9], [np.nan, 0.0, 0.9]]))
+    with pytest.raises(ValueError, match=r"coms must have shape \(n, 3\)"):
+        test.are_stable(np.zeros((2, 2)))
+
+
+def test_a_contact_set_keeps_its_own_copy_of_the_points():
+    points = PTS.copy()
+    contacts = eq.ContactSet(points, NRM, 0.5)
+    points[0, 0] = 5.0
+    assert contacts.points[0, 0] == PTS[0, 0] and not np.shares_memory(points, contacts.points)
+    assert not contacts.points.flags.writeable
