@@ -8,12 +8,17 @@ Robust Static Equilibrium for Legged Robots" (ICRA 2016) behind one protocol::
     test = eq.make_test("ipr", contacts, mass=58.0, generators=4, e_max=5.0)
     test.is_stable([0.0, 0.0, 0.8])
 
+Errors bounded per contact instead of per point (hands tracked better than feet):
+``make_test(..., error_scale=eq.split_scale(contact_of, bounds))``; see
+:mod:`equilibrium.error_bounds`.
+
 World frame, z up, gravity along -z; metres, kilograms, newtons.
 """
 
 from . import polygon
 from .base import EquilibriumTest
 from .contacts import ContactSet
+from .error_bounds import redistributed_robustness, split_scale
 from .errors import EquilibriumError, NotQuasiFlatError, SolverError, UnknownMethodError
 from .lp import most_robust_forces
 from .oneshot import are_stable
@@ -57,6 +62,8 @@ __all__ = [
     "most_robust_forces",
     "polygon",
     "make_test",
+    "redistributed_robustness",
+    "split_scale",
     "method_supports",
     "register_method",
     "unavailable_methods",

@@ -63,7 +63,7 @@ def decide_world(problem: EquilibriumProblem, coms: np.ndarray) -> np.ndarray:
     ``ValueError``.
     """
     p = problem
-    if "span_form" in p.__dict__:
+    if "span_form" in p.__dict__ or p.error_scale is not None:  # (the kernel shifts every point alike)
         if not np.isfinite(coms).all():
             raise ValueError("coms must be finite (no NaN or inf)")
         return decide(p, coms, p.origin)

@@ -23,7 +23,7 @@ import numpy as np
 from scipy.optimize import nnls
 
 from ._jit import jit
-from ._validate import float_array, freeze, positive_float, readonly
+from ._validate import cross, float_array, freeze, positive_float, readonly
 from .contacts import ContactSet
 
 #: Default gravity, m/s^2, world frame (z up).
@@ -153,6 +153,11 @@ class EquilibriumProblem:
             ``|R_i e_i| <= e_max`` componentwise in the contact frame).
         gravity: gravity acceleration, m/s^2; must point along -z (the support section
             is a vertical cylinder only then, section II-B).
+        error_scale: optional (k,) factors >= 0, one per contact point: point ``i``'s error
+            box is ``|R_i e_i| <= e_max error_scale[i]`` (None: 1 for every point, the
+            paper's model). :func:`equilibrium.error_bounds.split_scale` gives the factors
+            of bounds per contact (a contact's resultant error shared by its points), and
+            robustness is then the largest ``e_max`` the scaled boxes tolerate.
 
     Linearised cone (``m`` generators, inscribed in the true cone)::
 
@@ -177,6 +182,7 @@ class EquilibriumProblem:
     generators: int = 4
     e_max: float = 0.0
     gravity: tuple[float, float, float] = GRAVITY
+    error_scale: np.ndarray | None = None
     weight: float = field(init=False, repr=False)
     exact_shift: bool = field(init=False, repr=False)
 
@@ -187,11 +193,26 @@ class EquilibriumProblem:
         m = check_generators(self.generators)
         e_max = positive_float("e_max", self.e_max, allow_zero=True)
         gravity, g0 = check_gravity(self.gravity)
+        scale = self.error_scale
+        if scale is not None:
+            scale = float_array("error_scale", scale, 1)
+            k = len(self.contacts)
+            if scale.shape != (k,):
+                raise ValueError(f"error_scale must have shape ({k},), one factor per contact point; got {scale.shape}")
+            if np.any(scale < 0.0):
+                raise ValueError(f"error_scale must be factors >= 0; error_scale[{int(np.argmin(scale))}] is negative")
+            scale = freeze(scale)
         # every input is checked here; the matrices are built on first use (:attr:`span_form`):
         # ``lp`` decides its first CoMs in one compiled call that builds what it needs itself.
         # The frozen fields are set at once: one dict update.
         self.__dict__.update(
-            mass=mass, generators=m, e_max=e_max, gravity=gravity, weight=mass * g0, exact_shift=_cone_constants(m)[4]
+            mass=mass,
+            generators=m,
+            e_max=e_max,
+            gravity=gravity,
+            error_scale=scale,
+            weight=mass * g0,
+            exact_shift=_cone_constants(m)[4],
         )
 
     @functools.cached_property
@@ -199,7 +220,12 @@ class EquilibriumProblem:
         """``(generator_dirs, V_w, kappa, origin, unit_shift_wrench)``, read-only (kernel ``span``)."""
         c = self.contacts
         sin, cos, cos_m, l1_max, _ = _cone_constants(self.generators)
-        return tuple(map(freeze, _kernels().span(c.points, c.normals, c.t1, c.t2, c.mu, sin, cos, cos_m, l1_max)))
+        gens, V_w, kappa, origin, usw = _kernels().span(c.points, c.normals, c.t1, c.t2, c.mu, sin, cos, cos_m, l1_max)
+        if self.error_scale is not None:  # each point's shift scaled with its error box
+            kappa = kappa * self.error_scale
+            shifts = kappa[:, None] * c.normals
+            usw = np.concatenate([shifts.sum(axis=0), cross(c.points - origin, shifts).sum(axis=0)])
+        return tuple(map(freeze, (gens, V_w, kappa, origin, usw)))
 
     @property
     def generator_dirs(self) -> np.ndarray:
@@ -213,7 +239,8 @@ class EquilibriumProblem:
 
     @property
     def kappa(self) -> np.ndarray:
-        """(k,) apex shift per newton of error along each normal (section V-B)."""
+        """(k,) apex shift per newton of ``e_max`` along each normal (section V-B; times the
+        point's ``error_scale``)."""
         return self.span_form[2]
 
     @property

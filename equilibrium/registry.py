@@ -128,6 +128,7 @@ def make_test(
     generators: int = 4,
     e_max: float = 0.0,
     gravity: tuple[float, float, float] = GRAVITY,
+    error_scale=None,
 ) -> EquilibriumTest:
     """Build the equilibrium test ``method`` for ``contacts``.
 
@@ -138,9 +139,11 @@ def make_test(
         generators: generators per linearised friction cone (>= 3; 4 is eq. (6)).
         e_max: contact-force tracking error bound, N (section V-B); 0 is the nominal test.
         gravity: m/s^2, along -z.
+        error_scale: optional (k,) factors of each point's error box (see
+            :class:`EquilibriumProblem`; :func:`equilibrium.error_bounds.split_scale`).
     """
     _check_name(method)
-    problem = EquilibriumProblem(contacts, mass=mass, generators=generators, e_max=e_max, gravity=gravity)
+    problem = EquilibriumProblem(contacts, mass, generators, e_max, gravity, error_scale)
     test = _REGISTRY[method][0](problem)
     if type(test) not in _CONFORMING:  # a Protocol isinstance check is slow: once per type
         if not isinstance(test, EquilibriumTest):

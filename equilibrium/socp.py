@@ -65,6 +65,7 @@ class SOCPTest(BaseTest):
         k = len(c)
         signs = _SIGNS if (E is None or E > 0) else _SIGNS[:1] * 0
         nvar = 3 * k + (1 if E is None else 0)
+        scale = np.ones(k) if self.problem.error_scale is None else self.problem.error_scale
         G, h = [], []
         for i in range(k):
             for sg in signs:
@@ -73,10 +74,10 @@ class SOCPTest(BaseTest):
                 rows[1, 3 * i : 3 * i + 3] = -c.t1[i]
                 rows[2, 3 * i : 3 * i + 3] = -c.t2[i]
                 rhs = np.zeros(3)
-                if E is None:
-                    rows[:, -1] = [c.mu[i], -sg[0], -sg[1]]
+                if E is None:  # point i's box: E error_scale[i]
+                    rows[:, -1] = np.array([c.mu[i], -sg[0], -sg[1]]) * scale[i]
                 else:
-                    rhs = np.array([-c.mu[i] * E, sg[0] * E, sg[1] * E])
+                    rhs = np.array([-c.mu[i] * E, sg[0] * E, sg[1] * E]) * scale[i]
                 G.append(rows)
                 h.append(rhs)
         return np.vstack(G), np.concatenate(h), len(G)
@@ -134,7 +135,9 @@ class SOCPTest(BaseTest):
             if not sufficient and p.e_max > 0:
                 break
             cs = ContactSet(c.points, c.normals, mu, tangents=c.t1)
-            verdict = BaseTest(EquilibriumProblem(cs, p.mass, _BRACKET, p.e_max, p.gravity))._lp_decide(rel)[0]
+            verdict = BaseTest(EquilibriumProblem(cs, p.mass, _BRACKET, p.e_max, p.gravity, p.error_scale))._lp_decide(
+                rel
+            )[0]
             if sufficient and verdict:
                 return True
             if not sufficient and not verdict:

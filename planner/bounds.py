@@ -41,7 +41,9 @@ G = 9.81
 
 
 def robustness_bound(faces: Sequence[tuple[np.ndarray, np.ndarray, float, int]], mass: float, generators: int) -> float:
-    """The bound (N) for ``faces``: each ``(corners (k, 3), normal (3,), mu, n_points)``.
+    """The bound (N) for ``faces``: each ``(corners (k, 3), normal (3,), mu, n_points)``, or
+    with a fifth ``error_factor``: each of the face's points has an error box of ``e
+    error_factor`` (default 1, the paper's model; a hand's ``hand_error_factor``).
 
     ``mass`` kg; ``generators``: the linearised cones' (the plan's). Returns -inf when no
     stance on the faces balances with e >= 0.
@@ -56,14 +58,18 @@ def robustness_bound(faces: Sequence[tuple[np.ndarray, np.ndarray, float, int]],
     gens, kappa = problem.generator_dirs, problem.kappa
     m = gens.shape[1]
     blocks = []
-    for k, (corners, _, _, n_points) in enumerate(faces):
-        corners = np.asarray(corners, float)
+    for k, face in enumerate(faces):
+        corners, n_points = np.asarray(face[0], float), face[3]
+        factor = float(face[4]) if len(face) > 4 else 1.0
         if corners.ndim != 2 or corners.shape[1] != 3 or len(corners) < 1:
             raise ValueError(f"faces[{k}]: corners must be (k, 3), got shape {corners.shape}")
         if int(n_points) < 1:
             raise ValueError(f"faces[{k}]: n_points must be >= 1, got {n_points!r}")
+        if not factor >= 0.0:
+            raise ValueError(f"faces[{k}]: error_factor must be >= 0, got {face[4]!r}")
         # per corner: its m generator forces (gamma), then the points' apex shifts (nu)
-        forces = np.vstack([gens[k], int(n_points) * kappa[k] * normals[k]])  # (m + 1, 3)
+        shift = int(n_points) * kappa[k] if factor == 1.0 else int(n_points) * factor * kappa[k]
+        forces = np.vstack([gens[k], shift * normals[k]])  # (m + 1, 3)
         f = np.broadcast_to(forces, (len(corners), m + 1, 3))
         moments = np.cross(corners[:, None, :], f)  # (k, m + 1, 3)
         block = np.zeros((len(corners), m + 1, 6 + len(faces)))
@@ -94,10 +100,12 @@ def robustness_bound(faces: Sequence[tuple[np.ndarray, np.ndarray, float, int]],
 class SurfaceBounds:
     """:func:`robustness_bound` of stances on scenario surfaces, cached by their labels:
     two (or one) soles on foot surfaces, with or without a hand on a hand surface, each
-    limb with its robot's number of contact points. ``lps`` counts the LPs solved."""
+    limb with its robot's number of contact points (a hand's error boxes scaled by
+    ``hand_error_factor``). ``lps`` counts the LPs solved."""
 
-    def __init__(self, robot, generators: int) -> None:
+    def __init__(self, robot, generators: int, hand_error_factor: float = 1.0) -> None:
         self.mass, self.generators = float(robot.mass), int(generators)
+        self.hand_error_factor = float(hand_error_factor)
         points = {role: [len(L.contact_points) for L in robot.limbs.values() if L.kind == role] for role in LimbRole}
         self.sole_points = max(points[LimbRole.FOOT])
         self.hand_points = max(points[LimbRole.HAND], default=self.sole_points)
@@ -111,6 +119,6 @@ class SurfaceBounds:
             self.lps += 1
             faces = [(f.top_corners, f.normal, f.mu, self.sole_points) for f in feet]
             if hand is not None:
-                faces.append((hand.top_corners, hand.normal, hand.mu, self.hand_points))
+                faces.append((hand.top_corners, hand.normal, hand.mu, self.hand_points, self.hand_error_factor))
             self._cache[key] = robustness_bound(faces, self.mass, self.generators)
         return self._cache[key]

@@ -37,7 +37,8 @@ from .goal import goal_miss
 from .measures import differences, recompute
 from .options import PlannerOptions
 from .plan import Contact, Plan
-from .stability import Stability
+from .stability import Stability, limb_error_scale
+from .stance import error_scale_of
 from .world import World
 
 POSITION_TOLERANCE = 1e-3  # m
@@ -63,6 +64,7 @@ def check_plan(plan: Plan, robot: Robot) -> CheckReport:
     cc = CollisionChecker(robot, World.of(scenario).obstacles)
     e_max = float(plan.settings["e_max"])
     m = int(plan.settings["generators"])
+    scale = limb_error_scale(robot, plan.settings.get("hand_error_factor", 1.0))
     problems = []
     if not plan.success:
         problems.append(f"plan status is {plan.status!r}: {plan.reason}")
@@ -70,7 +72,7 @@ def check_plan(plan: Plan, robot: Robot) -> CheckReport:
         problems.append("plan has no states")
     for i, s in enumerate(plan.states):
         tag = f"state {i} ({s.kind}{' ' + s.moving if s.moving else ''})"
-        problems += [f"{tag}: {p}" for p in _state_problems(s, robot, scenario, cc, m, e_max)]
+        problems += [f"{tag}: {p}" for p in _state_problems(s, robot, scenario, cc, m, e_max, scale)]
         if i == 0:
             if s.kind != "start":
                 problems.append(f"{tag}: the first state must be the start")
@@ -84,7 +86,7 @@ def check_plan(plan: Plan, robot: Robot) -> CheckReport:
     return CheckReport(tuple(problems), len(plan.states))
 
 
-def _state_problems(s, robot: Robot, scenario, cc, m: int, e_max: float) -> list[str]:
+def _state_problems(s, robot: Robot, scenario, cc, m: int, e_max: float, limb_scale=None) -> list[str]:
     model = robot.model
     q = s.q
     out = []
@@ -142,7 +144,10 @@ def _state_problems(s, robot: Robot, scenario, cc, m: int, e_max: float) -> list
         out.append("no contact")
     else:
         cs = Stability.contact_set(actual)
-        test = eq.make_test("lp", cs, mass=robot.mass, generators=m, e_max=e_max if s.robust else 0.0)
+        e = e_max if s.robust else 0.0
+        test = eq.make_test(
+            "lp", cs, mass=robot.mass, generators=m, e_max=e, error_scale=error_scale_of(actual, limb_scale)
+        )
         if not test.is_stable(com):
             out.append(f"not in {'robust ' if s.robust else ''}static equilibrium (lp, recomputed contacts)")
     return out

@@ -136,12 +136,22 @@ class StanceBounds:
     model crosses: the planner fails at once and says so. Bounds are cached per face set.
     """
 
-    def __init__(self, robot, supports, hand_supports, generators: int, hands: bool, reach: float, corridor: float):
+    def __init__(
+        self,
+        robot,
+        supports,
+        hand_supports,
+        generators: int,
+        hands: bool,
+        reach: float,
+        corridor: float,
+        hand_error_factor: float = 1.0,
+    ):
         self.robot, self.generators = robot, int(generators)
         self.supports = tuple(supports)
         self.hand_supports = tuple(hand_supports) if hands else ()
         self.reach, self.corridor = float(reach), float(corridor)
-        self.bounds = SurfaceBounds(robot, generators)
+        self.bounds = SurfaceBounds(robot, generators, hand_error_factor)
 
     @property
     def lps(self) -> int:

@@ -23,7 +23,14 @@ import numpy as np
 
 from .contacts import contact_of
 from .plan import Plan
-from .stability import Stability
+from .stability import Stability, limb_error_scale
+
+
+def _stability(settings: dict, robot) -> Stability:
+    """``lp`` at the plan's e_max, generators and error model (its ``hand_error_factor``)."""
+    scale = limb_error_scale(robot, settings.get("hand_error_factor", 1.0))
+    return Stability("lp", float(settings["e_max"]), int(settings["generators"]), robot.mass, scale)
+
 
 #: Stored and recomputed robustness may differ by this much (N) plus a relative 1e-4: the
 #: planner measures its IK targets, which the configuration realises to 1e-4 m (measured
@@ -51,7 +58,7 @@ class StateMeasures:
 def recompute(plan: Plan, robot) -> tuple[StateMeasures, ...]:
     """The measures of every state of ``plan`` for ``robot``, from ``q`` and the scenario."""
     settings = plan.settings
-    stability = Stability("lp", float(settings["e_max"]), int(settings["generators"]), robot.mass)
+    stability = _stability(settings, robot)
     out = []
     for s in plan.states:
         contacts = {
@@ -89,7 +96,7 @@ def differences(plan: Plan, measures: tuple[StateMeasures, ...], robot=None) -> 
     own = None
     if robot is not None:
         settings = plan.settings
-        own = Stability("lp", float(settings["e_max"]), int(settings["generators"]), robot.mass)
+        own = _stability(settings, robot)
     for i, (s, m) in enumerate(zip(plan.states, measures, strict=True)):
         rob_ok = _close(s.robustness, m.robustness, ROBUSTNESS_TOLERANCE + 1e-4 * abs(m.robustness))
         border_ok = _close(s.border_distance, m.border_distance, BORDER_TOLERANCE)

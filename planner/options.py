@@ -63,6 +63,12 @@ class PlannerOptions:
             have no stance); or "reachable" (a free hand grasps whenever a surface is in
             reach and the stance passes, as the original planner maintains contacts).
             A held hand is regrasped forward when it falls behind, released as a last resort.
+        hand_error_factor: a hand contact's force-error bound as a fraction of the paper's
+            per-point one (default 1: the paper's model). Each hand point's error box is
+            ``e_max hand_error_factor``: the hand's resultant error, up to ``p e_max
+            hand_error_factor`` for its ``p`` points, shared evenly by them (the split
+            per-contact model of :mod:`equilibrium.error_bounds`); a force-controlled hand
+            tracked better than a foot has a factor below 1. Feet keep ``e_max``.
         accept_non_robust: when no placement passes the test at e_max, accept the most
             robust nominally stable one (default False: strict, a robust plan has only
             states that pass at e_max; a plan that used it says so in its reason).
@@ -104,6 +110,7 @@ class PlannerOptions:
     limbs: tuple[str, ...] | None = None
     hand_policy: str = PARAMETER_DEFAULTS["hand_policy"]
     accept_non_robust: bool = False
+    hand_error_factor: float = 1.0
     min_replace_distance: float = 0.02
     max_turn_deg: float = 15.0
     weights: RankingWeights = field(default_factory=RankingWeights)
@@ -127,6 +134,12 @@ class PlannerOptions:
             raise ValueError(f"hand_policy must be one of {', '.join(HAND_POLICIES)}, got {self.hand_policy!r}")
         if not isinstance(self.bounds, bool):
             raise TypeError(f"bounds must be a bool, got {self.bounds!r}")
+        if (
+            isinstance(self.hand_error_factor, bool)
+            or not isinstance(self.hand_error_factor, (int, float))
+            or not 0.0 <= self.hand_error_factor < float("inf")
+        ):
+            raise ValueError(f"hand_error_factor must be a finite number >= 0, got {self.hand_error_factor!r}")
         if not isinstance(self.accept_non_robust, bool):
             raise TypeError(f"accept_non_robust must be a bool, got {self.accept_non_robust!r}")
         if not isinstance(self.weights, RankingWeights):

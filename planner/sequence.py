@@ -34,7 +34,7 @@ from .plan import Plan
 from .root_path import GRID_CELL, RootValidity, plan_root_path, with_turns
 from .search import Search
 from .settings import Settings, resolve, scenario_of
-from .stability import Stability
+from .stability import Stability, limb_error_scale
 from .start import start_contacts
 from .timing import Timers
 from .world import World
@@ -115,7 +115,7 @@ def _staged(
     steps_made: list = []  # the footsteps the kept states realise, in order
     q_at, contacts_at = q, contacts
     if options.accept_non_robust and stability.e_max > 0:  # footsteps need stances that balance (e_max 0)
-        stability = Stability(stability.method, 0.0, stability.generators, stability.mass)
+        stability = Stability(stability.method, 0.0, stability.generators, stability.mass, stability.limb_scale)
     with moves.timers("footsteps"):
         footsteps = FootstepPlanner(robot, scenario, stability, validity, dbs, options, supports, path.points)
     best, stalls = 0, 0
@@ -318,7 +318,8 @@ def _plan(scenario, robot, settings: Settings, options: PlannerOptions, tests) -
     timers = Timers()
     rng = np.random.default_rng(settings.seed)
     e_max = settings.e_max
-    stability = Stability(settings.method, e_max, settings.generators, robot.mass)
+    limb_scale = limb_error_scale(robot, settings.hand_error_factor)
+    stability = Stability(settings.method, e_max, settings.generators, robot.mass, limb_scale)
     stability.record = tests
     extra: dict = {}
 
@@ -391,6 +392,7 @@ def _plan(scenario, robot, settings: Settings, options: PlannerOptions, tests) -
             hands,
             options.max_foot_distance,
             options.footsteps.corridor,
+            settings.hand_error_factor,
         )
         # (accepting non-robust states, a plan needs stances that balance: e_max 0)
         needed = 0.0 if options.accept_non_robust else e_max

@@ -41,6 +41,8 @@ class Settings:
         hand_policy: when the hands make contacts (user, else scenario, else "needed").
         hand_min_normal_z: a surface takes a hand when its normal has z >= this.
         accept_non_robust: whether a state below e_max may be accepted (default False).
+        hand_error_factor: a hand point's error box as a fraction of e_max (default 1: the
+            paper's model; :attr:`PlannerOptions.hand_error_factor`).
         origin: where each of ``e_max``, ``generators``, ``hand_policy`` and
             ``hand_min_normal_z`` came from: ``"user"``, ``"scenario"`` or ``"default"``.
     """
@@ -52,12 +54,15 @@ class Settings:
     hand_policy: str
     hand_min_normal_z: float
     accept_non_robust: bool
+    hand_error_factor: float = 1.0
     origin: tuple[tuple[str, str], ...] = ()
 
     def as_dict(self) -> dict:
         """The plan file's ``settings`` object."""
         out = dataclasses.asdict(self)
         del out["origin"]
+        if out["hand_error_factor"] == 1.0:  # the paper's model: files as before the option
+            del out["hand_error_factor"]
         return out
 
     def describe(self) -> str:
@@ -72,6 +77,7 @@ class Settings:
             f"method {self.method}, {robust}, {self.generators} generators{tag('generators')}, seed {self.seed}, "
             f"hands {self.hand_policy}{tag('hand_policy')} on normals z >= {self.hand_min_normal_z:g}"
             f"{tag('hand_min_normal_z')}, {'non-robust fallback allowed' if self.accept_non_robust else 'strict'}"
+            + (f", hand errors x{self.hand_error_factor:g}" if self.hand_error_factor != 1.0 else "")
         )
 
 
@@ -127,6 +133,7 @@ def resolve(
         hand_policy=options.hand_policy,
         hand_min_normal_z=float(options.hand_min_normal_z),
         accept_non_robust=options.accept_non_robust,
+        hand_error_factor=float(options.hand_error_factor),
         origin=tuple(sorted(origin.items())),
     )
     return settings, options

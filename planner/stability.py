@@ -17,7 +17,14 @@ import equilibrium as eq
 from .plan import Contact
 from .stance import REGION_METHOD, Stance, contact_set, stance_key
 
-__all__ = ["REGION_METHOD", "Stability"]
+__all__ = ["REGION_METHOD", "Stability", "limb_error_scale"]
+
+
+def limb_error_scale(robot, hand_error_factor: float) -> dict[str, float] | None:
+    """limb -> factor of its points' error boxes for ``hand_error_factor`` (every hand of
+    ``robot``; None for 1, the paper's model)."""
+    factor = float(hand_error_factor)
+    return None if factor == 1.0 else dict.fromkeys(robot.hands, factor)
 
 
 class Stability:
@@ -29,10 +36,14 @@ class Stability:
             verdict)`` (``plan(..., tests=[])``, ``planner plan --dump-tests``).
     """
 
-    def __init__(self, method: str, e_max: float, generators: int, mass: float) -> None:
+    def __init__(
+        self, method: str, e_max: float, generators: int, mass: float, limb_scale: dict[str, float] | None = None
+    ) -> None:
         if method not in eq.available_methods():
             raise eq.UnknownMethodError(f"unknown method {method!r}; available: {', '.join(eq.available_methods())}")
         self.method, self.e_max, self.generators, self.mass = method, float(e_max), int(generators), float(mass)
+        #: limb -> factor of its points' error boxes (None: e_max at every point, the paper's)
+        self.limb_scale = dict(limb_scale) if limb_scale else None
         self.region_method = REGION_METHOD
         self.tests = 0
         self.record: list | None = None
@@ -58,7 +69,9 @@ class Stability:
         key = stance_key(contacts)
         s = self._stances.get(key)
         if s is None:
-            s = self._stances[key] = Stance(contacts, self.method, self.e_max, self.generators, self.mass)
+            s = self._stances[key] = Stance(
+                contacts, self.method, self.e_max, self.generators, self.mass, self.limb_scale
+            )
         return s
 
     def is_stable(self, contacts: dict[str, Contact], com: np.ndarray) -> bool:

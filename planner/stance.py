@@ -49,14 +49,35 @@ def contact_set(contacts: dict[str, Contact]) -> eq.ContactSet:
     return eq.ContactSet(pts, normals, mu, tangents=tangents)
 
 
+def error_scale_of(contacts: dict[str, Contact], limb_scale: dict[str, float] | None) -> np.ndarray | None:
+    """The ``error_scale`` of :func:`contact_set`'s points: each point of a limb in
+    ``limb_scale`` gets its factor, every other point 1; None when no limb is scaled (the
+    paper's model, the problem unchanged to the bit)."""
+    if not limb_scale or not any(limb in limb_scale for limb in contacts):
+        return None
+    return np.concatenate(
+        [np.full(len(contacts[limb].points), float(limb_scale.get(limb, 1.0))) for limb in sorted(contacts)]
+    )
+
+
 class Stance:
     """A contact set with its equilibrium test (``method`` at ``e_max``), its ``lp``
-    robustness test and its (robust) support section, each built on first use."""
+    robustness test and its (robust) support section, each built on first use; with
+    ``limb_scale`` (limb -> factor) a limb's points have error boxes of ``e_max factor``."""
 
-    def __init__(self, contacts: dict[str, Contact], method: str, e_max: float, generators: int, mass: float) -> None:
+    def __init__(
+        self,
+        contacts: dict[str, Contact],
+        method: str,
+        e_max: float,
+        generators: int,
+        mass: float,
+        limb_scale: dict[str, float] | None = None,
+    ) -> None:
         self.contacts = dict(contacts)
         self.method, self.e_max, self.generators, self.mass = method, e_max, generators, mass
         self.set = contact_set(contacts)
+        self.error_scale = error_scale_of(contacts, limb_scale)
         self._test = None
         self._robustness = None
         self._section: np.ndarray | None = None
@@ -66,7 +87,9 @@ class Stance:
         self.uncertified = False
 
     def _make(self, method: str, e_max: float):
-        return eq.make_test(method, self.set, mass=self.mass, generators=self.generators, e_max=e_max)
+        return eq.make_test(
+            method, self.set, mass=self.mass, generators=self.generators, e_max=e_max, error_scale=self.error_scale
+        )
 
     @property
     def test(self):

@@ -45,12 +45,14 @@ def robust_face_bounds(n, t1, t2, mu, m, e_max):
 
 
 def reference_stable(points, normals, t1, t2, mu, mass, m, e_max, com) -> bool:
-    """True iff the face-form LP (8) (robust form of the appendix) is feasible."""
+    """True iff the face-form LP (8) (robust form of the appendix) is feasible; ``e_max``
+    a scalar or one bound per point."""
     k = len(points)
     mu = np.broadcast_to(mu, (k,))
+    e_max = np.broadcast_to(np.asarray(e_max, float), (k,))
     A_ub, b_ub = [], []
     for i in range(k):
-        B, b = robust_face_bounds(normals[i], t1[i], t2[i], mu[i], m, e_max)
+        B, b = robust_face_bounds(normals[i], t1[i], t2[i], mu[i], m, e_max[i])
         row = np.zeros((m, 3 * k))
         row[:, 3 * i : 3 * i + 3] = B
         A_ub.append(row)
@@ -97,11 +99,12 @@ def shift_factors(normals, t1, t2, mu, m):
     return out
 
 
-def _shift_lp(points, normals, t1, t2, mu, mass, m, com, e_max):
-    """Face-form LP (8) of the shift model: feasibility at ``e_max``, or ``max e`` when None."""
+def _shift_lp(points, normals, t1, t2, mu, mass, m, com, e_max, scale=None):
+    """Face-form LP (8) of the shift model: feasibility at ``e_max``, or ``max e`` when None;
+    point ``i``'s box scaled by ``scale[i]`` when given."""
     k = len(points)
     mu = np.broadcast_to(mu, (k,))
-    kappa = shift_factors(normals, t1, t2, mu, m)
+    kappa = shift_factors(normals, t1, t2, mu, m) * (1.0 if scale is None else np.asarray(scale, float))
     n_var = 3 * k + (1 if e_max is None else 0)
     A_ub, b_ub = [], []
     for i in range(k):
@@ -145,9 +148,10 @@ def shift_model_stable(points, normals, t1, t2, mu, mass, m, e_max, com) -> bool
     return _shift_lp(points, normals, t1, t2, mu, mass, m, com, float(e_max)).status == 0
 
 
-def shift_model_robustness(points, normals, t1, t2, mu, mass, m, com) -> float:
-    """Largest e_max (N) at which ``com`` is stable in the documented model (+-inf when none)."""
-    res = _shift_lp(points, normals, t1, t2, mu, mass, m, com, None)
+def shift_model_robustness(points, normals, t1, t2, mu, mass, m, com, scale=None) -> float:
+    """Largest e_max (N) at which ``com`` is stable in the documented model (+-inf when none);
+    point ``i``'s box ``e_max scale[i]`` when ``scale`` is given."""
+    res = _shift_lp(points, normals, t1, t2, mu, mass, m, com, None, scale)
     if res.status == 0:
         return float(res.x[-1])
     return float("inf") if res.status == 3 else float("-inf")

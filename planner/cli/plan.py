@@ -39,6 +39,13 @@ def add_parser(sub) -> None:
         help="when no stance passes at e_max, accept the most robust nominally stable one (default: strict)",
     )
     p.add_argument(
+        "--hand-error",
+        type=non_negative_float,
+        default=None,
+        help="a hand point's force-error box as a fraction of e_max: errors bounded per contact, a hand's resultant "
+        "shared by its points (default 1: the paper's per-point model)",
+    )
+    p.add_argument(
         "--work-budget", type=at_least(1), default=None, help="IK solves of contact search before giving up (3000)"
     )
     p.add_argument(
@@ -80,6 +87,8 @@ def run(args) -> int:
         overrides["work_budget"] = args.work_budget
     if args.search is not None:
         overrides["search"] = args.search
+    if args.hand_error is not None:
+        overrides["hand_error_factor"] = args.hand_error
     if args.limbs is not None:
         limbs = tuple(x.strip() for x in args.limbs.split(",") if x.strip())
         unknown = [x for x in limbs if x not in robot.limbs]
