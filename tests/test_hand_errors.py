@@ -105,3 +105,22 @@ def test_the_papers_model_keeps_plan_files_as_they_were(robot):
     assert "hand_error_factor" not in settings.as_dict()
     settings, _ = resolve(scenario_of("stairs", 0), hand_error_factor=0.5)
     assert settings.as_dict()["hand_error_factor"] == 0.5
+
+
+def test_the_lab_tables_best_com_is_the_best_of_a_grid(robot):
+    """``planner.lab.hand_errors.best_split`` (the CoM free) against ``lp`` over a CoM grid."""
+    from planner.lab.hand_errors import best_split
+
+    cs = Stability.contact_set(_stance())
+    scale = np.array([1.0] * 4 + [0.25] * 4)
+    test = eq.make_test("lp", cs, mass=robot.mass, error_scale=scale)
+    xs, ys = np.linspace(-0.1, 0.4, 26), np.linspace(-0.3, 0.2, 26)
+    grid = {(x, y): test.robustness(np.array([x, y, 0.9])) for x in xs for y in ys}
+    x0, y0 = max(grid, key=grid.get)  # then 2 mm steps around the best of the 2 cm grid
+    fine = [
+        test.robustness(np.array([x0 + dx, y0 + dy, 0.9]))
+        for dx in np.linspace(-0.02, 0.02, 21)
+        for dy in np.linspace(-0.02, 0.02, 21)
+    ]
+    best = best_split(cs, robot.mass, scale)
+    assert max(fine) - 1e-6 <= best <= max(fine) + 0.5
