@@ -39,6 +39,7 @@ from .options import PlannerOptions
 from .plan import Contact, Plan
 from .stability import Stability, limb_error_scale
 from .stance import error_scale_of
+from .torque_limits import stance_torques
 from .world import World
 
 POSITION_TOLERANCE = 1e-3  # m
@@ -65,6 +66,7 @@ def check_plan(plan: Plan, robot: Robot) -> CheckReport:
     e_max = float(plan.settings["e_max"])
     m = int(plan.settings["generators"])
     scale = limb_error_scale(robot, plan.settings.get("hand_error_factor", 1.0))
+    torques = bool(plan.settings.get("torque_limits", False))
     problems = []
     if not plan.success:
         problems.append(f"plan status is {plan.status!r}: {plan.reason}")
@@ -73,6 +75,10 @@ def check_plan(plan: Plan, robot: Robot) -> CheckReport:
     for i, s in enumerate(plan.states):
         tag = f"state {i} ({s.kind}{' ' + s.moving if s.moving else ''})"
         problems += [f"{tag}: {p}" for p in _state_problems(s, robot, scenario, cc, m, e_max, scale)]
+        if torques and s.contacts:
+            e = e_max if s.robust else 0.0
+            if not stance_torques(robot, s.q, s.contacts, e, m, scale).feasible:
+                problems.append(f"{tag}: no contact forces keep its joint torques within their limits (torque_limits)")
         if i == 0:
             if s.kind != "start":
                 problems.append(f"{tag}: the first state must be the start")

@@ -43,6 +43,7 @@ from .ranking import candidate_order, candidate_scores
 from .stability import Stability
 from .stance import stance_key
 from .timing import Timers
+from .torque_limits import stance_torques
 
 #: projected targets closer than this (m) count as the same candidate
 DISTINCT = 0.03
@@ -285,6 +286,7 @@ class Moves:
         self.foot_limits = foot_distance_limits(context.robot, context.options.max_foot_distance)
         self._leg_geometries: frozenset | None = None  # (the legs' geometry names, when first asked)
         self._self_collisions: CollisionChecker | None = None  # (the tucked arms' check, built when needed)
+        self.torque_refused = False  # the last :meth:`stable` refused on joint torques
 
     def kind(self, limb: str) -> str:
         return self.robot.limbs[limb].kind
@@ -334,9 +336,22 @@ class Moves:
                 self.robot, q, targets, fixed=fixed, options=self.ik, com_xy=com_xy, root_rotation=root_rotation
             )
 
-    def stable(self, contacts: dict[str, Contact], com: np.ndarray) -> bool:
+    def stable(self, contacts: dict[str, Contact], q: np.ndarray) -> bool:
+        """The filter's verdict on the posture ``q`` with ``contacts``: (robust) equilibrium of
+        its CoM and, with ``torque_limits``, joint torques within their limits."""
+        self.torque_refused = False  # (whether the last refusal was the motors')
         with self.timers("equilibrium"):
-            return self.stability.is_stable(contacts, com)
+            if not self.stability.is_stable(contacts, self.robot.com(q)):
+                return False
+        if not self.options.torque_limits:
+            return True
+        with self.timers("torques"):
+            s = self.stability
+            ok = stance_torques(self.robot, q, contacts, s.e_max, s.generators, s.limb_scale).feasible
+        if not ok:
+            self.counts["torque_limited"] += 1
+            self.torque_refused = True
+        return ok
 
     def section(self, contacts: dict[str, Contact]) -> np.ndarray:
         with self.timers("equilibrium"):
@@ -421,8 +436,8 @@ class Moves:
             if q_up is None:
                 reason, collided = "lift_collision", True
                 continue
-            if not self.stable(remaining, self.robot.com(q_up)):
-                reason = "lift_unstable"
+            if not self.stable(remaining, q_up):
+                reason = "lift_torque_limited" if self.torque_refused else "lift_unstable"
                 continue
             return q_up, remaining
         self.counts[reason] += 1
@@ -444,7 +459,7 @@ class Moves:
             return None
         r = self.solve(q, {}, sorted(contacts), eq.polygon.centroid(poly), self.root_rotation(contacts))
         q_c = self.clear_posture(r.q, contacts) if r.success else None
-        if q_c is not None and self.stable(contacts, self.robot.com(q_c)):
+        if q_c is not None and self.stable(contacts, q_c):
             self.counts["recentred"] += 1
             return q_c
         return None
@@ -699,7 +714,10 @@ class Moves:
             return None
         q_new, contacts = reached
         com = self.robot.com(q_new)
-        q_ok = q_new if self.stable(contacts, com) else self.recentre(q_new, contacts)
+        q_ok = q_new if self.stable(contacts, q_new) else self.recentre(q_new, contacts)
+        if q_ok is None and self.torque_refused:  # in equilibrium, beyond a motor's limit
+            self.reject("place_torque_limited", sink)
+            return None
         if q_ok is None:
             self.reject("place_not_robust" if self.stability.e_max > 0 else "place_unstable", sink)
             sink.note_failed(contacts, com)
@@ -751,7 +769,7 @@ class Moves:
                 continue
             new = {**contacts, hand: contact}  # the foot back on its place (to the IK's tolerance)
             q_new = self.clear_posture(down.q, new)
-            if q_new is None or not self.stable(new, self.robot.com(q_new)):
+            if q_new is None or not self.stable(new, q_new):
                 continue
             if self.lift(nxt, q_new, new) is not None:
                 return q_new, new

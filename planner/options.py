@@ -69,6 +69,10 @@ class PlannerOptions:
             hand_error_factor`` for its ``p`` points, shared evenly by them (the split
             per-contact model of :mod:`equilibrium.error_bounds`); a force-controlled hand
             tracked better than a foot has a factor below 1. Feet keep ``e_max``.
+        torque_limits: a posture passes only when some force distribution in the (robust)
+            cones also keeps every actuated joint within its URDF effort limit, for every
+            admissible force error (:mod:`planner.torque_limits`; default False: the
+            paper's test, blind to the motors).
         accept_non_robust: when no placement passes the test at e_max, accept the most
             robust nominally stable one (default False: strict, a robust plan has only
             states that pass at e_max; a plan that used it says so in its reason).
@@ -111,6 +115,7 @@ class PlannerOptions:
     hand_policy: str = PARAMETER_DEFAULTS["hand_policy"]
     accept_non_robust: bool = False
     hand_error_factor: float = 1.0
+    torque_limits: bool = False
     min_replace_distance: float = 0.02
     max_turn_deg: float = 15.0
     weights: RankingWeights = field(default_factory=RankingWeights)
@@ -140,6 +145,8 @@ class PlannerOptions:
             or not 0.0 <= self.hand_error_factor < float("inf")
         ):
             raise ValueError(f"hand_error_factor must be a finite number >= 0, got {self.hand_error_factor!r}")
+        if not isinstance(self.torque_limits, bool):
+            raise TypeError(f"torque_limits must be a bool, got {self.torque_limits!r}")
         if not isinstance(self.accept_non_robust, bool):
             raise TypeError(f"accept_non_robust must be a bool, got {self.accept_non_robust!r}")
         if not isinstance(self.weights, RankingWeights):

@@ -84,6 +84,7 @@ SETTINGS_RULE = Object(
         "hand_policy": Field(Choice(HAND_POLICIES), required=False),
         "hand_min_normal_z": Field(Number(-1.0, 1.0, description="hands on normals with z >= this"), required=False),
         "accept_non_robust": Field(Boolean(), required=False),
+        "torque_limits": Field(Boolean(), required=False),
         "hand_error_factor": Field(
             Number(lo=0.0, description="a hand point's error box as a fraction of e_max (1: the paper's)"),
             required=False,

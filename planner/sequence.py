@@ -370,7 +370,7 @@ def _plan(scenario, robot, settings: Settings, options: PlannerOptions, tests) -
         LimbRole.HAND: scenario.contact_surfaces(options.hand_min_normal_z),
     }
     moves = Moves(MoveContext(robot, stability, collisions, supports, dbs, options, timers, deadline, scenario))
-    ok = moves.stable(contacts, robot.com(q))
+    ok = moves.stable(contacts, q)
     states = [moves.state("start", None, q, contacts, ok)]
     if not ok:
         return finish("failure", "the start state is not in (robust) equilibrium", states)

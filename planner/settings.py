@@ -43,6 +43,7 @@ class Settings:
         accept_non_robust: whether a state below e_max may be accepted (default False).
         hand_error_factor: a hand point's error box as a fraction of e_max (default 1: the
             paper's model; :attr:`PlannerOptions.hand_error_factor`).
+        torque_limits: whether the filter also bounds the joint torques (default False).
         origin: where each of ``e_max``, ``generators``, ``hand_policy`` and
             ``hand_min_normal_z`` came from: ``"user"``, ``"scenario"`` or ``"default"``.
     """
@@ -55,6 +56,7 @@ class Settings:
     hand_min_normal_z: float
     accept_non_robust: bool
     hand_error_factor: float = 1.0
+    torque_limits: bool = False
     origin: tuple[tuple[str, str], ...] = ()
 
     def as_dict(self) -> dict:
@@ -63,6 +65,8 @@ class Settings:
         del out["origin"]
         if out["hand_error_factor"] == 1.0:  # the paper's model: files as before the option
             del out["hand_error_factor"]
+        if not out["torque_limits"]:
+            del out["torque_limits"]
         return out
 
     def describe(self) -> str:
@@ -78,6 +82,7 @@ class Settings:
             f"hands {self.hand_policy}{tag('hand_policy')} on normals z >= {self.hand_min_normal_z:g}"
             f"{tag('hand_min_normal_z')}, {'non-robust fallback allowed' if self.accept_non_robust else 'strict'}"
             + (f", hand errors x{self.hand_error_factor:g}" if self.hand_error_factor != 1.0 else "")
+            + (", joint torques within their limits" if self.torque_limits else "")
         )
 
 
@@ -134,6 +139,7 @@ def resolve(
         hand_min_normal_z=float(options.hand_min_normal_z),
         accept_non_robust=options.accept_non_robust,
         hand_error_factor=float(options.hand_error_factor),
+        torque_limits=options.torque_limits,
         origin=tuple(sorted(origin.items())),
     )
     return settings, options

@@ -196,6 +196,31 @@ class Robot:
         """Centre of mass (m, world) at ``q``."""
         return np.array(pin.centerOfMass(self.model, self.data, q))
 
+    def gravity_torques(self, q: np.ndarray) -> np.ndarray:
+        """(nv - 6,) generalised gravity ``g(q)`` of the actuated joints, N m (the torques that
+        hold the posture in the air; contact forces subtract ``J^T f``)."""
+        return np.array(pin.computeGeneralizedGravity(self.model, self.data, q))[6:]
+
+    def point_jacobians(self, limb: str, points: np.ndarray, q: np.ndarray) -> np.ndarray:
+        """(k, 3, nv - 6) translation Jacobians of the world ``points`` (k, 3) moving with
+        ``limb``'s contact frame at ``q``, over the actuated joints (world axes, m per rad)."""
+        fid = self.model.getFrameId(self.limbs[limb].frame)
+        pin.computeJointJacobians(self.model, self.data, q)
+        pin.framesForwardKinematics(self.model, self.data, q)
+        J = pin.getFrameJacobian(self.model, self.data, fid, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)[:, 6:]
+        origin = self.data.oMf[fid].translation
+        out = np.empty((len(points), 3, J.shape[1]))
+        for i, p in enumerate(np.asarray(points, float)):
+            r = p - origin  # v_p = v_o + w x r = v_o - r x w
+            out[i] = J[:3] - pin.skew(r) @ J[3:]
+        return out
+
+    @property
+    def effort_limits(self) -> np.ndarray:
+        """(nv - 6,) the URDF's effort limits of the actuated joints, N m (inf where none)."""
+        lim = np.array(self.model.effortLimit[6:], float)
+        return np.where((lim > 0) & (lim < 1e300), lim, np.inf)
+
 
 def _collide_visuals(collision: pin.GeometryModel, visual: pin.GeometryModel, description: RobotDescription) -> None:
     """Copy into ``collision`` the visual geometries of the links the description names in

@@ -8,6 +8,7 @@ robustness bound, the plan file and the checker (which must use the plan's facto
 """
 
 import copy
+import dataclasses
 import json
 
 import numpy as np
@@ -124,3 +125,36 @@ def test_the_lab_tables_best_com_is_the_best_of_a_grid(robot):
     ]
     best = best_split(cs, robot.mass, scale)
     assert max(fine) - 1e-6 <= best <= max(fine) + 0.5
+
+
+def test_the_checker_tests_joint_torques_when_the_plan_says_so(robot):
+    """The stairs plan of seed 0 (the paper's model, blind to the motors) loads the arm on
+    the rail beyond its limits in some states: declared torque-aware, it fails the check on
+    exactly those."""
+    from planner.torque_limits import stance_torques
+
+    plan = planner.plan("stairs", robot, seed=0)
+    assert plan.success, plan.reason
+    m, e = int(plan.settings["generators"]), float(plan.settings["e_max"])
+    over = [
+        i
+        for i, s in enumerate(plan.states)
+        if not stance_torques(robot, s.q, s.contacts, e if s.robust else 0.0, m).feasible
+    ]
+    assert over
+    assert check_plan(plan, robot).ok  # blind: nothing to report
+    doc = copy.deepcopy(plan.to_dict())
+    doc["settings"]["torque_limits"] = True
+    report = check_plan(from_dict(json.loads(json.dumps(doc))), robot)
+    flagged = [p for p in report.problems if "joint torques" in p]
+    assert [int(p.split()[1]) for p in flagged] == over
+
+
+def test_a_torque_aware_plan_stores_the_setting_and_checks(robot):
+    from test_planner import SMALL, flat_walk
+
+    options = dataclasses.replace(SMALL, torque_limits=True)
+    plan = planner.plan(flat_walk(), robot, method="lp", e_max=5.0, seed=3, options=options)
+    assert plan.success, plan.reason
+    assert plan.settings["torque_limits"] is True
+    assert check_plan(plan, robot).ok

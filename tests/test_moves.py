@@ -239,11 +239,11 @@ def test_the_back_foot_of_a_long_stride_lifts_with_the_shortest_com_shift(robot)
     q[0] = 1.38
     targets = {x: Target(position=c.position, rotation=c.rotation) for x, c in contacts.items()}
     standing = moves.solve(q, targets, [], np.array([1.39, 0.0]))
-    assert standing.success and moves.stable(contacts, robot.com(standing.q))
+    assert standing.success and moves.stable(contacts, standing.q)
     lifted = moves.lift("left_leg", standing.q, contacts)
     assert lifted is not None
     q_up, remaining = lifted
-    assert set(remaining) == {"right_leg"} and moves.stable(remaining, robot.com(q_up))
+    assert set(remaining) == {"right_leg"} and moves.stable(remaining, q_up)
     section = moves.section(remaining)
     centre = np.mean(section, axis=0)
     assert np.linalg.norm(robot.com(q_up)[:2] - centre) > 0.03  # not at the centre: nearer the back foot

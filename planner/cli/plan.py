@@ -46,6 +46,11 @@ def add_parser(sub) -> None:
         "shared by its points (default 1: the paper's per-point model)",
     )
     p.add_argument(
+        "--torque-limits",
+        action="store_true",
+        help="a posture passes only with its joint torques within the URDF's effort limits (default: blind to them)",
+    )
+    p.add_argument(
         "--work-budget", type=at_least(1), default=None, help="IK solves of contact search before giving up (3000)"
     )
     p.add_argument(
@@ -87,6 +92,8 @@ def run(args) -> int:
         overrides["work_budget"] = args.work_budget
     if args.search is not None:
         overrides["search"] = args.search
+    if args.torque_limits:
+        overrides["torque_limits"] = True
     if args.hand_error is not None:
         overrides["hand_error_factor"] = args.hand_error
     if args.limbs is not None:
