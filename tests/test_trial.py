@@ -281,3 +281,24 @@ def test_the_wrench_loop_realises_the_planned_distribution(robot, standing):
         assert outs[0].tracking == outs[1].tracking
         errors[gain] = outs[0].tracking
     assert errors[20.0] < 0.02 * weight and errors[20.0] < 0.5 * errors[0.0], errors
+
+
+def test_clamped_motors_hold_within_their_limits_and_fail_beyond(robot, standing):
+    """``torque_limits``: the PD and the torques in actuators clamped to the URDF's limits.
+    Standing (far inside every limit) holds as with unlimited motors; with every limit cut
+    to 5 % the knees cannot hold the posture and the robot falls."""
+    scenario, state = standing
+    clamped = TrialOptions(torque_limits=True)
+    sim = build_model(robot, scenario, clamped)
+    limits = robot.effort_limits
+    assert sim.model.nu == len(limits)
+    np.testing.assert_allclose(sim.model.actuator_forcerange[:, 1], limits)
+    sp = setpoint(robot, sim, state, GENERATORS)
+    out, _ = simulate(sim, sp, 0.0, unit_draws(0, 0, 0, len(sp.points), clamped), clamped)
+    assert out.outcome == "held" and out.drop < 5e-3, out
+    assert build_model(robot, scenario, TrialOptions()).model.nu == 0  # the default: joint springs
+
+    weak = sim.model
+    weak.actuator_forcerange[:] *= 0.05
+    out, _ = simulate(sim, sp, 0.0, unit_draws(0, 0, 0, len(sp.points), clamped), clamped)
+    assert out.outcome != "held", out

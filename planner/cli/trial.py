@@ -35,6 +35,11 @@ def add_parser(sub) -> None:
     t.add_argument("--jobs", type=at_least(1), default=1, help="worker processes over states (default 1)")
     t.add_argument("--out", type=Path, default=None, help="output folder (default out/trial/<plan stem>)")
     t.add_argument(
+        "--torque-limits",
+        action="store_true",
+        help="clamp every joint's torque to the URDF's effort limit (motors in MuJoCo actuators; default unlimited)",
+    )
+    t.add_argument(
         "--replay",
         default="auto",
         help="'auto' (a failed trial, first plan first), 'none', or STATE:LEVEL:TRIAL of the first plan",
@@ -88,7 +93,7 @@ def run(args) -> int:
 
     mujoco()  # the install hint before any work
     replay = _replay_choice(args.replay)
-    options = TrialOptions(seconds=args.seconds)
+    options = TrialOptions(seconds=args.seconds, torque_limits=args.torque_limits)
     out = check_output(args.out or Path("out") / "trial" / args.plan.stem, "--out", directory=True)
     paths = [p for p in (args.plan, args.compare) if p is not None]
     loaded, robot = load_plans(paths)

@@ -92,8 +92,10 @@ def _point_jacobian(model, data, frame_id: int, point: np.ndarray) -> np.ndarray
     return J[:3] - pin.skew(point - data.oMf[frame_id].translation) @ J[3:]
 
 
-def setpoint(robot, sim: SimModel, state: State, generators: int) -> Setpoint:
-    """The controller's setpoint for ``state`` (forces from ``generators``-sided cones)."""
+def setpoint(robot, sim: SimModel, state: State, generators: int, forces: np.ndarray | None = None) -> Setpoint:
+    """The controller's setpoint for ``state`` (forces from ``generators``-sided cones):
+    the most robust forces, or the (k, 3) ``forces`` given (N, world; e.g. a distribution
+    within the joints' limits); ``margin`` is the state's best either way."""
     model, data = robot.model, robot.model.createData()
     q = state.q
     limbs = tuple(sorted(state.contacts))
@@ -105,7 +107,8 @@ def setpoint(robot, sim: SimModel, state: State, generators: int) -> Setpoint:
         margin = -np.inf
         forces = _least_squares_forces(cs.points, com, robot.mass * 9.81)
     else:
-        margin, forces = solved
+        margin, best = solved
+        forces = best if forces is None else np.asarray(forces, float)
     pin.computeJointJacobians(model, data, q)
     pin.updateFramePlacements(model, data)
     tau = pin.rnea(model, data, q, np.zeros(model.nv), np.zeros(model.nv)).copy()

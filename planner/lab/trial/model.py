@@ -286,9 +286,21 @@ def build_model(robot: Robot, scenario, options: TrialOptions) -> SimModel:
         limb_body[name] = body.name
         limb_frame[name] = placement.homogeneous
     add_terrain(spec, scenario)
+    pin_joints = [robot.model.names[j] for j in range(2, robot.model.njoints)]
+    if options.torque_limits:  # the PD in actuators: kp (ctrl - q) - kd qdot, clamped to the limit
+        limits = robot.effort_limits
+        for name, limit in zip(pin_joints, limits, strict=True):
+            act = spec.add_actuator()
+            act.name, act.target = f"motor_{name}", name
+            act.trntype = mj.mjtTrn.mjTRN_JOINT
+            act.gaintype, act.biastype = mj.mjtGain.mjGAIN_FIXED, mj.mjtBias.mjBIAS_AFFINE
+            act.gainprm[0] = options.kp
+            act.biasprm[:3] = [0.0, -options.kp, -options.kd]
+            if np.isfinite(limit):
+                act.forcelimited = mj.mjtLimited.mjLIMITED_TRUE
+                act.forcerange = [-limit, limit]
     model = spec.compile()
 
-    pin_joints = [robot.model.names[j] for j in range(2, robot.model.njoints)]
     qpos_index, dof_index = [], []
     for name in pin_joints:
         jid = mj.mj_name2id(model, mj.mjtObj.mjOBJ_JOINT, name)

@@ -52,6 +52,11 @@ class TrialOptions:
             applied at once slid its balls 6-7 mm in 40 ms at zero error, on 40 % of its
             rubble states (measured). Soles keep their whole feed-forward from the start
             (a ramp made the Talos' own force error 3 times as large); 0: no ramp.
+        torque_limits: clamp every actuated joint's torque (feed-forward, PD and wrench
+            loop together) to the URDF's effort limit (default False: unlimited motors).
+            The PD then runs in MuJoCo actuators (``kp``, ``kd``, force range the limit)
+            instead of joint springs, and the planned forces are a distribution within the
+            limits where one exists (:func:`planner.torque_limits.stance_torques`).
     """
 
     seconds: float = 2.0
@@ -70,6 +75,7 @@ class TrialOptions:
     follow: float = 0.5
     settle: float = 0.2
     load_ramp: float = 0.05
+    torque_limits: bool = False
 
     def __post_init__(self) -> None:
         positive, non_negative = Number(lo=0, lo_open=True), Number(lo=0.0)

@@ -128,7 +128,10 @@ _PLAN = Object(
         "levels": Field(ListOf(Number(lo=0.0), noun="error levels (N)")),
         "trials": Field(Number(lo=1, integer=True)),
         "seed": Field(Number(lo=0, integer=True)),
-        "options": Field(Object({f.name: Field(Raw()) for f in dataclasses.fields(TrialOptions)})),
+        # (torque_limits came later: a file without it was made with unlimited motors)
+        "options": Field(
+            Object({f.name: Field(Raw(), required=f.name != "torque_limits") for f in dataclasses.fields(TrialOptions)})
+        ),
         "states": Field(ListOf(_STATE, noun="states")),
     },
     checks=(_shapes,),

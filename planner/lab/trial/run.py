@@ -150,7 +150,16 @@ def _state_trials(args) -> StateTrials:
         sim = _WORKER[cache_key] = build_model(robot, plan.scenario, options)
     state = plan.states[index]
     t0 = time.perf_counter()
-    sp = setpoint(robot, sim, state, int(plan.settings["generators"]))
+    generators = int(plan.settings["generators"])
+    forces = None
+    if options.torque_limits:  # motors with limits: forces they can give, where some exist
+        from ...stability import limb_error_scale
+        from ...torque_limits import stance_torques
+
+        e = float(plan.settings["e_max"]) if state.robust else 0.0
+        scale = limb_error_scale(robot, plan.settings.get("hand_error_factor", 1.0))
+        forces = stance_torques(robot, state.q, state.contacts, e, generators, scale).forces
+    sp = setpoint(robot, sim, state, generators, forces)
     rows = []
     draws = [unit_draws(seed, index, j, len(sp.points), options) for j in range(trials)]
     for level in levels:

@@ -92,15 +92,27 @@ def _prepare(sim: SimModel, sp: Setpoint, options: TrialOptions):
     model = sim.model
     model.qpos_spring[:] = sp.qpos
     joints = model.jnt_type != mj.mjtJoint.mjJNT_FREE
-    model.jnt_stiffness[:] = np.where(joints, options.kp, 0.0)
+    motors = model.nu > 0  # (options.torque_limits: the PD and the torques in clamped actuators)
+    model.jnt_stiffness[:] = 0.0 if motors else np.where(joints, options.kp, 0.0)
     dof_joint = model.dof_jntid
-    model.dof_damping[:] = np.where(joints[dof_joint], options.kd, 0.0)
+    model.dof_damping[:] = 0.0 if motors else np.where(joints[dof_joint], options.kd, 0.0)
     data = mj.MjData(model)
     data.qpos[:] = sp.qpos
     data.qvel[:] = 0.0
-    data.qfrc_applied[:] = sp.torque
+    command(sim, sp, data, sp.torque, options)
     mj.mj_forward(model, data)
     return mj, model, data
+
+
+def command(sim: SimModel, sp: Setpoint, data, torque: np.ndarray, options: TrialOptions) -> None:
+    """Apply the generalised joint torques ``torque`` (nv,) besides the PD: as applied
+    forces, or, with clamped motors (``torque_limits``), folded into the actuators'
+    set-points (``ctrl = q* + tau / kp``: the motor's force is then PD plus ``tau``,
+    clamped to its limit)."""
+    if sim.model.nu > 0:
+        data.ctrl[:] = sp.qpos[sim.qpos_index] + torque[sim.dof_index] / options.kp
+    else:
+        data.qfrc_applied[:] = torque
 
 
 def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
@@ -194,11 +206,11 @@ def simulate(
             tracking = float(np.linalg.norm(settled[:, :3] - sp.wrenches[:, :3], axis=1).max())
         # (while the contacts load, the ball feet's planned forces enter the feed-forward)
         feed = sp.torque if step >= ramp else sp.unloaded + (step / ramp) * (sp.torque - sp.unloaded)
-        data.qfrc_applied[:] = feed
         if loop:
             measured = limb_wrenches(sim, sp, data, applied, p)
             z = sp.internal @ (z + gain * (sp.wrenches - measured).ravel())
-            data.qfrc_applied[:] = feed - np.einsum("lvk,lk->v", sp.jacobians_T, z.reshape(-1, 6))
+            feed = feed - np.einsum("lvk,lk->v", sp.jacobians_T, z.reshape(-1, 6))
+        command(sim, sp, data, feed, options)
         if level > 0:
             data.xfrc_applied[:] = 0.0
             np.add.at(data.xfrc_applied[:, :3], bodies, applied)
