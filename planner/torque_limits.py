@@ -12,7 +12,7 @@ from __future__ import annotations
 import numpy as np
 
 import equilibrium as eq
-from equilibrium.torques import TorqueCheck, torque_feasible
+from equilibrium.torques import TorqueCheck, torque_feasible, torque_region
 
 from .plan import Contact
 from .stance import contact_set, error_scale_of
@@ -35,6 +35,17 @@ def stance_torques(
     J = np.concatenate([robot.point_jacobians(limb, contacts[limb].points, q) for limb in sorted(contacts)])
     limits = robot.effort_limits if limits is None else limits
     return torque_feasible(problem, robot.com(q), robot.gravity_torques(q), J, limits)
+
+
+def stance_region(
+    robot, q: np.ndarray, contacts: dict[str, Contact], e_max: float, generators: int, limb_scale=None
+) -> np.ndarray:
+    """(v, 2) the CoMs (world xy) at which the posture ``q`` holds ``contacts`` within the
+    URDF limits, its Jacobians and ``g(q)`` held (:func:`equilibrium.torques.torque_region`)."""
+    cs = contact_set(contacts)
+    problem = eq.EquilibriumProblem(cs, robot.mass, generators, e_max, error_scale=error_scale_of(contacts, limb_scale))
+    J = np.concatenate([robot.point_jacobians(limb, contacts[limb].points, q) for limb in sorted(contacts)])
+    return torque_region(problem, robot.gravity_torques(q), J, robot.effort_limits)
 
 
 def worst_joint(robot, q: np.ndarray, contacts: dict[str, Contact], generators: int) -> tuple[str, float]:

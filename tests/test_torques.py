@@ -202,3 +202,40 @@ def test_a_posture_beyond_its_limits_is_refused(robot):
     check = stance_torques(robot, q, contacts, 0.0, 4)
     at = np.abs(check.torques) / robot.effort_limits  # the torques of some feasible distribution
     assert at.max() <= 1.0
+
+
+def test_the_region_with_torques():
+    """Unlimited: sv's section. Limited: every vertex holds, 5 mm beyond each edge does not,
+    and an ankle's limit cuts the sole's region at c_x = limit / (m g) ahead of the ankle."""
+    from equilibrium.torques import torque_region
+
+    regions = 0
+    for case, J, g, _ in _draws()[:5]:
+        problem = eq.EquilibriumProblem(case.contacts(), MASS, 4, 2.0)
+        free = torque_region(problem, g, J, np.full(len(g), np.inf))
+        section = eq.make_test("sv", case.contacts(), mass=MASS, e_max=2.0).support_polygon()
+        if len(section) == 0:
+            assert len(free) == 0
+            continue
+        assert np.abs(eq.polygon.signed_distance(section, free)).max() < 2e-3  # vertices on its border
+        limited = torque_region(problem, g, J, np.full(len(g), 120.0))
+        if len(limited) == 0:  # no CoM within these limits
+            assert not any(torque_feasible(problem, np.r_[v, 0.9], g, J, np.full(len(g), 120.0)).feasible for v in free)
+            continue
+        regions += 1
+        centre = eq.polygon.centroid(limited)
+        for v in limited:  # (1 mm inside: a vertex itself is on the border, where the LP is a tie)
+            inside = v + 0.001 * (centre - v) / np.linalg.norm(centre - v)
+            assert torque_feasible(problem, np.r_[inside, 0.9], g, J, np.full(len(g), 120.0)).feasible
+        for a, b in zip(limited, np.roll(limited, -1, axis=0), strict=True):
+            if np.hypot(*(b - a)) > 0.01:
+                out = (a + b) / 2 + 0.005 * np.array([b[1] - a[1], a[0] - b[0]]) / np.hypot(*(b - a))
+                assert not torque_feasible(problem, np.r_[out, 0.9], g, J, np.full(len(g), 120.0)).feasible
+    assert regions >= 1
+    foot = np.array([[0.1, 0.05, 0.0], [0.1, -0.05, 0.0], [-0.1, 0.05, 0.0], [-0.1, -0.05, 0.0]])
+    problem = eq.EquilibriumProblem(eq.ContactSet(foot, np.tile([0.0, 0.0, 1.0], (4, 1)), 0.8), MASS, 4, 0.0)
+    J = np.zeros((4, 3, 1))
+    J[:, 2, 0] = -foot[:, 0]
+    region = torque_region(problem, [0.0], J, [0.03 * MASS * G], tolerance=1e-5)
+    assert region[:, 0].max() == pytest.approx(0.03, abs=1e-4) and region[:, 0].min() == pytest.approx(-0.03, abs=1e-4)
+    assert region[:, 1].max() == pytest.approx(0.05, abs=1e-4)  # the sole's own edge across

@@ -18,6 +18,9 @@ from multiprocessing import Pool
 
 import numpy as np
 
+#: states of each plan whose region with torques is timed
+REGIONS = 5
+
 
 def _plan(task) -> dict:
     import dataclasses
@@ -28,7 +31,7 @@ def _plan(task) -> dict:
     from planner.settings import resolve, scenario_of
     from planner.stability import limb_error_scale
     from planner.stance import contact_set
-    from planner.torque_limits import stance_torques, worst_joint
+    from planner.torque_limits import stance_region, stance_torques, worst_joint
     from robots import load_robot
 
     scene, seed, aware = task
@@ -39,8 +42,16 @@ def _plan(task) -> dict:
     plan = planner.plan(scenario, robot, seed=seed, options=options)
     m, e_max = int(plan.settings["generators"]), float(plan.settings["e_max"])
     scale = limb_error_scale(robot, settings.hand_error_factor)
-    over, binding, t_torque, t_plain = 0, Counter(), [], []
-    for s in plan.states:
+    over, binding, t_torque, t_plain, t_region, t_section = 0, Counter(), [], [], [], []
+    for i, s in enumerate(plan.states):
+        if i < REGIONS:  # the region with torques against the friction-only section
+            t0 = time.perf_counter()
+            stance_region(robot, s.q, s.contacts, e_max if s.robust else 0.0, m, scale)
+            t1 = time.perf_counter()
+            cs = contact_set(s.contacts)
+            eq.make_test("sv", cs, mass=robot.mass, generators=m, e_max=e_max if s.robust else 0.0).support_polygon()
+            t_region.append(t1 - t0)
+            t_section.append(time.perf_counter() - t1)
         e = e_max if s.robust else 0.0
         t0 = time.perf_counter()
         check = stance_torques(robot, s.q, s.contacts, e, m, scale)
@@ -63,6 +74,8 @@ def _plan(task) -> dict:
         "binding": binding,
         "t_torque": t_torque,
         "t_plain": t_plain,
+        "t_region": t_region,
+        "t_section": t_section,
         "seconds": plan.stats["seconds"],
     }
 
@@ -99,6 +112,12 @@ def main(argv=None) -> int:
     print(
         f"\ntime per test (medians over {len(t_torque)} states): torque-aware {np.median(t_torque) * 1e3:.2f} ms, "
         f"plain lp {np.median(t_plain) * 1e3:.3f} ms ({np.median(t_torque) / np.median(t_plain):.0f}x)"
+    )
+    t_region = np.concatenate([r["t_region"] for r in rows])
+    t_section = np.concatenate([r["t_section"] for r in rows])
+    print(
+        f"support region with torques (first {REGIONS} states of each plan, {len(t_region)} in all): "
+        f"{np.median(t_region) * 1e3:.1f} ms, the friction-only section (sv) {np.median(t_section) * 1e3:.2f} ms"
     )
     return 0
 
