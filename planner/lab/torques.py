@@ -34,8 +34,8 @@ def _plan(task) -> dict:
     from planner.torque_limits import stance_region, stance_torques, worst_joint
     from robots import load_robot
 
-    scene, seed, aware = task
-    robot = load_robot()
+    scene, seed, aware, robot_name = task
+    robot = load_robot(robot_name)
     scenario = scenario_of(scene, seed)
     settings, options = resolve(scenario, seed=seed)
     options = dataclasses.replace(options, torque_limits=aware)
@@ -88,11 +88,15 @@ def main(argv=None) -> int:
     parser.add_argument("--seeds", default="0-9", help="seeds (default 0-9)")
     parser.add_argument("--modes", default="blind,aware", help="blind (today's filter), aware (torque_limits)")
     parser.add_argument("--jobs", type=int, default=2, help="worker processes (default 2)")
+    parser.add_argument("--robot", default=None, help="a registered robot (default the default robot)")
     args = parser.parse_args(argv)
     modes = [m.strip() for m in args.modes.split(",")]
     if not set(modes) <= {"blind", "aware"}:
         parser.error(f"--modes: expected blind and/or aware, got {args.modes!r}")
-    tasks = [(sc, s, m == "aware") for sc in args.scenes.split(",") for m in modes for s in seeds_of(args.seeds)]
+    from robots import DEFAULT_ROBOT
+
+    robot = args.robot or DEFAULT_ROBOT
+    tasks = [(sc, s, m == "aware", robot) for sc in args.scenes.split(",") for m in modes for s in seeds_of(args.seeds)]
     with Pool(args.jobs) as pool:
         rows = pool.map(_plan, tasks, chunksize=1)
     print("| scene | filter | plans checked | states over a torque limit | joints binding most | plan time median |")
