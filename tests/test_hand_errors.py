@@ -127,6 +127,7 @@ def test_the_lab_tables_best_com_is_the_best_of_a_grid(robot):
     assert max(fine) - 1e-6 <= best <= max(fine) + 0.5
 
 
+@pytest.mark.slow  # (a stairs plan of its own: the quick suite keeps the factor's plan)
 def test_the_checker_tests_joint_torques_when_the_plan_says_so(robot):
     """The stairs plan of seed 0 (the paper's model, blind to the motors) loads the arm on
     the rail beyond its limits in some states: declared torque-aware, it fails the check on
