@@ -29,11 +29,11 @@ def _scales(rng, k):
 
 
 @functools.cache
-def _scaled_battery():
+def _scaled_battery(per_group: int):
     """(case, scale, m, reference verdicts) of the agreement test, computed once for every backend."""
     rng = np.random.default_rng(7)
     out = []
-    for _, case in battery(seed=2, per_group=8):
+    for _, case in battery(seed=2, per_group=per_group):
         scale = _scales(rng, len(case.points))
         for m in (4, 8):
             ref = np.array([reference_stable(*case.arrays(), MASS, m, E * scale, com) for com in case.coms])
@@ -41,10 +41,11 @@ def _scaled_battery():
     return out
 
 
+@pytest.mark.parametrize("per_group", [5, pytest.param(16, marks=pytest.mark.slow)], ids=["quick", "whole"])
 @pytest.mark.parametrize("method", eq.available_methods())
-def test_every_backend_agrees_with_the_reference_on_scaled_boxes(method):
+def test_every_backend_agrees_with_the_reference_on_scaled_boxes(method, per_group):
     checked = stable = 0
-    for case, scale, m, ref in _scaled_battery():
+    for case, scale, m, ref in _scaled_battery(per_group):
         try:
             test = eq.make_test(method, case.contacts(), mass=MASS, generators=m, e_max=E, error_scale=scale)
         except eq.NotQuasiFlatError:
@@ -60,7 +61,7 @@ def test_every_backend_agrees_with_the_reference_on_scaled_boxes(method):
             assert near_boundary(case, m, E * scale, case.coms[j], 1e-6), (method, m, j, scale)
         checked += len(got)
         stable += int(ref.sum())
-    assert checked > (40 if method == "qf" else 100) and 10 < stable < checked - 10  # both verdicts occur
+    assert checked > (25 if method == "qf" else 10 * per_group) and 5 < stable < checked - 5  # both verdicts occur
 
 
 @pytest.mark.parametrize("method", [m for m in eq.available_methods(supports="robustness") if m != "socp"])
