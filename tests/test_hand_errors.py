@@ -83,6 +83,7 @@ def stairs_plan(robot):
     return plan
 
 
+@pytest.mark.slow  # (plans the stairs; the quick suite tests the stance, the bound and the settings)
 def test_a_plan_stores_its_factor_and_the_checker_uses_it(stairs_plan, robot):
     assert stairs_plan.settings["hand_error_factor"] == 0.25
     hand_states = [i for i, s in enumerate(stairs_plan.states) if "right_arm" in s.contacts or "left_arm" in s.contacts]
@@ -151,6 +152,7 @@ def test_the_checker_tests_joint_torques_when_the_plan_says_so(robot):
     assert [int(p.split()[1]) for p in flagged] == over
 
 
+@pytest.mark.slow
 def test_a_torque_aware_plan_stores_the_setting_and_checks(robot):
     from test_planner import SMALL, flat_walk
 

@@ -283,6 +283,7 @@ def test_the_wrench_loop_realises_the_planned_distribution(robot, standing):
     assert errors[20.0] < 0.02 * weight and errors[20.0] < 0.5 * errors[0.0], errors
 
 
+@pytest.mark.slow
 def test_clamped_motors_hold_within_their_limits_and_fail_beyond(robot, standing):
     """``torque_limits``: the PD and the torques in actuators clamped to the URDF's limits.
     Standing (far inside every limit) holds as with unlimited motors; with every limit cut
