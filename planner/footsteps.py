@@ -391,7 +391,7 @@ class FootstepPlanner:
         self.xy = np.array([h.position[:2] for h in self.holds]).reshape(-1, 2)
         self._starts: set = set()  # the footholds of every start stance planned from
         # (a hand's error factor: the smallest of the hands', so that the bound stays a bound)
-        hand_factor = min((getattr(stability, "limb_scale", None) or {}).values(), default=1.0)
+        hand_factor = min((stability.limb_scale or {}).values(), default=1.0)
         self.bounds = SurfaceBounds(robot, stability.generators, hand_factor)
         #: (across m, heading gap rad) of planned stances whose legs collided (:meth:`learn_clash`)
         self.clashes: list[tuple[float, float]] = []

@@ -43,6 +43,7 @@ class Filter:
 
     def __init__(self, bad=(), bad_pairs=(), e_max=0.0):
         self.bad, self.bad_pairs, self.e_max, self.generators = set(bad), {frozenset(p) for p in bad_pairs}, e_max, 4
+        self.limb_scale = None  # (the paper's error model)
         self.calls = 0
 
     def support_polygon(self, contacts):
