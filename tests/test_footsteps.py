@@ -202,6 +202,7 @@ def strip_scene(strip_end, rail_end):
     )
 
 
+@pytest.mark.slow  # (11-16 s: the stage twice on the strip; the quick suite keeps the other hand tests)
 def test_a_stance_that_needs_a_hand_is_marked_and_refused_without_hands(robot):
     """A strip no foot alone can stand on, a rail above it: the steps onto it need a hand;
     with ``hand_policy="never"`` there are no footsteps."""

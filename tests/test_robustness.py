@@ -43,8 +43,13 @@ def test_stable_at_e_implies_stable_at_smaller_e(method):
             assert np.all(smaller[bigger])
 
 
-@pytest.mark.parametrize("method", ROBUSTNESS)
-@pytest.mark.parametrize("m", [4, 8])
+#: ``pp`` at 8 generators (cdd, about 6 s here) under -m slow, the others quick
+CASES = [
+    pytest.param(m, x, marks=pytest.mark.slow) if (x, m) == ("pp", 8) else (m, x) for m in (4, 8) for x in ROBUSTNESS
+]
+
+
+@pytest.mark.parametrize("m, method", CASES)
 def test_robustness_matches_robust_tests(method, m):
     rng = np.random.default_rng(11)
     checked = 0
