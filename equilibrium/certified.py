@@ -74,8 +74,6 @@ def decide_world(problem: EquilibriumProblem, coms: np.ndarray) -> np.ndarray:
     )  # fmt: skip
     if bad >= 0:
         raise ValueError(f"coms must be finite (no NaN or inf); coms[{bad}] is not")
-    if not undecided:
-        return verdict.view(np.bool_)
     return _certified(p, verdict, undecided, coms, p.origin)
 
 

@@ -30,9 +30,7 @@ def stance_torques(
     """The torque check of ``contacts`` at the posture ``q`` (limbs in sorted order, as
     :func:`~planner.stance.contact_set` orders the points); ``limits`` (nv - 6,) N m,
     default the robot's URDF effort limits."""
-    cs = contact_set(contacts)
-    problem = eq.EquilibriumProblem(cs, robot.mass, generators, e_max, error_scale=error_scale_of(contacts, limb_scale))
-    J = np.concatenate([robot.point_jacobians(limb, contacts[limb].points, q) for limb in sorted(contacts)])
+    problem, J = _posture(robot, q, contacts, e_max, generators, limb_scale)
     limits = robot.effort_limits if limits is None else limits
     return torque_feasible(problem, robot.com(q), robot.gravity_torques(q), J, limits)
 
@@ -42,26 +40,30 @@ def stance_region(
 ) -> np.ndarray:
     """(v, 2) the CoMs (world xy) at which the posture ``q`` holds ``contacts`` within the
     URDF limits, its Jacobians and ``g(q)`` held (:func:`equilibrium.torques.torque_region`)."""
-    cs = contact_set(contacts)
-    problem = eq.EquilibriumProblem(cs, robot.mass, generators, e_max, error_scale=error_scale_of(contacts, limb_scale))
-    J = np.concatenate([robot.point_jacobians(limb, contacts[limb].points, q) for limb in sorted(contacts)])
+    problem, J = _posture(robot, q, contacts, e_max, generators, limb_scale)
     return torque_region(problem, robot.gravity_torques(q), J, robot.effort_limits)
 
 
 def worst_joint(robot, q: np.ndarray, contacts: dict[str, Contact], generators: int) -> tuple[str, float]:
     """The joint nearest its limit (or beyond) at ``q`` with the most robust forces of
     ``lp`` at e_max 0 (a torque-blind plan's forces): its name and ``|tau| / tau_max``."""
-    cs = contact_set(contacts)
-    problem = eq.EquilibriumProblem(cs, robot.mass, generators, 0.0)
+    problem, J = _posture(robot, q, contacts, 0.0, generators)
     found = eq.most_robust_forces(problem, robot.com(q))
     if found is None:
         return "", float("inf")
     _, forces = found
-    J = np.concatenate([robot.point_jacobians(limb, contacts[limb].points, q) for limb in sorted(contacts)])
     tau = robot.gravity_torques(q) - np.einsum("kj,kjn->n", forces, J)
     ratio = np.abs(tau) / robot.effort_limits
     j = int(np.argmax(ratio))
     return robot.model.names[_joint_of_v(robot, 6 + j)], float(ratio[j])
+
+
+def _posture(robot, q, contacts, e_max, generators, limb_scale=None):
+    """The problem of ``contacts`` (limbs sorted) and its points' Jacobians at ``q``."""
+    scale = error_scale_of(contacts, limb_scale)
+    problem = eq.EquilibriumProblem(contact_set(contacts), robot.mass, generators, e_max, error_scale=scale)
+    J = np.concatenate([robot.point_jacobians(limb, contacts[limb].points, q) for limb in sorted(contacts)])
+    return problem, J
 
 
 def _joint_of_v(robot, v: int) -> int:
