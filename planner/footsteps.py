@@ -44,8 +44,9 @@ from scenarios.rules import Number, check_fields
 
 from .bounds import SurfaceBounds
 from .contacts import on_surface, oriented_frame, patch_extent, project
-from .headings import mean_yaw, wrap_angle, yaw_rotation
+from .headings import heading, mean_yaw, wrap_angle, yaw_rotation
 from .plan import Contact
+from .witness import turned
 
 __all__ = ["FootstepOptions", "FootstepPlanner", "Footstep", "Footsteps", "NoFootsteps", "hold_key"]
 
@@ -221,6 +222,15 @@ GOAL_YAW = np.deg2rad(15.0)
 HAND_BRANCHES = 3
 #: ... the k-th (best first) at this extra cost (a step costs 1)
 HAND_RANK_COST = 0.25
+#: A witnessed hand place is also tried turned this far either way about its normal (rad).
+WITNESS_TURN = math.radians(30.0)
+#: A single support that needs a hand tries witnesses at this many of its places, at most
+#: (ranked as :meth:`FootstepPlanner._hand_options` ranks them: each costs whole-body IKs)
+WITNESS_TRIES = 6
+#: The bins along the heading (m) that :meth:`FootstepPlanner._hand_options` spreads its witnessed places over.
+WITNESS_BIN = 0.15
+#: The crouched root of :meth:`FootstepPlanner._roots`, a fraction of the root height.
+CROUCH = 0.72
 #: A stance whose legs collided rules out those as narrow, to this (m), with a heading gap as
 #: large, to this (rad: 5 degrees): :meth:`FootstepPlanner.learn_clash`.
 CLASH_WIDTH = 0.01
@@ -244,6 +254,16 @@ YAW_BUCKET = 15.0
 
 #: the grid of :func:`hold_key`, m
 HOLD_GRID = 0.01
+
+
+def _lift_key(lift) -> tuple | None:
+    """A cache key of a lifted foot (limb, Contact), or None."""
+    return None if lift is None else (lift[0], hold_key(lift[1].surface, lift[1].position))
+
+
+def _turn_key(c: Contact) -> tuple:
+    """A cache key of a contact's turn about its normal (its x axis to 1e-3)."""
+    return tuple(np.round(c.rotation[:, 0], 3).tolist())
 
 
 def _cell(xy) -> tuple[int, ...]:
@@ -362,8 +382,11 @@ class FootstepPlanner:
     """The surface-sequence search of one plan: its footholds along the root path and its
     caches (contacts, clearances, sections, bounds), kept across replans (:meth:`plan`)."""
 
-    def __init__(self, robot, scenario, stability, validity, dbs, options, supports, path_points):
+    def __init__(self, robot, scenario, stability, validity, dbs, options, supports, path_points, witnesses=None):
         self.robot, self.scenario, self.stability, self.validity = robot, scenario, stability, validity
+        #: :class:`~planner.witness.Witnesses`: a support that needs a hand keeps only places
+        #: with a witness posture (None: the database's reach test alone; :meth:`use_witnesses`)
+        self.witnesses = witnesses
         self.dbs, self.opt, self.supports = dbs, options, supports
         self.fs: FootstepOptions = options.footsteps
         self.feet = tuple(x for x in options.limbs_of(robot) if robot.limbs[x].kind == LimbRole.FOOT)
@@ -402,6 +425,13 @@ class FootstepPlanner:
         self.blocked: dict = {}
         #: the expanded stance farthest along the guide, and its next mover
         self.frontier = None
+
+    def use_witnesses(self, witnesses) -> None:
+        """From now on a support that needs a hand keeps only places with a witness posture
+        (:class:`~planner.witness.Witnesses`); the hands' cached answers are dropped."""
+        self.witnesses = witnesses
+        for k in [k for k in self._ok if k[0] in ("hand", "with", "other", "hand_places")]:
+            del self._ok[k]
 
     # -- facts of footholds and stances (cached) -------------------------------------------------
     def contact(self, limb: str, foot: tuple[int, float]) -> Contact:
@@ -493,12 +523,15 @@ class FootstepPlanner:
             self._ok[key] = out
         return self._ok[key]
 
-    def holds_up(self, key: tuple, contacts: dict, root_xy, yaw: float, grasp_from=None) -> bool | tuple | None:
+    def holds_up(
+        self, key: tuple, contacts: dict, root_xy, yaw: float, grasp_from=None, lift=None
+    ) -> bool | tuple | None:
         """True: ``contacts`` have a (robust) section; a tuple of ``(hand, Contact)`` places
         (at least one): only with one of those hands there, reachable from a root at
         ``root_xy`` (:meth:`_hand_options`) and, when given, from one at ``grasp_from``
         (where the hand grasps: the stance before a single support), best first; None:
-        neither (cached under ``key``)."""
+        neither (cached under ``key``). ``lift``: (limb, Contact) of the foot that leaves
+        ``contacts``'s stance (a single support's witnesses lift it)."""
         bare = ("section", key)
         if bare not in self._ok:
             self.sections += 1
@@ -506,19 +539,20 @@ class FootstepPlanner:
         if self._ok[bare]:
             return True
         cell = None if grasp_from is None else _cell(grasp_from)
-        hand = ("hand", key, cell)
+        hand = ("hand", key, cell, _lift_key(lift))
         if hand not in self._ok:
-            self._ok[hand] = self._hand_options(contacts, root_xy, yaw, grasp_from) or None
+            self._ok[hand] = self._hand_options(contacts, root_xy, yaw, grasp_from, lift=lift) or None
         return self._ok[hand]
 
-    def _holds_with(self, key: tuple, contacts: dict, place: tuple, root_xy, yaw: float) -> bool:
+    def _holds_with(self, key: tuple, contacts: dict, place: tuple, root_xy, yaw: float, lift=None) -> bool:
         """Whether the hand place ``place`` = (hand, Contact), held already, gives ``contacts``
         a (robust) section and its hand's database still reaches it (:meth:`_reaches`, the
         root over the section's point nearest the feet); cached under ``key``, the place and
-        the cell of ``root_xy``."""
+        the cell of ``root_xy``; with :attr:`witnesses`, a witness of the support at the place's
+        whole placement (``lift``: the foot that leaves, raised)."""
         hand, c = place
         cell = _cell(root_xy)
-        k = ("with", key, hand, hold_key(c.surface, c.position), cell)
+        k = ("with", key, hand, hold_key(c.surface, c.position), cell, _turn_key(c), _lift_key(lift))
         if k not in self._ok:
             z = np.mean([x.position[2] for x in contacts.values()]) + self.robot.root_height
             ok = self._reaches(hand, c, root_xy, yaw, z, aligned=False)
@@ -526,6 +560,8 @@ class FootstepPlanner:
                 self.sections += 1
                 poly = self.stability.support_polygon({**contacts, hand: c})
                 ok = bool(len(poly)) and self._reaches(hand, c, self._com_over(poly, contacts), yaw, z)
+            if ok and self.witnesses is not None:
+                ok = self.witnesses.support({**contacts, hand: c}, lift) is not None
             self._ok[k] = ok
         return self._ok[k]
 
@@ -536,17 +572,17 @@ class FootstepPlanner:
         feet = np.mean([c.position[:2] for c in contacts.values()], axis=0)
         return eq.polygon.nearest_point(poly, feet)
 
-    def _other_hand(self, key: tuple, contacts: dict, root_xy, yaw: float, busy: str, grasp_from=None):
+    def _other_hand(self, key: tuple, contacts: dict, root_xy, yaw: float, busy: str, grasp_from=None, lift=None):
         """:meth:`_hand_options` with the hands other than ``busy`` (the one that holds now and
         cannot let go): the place another hand takes over at, or None; cached under ``key``."""
         cell = None if grasp_from is None else _cell(grasp_from)
-        k = ("other", key, busy, cell)
+        k = ("other", key, busy, cell, _lift_key(lift))
         if k not in self._ok:
-            options = self._hand_options(contacts, root_xy, yaw, grasp_from, exclude=busy)
+            options = self._hand_options(contacts, root_xy, yaw, grasp_from, exclude=busy, lift=lift)
             self._ok[k] = options[0] if options else None
         return self._ok[k]
 
-    def _hand_options(self, contacts: dict, root_xy, yaw: float, grasp_from=None, exclude=None) -> tuple:
+    def _hand_options(self, contacts: dict, root_xy, yaw: float, grasp_from=None, exclude=None, lift=None) -> tuple:
         """Hands on a surface its database reaches from the root at ``root_xy`` (heading
         ``yaw``) that give ``contacts`` a (robust) section: ``(hand, its Contact)`` places, or
         () (at most ``HAND_TRIES`` distinct places per hand, nearest their surface first: the
@@ -559,7 +595,8 @@ class FootstepPlanner:
         farther the trunk leans off the sole with the hand held, and the lift's IK fails
         (a hand high on a wall beside a rolled walkway: its section 0.10-0.24 m off the sole,
         the arm at its joint limits; low on the wall, 0.0-0.03 m). ``exclude``: a hand not
-        tried."""
+        tried. With :attr:`witnesses` and ``lift`` (the foot that leaves the stance), a place
+        is kept only at turns about its normal with witnesses (:meth:`_witnessed`)."""
         if not self.hands:
             return ()
         z = np.mean([c.position[2] for c in contacts.values()]) + self.robot.root_height
@@ -581,7 +618,49 @@ class FootstepPlanner:
                 continue
             shift = round(max(float(eq.polygon.signed_distance(poly, sole[None])[0]), 0.0), 3)
             found.append((shift, len(found), (hand, planned)))
-        return tuple(place for _, _, place in sorted(found, key=lambda x: x[:2]))
+        ranked = [place for _, _, place in sorted(found, key=lambda x: x[:2])]
+        if self.witnesses is None or lift is None:
+            return tuple(ranked)
+        # witnesses at ``WITNESS_TRIES`` places, each at the turns they hold it: the best of
+        # each ``WITNESS_BIN`` along the heading first (a place that serves this single
+        # support best, beside its sole, may serve no later one: the hand cannot move while
+        # the stances on a rolled walkway need it, and the next sole is ahead), then the rest
+        ahead, _ = heading(yaw)
+        bins = [int(math.floor((p.position[:2] - sole) @ ahead[:2] / WITNESS_BIN)) for _, p in ranked]
+        first = [i for i, b in enumerate(bins) if b not in bins[:i]]
+        order = first + [i for i in range(len(ranked)) if i not in first]
+        out = []
+        for i in order[:WITNESS_TRIES]:
+            hand, planned = ranked[i]
+            out += [(hand, c) for c in self._witnessed(hand, planned, contacts, lift, 1)]
+            if len(out) >= HAND_BRANCHES:
+                break
+        return tuple(out)
+
+    def _witnessed(self, hand: str, planned: Contact, alone: dict, lift: tuple, limit: int = 3) -> list[Contact]:
+        """The placements of ``hand`` at ``planned``'s position that serve a single support on
+        ``alone`` (the foot ``lift`` raised) and its grasp (the stance: ``alone`` and ``lift``'s
+        foot down, the hand placed), each with a witness posture: the turn about the normal
+        the single support's IK finds when left free, and that turn +-``WITNESS_TURN`` (a
+        held hand keeps its turn through the next single supports, which may need another);
+        at most ``limit`` of them, in that order."""
+        w = self.witnesses
+        q = w.support({**alone, hand: planned}, lift, free_turn=hand)
+        c0 = None if q is None else w.hand_contact(hand, q, planned.surface)
+        if c0 is None:
+            return []
+        surface = next(x for x in self.supports[LimbRole.HAND] if x.label == planned.surface)
+        stance = {**alone, lift[0]: lift[1]}
+        out = []
+        for angle in (0.0, WITNESS_TURN, -WITNESS_TURN):
+            c = c0 if angle == 0.0 else turned(self.robot, hand, c0, angle)
+            if angle and (not on_surface(c, surface) or w.support({**alone, hand: c}, lift) is None):
+                continue
+            if w.support({**stance, hand: c}) is not None:
+                out.append(c)
+                if len(out) >= limit:
+                    break
+        return out
 
     def _reaches(self, hand: str, contact, root_xy, yaw: float, z: float, aligned: bool = True) -> bool:
         """Whether a sample of ``hand``'s database lies within ``contact_distance`` of the
@@ -591,15 +670,25 @@ class FootstepPlanner:
         its palm turned away does not hold it (a hand beside a walkway, 0.3 m behind the
         CoM: within 5 cm in position from both, aligned only from the root over the CoM).
         ``aligned`` False: the position alone (a cheap first test)."""
-        root = self.validity.root_or(np.asarray(root_xy, float), z)
         R = yaw_rotation(yaw)
-        local, normal = (np.asarray(contact.position, float) - root) @ R, contact.normal @ R
         db = self.dbs[hand]
-        gap = db.position - local
-        near = np.einsum("ij,ij->i", gap, gap) <= self.opt.contact_distance**2
-        if not aligned:
-            return bool(np.any(near))
-        return bool(np.any(db.rotation[near, :, 2] @ normal >= HAND_ALIGNMENT))
+        for root in self._roots(self.validity.root_or(np.asarray(root_xy, float), z)):
+            local, normal = (np.asarray(contact.position, float) - root) @ R, contact.normal @ R
+            gap = db.position - local
+            near = np.einsum("ij,ij->i", gap, gap) <= self.opt.contact_distance**2
+            if np.any(near) if not aligned else np.any(db.rotation[near, :, 2] @ normal >= HAND_ALIGNMENT):
+                return True
+        return False
+
+    def _roots(self, root: np.ndarray) -> list[np.ndarray]:
+        """The roots a hand's database is placed at over one point: ``root``, and with
+        :attr:`witnesses` also crouched as their postures are (at ``CROUCH`` of the robot's
+        root height above the feet: a hand low on a wall, which the trunk leans least for)."""
+        if self.witnesses is None:
+            return [root]
+        low = root.copy()
+        low[2] -= (1.0 - CROUCH) * self.robot.root_height
+        return [root, low]
 
     def _hand_places(self, root_xy: np.ndarray, yaw: float, z: float) -> list:
         """The hands' places tried from a root over ``root_xy`` (at the root path's height
@@ -618,17 +707,22 @@ class FootstepPlanner:
         R = yaw_rotation(yaw)
         out = []
         for hand in self.hands:
-            cands = self.dbs[hand].query(
-                R, root, self.supports[LimbRole.HAND], self.opt.contact_distance, HAND_ALIGNMENT
-            )
+            position, distance, surfaces = [], [], []
+            for r in self._roots(root):
+                cands = self.dbs[hand].query(
+                    R, r, self.supports[LimbRole.HAND], self.opt.contact_distance, HAND_ALIGNMENT
+                )
+                position.append(np.asarray(cands.position, float).reshape(-1, 3))
+                distance.append(np.asarray(cands.distance, float).reshape(-1))
+                surfaces += list(cands.surface)
             seen = set()
             # on its surface to the cm first, then the lowest: a hand's push acts at its
             # height, and the lower it is the less the trunk leans to balance its moment
             # (a wall beside a rolled walkway: 0-1 cm off the sole at 0.6-0.7 m, 5-10 cm at 1.0-1.1 m)
-            position = np.asarray(cands.position, float).reshape(-1, 3)
-            near = np.round(np.asarray(cands.distance, float) / 0.01)
+            position = np.vstack(position)
+            near = np.round(np.concatenate(distance) / 0.01)
             for j in np.lexsort((np.arange(len(near)), np.round(position[:, 2] / 0.01), near)).tolist():
-                surface = cands.surface[j]
+                surface = surfaces[j]
                 # the cell of the sample's foot on the face's plane (samples a few cm off a wall share it)
                 on_plane = position[j] - ((position[j] - surface.top_center) @ surface.normal) * surface.normal
                 cell = (surface.label, *np.floor(on_plane / PLACE_CELL).astype(int).tolist())
@@ -810,6 +904,9 @@ class FootstepPlanner:
                         hold = held[0]
                     elif not self._holds_with(state, contacts, hold, mid, yaw):
                         other = self._other_hand(state, contacts, mid, yaw, hold[0])
+                        if other is None and self.witnesses is not None:
+                            self._refuse("hand_cannot_stay")  # (witnessed: a break is a plan that fails)
+                            continue
                         hold, penalty = (held[0], BREAK_COST) if other is None else (other, 0.0)
                     if grasp is None:  # (its swing did not need one)
                         grasp = hold
@@ -822,7 +919,8 @@ class FootstepPlanner:
                 self._refuse("trunk_blocked_over_foot")
                 continue
             single, over = (feet[stay], state[stay]), self.xy[state[stay][0]]
-            held1 = self.holds_up(single, alone, over, state[stay][1], mid)
+            lift = (feet[mover], contacts[feet[mover]])  # (the foot that leaves the stance)
+            held1 = self.holds_up(single, alone, over, state[stay][1], mid, lift)
             if held1 is None:
                 self._refuse("single_no_section")
                 continue
@@ -832,12 +930,15 @@ class FootstepPlanner:
             # fresh ones, each a branch of the search
             places = (None,) if held1 is True else held1[:HAND_BRANCHES]
             if held1 is not True and hold is not None:
-                if self._holds_with(single, alone, hold, over, state[stay][1]):
+                if self._holds_with(single, alone, hold, over, state[stay][1], lift):
                     places = (hold,)
                 elif not lets_go:
-                    other = self._other_hand(single, alone, over, state[stay][1], hold[0], mid)
+                    other = self._other_hand(single, alone, over, state[stay][1], hold[0], mid, lift)
                     if other is not None:
                         places = (other,)
+                    elif self.witnesses is not None:
+                        self._refuse("hand_cannot_stay")
+                        continue
                     else:
                         penalty += BREAK_COST
             closed.add(node)

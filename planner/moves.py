@@ -44,6 +44,7 @@ from .stability import Stability
 from .stance import stance_key
 from .timing import Timers
 from .torque_limits import stance_torques
+from .witness import whole_placement
 
 #: projected targets closer than this (m) count as the same candidate
 DISTINCT = 0.03
@@ -287,6 +288,9 @@ class Moves:
         self._leg_geometries: frozenset | None = None  # (the legs' geometry names, when first asked)
         self._self_collisions: CollisionChecker | None = None  # (the tucked arms' check, built when needed)
         self.torque_refused = False  # the last :meth:`stable` refused on joint torques
+        #: the footstep stage's :class:`~planner.witness.Witnesses` (the staged search sets
+        #: them): IK starts for a support with a hand held where the posture's own fails
+        self.witnesses = None
 
     def kind(self, limb: str) -> str:
         return self.robot.limbs[limb].kind
@@ -440,7 +444,29 @@ class Moves:
                 reason = "lift_torque_limited" if self.torque_refused else "lift_unstable"
                 continue
             return q_up, remaining
+        if foot and self.witnesses is not None and any(self.kind(k) == LimbRole.HAND for k in remaining):
+            lifted = self._lift_from_witness(limb, q, remaining, target_at(self.robot, limb, old, spots[0]))
+            if lifted is not None:
+                return lifted
         self.counts[reason] += 1
+        return None
+
+    def _lift_from_witness(self, limb: str, q: np.ndarray, remaining: dict[str, Contact], up) -> tuple | None:
+        """``limb`` raised to ``up`` with ``remaining`` held at their placements at ``q``, the
+        IK started from each witness posture the footstep stage found for this support (a
+        hand held: from the grasp's posture the trunk often cannot lean as far as the single
+        support needs; the witness was solved from a crouched reference), its CoM target the
+        witness's: (q, remaining) or None."""
+        targets = {limb: up, **{k: holding_target(self.robot, k, q) for k in remaining}}
+        for q_w in self.witnesses.seeds(remaining, lifted=limb):
+            r = self.solve(q_w, targets, [], self.robot.com(q_w)[:2], self.root_rotation(remaining))
+            if not r.success:
+                continue
+            q_up = self.clear_posture(r.q, remaining)
+            if q_up is None or not self.stable(remaining, q_up):
+                continue
+            self.counts["lift_from_witness"] += 1
+            return q_up, remaining
         return None
 
     def release(self, limb: str, q: np.ndarray, contacts: dict[str, Contact]) -> list[State] | None:
@@ -516,6 +542,7 @@ class Moves:
         opts = self.options
         foot = self.kind(limb) == LimbRole.FOOT
         guided = target is not None  # (``target`` is reused below for each candidate's)
+        aim = target
         with self.timers("candidates"):
             cands = self.dbs[limb].query(
                 yaw_rotation(yaw), pose, self.supports[self.kind(limb)], opts.contact_distance, 0.8 if foot else 0.5
@@ -585,6 +612,9 @@ class Moves:
                 continue
             surface = cands.surface[j]
             target, planned = project(self.robot, limb, surface, cands.position[j], yaw)
+            witnessed = guided and i == 0 and not foot and self._witnessed(remaining, limb, aim)
+            if witnessed:  # the footstep stage's place, turned as its witnesses hold it
+                target, planned = whole_placement(self.robot, limb, aim), aim
             tried = np.vstack([tried, target.position])
             if self.scenario is not None and patch_obstructions(self.scenario, planned):
                 self.reject("place_patch_blocked", sink)
@@ -604,6 +634,7 @@ class Moves:
                 sink,
                 then,
                 reseed=guided and i == 0,
+                witnessed=witnessed,
             )
             if found is None:
                 continue
@@ -677,6 +708,7 @@ class Moves:
         sink: Rejections,
         then=None,
         reseed: bool = False,
+        witnessed: bool = False,
     ) -> Placement | None:
         """One ``candidate`` of ``limb`` from posture ``q`` (the other contacts ``remaining``
         held) made exact and checked: its :class:`Placement`, or None (rejected, counted in
@@ -684,7 +716,8 @@ class Moves:
         CoM's xy at ``q``'s, then lets it move; with ``reseed`` (a planned contact: no other
         candidate stands in for it), a failed or colliding result is solved again with the
         CoM free, then from every leg at its reference joints, the root over the feet and
-        turned to the stance's heading."""
+        turned to the stance's heading. ``witnessed``: a hand's planned place whose stance has
+        witness postures (:meth:`_witnessed`), which are its IK's next starts."""
         surface, target, planned = candidate.surface, candidate.target, candidate.planned
         L = self.robot.limbs[limb]
         first = q.copy()
@@ -702,6 +735,8 @@ class Moves:
             feet = [c.position for x, c in {**remaining, limb: planned}.items() if self.kind(x) == LimbRole.FOOT]
             legs[:2] = np.mean(feet, axis=0)[:2]
             seeds.append(legs)
+        if witnessed:
+            seeds += self.witnesses.seeds({**remaining, limb: planned})
         reason = ""
         for q0 in seeds:
             held_moved = q0 is not first  # the legs' seed moved the root and the feet held
@@ -732,6 +767,11 @@ class Moves:
             if turned is not None:
                 return Placement(Fit.OK, *turned)
         return Placement(Fit.SECOND, q_ok, contacts)
+
+    def _witnessed(self, remaining: dict[str, Contact], limb: str, place: Contact) -> bool:
+        """Whether the footstep stage found witness postures of ``remaining`` with ``limb``
+        at ``place`` (its whole placement)."""
+        return self.witnesses is not None and bool(self.witnesses.seeds({**remaining, limb: place}))
 
     def _grasp_for_lift(self, hand, q, contacts, surface, pose, yaw, then=None):
         """A grasp of ``hand`` (placed at ``q``: ``contacts[hand]``) from which the next foot

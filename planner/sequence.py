@@ -37,6 +37,7 @@ from .settings import Settings, resolve, scenario_of
 from .stability import Stability, limb_error_scale
 from .start import start_contacts
 from .timing import Timers
+from .witness import Witnesses
 from .world import World
 
 log = logging.getLogger("planner")
@@ -96,6 +97,13 @@ def _failure_reason(search: Search, stability: Stability, why: str, n_states: in
     return "goal not reached: " + "; ".join(parts)
 
 
+#: The staged search's footstep stage turns to witness postures (:mod:`planner.witness`)
+#: after this many failed attempts whose failing step or one before it was planned with a
+#: hand's place (the posts' ramp crosses after one or two such replans with the database's
+#: reach test, in 12 contact changes; with witnesses from the first, in 29).
+WITNESS_AFTER = 2
+
+
 def _staged(
     robot, scenario, stability, validity, dbs, options, supports, path, q, contacts, moves, deadline, at_goal, staged
 ):
@@ -118,7 +126,9 @@ def _staged(
         stability = Stability(stability.method, 0.0, stability.generators, stability.mass, stability.limb_scale)
     with moves.timers("footsteps"):
         footsteps = FootstepPlanner(robot, scenario, stability, validity, dbs, options, supports, path.points)
-    best, stalls = 0, 0
+    witnesses = Witnesses(robot, stability, scenario, options.lift_height, moves.collision_free)
+    moves.witnesses = witnesses
+    best, stalls, hand_failures = 0, 0, 0
     for attempt in range(MAX_REPLANS + 1):
         if stalls > options.restarts:
             break
@@ -163,6 +173,13 @@ def _staged(
             return None, search, n
         step = guide[k]
         banned.add(step.ban)
+        hand_failures += any(x.grasp is not None for x in steps.steps[: k + 1])
+        if footsteps.witnesses is None and hand_failures >= WITNESS_AFTER:
+            # steps the hand's place was planned for failed: from now on the footstep stage
+            # keeps only hand places with witness postures (slower, and exact where the
+            # database's reach test is not: a walkway that only a wall can hold)
+            footsteps.use_witnesses(witnesses)
+            staged["witnesses"] = 1
         if search.rejections.get(k, {}).get("place_legs_collide"):  # the stance's legs collided
             stay = _feet_before(guide, k, contacts_at, robot)[next(f for f in robot.feet if f != step.limb)]
             footsteps.learn_clash(step.limb, step.contact, step.yaw, stay.contact, stay.yaw)
@@ -435,6 +452,8 @@ def _plan(scenario, robot, settings: Settings, options: PlannerOptions, tests) -
             at_goal,
             staged,
         )
+        if moves.witnesses is not None and moves.witnesses.solves:
+            staged["witness_solves"] = moves.witnesses.solves
     if rest is None and not deadline.out_of_time:
         if options.search == "staged":  # (also when no footsteps were found: no guided search ran)
             log.info("  the staged search did not reach the goal: the depth-first search along the root path")

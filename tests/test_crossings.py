@@ -186,6 +186,20 @@ def test_the_planner_crosses_and_the_plan_checks(name, seed, robot):
 
 
 @pytest.mark.slow
+def test_the_walkway_crosses_robustly_with_hand_places_that_have_witnesses(robot):
+    """The wall walkway of seed 0, robust: the first footsteps' hand place cannot be held
+    through the next single support; with witness postures the footstep stage plans a
+    place that holds both, and the plan crosses and checks (it failed before witnesses)."""
+    plan = planner.plan("wall_walkway", robot, seed=0)
+    assert plan.success, plan.reason
+    counts = plan.stats["counts"]
+    assert counts.get("witnesses") == 1 and counts["witness_solves"] > 0
+    assert counts.get("dfs_fallback") is None
+    report = check_plan(plan, robot)
+    assert report.ok, report.problems
+
+
+@pytest.mark.slow
 def test_lanes_whose_first_footstep_search_finds_nothing_cross_with_half_turns(robot):
     """The lanes of seed 12, non-robust: the footstep search without half turns spends its
     4000 stances and finds no footsteps (the depth-first fallback then fails); run again

@@ -1,6 +1,6 @@
 """The contact searches side by side on the same scenes: success, plan time, contact changes.
 
-    python -m planner.lab.search_bench [--scenes corridor,lanes,...] [--seeds 0-2] [--jobs 2]
+    python -m planner.lab.search_bench [--scenes corridor,lanes,...] [--seeds 0-2] [--jobs 2] [--searches staged,dfs]
 
 Each (scene, seed, robust or not, search) is one plan; the table gives, per scene, mode and
 search, the successes, the median plan time (s, wall clock: quote ratios from one run) and
@@ -71,14 +71,19 @@ def main(argv=None) -> int:
     p.add_argument("--scenes", default=",".join(SCENES), help="comma-separated built-ins or files")
     p.add_argument("--seeds", default="0-2", help="A-B or a comma-separated list (default 0-2)")
     p.add_argument("--jobs", type=int, default=2, help="worker processes (default 2)")
+    p.add_argument("--searches", default=",".join(SEARCHES), help="comma-separated searches (default staged,dfs)")
     args = p.parse_args(argv)
+    searches = [x.strip() for x in args.searches.split(",") if x.strip()]
+    unknown = sorted(set(searches) - set(SEARCHES))
+    if unknown or not searches:
+        p.error(f"--searches: expected some of {', '.join(SEARCHES)}, got {args.searches!r}")
     if "-" in args.seeds:
         a, b = (int(x) for x in args.seeds.split("-"))
         seeds = list(range(a, b + 1))
     else:
         seeds = [int(x) for x in args.seeds.split(",")]
     scenes = [x.strip() for x in args.scenes.split(",") if x.strip()]
-    tasks = [(n, s, r, m) for n in scenes for s in seeds for r in (True, False) for m in SEARCHES]
+    tasks = [(n, s, r, m) for n in scenes for s in seeds for r in (True, False) for m in searches]
     rows = []
     with ProcessPoolExecutor(max(1, args.jobs)) as pool:
         for i, row in enumerate(pool.map(_one, tasks), 1):
