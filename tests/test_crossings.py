@@ -200,6 +200,18 @@ def test_the_walkway_crosses_robustly_with_hand_places_that_have_witnesses(robot
 
 
 @pytest.mark.slow
+def test_a_held_lift_that_fails_from_the_grasp_is_made_from_its_witness(robot):
+    """The walkway of seed 8 at e_max 0: one lift with the hand held fails from the grasp's
+    posture and is solved from the single support's witness (without that start the plan
+    fails); the plan crosses and checks."""
+    plan = planner.plan("wall_walkway", robot, seed=8, e_max=0.0)
+    assert plan.success, plan.reason
+    assert plan.stats["counts"].get("lift_from_witness", 0) >= 1
+    report = check_plan(plan, robot)
+    assert report.ok, report.problems
+
+
+@pytest.mark.slow
 def test_lanes_whose_first_footstep_search_finds_nothing_cross_with_half_turns(robot):
     """The lanes of seed 12, non-robust: the footstep search without half turns spends its
     4000 stances and finds no footsteps (the depth-first fallback then fails); run again
