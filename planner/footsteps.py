@@ -256,16 +256,6 @@ YAW_BUCKET = 15.0
 HOLD_GRID = 0.01
 
 
-def _lift_key(lift) -> tuple | None:
-    """A cache key of a lifted foot (limb, Contact), or None."""
-    return None if lift is None else (lift[0], hold_key(lift[1].surface, lift[1].position))
-
-
-def _turn_key(c: Contact) -> tuple:
-    """A cache key of a contact's turn about its normal (its x axis to 1e-3)."""
-    return tuple(np.round(c.rotation[:, 0], 3).tolist())
-
-
 def _cell(xy) -> tuple[int, ...]:
     """The cell of a root position ``xy`` (m) on the ``ROOT_GRID``: what the hand caches key on."""
     return tuple(np.round(np.asarray(xy) / ROOT_GRID).astype(int).tolist())
@@ -382,11 +372,11 @@ class FootstepPlanner:
     """The surface-sequence search of one plan: its footholds along the root path and its
     caches (contacts, clearances, sections, bounds), kept across replans (:meth:`plan`)."""
 
-    def __init__(self, robot, scenario, stability, validity, dbs, options, supports, path_points, witnesses=None):
+    def __init__(self, robot, scenario, stability, validity, dbs, options, supports, path_points):
         self.robot, self.scenario, self.stability, self.validity = robot, scenario, stability, validity
         #: :class:`~planner.witness.Witnesses`: a support that needs a hand keeps only places
         #: with a witness posture (None: the database's reach test alone; :meth:`use_witnesses`)
-        self.witnesses = witnesses
+        self.witnesses = None
         self.dbs, self.opt, self.supports = dbs, options, supports
         self.fs: FootstepOptions = options.footsteps
         self.feet = tuple(x for x in options.limbs_of(robot) if robot.limbs[x].kind == LimbRole.FOOT)
@@ -425,6 +415,13 @@ class FootstepPlanner:
         self.blocked: dict = {}
         #: the expanded stance farthest along the guide, and its next mover
         self.frontier = None
+
+    def _lift_key(self, lift) -> tuple | None:
+        """The hand caches' key of the foot ``lift`` = (limb, Contact) that leaves a stance:
+        only witnesses depend on it (None without them, or without a lift)."""
+        if self.witnesses is None or lift is None:
+            return None
+        return (lift[0], hold_key(lift[1].surface, lift[1].position))
 
     def use_witnesses(self, witnesses) -> None:
         """From now on a support that needs a hand keeps only places with a witness posture
@@ -539,7 +536,7 @@ class FootstepPlanner:
         if self._ok[bare]:
             return True
         cell = None if grasp_from is None else _cell(grasp_from)
-        hand = ("hand", key, cell, _lift_key(lift))
+        hand = ("hand", key, cell, self._lift_key(lift))
         if hand not in self._ok:
             self._ok[hand] = self._hand_options(contacts, root_xy, yaw, grasp_from, lift=lift) or None
         return self._ok[hand]
@@ -552,7 +549,8 @@ class FootstepPlanner:
         whole placement (``lift``: the foot that leaves, raised)."""
         hand, c = place
         cell = _cell(root_xy)
-        k = ("with", key, hand, hold_key(c.surface, c.position), cell, _turn_key(c), _lift_key(lift))
+        turn = None if self.witnesses is None else tuple(np.round(c.rotation[:, 0], 3).tolist())
+        k = ("with", key, hand, hold_key(c.surface, c.position), cell, turn, self._lift_key(lift))
         if k not in self._ok:
             z = np.mean([x.position[2] for x in contacts.values()]) + self.robot.root_height
             ok = self._reaches(hand, c, root_xy, yaw, z, aligned=False)
@@ -576,7 +574,7 @@ class FootstepPlanner:
         """:meth:`_hand_options` with the hands other than ``busy`` (the one that holds now and
         cannot let go): the place another hand takes over at, or None; cached under ``key``."""
         cell = None if grasp_from is None else _cell(grasp_from)
-        k = ("other", key, busy, cell, _lift_key(lift))
+        k = ("other", key, busy, cell, self._lift_key(lift))
         if k not in self._ok:
             options = self._hand_options(contacts, root_xy, yaw, grasp_from, exclude=busy, lift=lift)
             self._ok[k] = options[0] if options else None
@@ -649,7 +647,7 @@ class FootstepPlanner:
         c0 = None if q is None else w.hand_contact(hand, q, planned.surface)
         if c0 is None:
             return []
-        surface = next(x for x in self.supports[LimbRole.HAND] if x.label == planned.surface)
+        surface = self.scenario.surface(planned.surface)
         stance = {**alone, lift[0]: lift[1]}
         out = []
         for angle in (0.0, WITNESS_TURN, -WITNESS_TURN):
@@ -676,7 +674,8 @@ class FootstepPlanner:
             local, normal = (np.asarray(contact.position, float) - root) @ R, contact.normal @ R
             gap = db.position - local
             near = np.einsum("ij,ij->i", gap, gap) <= self.opt.contact_distance**2
-            if np.any(near) if not aligned else np.any(db.rotation[near, :, 2] @ normal >= HAND_ALIGNMENT):
+            hit = np.any(near) if not aligned else np.any(db.rotation[near, :, 2] @ normal >= HAND_ALIGNMENT)
+            if hit:
                 return True
         return False
 

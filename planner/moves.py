@@ -612,7 +612,9 @@ class Moves:
                 continue
             surface = cands.surface[j]
             target, planned = project(self.robot, limb, surface, cands.position[j], yaw)
-            witnessed = guided and i == 0 and not foot and self._witnessed(remaining, limb, aim)
+            witnessed = []  # the stance's witness postures of the footstep stage's hand place
+            if guided and i == 0 and not foot and self.witnesses is not None:
+                witnessed = self.witnesses.seeds({**remaining, limb: aim})
             if witnessed:  # the footstep stage's place, turned as its witnesses hold it
                 target, planned = whole_placement(self.robot, limb, aim), aim
             tried = np.vstack([tried, target.position])
@@ -708,7 +710,7 @@ class Moves:
         sink: Rejections,
         then=None,
         reseed: bool = False,
-        witnessed: bool = False,
+        witnessed: list | None = None,
     ) -> Placement | None:
         """One ``candidate`` of ``limb`` from posture ``q`` (the other contacts ``remaining``
         held) made exact and checked: its :class:`Placement`, or None (rejected, counted in
@@ -716,8 +718,8 @@ class Moves:
         CoM's xy at ``q``'s, then lets it move; with ``reseed`` (a planned contact: no other
         candidate stands in for it), a failed or colliding result is solved again with the
         CoM free, then from every leg at its reference joints, the root over the feet and
-        turned to the stance's heading. ``witnessed``: a hand's planned place whose stance has
-        witness postures (:meth:`_witnessed`), which are its IK's next starts."""
+        turned to the stance's heading. ``witnessed``: the witness postures of a hand's planned
+        place (:meth:`~planner.witness.Witnesses.seeds`), its IK's next starts."""
         surface, target, planned = candidate.surface, candidate.target, candidate.planned
         L = self.robot.limbs[limb]
         first = q.copy()
@@ -735,8 +737,7 @@ class Moves:
             feet = [c.position for x, c in {**remaining, limb: planned}.items() if self.kind(x) == LimbRole.FOOT]
             legs[:2] = np.mean(feet, axis=0)[:2]
             seeds.append(legs)
-        if witnessed:
-            seeds += self.witnesses.seeds({**remaining, limb: planned})
+        seeds += witnessed or []
         reason = ""
         for q0 in seeds:
             held_moved = q0 is not first  # the legs' seed moved the root and the feet held
@@ -767,11 +768,6 @@ class Moves:
             if turned is not None:
                 return Placement(Fit.OK, *turned)
         return Placement(Fit.SECOND, q_ok, contacts)
-
-    def _witnessed(self, remaining: dict[str, Contact], limb: str, place: Contact) -> bool:
-        """Whether the footstep stage found witness postures of ``remaining`` with ``limb``
-        at ``place`` (its whole placement)."""
-        return self.witnesses is not None and bool(self.witnesses.seeds({**remaining, limb: place}))
 
     def _grasp_for_lift(self, hand, q, contacts, surface, pose, yaw, then=None):
         """A grasp of ``hand`` (placed at ``q``: ``contacts[hand]``) from which the next foot
